@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.22)
+project(mfstudy VERSION 0.1.0 LANGUAGES CXX)
+
+# Simbody 3.7's headers do not compile as C++20 with g++ 12.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_compile_options(-Wall -Wextra)
+
+# Eigen before CGAL: CGALConfig prepends its own Find modules.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL 5.5 REQUIRED)
+find_package(Simbody 3.7 REQUIRED CONFIG)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Debian's Simbody is built without NDEBUG and StateImpl.h changes layout under
+# it; every target whose sources include Simbody headers must undefine it.
+function(mfstudy_uses_simbody target)
+  target_compile_options(${target} PRIVATE -UNDEBUG)
+endfunction()
+
+add_subdirectory(control)
+add_subdirectory(surfaces)
+add_subdirectory(model)
+add_subdirectory(report)
+add_subdirectory(study)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,91 @@
+#pragma once
+
+// The projection recurrent neural network (23) that solves the QP (20), with
+// the sign fix of (23c) (NOTES.md) and the damping ρω inside ∂L/∂ω:
+//
+//   ε ω̇  = −ω + P_Ω(ω − ∂L/∂ω)                                    (23a)
+//   ε λ̇₁ = b − E ω                                                 (23b)
+//   ε λ̇₂ = −λ₂ + (λ₂ + g(ω))⁺                                      (23c) fixed sign
+//   ∂L/∂ω = c + ρω + Eᵀ(E ω − b) − Eᵀ λ₁ + Gᵀ λ₂
+//
+// Its equilibria are exactly the KKT points of (20): writing the natural map
+//   Φ(ξ) = [ω − P_Ω(ω − ∂L/∂ω) ; b − E ω ; λ₂ − (λ₂ + g(ω))⁺ ],  ξ = (ω, λ₁, λ₂),
+// the network reads ε ξ̇ = D Φ(ξ) with D = diag(−I, I, −I), and Φ(ξ) = 0 is KKT.
+//
+// Discretisation (docs/controller.md): one backward-Euler step of size Δt solves
+//   μ (ξ⁺ − ξ) + D Φ(ξ⁺) = 0,  μ = ε/Δt,
+// by semismooth Newton (Φ is piecewise linear, so Newton ends in finitely many
+// steps once the active set is right). μ → 0 (Δt → ∞) is the equilibrium
+// itself: the `converged` mode solves Φ = 0 each tick, warm-started from the
+// previous tick's state. Backward Euler is unconditionally stable, so the
+// network's fast mode (rate ≈ k_f²|J|²/ε in the literal form) costs nothing.
+// The plain explicit Euler step of (23) is kept as the literal baseline.
+
+#include <Eigen/Core>
+#include <string>
+#include <string_view>
+
+#include "control/motion_force_qp.h"
+
+namespace mfstudy::control {
+
+/// The network's neurons, carried from tick to tick (Remark 3: 2m + 3n in the
+/// literal form; m + 3n in the conditioned one).
+struct RnnState {
+  Eigen::VectorXd omega;    ///< n [rad/s]
+  Eigen::VectorXd lambda1;  ///< p, dual of (20b)
+  Eigen::VectorXd lambda2;  ///< 2n, dual of (20c), ≥ 0
+  static RnnState Zero(int n, int p);
+};
+
+enum class SolveStatus {
+  kConverged,       ///< KKT residual ≤ tolerance
+  kMaxIterations,   ///< iteration budget spent; best iterate returned
+  kInfeasible,      ///< E ω = b cannot hold inside Ω and g ≤ 0: least-squares ω returned
+  kNonFinite,       ///< NaN/Inf in the QP data: ω = 0 returned, state reset
+};
+std::string_view ToString(SolveStatus status);
+
+struct RnnOptions {
+  double kkt_tolerance{1e-10};  ///< on ‖Φ‖∞
+  int max_newton_iterations{30};
+  int max_proximal_steps{200};  ///< implicit network steps when Newton on Φ = 0 stalls
+  double proximal_mu{1.0};      ///< first μ = ε/Δt of those steps
+  double infeasible_penalty{1e3};  ///< weight of ‖Eω − b‖² in the least-squares fallback
+};
+
+struct RnnSummary {
+  SolveStatus status{SolveStatus::kMaxIterations};
+  int iterations{0};          ///< Newton iterations in all
+  double kkt_residual{0.0};   ///< ‖Φ‖∞ at the returned state
+  bool bounds_repaired{false};  ///< ω_min > ω_max somewhere; set to the speed bound
+  std::string message;
+};
+
+struct RnnResult {
+  RnnState state;        ///< network state after the solve (ω inside Ω)
+  RnnSummary summary;
+};
+
+/// ε ξ̇ of (23), split in the three blocks.
+RnnState CalcRnnDerivative(const VelocityQp& qp, const RnnState& xi, double eps);
+
+/// ‖Φ(ξ)‖∞, the distance from KKT of (20).
+double CalcKktResidual(const VelocityQp& qp, const RnnState& xi);
+
+/// Repairs crossed bounds (a joint beyond its limit with a slower escape
+/// bound): ω_max = ω_min there, so the joint returns at the speed limit.
+bool RepairBounds(VelocityQp* qp);
+
+/// One backward-Euler step μ(ξ⁺ − ξ) + DΦ(ξ⁺) = 0 of the network; μ = ε/Δt ≥ 0.
+RnnResult StepRnnImplicit(const VelocityQp& qp, const RnnState& xi, double mu,
+                          const RnnOptions& options);
+
+/// The `converged` mode: the network's equilibrium, warm-started from `xi`.
+RnnResult SolveRnnEquilibrium(const VelocityQp& qp, const RnnState& xi,
+                              const RnnOptions& options);
+
+/// One explicit-Euler step of (23) with step Δt (the literal transcription).
+RnnState StepRnnExplicit(const VelocityQp& qp, const RnnState& xi, double eps, double dt);
+
+}  // namespace mfstudy::control

@@ -1,0 +1,6 @@
+add_library(mfstudy_model robot_model.cc kinematics.cc plant.cc)
+target_include_directories(mfstudy_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mfstudy_model
+  PUBLIC Eigen3::Eigen mfstudy_surfaces
+  PRIVATE SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model)
+mfstudy_uses_simbody(mfstudy_model)

@@ -1,0 +1,302 @@
+// Simbody plant: the robot's bodies and pins, gravity, the penalty contact
+// against a surfaces::Surface, and the joint-velocity interface. Simbody
+// types stay in this file.
+#include "model/plant.h"
+
+#include <Simbody.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mfstudy::model {
+using namespace SimTK;  // inside our namespace only: SimTK's operator!= breaks Eigen globally
+
+namespace {
+
+Vec3 ToSimTK(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d ToEigen(const Vec3& v) { return {v[0], v[1], v[2]}; }
+Eigen::VectorXd ToEigen(const Vector& v) {
+  Eigen::VectorXd out(v.size());
+  for (int i = 0; i < v.size(); ++i) out[i] = v[i];
+  return out;
+}
+Rotation ToSimTK(const Eigen::Matrix3d& R) {
+  Mat33 m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = R(i, j);
+  return Rotation(m, true);
+}
+Transform ToSimTK(const Eigen::Isometry3d& X) {
+  return Transform(ToSimTK(Eigen::Matrix3d(X.linear())), ToSimTK(Eigen::Vector3d(X.translation())));
+}
+
+struct ContactReading {
+  Vec3 force{0};
+  Vec3 normal{0, 0, 1};
+  Real depth{0};
+  Real depth_rate{0};
+};
+
+// Penalty contact on the tool point, evaluated whenever Simbody asks for forces.
+class ContactForce : public Force::Custom::Implementation {
+ public:
+  ContactForce(const MobilizedBody& body, const Vec3& station,
+               std::shared_ptr<const surfaces::Surface> surface, const ContactParams& params)
+      : body_(body), station_(station), surface_(std::move(surface)), params_(params) {}
+
+  ContactReading Read(const State& s) const {
+    ContactReading r;
+    const Vec3 p = body_.findStationLocationInGround(s, station_);
+    const surfaces::SurfaceProjection proj = surface_->Project(ToEigen(p));
+    r.normal = ToSimTK(proj.n_W);
+    r.depth = -proj.signed_distance_m;
+    if (r.depth <= 0) return r;
+    const Vec3 v = body_.findStationVelocityInGround(s, station_);
+    r.depth_rate = -dot(r.normal, v);
+    // A penalty contact pushes only: the damper may not pull the tool in.
+    const Real fn = std::max<Real>(0, params_.stiffness_N_per_m * r.depth +
+                                          params_.damping_Ns_per_m * r.depth_rate);
+    r.force = fn * r.normal;
+    return r;
+  }
+
+  void calcForce(const State& s, Vector_<SpatialVec>& body_forces, Vector_<Vec3>&,
+                 Vector&) const override {
+    const ContactReading r = Read(s);
+    if (r.depth > 0) body_.applyForceToBodyPoint(s, station_, r.force, body_forces);
+  }
+
+  Real calcPotentialEnergy(const State& s) const override {
+    const Real d = Read(s).depth;
+    return d > 0 ? 0.5 * params_.stiffness_N_per_m * d * d : 0;
+  }
+
+  bool dependsOnlyOnPositions() const override { return params_.damping_Ns_per_m == 0; }
+
+ private:
+  MobilizedBody body_;
+  Vec3 station_;
+  std::shared_ptr<const surfaces::Surface> surface_;
+  ContactParams params_;
+};
+
+// Computed-torque velocity servo τ = M K_v (ω − u) + c(q,u) − g(q), clamped to
+// the motor limits; ω is a Dynamics-stage discrete variable of the State.
+class VelocityServo : public Force::Custom::Implementation {
+ public:
+  VelocityServo(const GeneralForceSubsystem& forces, const SimbodyMatterSubsystem& matter,
+                const Force::Gravity& gravity, double gain, const Eigen::VectorXd& limit)
+      : forces_(forces), matter_(matter), gravity_(gravity), gain_(gain), limit_(limit) {}
+
+  // Simbody allocates per-State variables during the const realizeTopology();
+  // the index is topology, the same for every State of this System.
+  void realizeTopology(State& s) const override {
+    command_index_ = forces_.allocateDiscreteVariable(
+        s, Stage::Dynamics, new Value<Vector>(Vector(matter_.getNumMobilities(), 0.0)));
+  }
+
+  Vector& updCommand(State& s) const {
+    return Value<Vector>::updDowncast(forces_.updDiscreteVariable(s, command_index_));
+  }
+
+  Vector CalcTorque(const State& s) const {
+    const Vector& w = Value<Vector>::downcast(forces_.getDiscreteVariable(s, command_index_));
+    Vector tau;
+    matter_.calcResidualForceIgnoringConstraints(s, Vector(), gravity_.getBodyForces(s),
+                                                 gain_ * (w - s.getU()), tau);
+    for (int i = 0; i < tau.size() && limit_.size() > 0; ++i) {
+      tau[i] = std::clamp<Real>(tau[i], -limit_[i], limit_[i]);
+    }
+    return tau;
+  }
+
+  void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
+                 Vector& mobility_forces) const override {
+    mobility_forces += CalcTorque(s);
+  }
+  Real calcPotentialEnergy(const State&) const override { return 0; }
+
+ private:
+  const GeneralForceSubsystem& forces_;
+  const SimbodyMatterSubsystem& matter_;
+  const Force::Gravity& gravity_;
+  double gain_;
+  Eigen::VectorXd limit_;
+  mutable DiscreteVariableIndex command_index_;
+};
+
+}  // namespace
+
+struct Plant::Impl {
+  RobotModel robot;
+  PlantOptions options;
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter{system};
+  GeneralForceSubsystem forces{system};
+  Force::Gravity gravity{forces, matter, -YAxis, 0.0};
+  std::vector<MobilizedBody::Pin> pins;
+  std::vector<Motion::Steady> motions;
+  Vec3 tool_station{0};
+  Rotation R_NT;
+  const ContactForce* contact{nullptr};
+  const VelocityServo* servo{nullptr};
+  State default_state;
+
+  Impl(const RobotModel& r, const PlantOptions& o) : robot(r), options(o) {}
+  const MobilizedBody& tool_body() const { return pins.back(); }
+
+  State MakeState(const Eigen::VectorXd& q) const {
+    State s = default_state;
+    for (size_t i = 0; i < pins.size(); ++i) pins[i].setOneQ(s, 0, q[i]);
+    system.realize(s, Stage::Position);
+    return s;
+  }
+};
+
+Plant::Plant(const RobotModel& robot, std::shared_ptr<const surfaces::Surface> surface,
+             const PlantOptions& options)
+    : impl_(std::make_unique<Impl>(robot, options)) {
+  const int n = robot.num_dofs();
+  if (!surface) throw std::invalid_argument("Plant: no surface");
+  if (options.contact.stiffness_N_per_m < 0 || options.contact.damping_Ns_per_m < 0) {
+    throw std::invalid_argument("Plant: contact stiffness and damping must be >= 0");
+  }
+  if (options.motor_limit_Nm.size() != 0 && options.motor_limit_Nm.size() != n) {
+    throw std::invalid_argument("Plant: motor_limit_Nm must have one entry per joint");
+  }
+  Impl& m = *impl_;
+  const double g = options.gravity_W.norm();
+  if (g > 0) {
+    m.gravity.setDefaultDownDirection(UnitVec3(ToSimTK(options.gravity_W)));
+    m.gravity.setDefaultMagnitude(g);
+  }
+  MobilizedBody parent = m.matter.Ground();
+  for (int i = 0; i < n; ++i) {
+    const Joint& j = robot.joints()[i];
+    const BodyInertia& in = robot.bodies()[i];
+    // The pin turns about z of its frames: rotate z onto the URDF axis.
+    const Rotation R_JM(UnitVec3(ToSimTK(j.axis_J)), ZAxis);
+    const Vec3 com = ToSimTK(in.p_com);
+    Mat33 I;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) I(r, c) = in.I_com(r, c);
+    const Inertia I_origin = Inertia(I).shiftFromMassCenter(com, in.mass_kg);
+    Body::Rigid body(MassProperties(in.mass_kg, com, I_origin));
+    m.pins.emplace_back(parent, ToSimTK(j.X_PJ) * Transform(R_JM), body, Transform(R_JM));
+    parent = m.pins.back();
+    if (options.tracking == Tracking::kPrescribed) m.motions.emplace_back(m.pins.back(), 0.0);
+  }
+  m.tool_station = ToSimTK(Eigen::Vector3d(robot.X_NT().translation()));
+  m.R_NT = ToSimTK(Eigen::Matrix3d(robot.X_NT().linear()));
+  auto* contact = new ContactForce(m.tool_body(), m.tool_station, surface, options.contact);
+  Force::Custom(m.forces, contact);  // the subsystem takes ownership
+  m.contact = contact;
+  if (options.tracking == Tracking::kServo) {
+    auto* servo = new VelocityServo(m.forces, m.matter, m.gravity, options.servo_gain_per_s,
+                                    options.motor_limit_Nm);
+    Force::Custom(m.forces, servo);
+    m.servo = servo;
+  }
+  m.default_state = m.system.realizeTopology();
+  m.system.realizeModel(m.default_state);
+}
+
+Plant::~Plant() = default;
+const RobotModel& Plant::robot() const { return impl_->robot; }
+const PlantOptions& Plant::options() const { return impl_->options; }
+
+Eigen::MatrixXd Plant::CalcSimbodyStationJacobian(const Eigen::VectorXd& q) const {
+  const State s = impl_->MakeState(q);
+  Matrix J;
+  impl_->matter.calcStationJacobian(s, impl_->tool_body().getMobilizedBodyIndex(),
+                                    impl_->tool_station, J);
+  Eigen::MatrixXd out(J.nrow(), J.ncol());
+  for (int r = 0; r < J.nrow(); ++r)
+    for (int c = 0; c < J.ncol(); ++c) out(r, c) = J(r, c);
+  return out;
+}
+
+Eigen::Vector3d Plant::CalcSimbodyToolPosition(const Eigen::VectorXd& q) const {
+  const State s = impl_->MakeState(q);
+  return ToEigen(impl_->tool_body().findStationLocationInGround(s, impl_->tool_station));
+}
+
+struct PlantRun::Impl {
+  const Plant::Impl& plant;
+  RungeKuttaMersonIntegrator integ;
+
+  Impl(const Plant::Impl& p, const Eigen::VectorXd& q0) : plant(p), integ(p.system) {
+    if (q0.size() != p.robot.num_dofs() || !q0.allFinite()) {
+      throw std::invalid_argument("PlantRun: q0 must be finite with one entry per joint");
+    }
+    State s = p.MakeState(q0);
+    if (!p.motions.empty()) {
+      p.system.realize(s, Stage::Time);
+      p.system.prescribe(s);
+    }
+    integ.setAccuracy(p.options.integrator_accuracy);
+    integ.initialize(s);
+  }
+};
+
+PlantRun::PlantRun(const Plant& plant, const Eigen::VectorXd& q0)
+    : impl_(std::make_unique<Impl>(*plant.impl_, q0)) {}
+PlantRun::~PlantRun() = default;
+
+PlantSample PlantRun::Sample() const {
+  const Plant::Impl& p = impl_->plant;
+  const State& s = impl_->integ.getState();
+  p.system.realize(s, Stage::Acceleration);
+  PlantSample out;
+  out.t_s = s.getTime();
+  out.q = ToEigen(s.getQ());
+  out.dq = ToEigen(s.getU());
+  if (p.servo) {
+    out.motor_Nm = ToEigen(p.servo->CalcTorque(s));
+  } else {
+    Vector tau;
+    p.matter.findMotionForces(s, tau);
+    out.motor_Nm = ToEigen(tau);
+  }
+  const MobilizedBody& body = p.tool_body();
+  out.p_WT = ToEigen(body.findStationLocationInGround(s, p.tool_station));
+  out.v_WT = ToEigen(body.findStationVelocityInGround(s, p.tool_station));
+  const Rotation R = body.getBodyRotation(s) * p.R_NT;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) out.R_WT(i, j) = R[i][j];
+  const ContactReading c = p.contact->Read(s);
+  out.f_W = ToEigen(c.force);
+  out.n_W = ToEigen(Vec3(c.normal));
+  out.depth_m = c.depth;
+  out.depth_rate_m_per_s = c.depth_rate;
+  return out;
+}
+
+void PlantRun::SetCommand(const Eigen::VectorXd& omega) {
+  const Plant::Impl& p = impl_->plant;
+  if (omega.size() != p.robot.num_dofs()) {
+    throw std::invalid_argument("PlantRun::SetCommand: omega has the wrong size");
+  }
+  State& s = impl_->integ.updAdvancedState();
+  if (p.servo) {
+    Vector& cmd = p.servo->updCommand(s);
+    for (int i = 0; i < omega.size(); ++i) cmd[i] = omega[i];
+    impl_->integ.reinitialize(Stage::Dynamics, false);
+    return;
+  }
+  for (size_t i = 0; i < p.motions.size(); ++i) p.motions[i].setRate(s, omega[i]);
+  p.system.realize(s, Stage::Time);
+  p.system.prescribe(s);
+  impl_->integ.reinitialize(Stage::Instance, false);
+}
+
+void PlantRun::AdvanceTo(double t_s) {
+  try {
+    while (impl_->integ.getTime() < t_s - 1e-12) impl_->integ.stepTo(t_s, t_s);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("Simbody integrator failed: ") + e.what());
+  }
+}
+
+}  // namespace mfstudy::model

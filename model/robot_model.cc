@@ -1,0 +1,113 @@
+#include "model/robot_model.h"
+
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace mfstudy::model {
+namespace {
+
+Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x,
+                                  pose.rotation.y, pose.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
+  X.translation() << pose.position.x, pose.position.y, pose.position.z;
+  return X;
+}
+
+// Mass properties of `link` expressed in a frame F with X_FL placing the link.
+BodyInertia InertiaInFrame(const urdf::Link& link, const Eigen::Isometry3d& X_FL) {
+  BodyInertia b;
+  if (!link.inertial) return b;
+  const urdf::Inertial& in = *link.inertial;
+  const Eigen::Isometry3d X_FC = X_FL * ToIsometry(in.origin);
+  Eigen::Matrix3d I_C;
+  I_C << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  b.mass_kg = in.mass;
+  b.p_com = X_FC.translation();
+  b.I_com = X_FC.linear() * I_C * X_FC.linear().transpose();
+  return b;
+}
+
+// Combines two bodies' mass properties (parallel-axis theorem).
+BodyInertia Merge(const BodyInertia& a, const BodyInertia& b) {
+  const double m = a.mass_kg + b.mass_kg;
+  if (m <= 0) return a;
+  BodyInertia c;
+  c.mass_kg = m;
+  c.p_com = (a.mass_kg * a.p_com + b.mass_kg * b.p_com) / m;
+  auto shift = [&](const BodyInertia& x) {
+    const Eigen::Vector3d d = x.p_com - c.p_com;
+    return Eigen::Matrix3d(x.I_com + x.mass_kg * (d.squaredNorm() * Eigen::Matrix3d::Identity() -
+                                                 d * d.transpose()));
+  };
+  c.I_com = shift(a) + shift(b);
+  return c;
+}
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) {
+  throw std::invalid_argument(path + ": " + what);
+}
+
+}  // namespace
+
+RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
+                                const std::string& tool_link, TaskSpace task) {
+  if (!std::ifstream(urdf_path).good()) Fail(urdf_path, "cannot open URDF file");
+  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdf_path);
+  if (!urdf) Fail(urdf_path, "not a valid URDF document (urdfdom could not parse it)");
+  urdf::LinkConstSharedPtr tip = urdf->getLink(tool_link);
+  if (!tip) Fail(urdf_path, "robot.tool_link = \"" + tool_link + "\": no such link");
+
+  // Walk from the tool up to the root, then replay root -> tool.
+  std::vector<urdf::LinkConstSharedPtr> path;
+  for (urdf::LinkConstSharedPtr l = tip; l; l = l->getParent()) path.push_back(l);
+  std::reverse(path.begin(), path.end());
+
+  RobotModel model;
+  model.name_ = urdf->getName();
+  model.task_ = task;
+  // X_accum: frame of the current link relative to the last moving frame.
+  Eigen::Isometry3d X_accum = Eigen::Isometry3d::Identity();
+  for (size_t i = 1; i < path.size(); ++i) {
+    const urdf::Joint& uj = *path[i]->parent_joint;
+    const Eigen::Isometry3d X_PC = ToIsometry(uj.parent_to_joint_origin_transform);
+    if (uj.type == urdf::Joint::FIXED) {
+      X_accum = X_accum * X_PC;
+      if (!model.joints_.empty()) {
+        model.bodies_.back() = Merge(model.bodies_.back(), InertiaInFrame(*path[i], X_accum));
+      }
+      continue;
+    }
+    if (uj.type != urdf::Joint::REVOLUTE) {
+      Fail(urdf_path, "joint \"" + uj.name +
+                          "\": only revolute and fixed joints are supported");
+    }
+    if (!uj.limits) Fail(urdf_path, "joint \"" + uj.name + "\": missing <limit>");
+    Joint j;
+    j.name = uj.name;
+    j.X_PJ = X_accum * X_PC;
+    j.axis_J << uj.axis.x, uj.axis.y, uj.axis.z;
+    if (std::abs(j.axis_J.norm() - 1.0) > 1e-9) {
+      Fail(urdf_path, "joint \"" + uj.name + "\": axis must be a unit vector");
+    }
+    j.limits = {uj.limits->lower, uj.limits->upper, uj.limits->velocity,
+                uj.limits->effort};
+    if (!(j.limits.q_min_rad < j.limits.q_max_rad)) {
+      Fail(urdf_path, "joint \"" + uj.name + "\": limit lower must be < upper");
+    }
+    model.joints_.push_back(j);
+    model.bodies_.push_back(InertiaInFrame(*path[i], Eigen::Isometry3d::Identity()));
+    X_accum.setIdentity();
+  }
+  if (model.joints_.empty()) Fail(urdf_path, "no revolute joint between root and tool");
+  model.X_NT_ = X_accum;
+  return model;
+}
+
+}  // namespace mfstudy::model

@@ -1,0 +1,78 @@
+#include "report/plot.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace mfstudy::report {
+namespace {
+
+// gnuplot string literal in single quotes: a quote is doubled.
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string ShellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+}  // namespace
+
+void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::string& stem) {
+  namespace fs = std::filesystem;
+  const fs::path base(dir);
+  {
+    std::ofstream dat(base / (stem + ".dat"));
+    if (!dat) throw std::runtime_error((base / (stem + ".dat")).string() + ": cannot write");
+    for (const Series& s : plot.series) {
+      dat << "# " << s.label << '\n';
+      char buf[64];
+      for (size_t i = 0; i < s.x.size(); ++i) {
+        std::snprintf(buf, sizeof buf, "%.9g %.9g\n", s.x[i], s.y[i]);
+        dat << buf;
+      }
+      dat << "\n\n";  // gnuplot's index separator
+    }
+  }
+  {
+    std::ofstream gp(base / (stem + ".gp"));
+    gp << "set terminal pngcairo size " << plot.width_px << "," << plot.height_px
+       << " enhanced font 'DejaVu Sans,12' linewidth 1.5\n"
+       << "set output " << Quote(stem + ".png") << "\n"
+       << "set title " << Quote(plot.title) << "\n"
+       << "set xlabel " << Quote(plot.x_label) << "\n"
+       << "set ylabel " << Quote(plot.y_label) << "\n"
+       << "set grid lc rgb '#dddddd'\nset key top right box opaque\n"
+       << "set style line 1 lc rgb '#1f77b4' lw 2\n"
+       << "set style line 2 lc rgb '#d62728' lw 2 dt 2\n"
+       << "set style line 3 lc rgb '#2ca02c' lw 2 dt 4\n"
+       << "set style line 4 lc rgb '#9467bd' lw 2 dt 5\n"
+       << "plot";
+    for (size_t i = 0; i < plot.series.size(); ++i) {
+      gp << (i ? ", \\\n    " : " ") << Quote(stem + ".dat") << " index " << i
+         << " using 1:2 with lines ls " << (i % 4 + 1) << " title " << Quote(plot.series[i].label);
+    }
+    gp << "\n";
+    if (!gp) throw std::runtime_error((base / (stem + ".gp")).string() + ": cannot write");
+  }
+  const std::string cmd =
+      "cd " + ShellQuote(base.string()) + " && gnuplot " + ShellQuote(stem + ".gp") + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) throw std::runtime_error("cannot start gnuplot");
+  std::string messages;
+  char buf[256];
+  while (fgets(buf, sizeof buf, pipe)) messages += buf;
+  const int rc = pclose(pipe);
+  if (rc != 0 || !fs::exists(base / (stem + ".png"))) {
+    throw std::runtime_error("gnuplot failed on " + (base / (stem + ".gp")).string() +
+                             " (is gnuplot-nox installed?): " + messages);
+  }
+}
+
+}  // namespace mfstudy::report

@@ -1,0 +1,27 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mfstudy::report {
+
+struct Series {
+  std::string label;
+  std::vector<double> x, y;
+};
+
+/// A 2-D line chart drawn by gnuplot (pngcairo). The data (.dat) and the
+/// script (.gp) are kept beside the PNG so a user can restyle and rerun it
+/// (`gnuplot NAME.gp` in that folder).
+struct LinePlot {
+  std::string title;
+  std::string x_label, y_label;  ///< with units, e.g. "t [s]"
+  std::vector<Series> series;
+  int width_px{900}, height_px{560};
+};
+
+/// Writes DIR/STEM.dat, DIR/STEM.gp and DIR/STEM.png.
+/// @throws std::runtime_error if gnuplot is missing or fails.
+void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::string& stem);
+
+}  // namespace mfstudy::report

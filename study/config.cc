@@ -1,0 +1,329 @@
+#include "study/config.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <algorithm>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+namespace mfstudy::study {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// Reads one JSON object strictly: every key read is remembered, Finish()
+// rejects the rest. Messages carry file, key path, value and rule.
+class Reader {
+ public:
+  Reader(const json& j, std::string file, std::string where)
+      : j_(j), file_(std::move(file)), where_(std::move(where)) {
+    if (!j_.is_object()) Fail("", "must be a JSON object");
+  }
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& rule) const {
+    std::ostringstream msg;
+    msg << file_ << ": " << Path(key);
+    if (!key.empty() && j_.contains(key)) msg << " = " << j_.at(key).dump();
+    msg << ": " << rule;
+    throw ConfigError(msg.str());
+  }
+
+  std::string Path(const std::string& key) const {
+    return key.empty() ? where_ : (where_.empty() ? key : where_ + "." + key);
+  }
+  bool Has(const std::string& key) const { return j_.contains(key); }
+
+  const json& Get(const std::string& key) {
+    seen_.insert(key);
+    if (!j_.contains(key)) Fail(key, "required key is missing");
+    return j_.at(key);
+  }
+
+  double Number(const std::string& key, std::optional<double> fallback = std::nullopt) {
+    if (!Has(key)) {
+      seen_.insert(key);
+      if (fallback) return *fallback;
+      Fail(key, "required key is missing");
+    }
+    const json& v = Get(key);
+    if (!v.is_number()) Fail(key, "must be a number");
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) Fail(key, "must be finite");
+    return x;
+  }
+  double Positive(const std::string& key, std::optional<double> fallback = std::nullopt) {
+    const double x = Number(key, fallback);
+    if (!(x > 0)) Fail(key, "must be > 0");
+    return x;
+  }
+  double NonNegative(const std::string& key, std::optional<double> fallback = std::nullopt) {
+    const double x = Number(key, fallback);
+    if (!(x >= 0)) Fail(key, "must be >= 0");
+    return x;
+  }
+  int Integer(const std::string& key, int fallback, int min_value) {
+    if (!Has(key)) {
+      seen_.insert(key);
+      return fallback;
+    }
+    const json& v = Get(key);
+    if (!v.is_number_integer()) Fail(key, "must be an integer");
+    const long long x = v.get<long long>();
+    if (x < min_value || x > std::numeric_limits<int>::max())
+      Fail(key, "must be an integer >= " + std::to_string(min_value));
+    return static_cast<int>(x);
+  }
+  std::string String(const std::string& key, std::optional<std::string> fallback = std::nullopt,
+                     const std::vector<std::string>& allowed = {}) {
+    std::string s;
+    if (!Has(key)) {
+      seen_.insert(key);
+      if (!fallback) Fail(key, "required key is missing");
+      s = *fallback;
+    } else {
+      const json& v = Get(key);
+      if (!v.is_string()) Fail(key, "must be a string");
+      s = v.get<std::string>();
+    }
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+      Fail(key, "must be one of " + list);
+    }
+    return s;
+  }
+  Eigen::VectorXd Vector(const std::string& key, int size,
+                         std::optional<Eigen::VectorXd> fallback = std::nullopt) {
+    if (!Has(key)) {
+      seen_.insert(key);
+      if (fallback) return *fallback;
+      Fail(key, "required key is missing");
+    }
+    const json& v = Get(key);
+    if (!v.is_array() || static_cast<int>(v.size()) != size)
+      Fail(key, "must be an array of " + std::to_string(size) + " numbers");
+    Eigen::VectorXd out(size);
+    for (int i = 0; i < size; ++i) {
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
+        Fail(key, "must be an array of " + std::to_string(size) + " finite numbers");
+      out[i] = v[i].get<double>();
+    }
+    return out;
+  }
+  Reader Object(const std::string& key) {
+    static const json kEmpty = json::object();
+    seen_.insert(key);
+    return Reader(Has(key) ? j_.at(key) : kEmpty, file_, Path(key));
+  }
+  void Finish() const {
+    for (const auto& item : j_.items()) {
+      if (!seen_.count(item.key())) Fail(item.key(), "unknown key");
+    }
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  const json& j_;
+  std::string file_, where_;
+  std::set<std::string> seen_;
+};
+
+std::string ResolvePath(const std::string& study_path, const std::string& p) {
+  const fs::path path(p);
+  if (path.is_absolute()) return path.string();
+  return (fs::path(study_path).parent_path() / path).lexically_normal().string();
+}
+
+model::RobotModel ReadRobot(Reader r, RobotConfig* cfg) {
+  cfg->urdf_path = ResolvePath(r.file(), r.String("urdf"));
+  cfg->tool_link = r.String("tool_link");
+  const std::string task = r.String("task_space", "xyz", {"xy", "xyz"});
+  cfg->task_space = task == "xy" ? model::TaskSpace::kXY : model::TaskSpace::kXYZ;
+  r.Finish();
+  if (!fs::exists(cfg->urdf_path)) r.Fail("urdf", "file not found: " + cfg->urdf_path);
+  try {
+    return model::RobotModel::LoadUrdf(cfg->urdf_path, cfg->tool_link, cfg->task_space);
+  } catch (const std::invalid_argument& e) {
+    r.Fail("urdf", e.what());
+  }
+}
+
+void ReadSurface(Reader r, SurfaceConfig* cfg) {
+  cfg->type = r.String("type", std::nullopt, {"plane"});
+  cfg->plane.point_W = r.Vector("point", 3, Eigen::Vector3d::Zero());
+  cfg->plane.normal_W = r.Vector("normal", 3);
+  if (cfg->plane.normal_W.norm() < 1e-12) r.Fail("normal", "must be a non-zero vector");
+  r.Finish();
+}
+
+void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
+  cfg->type = r.String("type", std::nullopt, {"fixed_point"});
+  cfg->x_d = r.Vector("x_d", m);
+  cfg->F_d = r.Vector("F_d", m);
+  r.Finish();
+}
+
+void ReadGains(Reader r, control::Gains* gains, double* eps) {
+  gains->k = r.Positive("k", 8.0);
+  gains->alpha = r.Positive("alpha", 10.0);
+  gains->beta = r.Positive("beta", 10.0);
+  *eps = r.Positive("eps", 0.005);
+  r.Finish();
+}
+
+void ReadLimits(Reader r, const model::RobotModel& robot, control::JointBounds* b) {
+  const int n = robot.num_dofs();
+  Eigen::VectorXd q_min(n), q_max(n), dq(n), tau(n);
+  for (int i = 0; i < n; ++i) {
+    const model::JointLimits& l = robot.joints()[i].limits;
+    q_min[i] = l.q_min_rad;
+    q_max[i] = l.q_max_rad;
+    dq[i] = l.dq_max_rad_per_s;
+    tau[i] = l.tau_max_Nm;
+  }
+  b->q_min = r.Vector("q_min", n, q_min);
+  b->q_max = r.Vector("q_max", n, q_max);
+  b->dq_max = r.Vector("dq_max", n, dq);
+  b->dq_min = r.Vector("dq_min", n, Eigen::VectorXd(-b->dq_max));
+  b->tau_max = r.Vector("tau_max", n, tau);
+  b->tau_min = r.Vector("tau_min", n, Eigen::VectorXd(-b->tau_max));
+  r.Finish();
+  auto check = [&](const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const std::string& key,
+                   const std::string& lo_name) {
+    for (int i = 0; i < n; ++i) {
+      if (!(lo[i] < hi[i])) {
+        r.Fail(key, "entry " + std::to_string(i) + " must be > " + lo_name + "[" +
+                        std::to_string(i) + "] (min must be < max)");
+      }
+    }
+  };
+  check(b->q_min, b->q_max, "q_max", "q_min");
+  check(b->dq_min, b->dq_max, "dq_max", "dq_min");
+  check(b->tau_min, b->tau_max, "tau_max", "tau_min");
+}
+
+void ReadPlant(Reader r, int n, model::PlantOptions* p) {
+  const std::string tracking = r.String("tracking", "prescribed", {"prescribed", "servo"});
+  p->tracking = tracking == "servo" ? model::Tracking::kServo : model::Tracking::kPrescribed;
+  p->contact.stiffness_N_per_m = r.Positive("stiffness_N_per_m");
+  p->contact.damping_Ns_per_m = r.NonNegative("damping_Ns_per_m", 0.0);
+  p->gravity_W = r.Vector("gravity_m_per_s2", 3, Eigen::Vector3d(0, 0, -9.81));
+  p->servo_gain_per_s = r.Positive("servo_gain_per_s", 100.0);
+  p->motor_limit_Nm = r.Vector("motor_limit_Nm", n, Eigen::VectorXd::Constant(n, 1e6));
+  if ((p->motor_limit_Nm.array() <= 0).any()) r.Fail("motor_limit_Nm", "entries must be > 0");
+  p->integrator_accuracy = r.Positive("integrator_accuracy", 1e-6);
+  if (p->integrator_accuracy > 1e-2) r.Fail("integrator_accuracy", "must be <= 1e-2");
+  r.Finish();
+}
+
+void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
+  c->variant_name = r.String("variant", "rnn", {"rnn", "rnn_noopt"});
+  c->variant = c->variant_name == "rnn" ? Variant::kRnn : Variant::kRnnNoOpt;
+  c->formulation.optimise = c->variant == Variant::kRnn;
+  const std::string form = r.String("formulation", "conditioned", {"conditioned", "literal"});
+  c->formulation.rows =
+      form == "literal" ? control::Formulation::kLiteral : control::Formulation::kConditioned;
+  c->formulation.rho = r.NonNegative("rho", form == "literal" ? 0.0 : 0.05);
+  c->mode = r.String("mode", "converged", {"converged"});
+  c->rnn.kkt_tolerance = r.Positive("kkt_tolerance", 1e-10);
+  c->rnn.max_newton_iterations = r.Integer("max_newton_iterations", 30, 1);
+  c->k_f_N_per_m = r.Positive("k_f_N_per_m", plant_k_f);
+  r.Finish();
+}
+
+RunConfig ReadRun(const json& merged, const std::string& file, const std::string& where,
+                  const std::string& case_name, const std::string& run_name) {
+  RunConfig cfg;
+  cfg.case_name = case_name;
+  cfg.run_name = run_name;
+  Reader r(merged, file, where);
+  r.String("name");
+  const model::RobotModel robot = ReadRobot(r.Object("robot"), &cfg.robot);
+  const int n = robot.num_dofs(), m = robot.task_dim();
+  ReadSurface(r.Object("surface"), &cfg.surface);
+  ReadReference(r.Object("reference"), m, &cfg.reference);
+  cfg.q0 = r.Vector("q0", n);
+  ReadGains(r.Object("gains"), &cfg.gains, &cfg.controller.eps_s);
+  ReadLimits(r.Object("limits"), robot, &cfg.bounds);
+  ReadPlant(r.Object("plant"), n, &cfg.plant);
+  ReadController(r.Object("controller"), cfg.plant.contact.stiffness_N_per_m, &cfg.controller);
+  cfg.control_rate_hz = r.Positive("control_rate_hz", 1000.0);
+  cfg.duration_s = r.Positive("duration_s");
+  cfg.settle_s = r.NonNegative("settle_s", 0.0);
+  if (cfg.settle_s >= cfg.duration_s) r.Fail("settle_s", "must be < duration_s");
+  cfg.seed = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
+  if (cfg.duration_s * cfg.control_rate_hz > 1e8) {
+    r.Fail("duration_s", "duration_s * control_rate_hz must be <= 1e8 ticks");
+  }
+  r.Finish();
+  cfg.resolved = merged;
+  return cfg;
+}
+
+}  // namespace
+
+StudyConfig ParseStudy(const std::string& text, const std::string& path) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw ConfigError(path + ": not valid JSON: " + e.what());
+  }
+  StudyConfig study;
+  study.source_path = path;
+  Reader top(root, path, "");
+  study.name = top.String("study");
+  if (study.name.empty() || study.name.find_first_of("/\\") != std::string::npos ||
+      study.name[0] == '.') {
+    top.Fail("study", "must be a non-empty name without '/' or a leading '.'");
+  }
+  top.String("description", "");
+  const json& cases = top.Get("cases");
+  if (!cases.is_array() || cases.empty()) top.Fail("cases", "must be a non-empty array");
+  top.Finish();
+
+  std::set<std::string> case_names;
+  for (size_t ci = 0; ci < cases.size(); ++ci) {
+    const std::string cwhere = "cases[" + std::to_string(ci) + "]";
+    Reader c(cases[ci], path, cwhere);
+    const std::string case_name = c.String("name");
+    if (!case_names.insert(case_name).second) c.Fail("name", "duplicate case name");
+    const json& runs = c.Get("runs");
+    if (!runs.is_array() || runs.empty()) c.Fail("runs", "must be a non-empty array");
+    json base = cases[ci];
+    base.erase("runs");
+    std::set<std::string> run_names;
+    for (size_t ri = 0; ri < runs.size(); ++ri) {
+      const std::string rwhere = cwhere + ".runs[" + std::to_string(ri) + "]";
+      Reader rr(runs[ri], path, rwhere);
+      const std::string run_name = rr.String("name");
+      if (run_name.empty() || run_name.find_first_of("/\\") != std::string::npos)
+        rr.Fail("name", "must be a non-empty name without '/'");
+      if (!run_names.insert(run_name).second) rr.Fail("name", "duplicate run name");
+      json patch = runs[ri];
+      patch.erase("name");
+      json merged = base;
+      merged.merge_patch(patch);
+      study.runs.push_back(ReadRun(merged, path, cwhere + "(" + case_name + ").runs[" +
+                                                     run_name + "]",
+                                   case_name, run_name));
+      study.runs.back().resolved["run"] = run_name;
+    }
+  }
+  return study;
+}
+
+StudyConfig LoadStudy(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open study file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseStudy(ss.str(), path);
+}
+
+}  // namespace mfstudy::study

@@ -1,0 +1,85 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "control/motion_force_qp.h"
+#include "control/rnn_solver.h"
+#include "model/plant.h"
+#include "model/robot_model.h"
+#include "surfaces/surface.h"
+
+namespace mfstudy::study {
+
+/// A study file that breaks a rule. what() names the file, the key, the
+/// offending value and the rule.
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct RobotConfig {
+  std::string urdf_path;  ///< resolved against the study file's folder
+  std::string tool_link;
+  model::TaskSpace task_space{model::TaskSpace::kXYZ};
+};
+
+struct SurfaceConfig {
+  std::string type{"plane"};
+  surfaces::PlaneSpec plane;
+};
+
+/// x_d(t), F_d(t). `fixed_point`: both constant.
+struct ReferenceConfig {
+  std::string type{"fixed_point"};
+  Eigen::VectorXd x_d, F_d;  ///< task components (m)
+};
+
+enum class Variant { kRnn, kRnnNoOpt };
+
+struct ControllerConfig {
+  Variant variant{Variant::kRnn};
+  std::string variant_name{"rnn"};
+  control::QpFormulation formulation;
+  std::string mode{"converged"};
+  control::RnnOptions rnn;
+  double eps_s{0.005};  ///< ε of (23) [s]
+  double k_f_N_per_m{};  ///< the controller's k̂_f (defaults to the plant's)
+};
+
+/// One run: a case with one run's overrides applied, fully validated.
+struct RunConfig {
+  std::string case_name, run_name;
+  RobotConfig robot;
+  SurfaceConfig surface;
+  ReferenceConfig reference;
+  Eigen::VectorXd q0;
+  control::Gains gains;
+  control::JointBounds bounds;
+  ControllerConfig controller;
+  model::PlantOptions plant;
+  double control_rate_hz{1000.0};
+  double duration_s{};
+  double settle_s{};
+  std::uint64_t seed{0};
+  nlohmann::json resolved;  ///< the merged, defaulted config, as written to the report
+};
+
+struct StudyConfig {
+  std::string name;
+  std::string source_path;
+  std::vector<RunConfig> runs;  ///< in file order: case by case, run by run
+};
+
+/// Reads and validates a whole study before anything runs.
+/// @throws ConfigError (file, key, value, rule) on any bad input.
+StudyConfig LoadStudy(const std::string& path);
+
+/// Same, from text; `path` names the source in messages and anchors relative paths.
+StudyConfig ParseStudy(const std::string& text, const std::string& path);
+
+}  // namespace mfstudy::study

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace mfstudy::study {
+
+/// Everything logged at one control tick (one CSV row).
+struct TickRecord {
+  double t_s{};
+  Eigen::VectorXd q, w, dq;        ///< [rad], commanded ω [rad/s], plant speeds [rad/s]
+  Eigen::Vector3d p_W, f_W;        ///< tool point [m], contact force on the tool [N]
+  double depth_m{};
+  Eigen::VectorXd tau, motor;      ///< contact torque Jᵀ F [N m], motor torques [N m]
+  double position_error_m{};       ///< ‖S_tᵀ Σ̄_f S_t (f(θ) − x_d)‖
+  double force_error_N{};          ///< ‖F − F_d‖
+  double tau_norm_Nm{};            ///< ‖Jᵀ F‖
+  std::string solver_status;
+  double kkt_residual{};
+  int iterations{};
+};
+
+struct RunLog {
+  int num_dofs{};
+  std::vector<TickRecord> ticks;
+};
+
+/// Writes one header row and one row per tick; columns are documented in docs/outputs.md.
+void WriteRunCsv(const RunLog& log, const std::string& path);
+
+}  // namespace mfstudy::study

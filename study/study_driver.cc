@@ -1,0 +1,184 @@
+#include "study/study_driver.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "report/plot.h"
+#include "study/runner.h"
+
+namespace mfstudy::study {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+void WriteJson(const json& j, const fs::path& path) {
+  std::ofstream out(path);
+  out << j.dump(2) << '\n';
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+// One figure per case: ‖τ‖(t) of every run.
+std::string PlotTauNorm(const std::string& case_name, const std::vector<const RunConfig*>& cfgs,
+                        const std::vector<const RunOutcome*>& outs, const fs::path& dir) {
+  report::LinePlot plot;
+  plot.title = case_name + ": norm of the contact joint torque";
+  plot.x_label = "t [s]";
+  plot.y_label = "||{/Symbol t}|| = ||J^T F|| [N m]";
+  for (size_t i = 0; i < cfgs.size(); ++i) {
+    report::Series s;
+    s.label = cfgs[i]->run_name;
+    for (const TickRecord& r : outs[i]->log.ticks) {
+      s.x.push_back(r.t_s);
+      s.y.push_back(r.tau_norm_Nm);
+    }
+    plot.series.push_back(std::move(s));
+  }
+  const std::string stem = case_name + "_tau_norm";
+  report::WriteLinePlot(plot, dir.string(), stem);
+  return "figures/" + stem + ".png";
+}
+
+// Moves `fresh` onto `target`, keeping the old target until the new one is in place.
+void Publish(const fs::path& fresh, const fs::path& target) {
+  if (fs::exists(target)) {
+    const fs::path old = target.parent_path() /
+                         ("." + target.filename().string() + ".old." + std::to_string(getpid()));
+    fs::rename(target, old);
+    fs::rename(fresh, target);
+    fs::remove_all(old);
+  } else {
+    fs::rename(fresh, target);
+  }
+}
+
+}  // namespace
+
+json RunStudy(const StudyConfig& study, const StudyOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path target = fs::absolute(options.out_dir).lexically_normal();
+  const fs::path parent = target.parent_path();
+  fs::create_directories(parent);
+  const fs::path tmp =
+      parent / ("." + target.filename().string() + ".tmp." + std::to_string(getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp / "figures");
+  try {
+    const size_t num_runs = study.runs.size();
+    std::vector<RunOutcome> outcomes(num_runs);
+    std::atomic<size_t> next{0};
+    std::mutex err_mutex;
+    auto worker = [&] {
+      for (size_t i = next++; i < num_runs; i = next++) {
+        const RunConfig& cfg = study.runs[i];
+        if (!options.quiet) {
+          std::lock_guard<std::mutex> lock(err_mutex);
+          std::cerr << "mfstudy: " << cfg.case_name << "/" << cfg.run_name << " started ("
+                    << cfg.duration_s << " s simulated)\n";
+        }
+        outcomes[i] = ExecuteRun(cfg);
+        if (!options.quiet) {
+          std::lock_guard<std::mutex> lock(err_mutex);
+          std::cerr << "mfstudy: " << cfg.case_name << "/" << cfg.run_name << " "
+                    << outcomes[i].status << " in " << outcomes[i].wall_s << " s wall"
+                    << (outcomes[i].message.empty() ? "" : ": " + outcomes[i].message) << "\n";
+        }
+      }
+    };
+    const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(num_runs)));
+    std::vector<std::thread> pool;
+    for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool) t.join();
+
+    json results;
+    results["study"] = study.name;
+    results["source"] = study.source_path;
+    std::map<std::string, std::pair<std::vector<const RunConfig*>, std::vector<const RunOutcome*>>>
+        by_case;
+    std::vector<std::string> case_order;
+    for (size_t i = 0; i < num_runs; ++i) {
+      const RunConfig& cfg = study.runs[i];
+      const RunOutcome& out = outcomes[i];
+      const fs::path run_dir = tmp / "runs" / cfg.case_name;
+      const fs::path cfg_dir = tmp / "config" / cfg.case_name;
+      fs::create_directories(run_dir);
+      fs::create_directories(cfg_dir);
+      WriteRunCsv(out.log, (run_dir / (cfg.run_name + ".csv")).string());
+      WriteJson(cfg.resolved, cfg_dir / (cfg.run_name + ".json"));
+      json& r = results["cases"][cfg.case_name]["runs"][cfg.run_name];
+      r["status"] = out.status;
+      r["message"] = out.message;
+      r["metrics"] = CalcRunMetrics(cfg, out);
+      r["solver"] = out.solver;
+      r["csv"] = "runs/" + cfg.case_name + "/" + cfg.run_name + ".csv";
+      r["config"] = "config/" + cfg.case_name + "/" + cfg.run_name + ".json";
+      if (!by_case.count(cfg.case_name)) case_order.push_back(cfg.case_name);
+      by_case[cfg.case_name].first.push_back(&cfg);
+      by_case[cfg.case_name].second.push_back(&out);
+    }
+    for (const std::string& name : case_order) {
+      const auto& [cfgs, outs] = by_case[name];
+      results["cases"][name]["figures"] = {PlotTauNorm(name, cfgs, outs, tmp / "figures")};
+    }
+    results["study_wall_s"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    WriteJson(results, tmp / "results.json");
+    Publish(tmp, target);
+    return results;
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"mfstudy: studies of the projection-RNN motion-force controller"};
+  app.require_subcommand(1);
+  std::string study_path, out_dir;
+  int jobs = 2;
+  bool quiet = false;
+  CLI::App* run = app.add_subcommand("run", "Run a study file and publish its results");
+  run->add_option("study", study_path, "Study file (JSON)")->required();
+  run->add_option("--out", out_dir, "Output folder (default: out/<study name>)");
+  run->add_option("--jobs,-j", jobs, "Runs simulated in parallel")->check(CLI::Range(1, 64));
+  run->add_flag("--quiet,-q", quiet, "No progress on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    const StudyConfig study = LoadStudy(study_path);
+    StudyOptions options;
+    options.out_dir = out_dir.empty() ? "out/" + study.name : out_dir;
+    options.jobs = jobs;
+    options.quiet = quiet;
+    const json results = RunStudy(study, options);
+    int failed = 0;
+    for (const auto& c : results["cases"].items())
+      for (const auto& r : c.value()["runs"].items()) failed += r.value()["status"] == "failed";
+    if (!quiet) {
+      std::cerr << "mfstudy: wrote " << options.out_dir << "/results.json ("
+                << study.runs.size() << " runs, " << failed << " failed)\n";
+    }
+    return 0;
+  } catch (const ConfigError& e) {
+    std::cerr << "mfstudy: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "mfstudy: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace mfstudy::study

@@ -1,0 +1,48 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+namespace mfstudy::surfaces {
+
+/// Closest point C on a surface to a query point Q, with the outward unit
+/// normal there and the signed distance (> 0 outside, < 0 inside the material).
+struct SurfaceProjection {
+  Eigen::Vector3d p_WC{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d n_W{Eigen::Vector3d::UnitZ()};
+  double signed_distance_m{};
+};
+
+/// An immutable rigid surface in the world frame W. Implementations: the
+/// plane (issue A); the arc/cylinder and triangle meshes plug in behind the
+/// same interface.
+class Surface {
+ public:
+  virtual ~Surface() = default;
+
+  /// Closest point, outward normal and signed distance for the point p_WQ.
+  virtual SurfaceProjection Project(const Eigen::Vector3d& p_WQ) const = 0;
+
+  /// Mean curvature at the closest point [1/m]; 0 for a plane.
+  virtual double FindCurvature(const Eigen::Vector3d& p_WQ) const = 0;
+
+  virtual std::string kind() const = 0;
+
+  /// Tool frame S_t at the closest point to p_WQ: rows are x_t, y_t, z_t in W,
+  /// with z_t the outward normal and x_t the projection of `x_hint_W` (world x
+  /// by default) onto the tangent plane; S_t v_W gives tool components.
+  Eigen::Matrix3d CalcToolFrame(const Eigen::Vector3d& p_WQ,
+                                const Eigen::Vector3d& x_hint_W = Eigen::Vector3d::UnitX()) const;
+};
+
+/// Infinite plane through `point_W` with outward normal `normal_W`.
+struct PlaneSpec {
+  Eigen::Vector3d point_W{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d normal_W{Eigen::Vector3d::UnitY()};
+};
+
+/// @throws std::invalid_argument if the normal is zero or not finite.
+std::unique_ptr<Surface> MakePlaneSurface(const PlaneSpec& spec);
+
+}  // namespace mfstudy::surfaces
