@@ -36,7 +36,9 @@ add_subdirectory(model)
 add_subdirectory(report)
 add_subdirectory(study)
 
-include(CTest)
-if(BUILD_TESTING)
+# Our own switch: a dependency's CMake config sets BUILD_TESTING=OFF in the cache.
+option(MFSTUDY_BUILD_TESTS "Build the GoogleTest suites and register them with CTest" ON)
+if(MFSTUDY_BUILD_TESTS)
+  enable_testing()
   add_subdirectory(tests)
 endif()

@@ -132,9 +132,11 @@ bool SolveNewton(const VelocityQp& qp, const RnnState& xi0, const RnnState& star
   return false;
 }
 
+// Bounds may be infinite (no bound); everything else must be finite.
 bool AllFinite(const VelocityQp& qp) {
+  auto no_nan = [](const Eigen::VectorXd& v) { return !v.hasNaN(); };
   return qp.c.allFinite() && qp.E.allFinite() && qp.b.allFinite() && std::isfinite(qp.rho) &&
-         qp.w_min.allFinite() && qp.w_max.allFinite() && qp.G.allFinite() && qp.h.allFinite();
+         no_nan(qp.w_min) && no_nan(qp.w_max) && qp.G.allFinite() && no_nan(qp.h);
 }
 
 RnnState Sanitize(const RnnState& xi, const VelocityQp& qp) {

@@ -16,6 +16,16 @@ std::string Quote(const std::string& s) {
   return out + "'";
 }
 
+// Plain text inside an enhanced-mode string: '_', '^', '{', '}', '@', '&', '~' are markup.
+std::string Plain(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (std::string("_^{}@&~").find(c) != std::string::npos) out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string ShellQuote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -45,7 +55,7 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::stri
     gp << "set terminal pngcairo size " << plot.width_px << "," << plot.height_px
        << " enhanced font 'DejaVu Sans,12' linewidth 1.5\n"
        << "set output " << Quote(stem + ".png") << "\n"
-       << "set title " << Quote(plot.title) << "\n"
+       << "set title " << Quote(Plain(plot.title)) << "\n"
        << "set xlabel " << Quote(plot.x_label) << "\n"
        << "set ylabel " << Quote(plot.y_label) << "\n"
        << "set grid lc rgb '#dddddd'\nset key top right box opaque\n"
@@ -56,7 +66,7 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::stri
        << "plot";
     for (size_t i = 0; i < plot.series.size(); ++i) {
       gp << (i ? ", \\\n    " : " ") << Quote(stem + ".dat") << " index " << i
-         << " using 1:2 with lines ls " << (i % 4 + 1) << " title " << Quote(plot.series[i].label);
+         << " using 1:2 with lines ls " << (i % 4 + 1) << " title " << Quote(Plain(plot.series[i].label));
     }
     gp << "\n";
     if (!gp) throw std::runtime_error((base / (stem + ".gp")).string() + ": cannot write");

@@ -14,8 +14,8 @@ struct Series {
 /// script (.gp) are kept beside the PNG so a user can restyle and rerun it
 /// (`gnuplot NAME.gp` in that folder).
 struct LinePlot {
-  std::string title;
-  std::string x_label, y_label;  ///< with units, e.g. "t [s]"
+  std::string title;  ///< plain text
+  std::string x_label, y_label;  ///< gnuplot enhanced text with units, e.g. "t [s]"
   std::vector<Series> series;
   int width_px{900}, height_px{560};
 };

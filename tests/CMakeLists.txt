@@ -10,3 +10,8 @@ function(add_mfstudy_test name source)
     MFSTUDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MFSTUDY_BINARY="$<TARGET_FILE:mfstudy>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
+
+add_mfstudy_test(kinematics_test model/kinematics_test.cc mfstudy_model)
+add_mfstudy_test(plane_surface_test surfaces/plane_surface_test.cc mfstudy_surfaces)
+add_mfstudy_test(motion_force_qp_test control/motion_force_qp_test.cc mfstudy_control)
+add_mfstudy_test(rnn_solver_test control/rnn_solver_test.cc mfstudy_control)

@@ -1,0 +1,144 @@
+// Tests for model/kinematics.h and model/robot_model.h: f, J and H against
+// central finite differences and against Simbody's own station Jacobian.
+#include "model/kinematics.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "model/plant.h"
+
+namespace mfstudy::model {
+namespace {
+
+struct RobotCase {
+  const char* urdf;
+  TaskSpace task;
+};
+
+RobotModel Load(const RobotCase& c) {
+  return RobotModel::LoadUrdf(std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/" + c.urdf, "tool",
+                              c.task);
+}
+
+Eigen::VectorXd RandomConfiguration(const RobotModel& robot, std::mt19937* rng) {
+  Eigen::VectorXd q(robot.num_dofs());
+  for (int i = 0; i < robot.num_dofs(); ++i) {
+    const JointLimits& l = robot.joints()[i].limits;
+    q[i] = std::uniform_real_distribution<double>(l.q_min_rad, l.q_max_rad)(*rng);
+  }
+  return q;
+}
+
+class KinematicsTest : public ::testing::TestWithParam<RobotCase> {};
+
+// Central differences with h = 1e-6 rad: truncation ≈ h²/6·|f'''| ≈ 1e-13 m for
+// links under 1.5 m; round-off ≈ 1e-16/h ≈ 1e-10. So 1e-9 is a safe bound.
+constexpr double kFdStep = 1e-6;
+constexpr double kFdTol = 1e-9;
+
+TEST_P(KinematicsTest, JacobianMatchesFiniteDifferences) {
+  const RobotModel robot = Load(GetParam());
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q = RandomConfiguration(robot, &rng);
+    const Eigen::MatrixXd J = CalcToolJacobian(robot, q);
+    for (int i = 0; i < robot.num_dofs(); ++i) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[i] += kFdStep;
+      qm[i] -= kFdStep;
+      const Eigen::VectorXd fd =
+          (CalcToolPosition(robot, qp) - CalcToolPosition(robot, qm)) / (2 * kFdStep);
+      EXPECT_LT((J.col(i) - fd).norm(), kFdTol) << "joint " << i;
+    }
+  }
+}
+
+TEST_P(KinematicsTest, TorqueHessianMatchesFiniteDifferences) {
+  const RobotModel robot = Load(GetParam());
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal(0.0, 10.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q = RandomConfiguration(robot, &rng);
+    Eigen::VectorXd F(robot.task_dim());
+    for (int k = 0; k < F.size(); ++k) F[k] = normal(rng);
+    const Eigen::MatrixXd H = CalcTorqueHessian(robot, q, F);
+    for (int i = 0; i < robot.num_dofs(); ++i) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[i] += kFdStep;
+      qm[i] -= kFdStep;
+      const Eigen::VectorXd fd = (CalcToolJacobian(robot, qp).transpose() * F -
+                                  CalcToolJacobian(robot, qm).transpose() * F) /
+                                 (2 * kFdStep);
+      // |F| ≈ 10-30 N scales the round-off: 1e-9 per newton.
+      EXPECT_LT((H.col(i) - fd).norm(), kFdTol * F.norm()) << "joint " << i;
+    }
+  }
+}
+
+TEST_P(KinematicsTest, MatchesSimbodyStationJacobian) {
+  const RobotModel robot = Load(GetParam());
+  auto surface = std::shared_ptr<const surfaces::Surface>(
+      surfaces::MakePlaneSurface({Eigen::Vector3d(0, 0, -10), Eigen::Vector3d::UnitZ()}));
+  const Plant plant(robot, surface, PlantOptions{});
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd q = RandomConfiguration(robot, &rng);
+    const ChainPose pose = CalcChainPose(robot, q);
+    // Two independent routes through the same transforms: 1e-12 m is round-off.
+    EXPECT_LT((pose.X_WT.translation() - plant.CalcSimbodyToolPosition(q)).norm(), 1e-12);
+    EXPECT_LT((CalcToolJacobian3(pose) - plant.CalcSimbodyStationJacobian(q)).norm(), 1e-9);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, KinematicsTest,
+                         ::testing::Values(RobotCase{"planar4.urdf", TaskSpace::kXY},
+                                           RobotCase{"iiwa7.urdf", TaskSpace::kXYZ}),
+                         [](const auto& info) {
+                           return std::string(info.param.task == TaskSpace::kXY ? "planar4"
+                                                                                : "iiwa7");
+                         });
+
+TEST(KinematicsTest, PlanarArmMatchesClosedForm) {
+  const RobotModel robot = Load({"planar4.urdf", TaskSpace::kXY});
+  const Eigen::Vector4d q(1.57, -1.26, -0.52, -0.52);
+  double phi = 0, x = 0, y = 0;
+  for (int i = 0; i < 4; ++i) {
+    phi += q[i];
+    x += 0.1 * std::cos(phi);
+    y += 0.1 * std::sin(phi);
+  }
+  EXPECT_NEAR(CalcToolPosition(robot, q)[0], x, 1e-15);
+  EXPECT_NEAR(CalcToolPosition(robot, q)[1], y, 1e-15);
+}
+
+// Sec. VI: x0 = [0.56, −0.068, 0.046] m at the paper's θ0, printed to 1 mm.
+TEST(KinematicsTest, IiwaToolTipAtPaperInitialPose) {
+  const RobotModel robot = Load({"iiwa7.urdf", TaskSpace::kXYZ});
+  Eigen::VectorXd q(7);
+  q << -0.118, 0.736, -0.004, -1.574, 0.004, 0.831, -0.909;
+  const Eigen::Vector3d p = CalcChainPose(robot, q).X_WT.translation();
+  EXPECT_LT((p - Eigen::Vector3d(0.56, -0.068, 0.046)).norm(), 1e-3) << p.transpose();
+  // The tool points straight down there (the experiment's vertical tool).
+  const Eigen::Vector3d z_tool = CalcChainPose(robot, q).X_WT.linear().col(2);
+  EXPECT_GT(-z_tool.z(), 0.999);
+}
+
+TEST(RobotModelTest, RejectsUnknownToolLink) {
+  try {
+    RobotModel::LoadUrdf(std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf", "nope",
+                         TaskSpace::kXY);
+    FAIL() << "expected an exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("planar4.urdf"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("\"nope\""), std::string::npos);
+  }
+}
+
+TEST(RobotModelTest, RejectsMissingFile) {
+  EXPECT_THROW(RobotModel::LoadUrdf("/nonexistent.urdf", "tool", TaskSpace::kXY),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mfstudy::model
