@@ -257,7 +257,9 @@ PlantSample PlantRun::Sample() const {
   } else {
     Vector tau;
     p.matter.findMotionForces(s, tau);
-    out.motor_Nm = ToEigen(tau);
+    // Simbody reports motion forces as constraint reactions (−applied); the
+    // motor applies the opposite torque to its joint.
+    out.motor_Nm = -ToEigen(tau);
   }
   const MobilizedBody& body = p.tool_body();
   out.p_WT = ToEigen(body.findStationLocationInGround(s, p.tool_station));

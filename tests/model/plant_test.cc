@@ -1,0 +1,110 @@
+// Tests for model/plant.h against closed forms: prescribed speeds integrate
+// exactly, the penalty force is k·depth, the static motor torques balance
+// gravity and contact, and the servo follows a speed command.
+#include "model/plant.h"
+
+#include <gtest/gtest.h>
+
+#include "model/kinematics.h"
+
+namespace mfstudy::model {
+namespace {
+
+RobotModel Planar() {
+  return RobotModel::LoadUrdf(std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf",
+                              "tool", TaskSpace::kXY);
+}
+
+std::shared_ptr<const surfaces::Surface> Floor(double y) {
+  return surfaces::MakePlaneSurface({Eigen::Vector3d(0, y, 0), Eigen::Vector3d::UnitY()});
+}
+
+TEST(PlantTest, PrescribedSpeedsIntegrateExactly) {
+  const Plant plant(Planar(), Floor(-1.0), PlantOptions{});
+  const Eigen::Vector4d q0(0.1, 0.2, -0.3, 0.4), w(0.5, -1.0, 2.0, 0.25);
+  PlantRun run(plant, q0);
+  run.SetCommand(w);
+  run.AdvanceTo(0.3);
+  const PlantSample s = run.Sample();
+  // q = q0 + w t is the exact solution; the integrator's error on a linear q(t) is round-off.
+  EXPECT_LT((s.q - (q0 + 0.3 * w)).norm(), 1e-9);
+  EXPECT_LT((s.dq - w).norm(), 1e-12);
+  EXPECT_NEAR(s.t_s, 0.3, 1e-12);
+}
+
+// Arm straight down-right with the tool 4 mm below a floor: F = k δ along +y, and the
+// motors hold gravity plus the reaction, τ = −Jᵀ f − g(q) computed by hand.
+TEST(PlantTest, StaticContactForceAndMotorTorques) {
+  const RobotModel robot = Planar();
+  const Eigen::Vector4d q0(-0.2, 0.1, -0.3, 0.05);
+  const Eigen::Vector3d p = CalcChainPose(robot, q0).X_WT.translation();
+  const double depth = 0.004, k = 2500.0;
+  PlantOptions options;
+  options.contact.stiffness_N_per_m = k;
+  options.gravity_W = Eigen::Vector3d(0, -9.81, 0);
+  const Plant plant(robot, Floor(p.y() + depth), options);
+  PlantRun run(plant, q0);
+  const PlantSample s = run.Sample();
+  EXPECT_NEAR(s.depth_m, depth, 1e-15);
+  EXPECT_LT((s.f_W - Eigen::Vector3d(0, k * depth, 0)).norm(), 1e-9);  // k δ to round-off
+  // Gravity torque of link masses at their mid-points, by hand (links 0.1 m, 0.2 kg).
+  Eigen::Vector4d tau_g = Eigen::Vector4d::Zero();
+  double phi = 0, x = 0;
+  std::vector<double> x_joint, x_com;
+  for (int i = 0; i < 4; ++i) {
+    phi += q0[i];
+    x_joint.push_back(x);
+    x_com.push_back(x + 0.05 * std::cos(phi));
+    x += 0.1 * std::cos(phi);
+  }
+  for (int j = 0; j < 4; ++j)
+    for (int i = j; i < 4; ++i) tau_g[j] += -0.2 * 9.81 * (x_com[i] - x_joint[j]);
+  const Eigen::MatrixXd J = CalcToolJacobian(robot, q0);
+  const Eigen::Vector4d expected = -(tau_g + J.transpose() * s.f_W.head<2>());
+  EXPECT_LT((s.motor_Nm - expected).norm(), 1e-9) << s.motor_Nm.transpose() << " vs " << expected.transpose();
+}
+
+TEST(PlantTest, ContactDampingAddsToTheSpring) {
+  const RobotModel robot = Planar();
+  const Eigen::Vector4d q0(-0.2, 0.1, -0.3, 0.05);
+  const Eigen::Vector3d p = CalcChainPose(robot, q0).X_WT.translation();
+  PlantOptions options;
+  options.contact = {1000.0, 20.0};
+  options.gravity_W.setZero();
+  const Plant plant(robot, Floor(p.y() + 0.01), options);
+  PlantRun run(plant, q0);
+  const Eigen::Vector4d w(0.3, 0.0, 0.0, 0.0);
+  run.SetCommand(w);
+  run.AdvanceTo(0.01);
+  const PlantSample s = run.Sample();
+  const double rate = -s.v_WT.y();
+  EXPECT_NEAR(s.depth_rate_m_per_s, rate, 1e-12);
+  EXPECT_NEAR(s.f_W.y(), 1000.0 * s.depth_m + 20.0 * rate, 1e-9);
+}
+
+TEST(PlantTest, ServoFollowsSpeedCommand) {
+  PlantOptions options;
+  options.tracking = Tracking::kServo;
+  options.servo_gain_per_s = 100.0;
+  options.integrator_accuracy = 1e-8;
+  const Plant plant(Planar(), Floor(-1.0), options);
+  PlantRun run(plant, Eigen::Vector4d(0.1, 0.2, 0.3, 0.4));
+  const Eigen::Vector4d w(0.5, -0.5, 0.2, 0.1);
+  run.SetCommand(w);
+  run.AdvanceTo(0.05);
+  // Computed torque makes each speed error decay as e^{−K_v t}: e^{−5} of the step.
+  const PlantSample s = run.Sample();
+  EXPECT_LT((s.dq - w).norm(), std::exp(-5.0) * w.norm() * 1.01 + 1e-6);
+  EXPECT_GT((s.dq - w).norm(), std::exp(-5.0) * w.norm() * 0.99 - 1e-6);
+}
+
+TEST(PlantTest, RejectsBadInputs) {
+  PlantOptions options;
+  options.contact.stiffness_N_per_m = -1;
+  EXPECT_THROW(Plant(Planar(), Floor(0), options), std::invalid_argument);
+  const Plant plant(Planar(), Floor(-1), PlantOptions{});
+  EXPECT_THROW(PlantRun(plant, Eigen::Vector3d::Zero()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mfstudy::model
