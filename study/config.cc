@@ -265,6 +265,14 @@ RunConfig ReadRun(const json& merged, const std::string& file, const std::string
   return cfg;
 }
 
+void RejectNulls(const json& j, const Reader& r, const std::string& path) {
+  for (const auto& item : j.items()) {
+    const std::string key = path.empty() ? item.key() : path + "." + item.key();
+    if (item.value().is_null()) r.Fail(key, "null is not a value; leave the key out instead");
+    if (item.value().is_object()) RejectNulls(item.value(), r, key);
+  }
+}
+
 }  // namespace
 
 StudyConfig ParseStudy(const std::string& text, const std::string& path) {
@@ -307,6 +315,8 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
       if (!run_names.insert(run_name).second) rr.Fail("name", "duplicate run name");
       json patch = runs[ri];
       patch.erase("name");
+      // Merge-patch semantics would silently drop a null key (a typo included).
+      RejectNulls(patch, rr, "");
       json merged = base;
       merged.merge_patch(patch);
       study.runs.push_back(ReadRun(merged, path, cwhere + "(" + case_name + ").runs[" +

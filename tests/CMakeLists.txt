@@ -16,3 +16,7 @@ add_mfstudy_test(plane_surface_test surfaces/plane_surface_test.cc mfstudy_surfa
 add_mfstudy_test(motion_force_qp_test control/motion_force_qp_test.cc mfstudy_control)
 add_mfstudy_test(rnn_solver_test control/rnn_solver_test.cc mfstudy_control)
 add_mfstudy_test(plant_test model/plant_test.cc mfstudy_model)
+add_mfstudy_test(planar_fixed_point_test study/planar_fixed_point_test.cc mfstudy_study)
+add_mfstudy_test(config_test study/config_test.cc mfstudy_study)
+add_mfstudy_test(cli_test study/cli_test.cc nlohmann_json::nlohmann_json)
+add_dependencies(cli_test mfstudy)

@@ -1,0 +1,106 @@
+// Tests for the mfstudy CLI (study/study_driver.h): exit codes, outputs, and
+// that a failed run leaves the previous output folder as it was.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int RunCli(const std::string& args) {
+  const std::string cmd = std::string(MFSTUDY_BINARY) + " " + args + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("mfstudy_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // A short copy of the paper study, with absolute paths to the robot.
+    std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+    study_ = nlohmann::json::parse(in);
+    for (auto& c : study_["cases"]) {
+      c["robot"]["urdf"] = std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf";
+      c["duration_s"] = 0.3;
+      c["settle_s"] = 0.1;
+    }
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Write(const nlohmann::json& j, const std::string& name) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << j.dump(2);
+    return p.string();
+  }
+  fs::path dir_;
+  nlohmann::json study_;
+};
+
+TEST_F(CliTest, HelpOnEverySubcommand) {
+  EXPECT_EQ(RunCli("--help"), 0);
+  EXPECT_EQ(RunCli("run --help"), 0);
+  EXPECT_NE(RunCli(""), 0);
+}
+
+TEST_F(CliTest, RunWritesResultsCsvAndFigure) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli("run " + Write(study_, "s.json") + " --out " + out.string() + " -q"), 0);
+  EXPECT_TRUE(fs::exists(out / "results.json"));
+  EXPECT_TRUE(fs::exists(out / "runs/planar_fixed_point/rnn.csv"));
+  EXPECT_TRUE(fs::exists(out / "runs/planar_fixed_point/rnn_noopt.csv"));
+  EXPECT_GT(fs::file_size(out / "figures/planar_fixed_point_tau_norm.png"), 1000u);
+  std::ifstream in(out / "results.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  const auto& m = r["cases"]["planar_fixed_point"]["runs"]["rnn"]["metrics"];
+  for (const char* key : {"steady_tau_norm_Nm", "mean_tau_norm_Nm", "J_tau_Nms",
+                          "max_position_error_m", "max_force_error_N", "first_contact_s",
+                          "violations", "wall_s"})
+    EXPECT_TRUE(m.contains(key)) << key;
+  std::ifstream csv(out / "runs/planar_fixed_point/rnn.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t,q1,q2,q3,q4,w1,w2,w3,w4,dq1,dq2,dq3,dq4,px,py,pz,fx,fy,fz,depth,"
+                         "tau1,tau2,tau3,tau4,motor1,motor2,motor3,motor4",
+                         0),
+            0u)
+      << header;
+  // No temporary folder is left beside the output.
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".out.tmp"), std::string::npos);
+}
+
+TEST_F(CliTest, SameConfigGivesByteIdenticalRunLogs) {
+  const std::string s = Write(study_, "s.json");
+  ASSERT_EQ(RunCli("run " + s + " --out " + (dir_ / "a").string() + " -q -j 1"), 0);
+  ASSERT_EQ(RunCli("run " + s + " --out " + (dir_ / "b").string() + " -q -j 2"), 0);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const char* f : {"runs/planar_fixed_point/rnn.csv", "runs/planar_fixed_point/rnn_noopt.csv",
+                        "figures/planar_fixed_point_tau_norm.png"})
+    EXPECT_EQ(slurp(dir_ / "a" / f), slurp(dir_ / "b" / f)) << f;
+}
+
+TEST_F(CliTest, BadConfigExitsNonZeroAndKeepsThePreviousOutput) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli("run " + Write(study_, "good.json") + " --out " + out.string() + " -q"), 0);
+  const auto stamp = fs::last_write_time(out / "results.json");
+  nlohmann::json bad = study_;
+  bad["cases"][0]["gains"]["eps"] = -1;
+  EXPECT_EQ(RunCli("run " + Write(bad, "bad.json") + " --out " + out.string() + " -q"), 2);
+  EXPECT_EQ(fs::last_write_time(out / "results.json"), stamp);
+  const fs::path fresh = dir_ / "fresh";
+  EXPECT_EQ(RunCli("run " + Write(bad, "bad.json") + " --out " + fresh.string() + " -q"), 2);
+  EXPECT_FALSE(fs::exists(fresh));
+}
+
+}  // namespace
