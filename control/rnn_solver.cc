@@ -1,66 +1,49 @@
 #include "control/rnn_solver.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 namespace mfstudy::control {
 namespace {
 
-// Which problem the natural map describes: the QP (20) itself (hard equality,
-// penalty weight 1 as in (23a)), or its least-squares relaxation used when
-// (20b) cannot hold inside the bounds (no λ₁, large penalty weight).
-struct MapKind {
-  bool hard{true};
-  double penalty{1.0};
-};
-
 struct NaturalMap {
-  Eigen::VectorXd phi;  // [Φ1 (n); Φ2 (p, hard only); Φ3 (2n)]
-  Eigen::Array<bool, Eigen::Dynamic, 1> free1;    // ω_i strictly inside after projection
-  Eigen::Array<bool, Eigen::Dynamic, 1> active3;  // λ₂ⱼ + gⱼ > 0
+  Eigen::VectorXd phi;  // [Φ1 (n); Φ2 (p); Φ3 (2n)]
+  Eigen::Array<bool, Eigen::Dynamic, 1> free1;    // ω − ∂L/∂ω strictly inside Ω
+  Eigen::Array<bool, Eigen::Dynamic, 1> active3;  // λ₂ⱼ + gⱼ(ω) > 0
 };
 
-int NumEq(const VelocityQp& qp, MapKind kind) { return kind.hard ? qp.num_equalities() : 0; }
-
-Eigen::VectorXd Stack(const RnnState& xi, const VelocityQp& qp, MapKind kind) {
-  const int n = qp.num_dofs(), p = NumEq(qp, kind);
-  Eigen::VectorXd v(n + p + 2 * n);
-  v << xi.omega, xi.lambda1.head(p), xi.lambda2;
+Eigen::VectorXd Stack(const RnnState& xi) {
+  Eigen::VectorXd v(xi.omega.size() + xi.lambda1.size() + xi.lambda2.size());
+  v << xi.omega, xi.lambda1, xi.lambda2;
   return v;
 }
 
-RnnState Unstack(const Eigen::VectorXd& v, const VelocityQp& qp, MapKind kind) {
-  const int n = qp.num_dofs(), p = NumEq(qp, kind);
-  RnnState xi;
-  xi.omega = v.head(n);
-  xi.lambda1 = kind.hard ? Eigen::VectorXd(v.segment(n, p))
-                         : Eigen::VectorXd::Zero(qp.num_equalities());
-  xi.lambda2 = v.tail(2 * n);
-  return xi;
+RnnState Unstack(const Eigen::VectorXd& v, const VelocityQp& qp) {
+  const int n = qp.num_dofs(), p = qp.num_equalities();
+  return {v.head(n), v.segment(n, p), v.tail(2 * n)};
 }
 
-Eigen::VectorXd CalcLagrangianGradient(const VelocityQp& qp, const RnnState& xi, MapKind kind) {
-  Eigen::VectorXd grad = qp.c + qp.rho * xi.omega +
-                         kind.penalty * qp.E.transpose() * (qp.E * xi.omega - qp.b) +
-                         qp.G.transpose() * xi.lambda2;
-  if (kind.hard) grad -= qp.E.transpose() * xi.lambda1;
-  return grad;
+// ∂L/∂ω of (21) with the penalty of weight 1 as in (23a) and the damping ρω.
+Eigen::VectorXd CalcLagrangianGradient(const VelocityQp& qp, const RnnState& xi) {
+  return qp.c + qp.rho * xi.omega + qp.E.transpose() * (qp.E * xi.omega - qp.b) -
+         qp.E.transpose() * xi.lambda1 + qp.G.transpose() * xi.lambda2;
 }
 
-NaturalMap EvalNaturalMap(const VelocityQp& qp, const RnnState& xi, MapKind kind) {
-  const int n = qp.num_dofs(), p = NumEq(qp, kind);
+NaturalMap EvalNaturalMap(const VelocityQp& qp, const RnnState& xi) {
+  const int n = qp.num_dofs(), p = qp.num_equalities();
   NaturalMap out;
-  const Eigen::VectorXd z = xi.omega - CalcLagrangianGradient(qp, xi, kind);
-  const Eigen::VectorXd projected = z.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
+  const Eigen::VectorXd z = xi.omega - CalcLagrangianGradient(qp, xi);
   out.free1 = (z.array() > qp.w_min.array()) && (z.array() < qp.w_max.array());
   const Eigen::VectorXd s = xi.lambda2 + qp.G * xi.omega - qp.h;
   out.active3 = s.array() > 0.0;
   out.phi.resize(n + p + 2 * n);
-  out.phi.head(n) = xi.omega - projected;
-  if (kind.hard) out.phi.segment(n, p) = qp.b - qp.E * xi.omega;
+  out.phi.head(n) = xi.omega - z.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
+  out.phi.segment(n, p) = qp.b - qp.E * xi.omega;
   out.phi.tail(2 * n) = xi.lambda2 - s.cwiseMax(0.0);
   return out;
 }
@@ -73,23 +56,21 @@ Eigen::VectorXd CalcStepResidual(const NaturalMap& map, const Eigen::VectorXd& v
   return psi + mu * (v - v0);
 }
 
-// Generalised Jacobian of Ψ (Clarke element picked by the active sets).
-Eigen::MatrixXd CalcStepJacobian(const VelocityQp& qp, const NaturalMap& map, double mu,
-                                 MapKind kind) {
-  const int n = qp.num_dofs(), p = NumEq(qp, kind), N = n + p + 2 * n;
+// Generalised Jacobian of Ψ (the Clarke element picked by the active sets).
+Eigen::MatrixXd CalcStepJacobian(const VelocityQp& qp, const NaturalMap& map, double mu) {
+  const int n = qp.num_dofs(), p = qp.num_equalities(), N = n + p + 2 * n;
   Eigen::MatrixXd Jac = mu * Eigen::MatrixXd::Identity(N, N);
-  const Eigen::MatrixXd Q = qp.rho * Eigen::MatrixXd::Identity(n, n) +
-                            kind.penalty * qp.E.transpose() * qp.E;
+  const Eigen::MatrixXd Q = qp.rho * Eigen::MatrixXd::Identity(n, n) + qp.E.transpose() * qp.E;
   for (int i = 0; i < n; ++i) {
     if (map.free1(i)) {
       Jac.block(i, 0, 1, n) += Q.row(i);
-      if (kind.hard) Jac.block(i, n, 1, p) -= qp.E.col(i).transpose();
+      Jac.block(i, n, 1, p) -= qp.E.col(i).transpose();
       Jac.block(i, n + p, 1, 2 * n) += qp.G.col(i).transpose();
     } else {
       Jac(i, i) += 1.0;
     }
   }
-  if (kind.hard) Jac.block(n, 0, p, n) += qp.E;
+  Jac.block(n, 0, p, n) += qp.E;
   for (int j = 0; j < 2 * n; ++j) {
     if (map.active3(j)) {
       Jac.block(n + p + j, 0, 1, n) -= qp.G.row(j);
@@ -100,17 +81,17 @@ Eigen::MatrixXd CalcStepJacobian(const VelocityQp& qp, const NaturalMap& map, do
   return Jac;
 }
 
-// Semismooth Newton on Ψ = 0. Returns true when ‖Ψ‖∞ ≤ tolerance.
+// Semismooth Newton on Ψ = 0 from `start`. Returns true when ‖Ψ‖∞ ≤ tolerance.
 bool SolveNewton(const VelocityQp& qp, const RnnState& xi0, const RnnState& start, double mu,
-                 MapKind kind, const RnnOptions& options, RnnState* out, int* iterations) {
-  const int n = qp.num_dofs(), p = NumEq(qp, kind);
-  const Eigen::VectorXd v0 = Stack(xi0, qp, kind);
-  Eigen::VectorXd v = Stack(start, qp, kind);
+                 const RnnOptions& options, RnnState* out, int* iterations) {
+  const int n = qp.num_dofs(), p = qp.num_equalities();
+  const Eigen::VectorXd v0 = Stack(xi0);
+  Eigen::VectorXd v = Stack(start);
   double best = std::numeric_limits<double>::infinity();
   int stalled = 0;
   for (int it = 0; it <= options.max_newton_iterations; ++it) {
-    const RnnState xi = Unstack(v, qp, kind);
-    const NaturalMap map = EvalNaturalMap(qp, xi, kind);
+    const RnnState xi = Unstack(v, qp);
+    const NaturalMap map = EvalNaturalMap(qp, xi);
     const Eigen::VectorXd psi = CalcStepResidual(map, v, v0, mu, n, p);
     if (!psi.allFinite()) break;
     const double norm = psi.lpNorm<Eigen::Infinity>();
@@ -125,10 +106,9 @@ bool SolveNewton(const VelocityQp& qp, const RnnState& xi0, const RnnState& star
     if (it == options.max_newton_iterations || stalled >= 3) break;
     ++*iterations;
     // Rank-revealing: the literal equality block has m redundant rows.
-    const Eigen::MatrixXd Jac = CalcStepJacobian(qp, map, mu, kind);
-    v -= Jac.completeOrthogonalDecomposition().solve(psi);
+    v -= CalcStepJacobian(qp, map, mu).completeOrthogonalDecomposition().solve(psi);
   }
-  *out = Unstack(v, qp, kind);
+  *out = Unstack(v, qp);
   return false;
 }
 
@@ -149,31 +129,99 @@ RnnState Sanitize(const RnnState& xi, const VelocityQp& qp) {
   return s;
 }
 
-// Equilibrium of the chosen map. Fast path: Newton on Φ = 0 from the warm
-// start (one or two iterations on most ticks). Where Newton stalls (Φ's
-// Jacobian is singular when the clamped joints and (20b) overdetermine ω),
-// the network is integrated with implicit steps of growing length, μ = ε/Δt
-// shrinking tenfold after each accepted step: the Jacobian of a step with
-// μ > 0 is nonsingular, and as Δt → ∞ the step lands on the equilibrium.
-bool SolveEquilibrium(const VelocityQp& qp, const RnnState& warm, MapKind kind,
-                      const RnnOptions& options, RnnState* out, int* iterations) {
-  if (SolveNewton(qp, warm, warm, 0.0, kind, options, out, iterations)) return true;
+// The equilibrium Φ = 0. Fast path: Newton from the warm start (one or two
+// iterations on most ticks). Where Newton stalls (Φ's Jacobian is singular
+// when the clamped joints and (20b) overdetermine ω), the network is
+// integrated with implicit steps of growing length: a step with μ > 0 has a
+// nonsingular Jacobian, and as Δt → ∞ (μ → 0) the step lands on the equilibrium.
+bool SolveEquilibrium(const VelocityQp& qp, const RnnState& warm, const RnnOptions& options,
+                      RnnState* out, int* iterations) {
+  if (SolveNewton(qp, warm, warm, 0.0, options, out, iterations)) return true;
   RnnState xi = warm;
-  double mu = options.proximal_mu;
+  // μ starts at the curvature scale ‖Q‖ (a step then contracts) and shrinks
+  // after each accepted step; a step Newton cannot solve is retried shorter.
+  double mu = options.proximal_mu * std::max(1.0, qp.rho + qp.E.squaredNorm());
   for (int k = 0; k < options.max_proximal_steps; ++k) {
     RnnState next;
-    if (SolveNewton(qp, xi, xi, mu, kind, options, &next, iterations)) {
+    if (SolveNewton(qp, xi, xi, mu, options, &next, iterations)) {
       xi = next;
-      if (EvalNaturalMap(qp, xi, kind).phi.lpNorm<Eigen::Infinity>() <= options.kkt_tolerance) {
+      if (EvalNaturalMap(qp, xi).phi.lpNorm<Eigen::Infinity>() <= options.kkt_tolerance) {
         *out = xi;
         return true;
       }
-      mu = std::max(0.1 * mu, 1e-12);
+      mu = std::max(0.3 * mu, 1e-12);
     } else {
       mu *= 10.0;
     }
   }
   *out = xi;
+  return false;
+}
+
+// The relaxation of (20) when (20b) and (20c) cannot hold inside Ω:
+//   minimise f(ω) = cᵀω + ½ρ‖ω‖² + ½w‖Eω − b‖² + ½w‖(Gω − h)⁺‖²  over ω ∈ Ω,
+// a strongly convex (ρ > 0), once-differentiable problem on a box. Bertsekas'
+// projected Newton with an Armijo search along the projection arc decreases
+// f at every step, so it converges from any start.
+bool SolveRelaxation(const VelocityQp& qp, double w, const RnnOptions& options,
+                     Eigen::VectorXd* omega, int* iterations) {
+  const int n = qp.num_dofs();
+  const double rho = std::max(qp.rho, 1e-9);
+  auto project = [&](const Eigen::VectorXd& v) {
+    return Eigen::VectorXd(v.cwiseMax(qp.w_min).cwiseMin(qp.w_max));
+  };
+  auto value = [&](const Eigen::VectorXd& v) {
+    return qp.c.dot(v) + 0.5 * rho * v.squaredNorm() + 0.5 * w * (qp.E * v - qp.b).squaredNorm() +
+           0.5 * w * (qp.G * v - qp.h).cwiseMax(0.0).squaredNorm();
+  };
+  Eigen::VectorXd x = project(omega->size() == n ? *omega : Eigen::VectorXd::Zero(n));
+  for (int it = 0; it < 200; ++it) {
+    const Eigen::VectorXd viol = (qp.G * x - qp.h).cwiseMax(0.0);
+    const Eigen::VectorXd grad =
+        qp.c + rho * x + w * qp.E.transpose() * (qp.E * x - qp.b) + w * qp.G.transpose() * viol;
+    Eigen::MatrixXd hess = rho * Eigen::MatrixXd::Identity(n, n) + w * qp.E.transpose() * qp.E;
+    for (int j = 0; j < qp.G.rows(); ++j)
+      if (viol[j] > 0) hess += w * qp.G.row(j).transpose() * qp.G.row(j);
+    // Stationarity in ω units (gradient over curvature): the penalty weight
+    // and the literal rows' k_f make the raw gradient's scale arbitrary.
+    const double curvature = hess.diagonal().maxCoeff();
+    const double stat = (x - project(x - grad / curvature)).lpNorm<Eigen::Infinity>();
+    if (stat <= options.kkt_tolerance) {
+      *omega = x;
+      return true;
+    }
+    ++*iterations;
+    // Joints at a bound with the gradient pushing outwards stay there.
+    const double eps = std::min(1e-6, stat);
+    std::vector<int> free;
+    for (int i = 0; i < n; ++i) {
+      const bool at_lo = x[i] <= qp.w_min[i] + eps && grad[i] > 0;
+      const bool at_hi = x[i] >= qp.w_max[i] - eps && grad[i] < 0;
+      if (!at_lo && !at_hi) free.push_back(i);
+    }
+    Eigen::VectorXd d = -grad / curvature;
+    if (!free.empty()) {
+      const int k = static_cast<int>(free.size());
+      Eigen::MatrixXd hf(k, k);
+      Eigen::VectorXd gf(k);
+      for (int a = 0; a < k; ++a) {
+        gf[a] = grad[free[a]];
+        for (int b = 0; b < k; ++b) hf(a, b) = hess(free[a], free[b]);
+      }
+      const Eigen::VectorXd df = -hf.ldlt().solve(gf);
+      for (int a = 0; a < k; ++a) d[free[a]] = df[a];
+    }
+    const double f0 = value(x);
+    double step = 1.0;
+    Eigen::VectorXd trial = project(x + d);
+    while (value(trial) > f0 + 1e-4 * grad.dot(trial - x) && step > 1e-12) {
+      step *= 0.5;
+      trial = project(x + step * d);
+    }
+    if ((trial - x).lpNorm<Eigen::Infinity>() < 1e-15) break;
+    x = trial;
+  }
+  *omega = x;
   return false;
 }
 
@@ -194,13 +242,13 @@ std::string_view ToString(SolveStatus status) {
 }
 
 RnnState CalcRnnDerivative(const VelocityQp& qp, const RnnState& xi, double eps) {
-  const NaturalMap map = EvalNaturalMap(qp, xi, MapKind{});
+  const NaturalMap map = EvalNaturalMap(qp, xi);
   const int n = qp.num_dofs(), p = qp.num_equalities();
   return {-map.phi.head(n) / eps, map.phi.segment(n, p) / eps, -map.phi.tail(2 * n) / eps};
 }
 
 double CalcKktResidual(const VelocityQp& qp, const RnnState& xi) {
-  return EvalNaturalMap(qp, xi, MapKind{}).phi.lpNorm<Eigen::Infinity>();
+  return EvalNaturalMap(qp, xi).phi.lpNorm<Eigen::Infinity>();
 }
 
 bool RepairBounds(VelocityQp* qp) {
@@ -227,7 +275,7 @@ RnnResult StepRnnImplicit(const VelocityQp& qp_in, const RnnState& xi, double mu
   VelocityQp qp = qp_in;
   result.summary.bounds_repaired = RepairBounds(&qp);
   const RnnState start = Sanitize(xi, qp);
-  const bool ok = SolveNewton(qp, start, start, mu, MapKind{}, options, &result.state,
+  const bool ok = SolveNewton(qp, start, start, mu, options, &result.state,
                               &result.summary.iterations);
   result.state.omega = result.state.omega.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
   result.summary.status = ok ? SolveStatus::kConverged : SolveStatus::kMaxIterations;
@@ -247,20 +295,24 @@ RnnResult SolveRnnEquilibrium(const VelocityQp& qp_in, const RnnState& xi,
   VelocityQp qp = qp_in;
   sum.bounds_repaired = RepairBounds(&qp);
   const RnnState warm = Sanitize(xi, qp);
-  if (SolveEquilibrium(qp, warm, MapKind{}, options, &result.state, &sum.iterations)) {
+  if (SolveEquilibrium(qp, warm, options, &result.state, &sum.iterations)) {
     sum.status = SolveStatus::kConverged;
   } else {
-    // (20b) may be unreachable inside Ω and g ≤ 0: take the least-squares ω.
-    const MapKind soft{false, options.infeasible_penalty};
-    RnnState relaxed;
-    const bool soft_ok = SolveEquilibrium(qp, warm, soft, options, &relaxed, &sum.iterations);
+    // (20b) and (20c) may be unreachable inside Ω: take the relaxation's ω.
+    RnnState relaxed = RnnState::Zero(qp.num_dofs(), qp.num_equalities());
+    relaxed.omega = warm.omega;
+    const bool soft_ok = SolveRelaxation(qp, options.infeasible_penalty, options,
+                                         &relaxed.omega, &sum.iterations);
     const double eq_residual = (qp.E * relaxed.omega - qp.b).lpNorm<Eigen::Infinity>();
-    const bool infeasible = soft_ok && eq_residual > 1e-6 * (1.0 + qp.b.lpNorm<Eigen::Infinity>());
+    const double g_violation = (qp.G * relaxed.omega - qp.h).maxCoeff();
+    const bool infeasible =
+        soft_ok && (eq_residual > 1e-6 * (1.0 + qp.b.lpNorm<Eigen::Infinity>()) ||
+                    g_violation > 1e-6 * (1.0 + qp.h.cwiseAbs().maxCoeff()));
     sum.status = infeasible ? SolveStatus::kInfeasible : SolveStatus::kMaxIterations;
     if (soft_ok) result.state = relaxed;
     std::ostringstream msg;
-    msg << (infeasible ? "equality unreachable inside the bounds" : "no KKT point found")
-        << "; |E w - b|_inf = " << eq_residual;
+    msg << (infeasible ? "constraints unreachable inside the bounds" : "no KKT point found")
+        << "; |E w - b|_inf = " << eq_residual << ", max g(w) = " << g_violation;
     sum.message = msg.str();
   }
   result.state.omega = result.state.omega.cwiseMax(qp.w_min).cwiseMin(qp.w_max);

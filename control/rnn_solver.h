@@ -49,8 +49,8 @@ std::string_view ToString(SolveStatus status);
 struct RnnOptions {
   double kkt_tolerance{1e-10};  ///< on ‖Φ‖∞
   int max_newton_iterations{30};
-  int max_proximal_steps{200};  ///< implicit network steps when Newton on Φ = 0 stalls
-  double proximal_mu{1.0};      ///< first μ = ε/Δt of those steps
+  int max_proximal_steps{400};  ///< implicit network steps when Newton on Φ = 0 stalls
+  double proximal_mu{1.0};      ///< first μ = ε/Δt of those steps, relative to ‖Q‖
   double infeasible_penalty{1e3};  ///< weight of ‖Eω − b‖² in the least-squares fallback
 };
 

@@ -20,3 +20,4 @@ add_mfstudy_test(planar_fixed_point_test study/planar_fixed_point_test.cc mfstud
 add_mfstudy_test(config_test study/config_test.cc mfstudy_study)
 add_mfstudy_test(cli_test study/cli_test.cc nlohmann_json::nlohmann_json)
 add_dependencies(cli_test mfstudy)
+add_mfstudy_test(qp_certificate_test study/qp_certificate_test.cc mfstudy_study)

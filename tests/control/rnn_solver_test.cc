@@ -86,7 +86,7 @@ TEST(RnnSolverTest, InfeasibleEqualityIsReported) {
   qp.w_max = Eigen::Vector2d(1, 1);
   const RnnResult r = SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
   EXPECT_EQ(r.summary.status, SolveStatus::kInfeasible);
-  EXPECT_NE(r.summary.message.find("unreachable"), std::string::npos);
+  EXPECT_NE(r.summary.message.find("unreachable inside the bounds"), std::string::npos);
   EXPECT_NEAR(r.state.omega[0], 1.0, 1e-9);
   EXPECT_NEAR(r.state.omega[1], 1.0, 1e-9);
 }
