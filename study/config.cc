@@ -115,6 +115,15 @@ class Reader {
     }
     return out;
   }
+  bool Bool(const std::string& key, bool fallback) {
+    if (!Has(key)) {
+      seen_.insert(key);
+      return fallback;
+    }
+    const json& v = Get(key);
+    if (!v.is_boolean()) Fail(key, "must be true or false");
+    return v.get<bool>();
+  }
   Reader Object(const std::string& key) {
     static const json kEmpty = json::object();
     seen_.insert(key);
@@ -221,15 +230,28 @@ void ReadPlant(Reader r, int n, model::PlantOptions* p) {
   r.Finish();
 }
 
+void ReadJmpi(Reader r, control::JmpiParams* p) {
+  p->kappa = r.NonNegative("kappa", 1.0);
+  p->lambda_max = r.NonNegative("lambda_max", 0.01);
+  p->sigma_threshold = r.Positive("sigma_threshold", 0.02);
+  r.Finish();
+}
+
 void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
-  c->variant_name = r.String("variant", "rnn", {"rnn", "rnn_noopt"});
-  c->variant = c->variant_name == "rnn" ? Variant::kRnn : Variant::kRnnNoOpt;
-  c->formulation.optimise = c->variant == Variant::kRnn;
+  c->variant_name = r.String("variant", "rnn", {"rnn", "rnn_noopt", "jmpi"});
+  c->variant = c->variant_name == "rnn"         ? Variant::kRnn
+               : c->variant_name == "rnn_noopt" ? Variant::kRnnNoOpt
+                                                : Variant::kJmpi;
+  c->formulation.optimise = c->variant != Variant::kRnnNoOpt;
   const std::string form = r.String("formulation", "conditioned", {"conditioned", "literal"});
   c->formulation.rows =
       form == "literal" ? control::Formulation::kLiteral : control::Formulation::kConditioned;
   c->formulation.rho = r.NonNegative("rho", form == "literal" ? 0.0 : 0.05);
-  c->mode = r.String("mode", "converged", {"converged"});
+  c->mode_name = r.String("mode", "converged", {"converged", "sampled"});
+  c->mode = c->mode_name == "sampled" ? RnnMode::kSampled : RnnMode::kConverged;
+  c->updates_per_tick = r.Integer("updates_per_tick", 1, 1);
+  ReadJmpi(r.Object("jmpi"), &c->jmpi);
+  c->certify = r.Bool("certify", true);
   c->rnn.kkt_tolerance = r.Positive("kkt_tolerance", 1e-10);
   c->rnn.max_newton_iterations = r.Integer("max_newton_iterations", 30, 1);
   c->k_f_N_per_m = r.Positive("k_f_N_per_m", plant_k_f);

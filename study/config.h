@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "control/jmpi_controller.h"
 #include "control/motion_force_qp.h"
 #include "control/rnn_solver.h"
 #include "model/plant.h"
@@ -39,14 +40,24 @@ struct ReferenceConfig {
   Eigen::VectorXd x_d, F_d;  ///< task components (m)
 };
 
-enum class Variant { kRnn, kRnnNoOpt };
+enum class Variant { kRnn, kRnnNoOpt, kJmpi };
+
+/// How the RNN runs each control tick (docs/controller.md).
+enum class RnnMode {
+  kConverged,  ///< to its equilibrium (KKT tolerance), warm-started from the last tick
+  kSampled,    ///< a fixed number of implicit network updates per tick
+};
 
 struct ControllerConfig {
   Variant variant{Variant::kRnn};
   std::string variant_name{"rnn"};
   control::QpFormulation formulation;
-  std::string mode{"converged"};
+  RnnMode mode{RnnMode::kConverged};
+  std::string mode_name{"converged"};
+  int updates_per_tick{1};  ///< sampled mode
   control::RnnOptions rnn;
+  control::JmpiParams jmpi;
+  bool certify{true};  ///< solve every tick's QP exactly with CGAL as a certificate
   double eps_s{0.005};  ///< ε of (23) [s]
   double k_f_N_per_m{};  ///< the controller's k̂_f (defaults to the plant's)
 };

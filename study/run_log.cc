@@ -26,7 +26,8 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
   header += ",px,py,pz,fx,fy,fz,depth";
   for (const char* group : {"tau", "motor"})
     for (int i = 1; i <= n; ++i) header += "," + std::string(group) + std::to_string(i);
-  header += ",position_error,force_error,tau_norm,solver_status,kkt_residual,iterations";
+  header += ",position_error,force_error,tau_norm,solver_status,kkt_residual,iterations,rnn_gap,"
+            "g_max,damping";
   out << header << '\n';
   std::string line;
   for (const TickRecord& r : log.ticks) {
@@ -46,6 +47,9 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
     line += "," + r.solver_status;
     Put(&line, r.kkt_residual);
     line += "," + std::to_string(r.iterations);
+    Put(&line, r.rnn_gap);
+    Put(&line, r.g_max);
+    Put(&line, r.damping);
     out << line << '\n';
   }
   if (!out) throw std::runtime_error(path + ": write failed");

@@ -19,6 +19,9 @@ struct TickRecord {
   std::string solver_status;
   double kkt_residual{};
   int iterations{};
+  double rnn_gap{};      ///< ‖ω − ω_exact‖∞ against CGAL's exact optimum (NaN if not certified)
+  double g_max{};        ///< max g(ω) of (18) at the command
+  double damping{};      ///< JMPI's λ² (0 for the RNN)
 };
 
 struct RunLog {

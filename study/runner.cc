@@ -3,13 +3,16 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 
+#include "control/jmpi_controller.h"
 #include "control/motion_force_qp.h"
 #include "control/rnn_solver.h"
 #include "model/kinematics.h"
 #include "model/plant.h"
+#include "study/qp_certificate.h"
 
 namespace mfstudy::study {
 namespace {
@@ -33,6 +36,60 @@ control::TaskReference CalcReference(const ReferenceConfig& ref, double /*t_s*/)
   return {ref.x_d, Eigen::VectorXd::Zero(m), ref.F_d, Eigen::VectorXd::Zero(m)};
 }
 
+// What one controller tick produced.
+struct TickControl {
+  Eigen::VectorXd omega;
+  control::RnnState next_state;
+  control::SolveStatus status{control::SolveStatus::kConverged};
+  std::string message;
+  double kkt_residual{};
+  int iterations{};
+  bool bounds_repaired{false};
+  double damping{};
+};
+
+TickControl RunController(const ControllerConfig& c, const control::VelocityQp& qp,
+                          const control::RnnState& state, double tick_s) {
+  TickControl out;
+  if (c.variant == Variant::kJmpi) {
+    const control::JmpiResult j = control::CalcJmpiCommand(qp, c.jmpi);
+    out.omega = j.omega;
+    out.next_state = state;
+    out.damping = j.damping;
+    out.status = j.omega.allFinite() ? control::SolveStatus::kConverged
+                                     : control::SolveStatus::kNonFinite;
+    if (!j.omega.allFinite()) out.omega = Eigen::VectorXd::Zero(qp.num_dofs());
+    return out;
+  }
+  control::RnnResult r;
+  if (c.mode == RnnMode::kSampled) {
+    // Implicit network updates of Δt = tick/updates (μ = ε/Δt), the state
+    // carried over; the command is the network's ω after the last update.
+    r.state = state;
+    const double mu = c.eps_s / (tick_s / c.updates_per_tick);
+    for (int u = 0; u < c.updates_per_tick; ++u) {
+      const control::RnnResult step = control::StepRnnImplicit(qp, r.state, mu, c.rnn);
+      r.state = step.state;
+      r.summary.iterations += step.summary.iterations;
+      r.summary.bounds_repaired |= step.summary.bounds_repaired;
+      r.summary.status = step.summary.status;
+      r.summary.message = step.summary.message;
+      if (step.summary.status != control::SolveStatus::kConverged) break;
+    }
+    r.summary.kkt_residual = control::CalcKktResidual(qp, r.state);
+  } else {
+    r = control::SolveRnnEquilibrium(qp, state, c.rnn);
+  }
+  out.omega = r.state.omega;
+  out.next_state = r.state;
+  out.status = r.summary.status;
+  out.message = r.summary.message;
+  out.kkt_residual = r.summary.kkt_residual;
+  out.iterations = r.summary.iterations;
+  out.bounds_repaired = r.summary.bounds_repaired;
+  return out;
+}
+
 }  // namespace
 
 RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
@@ -45,7 +102,11 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
   const model::Plant plant(robot, surface, cfg.plant);
   model::PlantRun sim(plant, cfg.q0);
 
-  const int p = cfg.controller.formulation.rows == control::Formulation::kLiteral
+  ControllerConfig controller = cfg.controller;
+  // JMPI pseudo-inverts the rows: give it the m independent ones.
+  if (controller.variant == Variant::kJmpi)
+    controller.formulation.rows = control::Formulation::kConditioned;
+  const int p = controller.formulation.rows == control::Formulation::kLiteral
                     ? 2 * robot.task_dim()
                     : robot.task_dim();
   control::RnnState rnn = control::RnnState::Zero(n, p);
@@ -54,8 +115,8 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
   out.log.num_dofs = n;
   out.log.ticks.reserve(num_ticks + 1);
   std::map<std::string, long> counts;
-  double kkt_max = 0.0;
-  long iterations = 0, repaired = 0;
+  double kkt_max = 0.0, gap_max = 0.0, g_max = -std::numeric_limits<double>::infinity();
+  long iterations = 0, repaired = 0, outside = 0, exact_infeasible = 0;
 
   for (long k = 0; k <= num_ticks; ++k) {
     const double t = k * dt;
@@ -72,21 +133,34 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     task.F = -model::WorldToTask(robot, s.f_W);  // the tool's force on the environment
     task.S_t = CalcTaskToolFrame(robot, *surface, p_W);
 
-    const control::VelocityQp qp = control::MakeVelocityQp(
-        task, ref, cfg.gains, cfg.bounds, cfg.controller.k_f_N_per_m, cfg.controller.formulation);
-    const control::RnnResult res = control::SolveRnnEquilibrium(qp, rnn, cfg.controller.rnn);
-    rnn = res.state;
-    const std::string status(control::ToString(res.summary.status));
+    control::VelocityQp qp = control::MakeVelocityQp(task, ref, cfg.gains, cfg.bounds,
+                                                     controller.k_f_N_per_m, controller.formulation);
+    const TickControl ctl = RunController(controller, qp, rnn, dt);
+    rnn = ctl.next_state;
+    const std::string status(control::ToString(ctl.status));
     ++counts[status];
-    repaired += res.summary.bounds_repaired;
-    iterations += res.summary.iterations;
-    if (res.summary.status != control::SolveStatus::kNonFinite)
-      kkt_max = std::max(kkt_max, res.summary.kkt_residual);
+    repaired += ctl.bounds_repaired;
+    iterations += ctl.iterations;
+    if (ctl.status != control::SolveStatus::kNonFinite) kkt_max = std::max(kkt_max, ctl.kkt_residual);
 
     TickRecord rec;
+    rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
+    if (controller.certify && controller.variant != Variant::kJmpi) {
+      control::RepairBounds(&qp);
+      const ExactQpSolution exact = SolveQpExactly(qp);
+      if (exact.status == ExactQpSolution::Status::kOptimal) {
+        rec.rnn_gap = (ctl.omega - exact.omega).lpNorm<Eigen::Infinity>();
+        gap_max = std::max(gap_max, rec.rnn_gap);
+      } else {
+        ++exact_infeasible;
+      }
+    }
+    rec.g_max = (qp.G * ctl.omega - qp.h).maxCoeff();
+    if (controller.variant != Variant::kJmpi) g_max = std::max(g_max, rec.g_max);
+    outside += ((ctl.omega.array() < qp.w_min.array()) || (ctl.omega.array() > qp.w_max.array())).any();
     rec.t_s = t;
     rec.q = s.q;
-    rec.w = res.state.omega;
+    rec.w = ctl.omega;
     rec.dq = s.dq;
     rec.p_W = s.p_WT;
     rec.f_W = s.f_W;
@@ -97,15 +171,16 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     rec.force_error_N = (task.F - ref.F_d).norm();
     rec.tau_norm_Nm = rec.tau.norm();
     rec.solver_status = status;
-    rec.kkt_residual = res.summary.kkt_residual;
-    rec.iterations = res.summary.iterations;
+    rec.kkt_residual = ctl.kkt_residual;
+    rec.iterations = ctl.iterations;
+    rec.damping = ctl.damping;
     out.log.ticks.push_back(std::move(rec));
-    if (res.summary.status != control::SolveStatus::kConverged && out.message.empty()) {
-      out.message = "t = " + std::to_string(t) + " s: " + status + " " + res.summary.message;
+    if (ctl.status != control::SolveStatus::kConverged && out.message.empty()) {
+      out.message = "t = " + std::to_string(t) + " s: " + status + " " + ctl.message;
     }
     if (k == num_ticks) break;
     try {
-      sim.SetCommand(res.state.omega);
+      sim.SetCommand(ctl.omega);
       sim.AdvanceTo((k + 1) * dt);
     } catch (const std::exception& e) {
       out.status = "failed";
@@ -116,7 +191,6 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
   }
   if (out.status != "failed" && counts["converged"] != static_cast<long>(out.log.ticks.size()))
     out.status = "degraded";
-  counts.erase("");
   nlohmann::json status_counts = nlohmann::json::object();
   for (const auto& [name, c] : counts)
     if (c > 0) status_counts[name] = c;
@@ -124,8 +198,19 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
                 {"status_counts", status_counts},
                 {"kkt_residual_max", kkt_max},
                 {"bounds_repaired_ticks", repaired},
+                {"command_outside_bounds_ticks", outside},
                 {"newton_iterations_mean",
                  out.log.ticks.empty() ? 0.0 : double(iterations) / out.log.ticks.size()}};
+  if (controller.variant == Variant::kJmpi) {
+    out.solver["solver"] = "jmpi";
+  } else {
+    out.solver["solver"] = "rnn_" + controller.mode_name;
+    out.solver["g_max"] = g_max;
+    if (controller.certify) {
+      out.solver["rnn_gap_max"] = gap_max;
+      out.solver["exact_infeasible_ticks"] = exact_infeasible;
+    }
+  }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
@@ -140,6 +225,10 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
   const double t_end = ticks.empty() ? 0.0 : ticks.back().t_s;
   double steady_sum = 0.0;
   long steady_count = 0;
+  // Chattering: total variation of the command, over the run and after settle_s,
+  // and how often a joint's command reverses direction after settle_s.
+  double tv = 0.0, tv_settled = 0.0;
+  long reversals = 0;
   for (size_t k = 0; k < ticks.size(); ++k) {
     const TickRecord& r = ticks[k];
     const control::JointBounds& b = cfg.bounds;
@@ -147,7 +236,20 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
     v_vel += ((r.dq.array() < b.dq_min.array() - tol) || (r.dq.array() > b.dq_max.array() + tol)).any();
     v_tau += ((r.tau.array() < b.tau_min.array() - tol) || (r.tau.array() > b.tau_max.array() + tol)).any();
     sum_tau += r.tau_norm_Nm;
-    if (k > 0) j_tau += 0.5 * (r.tau_norm_Nm + ticks[k - 1].tau_norm_Nm) * (r.t_s - ticks[k - 1].t_s);
+    if (k > 0) {
+      const TickRecord& prev = ticks[k - 1];
+      j_tau += 0.5 * (r.tau_norm_Nm + prev.tau_norm_Nm) * (r.t_s - prev.t_s);
+      const double step = (r.w - prev.w).lpNorm<1>();
+      tv += step;
+      if (r.t_s > cfg.settle_s) {
+        tv_settled += step;
+        if (k > 1) {
+          const Eigen::ArrayXd d1 = (r.w - prev.w).array(), d0 = (prev.w - ticks[k - 2].w).array();
+          // A reversal counts only above round-off (1e-9 rad/s per tick).
+          reversals += ((d1 * d0 < 0) && (d1.abs() > 1e-9) && (d0.abs() > 1e-9)).count();
+        }
+      }
+    }
     if (r.t_s >= cfg.settle_s) {
       max_pos = std::max(max_pos, r.position_error_m);
       max_force = std::max(max_force, r.force_error_N);
@@ -158,6 +260,7 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
       ++steady_count;
     }
   }
+  const double settled_s = std::max(1e-12, t_end - cfg.settle_s);
   m["steady_tau_norm_Nm"] = steady_count ? steady_sum / steady_count : 0.0;
   m["mean_tau_norm_Nm"] = ticks.empty() ? 0.0 : sum_tau / ticks.size();
   m["J_tau_Nms"] = j_tau;
@@ -165,6 +268,11 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
   m["max_force_error_N"] = max_force;
   m["first_contact_s"] = first_contact >= 0 ? nlohmann::json(first_contact) : nlohmann::json();
   m["violations"] = {{"joint_position", v_pos}, {"joint_velocity", v_vel}, {"joint_torque", v_tau}};
+  m["chattering"] = {{"total_variation_rad_per_s2", t_end > 0 ? tv / t_end : 0.0},
+                     {"settled_total_variation_rad_per_s2", tv_settled / settled_s},
+                     {"settled_reversals_per_s", reversals / settled_s}};
+  if (out.solver.contains("rnn_gap_max")) m["rnn_gap_max"] = out.solver["rnn_gap_max"];
+  m["kkt_residual_max"] = out.solver.value("kkt_residual_max", 0.0);
   m["simulated_s"] = t_end;
   m["wall_s"] = out.wall_s;
   return m;

@@ -1,0 +1,27 @@
+#include "control/jmpi_controller.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+
+namespace mfstudy::control {
+
+JmpiResult CalcJmpiCommand(const VelocityQp& qp, const JmpiParams& params) {
+  JmpiResult out;
+  const int n = qp.num_dofs(), p = qp.num_equalities();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(qp.E);
+  out.sigma_min = svd.singularValues().minCoeff();
+  if (out.sigma_min < params.sigma_threshold) {
+    const double r = out.sigma_min / params.sigma_threshold;
+    out.damping = params.lambda_max * params.lambda_max * (1.0 - r * r);
+  }
+  const Eigen::MatrixXd EEt =
+      qp.E * qp.E.transpose() + out.damping * Eigen::MatrixXd::Identity(p, p);
+  // E⁺ = Eᵀ (E Eᵀ + λ² I)⁻¹, solved, not inverted.
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(EEt);
+  const Eigen::MatrixXd E_pinv = qp.E.transpose() * ldlt.solve(Eigen::MatrixXd::Identity(p, p));
+  const Eigen::MatrixXd N = Eigen::MatrixXd::Identity(n, n) - E_pinv * qp.E;
+  out.omega = E_pinv * qp.b - params.kappa * N * qp.c;
+  return out;
+}
+
+}  // namespace mfstudy::control
