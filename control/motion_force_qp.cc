@@ -87,6 +87,7 @@ VelocityQp MakeVelocityQp(const TaskState& s, const TaskReference& r, const Gain
   CheckSizes(s, r, bounds);
   Require(k_f > 0, "k_f must be > 0");
   Require(form.rho >= 0, "rho must be >= 0");
+  Require(form.row_scale > 0, "row_scale must be > 0");
   VelocityQp qp;
   const Eigen::Index n = s.q.size(), m = s.x.size();
   qp.c = form.optimise ? CalcObjectiveGradient(s, r) : Eigen::VectorXd::Zero(n);
@@ -102,6 +103,8 @@ VelocityQp MakeVelocityQp(const TaskState& s, const TaskReference& r, const Gain
     qp.b.head(m - 1) =
         s.S_t.topRows(m - 1) * (r.xdot_d - gains.k * (s.x - r.x_d));
     qp.b(m - 1) = nrm.dot(r.xdot_d) + (nrm.dot(r.Fdot_d) - gains.k * nrm.dot(s.F - r.F_d)) / k_f;
+    qp.E *= form.row_scale;
+    qp.b *= form.row_scale;
   }
   CalcVelocityBounds(s, bounds, gains.alpha, &qp.w_min, &qp.w_max);
   CalcTorqueRateConstraint(s, r, bounds, gains.beta, &qp.G, &qp.h);

@@ -34,9 +34,12 @@
 //                  nᵀ J ω = nᵀ ẋ_d + (nᵀ Ḟ_d − k nᵀ(F − F_d)) / k_f       (force row / k_f)
 //                  tᵢᵀ J ω = tᵢᵀ ẋ_d − k tᵢᵀ (f(θ) − x_d)               (tangent rows)
 //                i.e. the literal rows premultiplied by a constant full-column-rank matrix
-//                with the m redundant rows dropped. Why: the literal rows scale the force
-//                row by k_f (10³–10⁶), which makes the RNN stiff (rate ≈ k_f²|J|²/ε) and
-//                the equality block rank-deficient. docs/controller.md has the measured effect.
+//                with the m redundant rows dropped, then all multiplied by row_scale s.
+//                Why: the literal rows scale the force row by k_f (10³–10⁶), which makes
+//                the RNN stiff (rate ≈ k_f²|J|²/ε) and the equality block rank-deficient,
+//                while the position rows (|J| ≈ 0.3 m/rad) leave it slow and ringing
+//                (rate ≈ s²σ²/2ε). s changes neither the feasible set nor the optimum,
+//                only the network's speed. docs/controller.md has the measured effect.
 // The damping ½ρ‖ω‖² makes the objective strictly convex: on the feasible set (20a) is
 // linear in ω, so without it the optimum is a vertex and the null-space motion bang-bang.
 // With it the null-space motion is the projected gradient flow −(1/ρ) N c of G₂ = ½‖Jᵀ F_d‖².
@@ -78,6 +81,7 @@ enum class Formulation { kLiteral, kConditioned };
 struct QpFormulation {
   Formulation rows{Formulation::kConditioned};
   double rho{0.05};       ///< damping ρ [(N m)² s/rad²], ≥ 0
+  double row_scale{10.0}; ///< conditioned rows multiplied by this [1]: sets the network's speed
   bool optimise{true};    ///< false: c = 0 (the paper's "without optimisation")
 };
 

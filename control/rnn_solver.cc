@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -318,6 +319,114 @@ RnnResult SolveRnnEquilibrium(const VelocityQp& qp_in, const RnnState& xi,
   result.state.omega = result.state.omega.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
   sum.kkt_residual = CalcKktResidual(qp, result.state);
   return result;
+}
+
+namespace {
+
+// The active sets that make Φ affine: −1/+1 = ω clamped at its lower/upper
+// bound, 0 = free; and whether each row of (20c) is active.
+struct Region {
+  Eigen::VectorXi clamp;
+  Eigen::Array<bool, Eigen::Dynamic, 1> active;
+  bool operator==(const Region& o) const {
+    return clamp == o.clamp && (active == o.active).all();
+  }
+};
+
+Region FindRegion(const VelocityQp& qp, const RnnState& xi) {
+  const Eigen::VectorXd z = xi.omega - CalcLagrangianGradient(qp, xi);
+  Region r;
+  r.clamp = Eigen::VectorXi::Zero(qp.num_dofs());
+  for (int i = 0; i < qp.num_dofs(); ++i)
+    r.clamp[i] = z[i] <= qp.w_min[i] ? -1 : (z[i] >= qp.w_max[i] ? 1 : 0);
+  r.active = (xi.lambda2 + qp.G * xi.omega - qp.h).array() > 0.0;
+  return r;
+}
+
+// The generator K of d/dt [ξ; 1; ∫ω] = K [ξ; 1; ∫ω] inside one region.
+Eigen::MatrixXd MakeFlowGenerator(const VelocityQp& qp, const Region& r, double eps) {
+  const int n = qp.num_dofs(), p = qp.num_equalities(), N = n + p + 2 * n;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(N, N);  // Φ(ξ) = A ξ + a
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(N);
+  const Eigen::MatrixXd Q = qp.rho * Eigen::MatrixXd::Identity(n, n) + qp.E.transpose() * qp.E;
+  for (int i = 0; i < n; ++i) {
+    if (r.clamp[i] == 0) {  // Φ1ᵢ = ∂L/∂ωᵢ
+      A.block(i, 0, 1, n) = Q.row(i);
+      A.block(i, n, 1, p) = -qp.E.col(i).transpose();
+      A.block(i, n + p, 1, 2 * n) = qp.G.col(i).transpose();
+      a[i] = qp.c[i] - qp.E.col(i).dot(qp.b);
+    } else {  // Φ1ᵢ = ωᵢ − bound
+      A(i, i) = 1.0;
+      a[i] = -(r.clamp[i] < 0 ? qp.w_min[i] : qp.w_max[i]);
+    }
+  }
+  A.block(n, 0, p, n) = -qp.E;
+  a.segment(n, p) = qp.b;
+  for (int j = 0; j < 2 * n; ++j) {
+    if (r.active(j)) {
+      A.block(n + p + j, 0, 1, n) = -qp.G.row(j);
+      a[n + p + j] = qp.h[j];
+    } else {
+      A(n + p + j, n + p + j) = 1.0;
+    }
+  }
+  // ε ξ̇ = D Φ, D = diag(−I, I, −I).
+  Eigen::VectorXd d = Eigen::VectorXd::Constant(N, -1.0);
+  d.segment(n, p).setOnes();
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(N + 1 + n, N + 1 + n);
+  K.topLeftCorner(N, N) = d.asDiagonal() * A / eps;
+  K.block(0, N, N, 1) = d.asDiagonal() * a / eps;
+  K.block(N + 1, 0, n, n).setIdentity();  // d/dt ∫ω = ω
+  return K;
+}
+
+}  // namespace
+
+RnnFlow IntegrateRnnExactly(const VelocityQp& qp_in, const RnnState& xi, double eps, double T,
+                            double max_substep_s) {
+  RnnFlow flow;
+  const int n = qp_in.num_dofs(), p = qp_in.num_equalities(), N = n + p + 2 * n;
+  if (!AllFinite(qp_in)) {
+    flow.state = RnnState::Zero(n, p);
+    flow.omega_mean = Eigen::VectorXd::Zero(n);
+    flow.status = SolveStatus::kNonFinite;
+    return flow;
+  }
+  VelocityQp qp = qp_in;
+  RepairBounds(&qp);
+  RnnState x = Sanitize(xi, qp);
+  Eigen::VectorXd integral = Eigen::VectorXd::Zero(n);
+  auto advance = [&](const Eigen::MatrixXd& K, double h) {
+    Eigen::VectorXd y(N + 1 + n);
+    y << Stack(x), 1.0, integral;
+    return Eigen::VectorXd((K * h).exp() * y);
+  };
+  double t = 0.0;
+  while (t < T * (1 - 1e-12)) {
+    const Region region = FindRegion(qp, x);
+    const Eigen::MatrixXd K = MakeFlowGenerator(qp, region, eps);
+    double h = std::min(max_substep_s, T - t);
+    Eigen::VectorXd y = advance(K, h);
+    if (!(FindRegion(qp, Unstack(y.head(N), qp)) == region)) {
+      // Bisect for the first switch; stop just past it.
+      double lo = 0.0, hi = h;
+      while (hi - lo > 1e-12 * T) {
+        const double mid = 0.5 * (lo + hi);
+        if (FindRegion(qp, Unstack(advance(K, mid).head(N), qp)) == region) lo = mid;
+        else hi = mid;
+      }
+      h = hi;
+      y = advance(K, h);
+      ++flow.region_changes;
+    }
+    x = Unstack(y.head(N), qp);
+    integral = y.tail(n);
+    t += h;
+  }
+  x.omega = x.omega.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
+  flow.state = x;
+  flow.omega_mean = (integral / T).cwiseMax(qp.w_min).cwiseMin(qp.w_max);
+  return flow;
 }
 
 RnnState StepRnnExplicit(const VelocityQp& qp, const RnnState& xi, double eps, double dt) {

@@ -85,6 +85,22 @@ RnnResult StepRnnImplicit(const VelocityQp& qp, const RnnState& xi, double mu,
 RnnResult SolveRnnEquilibrium(const VelocityQp& qp, const RnnState& xi,
                               const RnnOptions& options);
 
+/// Result of integrating the network over one control tick.
+struct RnnFlow {
+  RnnState state;             ///< ξ(T)
+  Eigen::VectorXd omega_mean; ///< (1/T)∫ω dt over the tick: what a held command must be
+  int region_changes{0};      ///< active-set switches located inside the tick
+  SolveStatus status{SolveStatus::kConverged};
+};
+
+/// The `continuous` mode: integrates ε ξ̇ = DΦ(ξ) over [0, T] with the QP data
+/// held. Φ is affine between active-set switches, so each piece is solved
+/// exactly with a matrix exponential; switches are located by bisection to
+/// 1e-12 T. `max_substep_s` bounds how far the flow runs before the active set
+/// is checked again (a switch and its reversal inside one substep would be missed).
+RnnFlow IntegrateRnnExactly(const VelocityQp& qp, const RnnState& xi, double eps, double T,
+                            double max_substep_s);
+
 /// One explicit-Euler step of (23) with step Δt (the literal transcription).
 RnnState StepRnnExplicit(const VelocityQp& qp, const RnnState& xi, double eps, double dt);
 

@@ -247,9 +247,13 @@ void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
   c->formulation.rows =
       form == "literal" ? control::Formulation::kLiteral : control::Formulation::kConditioned;
   c->formulation.rho = r.NonNegative("rho", form == "literal" ? 0.0 : 0.05);
-  c->mode_name = r.String("mode", "converged", {"converged", "sampled"});
-  c->mode = c->mode_name == "sampled" ? RnnMode::kSampled : RnnMode::kConverged;
+  c->formulation.row_scale = r.Positive("row_scale", 10.0);
+  c->mode_name = r.String("mode", "converged", {"converged", "sampled", "continuous"});
+  c->mode = c->mode_name == "sampled"      ? RnnMode::kSampled
+            : c->mode_name == "continuous" ? RnnMode::kContinuous
+                                           : RnnMode::kConverged;
   c->updates_per_tick = r.Integer("updates_per_tick", 1, 1);
+  c->max_substep_s = r.NonNegative("max_substep_s", 0.0);
   ReadJmpi(r.Object("jmpi"), &c->jmpi);
   c->certify = r.Bool("certify", true);
   c->rnn.kkt_tolerance = r.Positive("kkt_tolerance", 1e-10);

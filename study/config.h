@@ -46,6 +46,7 @@ enum class Variant { kRnn, kRnnNoOpt, kJmpi };
 enum class RnnMode {
   kConverged,  ///< to its equilibrium (KKT tolerance), warm-started from the last tick
   kSampled,    ///< a fixed number of implicit network updates per tick
+  kContinuous, ///< the network's ODE integrated exactly over each tick
 };
 
 struct ControllerConfig {
@@ -55,6 +56,7 @@ struct ControllerConfig {
   RnnMode mode{RnnMode::kConverged};
   std::string mode_name{"converged"};
   int updates_per_tick{1};  ///< sampled mode
+  double max_substep_s{0.0};  ///< continuous mode: active-set check interval (0: one tick)
   control::RnnOptions rnn;
   control::JmpiParams jmpi;
   bool certify{true};  ///< solve every tick's QP exactly with CGAL as a certificate

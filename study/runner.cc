@@ -62,6 +62,17 @@ TickControl RunController(const ControllerConfig& c, const control::VelocityQp& 
     return out;
   }
   control::RnnResult r;
+  if (c.mode == RnnMode::kContinuous) {
+    const double substep = c.max_substep_s > 0 ? c.max_substep_s : tick_s;
+    const control::RnnFlow flow =
+        control::IntegrateRnnExactly(qp, state, c.eps_s, tick_s, substep);
+    out.omega = flow.omega_mean;  // the held command that moves the joints by ∫ω dt
+    out.next_state = flow.state;
+    out.status = flow.status;
+    out.iterations = flow.region_changes;
+    out.kkt_residual = control::CalcKktResidual(qp, flow.state);
+    return out;
+  }
   if (c.mode == RnnMode::kSampled) {
     // Implicit network updates of Δt = tick/updates (μ = ε/Δt), the state
     // carried over; the command is the network's ω after the last update.

@@ -137,11 +137,17 @@ TEST_F(PlanarFixedPointTest, FirstContactNearHalfASecondAndNoViolation) {
 }
 
 TEST_F(PlanarFixedPointTest, CommandStaysInsideTheFeasibleSetEveryTick) {
-  const RunConfig& cfg = configs_[0];
-  for (const TickRecord& r : Outcome("rnn").log.ticks) {
-    EXPECT_TRUE(((r.w.array() >= cfg.bounds.dq_min.array()) &&
-                 (r.w.array() <= cfg.bounds.dq_max.array())).all());
-    EXPECT_EQ(r.solver_status, "converged");
+  for (const char* run : {"rnn", "rnn_noopt"}) {
+    const RunOutcome& out = Outcome(run);
+    for (const TickRecord& r : out.log.ticks) {
+      EXPECT_LE(r.g_max, 1e-9) << run << " t = " << r.t_s;
+      EXPECT_EQ(r.solver_status, "converged") << run << " t = " << r.t_s;
+    }
+    EXPECT_EQ(out.solver["command_outside_bounds_ticks"], 0) << run;  // ω ∈ Ω every tick
+    // The KKT stop (1e-10) over the Hessian's smallest eigenvalue ρ = 0.05 bounds
+    // the distance to CGAL's exact optimum by ~2e-9; 1e-8 leaves round-off room.
+    EXPECT_LT(out.solver["rnn_gap_max"].get<double>(), 1e-8) << run;
+    EXPECT_EQ(out.solver["exact_infeasible_ticks"], 0) << run;
   }
 }
 
