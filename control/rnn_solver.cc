@@ -1,6 +1,7 @@
 #include "control/rnn_solver.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <Eigen/QR>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
@@ -82,6 +83,19 @@ Eigen::MatrixXd CalcStepJacobian(const VelocityQp& qp, const NaturalMap& map, do
   return Jac;
 }
 
+// LU first (the common, nonsingular case); where the Jacobian is singular
+// (the literal rows are rank-deficient, or clamped joints overdetermine ω)
+// the rank-revealing least-squares step instead.
+Eigen::VectorXd SolveNewtonSystem(const Eigen::MatrixXd& Jac, const Eigen::VectorXd& psi) {
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jac);
+  const Eigen::VectorXd step = lu.solve(psi);
+  if (step.allFinite() && (Jac * step - psi).lpNorm<Eigen::Infinity>() <=
+                              1e-9 * (1.0 + psi.lpNorm<Eigen::Infinity>())) {
+    return step;
+  }
+  return Jac.completeOrthogonalDecomposition().solve(psi);
+}
+
 // Semismooth Newton on Ψ = 0 from `start`. Returns true when ‖Ψ‖∞ ≤ tolerance.
 bool SolveNewton(const VelocityQp& qp, const RnnState& xi0, const RnnState& start, double mu,
                  const RnnOptions& options, RnnState* out, int* iterations) {
@@ -106,8 +120,7 @@ bool SolveNewton(const VelocityQp& qp, const RnnState& xi0, const RnnState& star
     best = std::min(best, norm);
     if (it == options.max_newton_iterations || stalled >= 3) break;
     ++*iterations;
-    // Rank-revealing: the literal equality block has m redundant rows.
-    v -= CalcStepJacobian(qp, map, mu).completeOrthogonalDecomposition().solve(psi);
+    v -= SolveNewtonSystem(CalcStepJacobian(qp, map, mu), psi);
   }
   *out = Unstack(v, qp);
   return false;

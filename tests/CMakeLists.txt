@@ -22,3 +22,9 @@ add_mfstudy_test(cli_test study/cli_test.cc nlohmann_json::nlohmann_json)
 add_dependencies(cli_test mfstudy)
 add_mfstudy_test(qp_certificate_test study/qp_certificate_test.cc mfstudy_study)
 add_mfstudy_test(rnn_modes_test study/rnn_modes_test.cc mfstudy_study)
+
+# Benchmarks: built with the tests, run by scripts/bench.sh (never by ctest).
+find_package(benchmark REQUIRED)
+add_executable(controller_bench bench/controller_bench.cc)
+target_link_libraries(controller_bench PRIVATE mfstudy_model mfstudy_control benchmark::benchmark)
+target_compile_definitions(controller_bench PRIVATE MFSTUDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

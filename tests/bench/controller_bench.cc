@@ -1,0 +1,176 @@
+// Benchmarks of one controller tick (kinematics, QP assembly, solve) for the
+// planar arm (n4) and the iiwa (n7), for every RNN mode, JMPI, and the plain
+// explicit-Euler RNN iterated to the same KKT tolerance. Run by scripts/bench.sh.
+#include <benchmark/benchmark.h>
+
+#include <functional>
+#include <string>
+
+#include "control/jmpi_controller.h"
+#include "control/motion_force_qp.h"
+#include "control/rnn_solver.h"
+#include "model/kinematics.h"
+
+namespace mfstudy {
+namespace {
+
+// A tick in contact: the tool 2 mm off its target along the surface, pressing
+// with 90 % of F_d, warm-started from the previous tick's solution.
+struct TickSetup {
+  model::RobotModel robot;
+  Eigen::VectorXd q;
+  control::TaskReference ref;
+  control::JointBounds bounds;
+  control::QpFormulation form;
+  control::RnnState warm;
+};
+
+TickSetup MakeSetup(int n) {
+  const std::string dir = std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/";
+  TickSetup s{n == 4 ? model::RobotModel::LoadUrdf(dir + "planar4.urdf", "tool", model::TaskSpace::kXY)
+                     : model::RobotModel::LoadUrdf(dir + "iiwa7.urdf", "tool", model::TaskSpace::kXYZ),
+              {}, {}, {}, {}, {}};
+  const int m = s.robot.task_dim();
+  s.q.resize(n);
+  if (n == 4) {
+    s.q << 0.067, 0.123, 0.474, -1.9;
+  } else {
+    s.q << -0.118, 0.736, -0.004, -1.574, 0.004, 0.831, -0.909;
+  }
+  const Eigen::VectorXd x = model::CalcToolPosition(s.robot, s.q);
+  Eigen::VectorXd normal = Eigen::VectorXd::Zero(m);
+  normal[m - 1] = 1.0;
+  s.ref.F_d = -(n == 4 ? 10.0 : 5.0) * normal;
+  s.ref.Fdot_d = Eigen::VectorXd::Zero(m);
+  s.ref.x_d = x;
+  s.ref.x_d[0] += 0.002;
+  s.ref.xdot_d = Eigen::VectorXd::Zero(m);
+  s.bounds = {Eigen::VectorXd::Constant(n, -2.0), Eigen::VectorXd::Constant(n, 2.0),
+              Eigen::VectorXd::Constant(n, -2.0), Eigen::VectorXd::Constant(n, 2.0),
+              Eigen::VectorXd::Constant(n, -10.0), Eigen::VectorXd::Constant(n, 10.0)};
+  return s;
+}
+
+control::VelocityQp AssembleQp(const TickSetup& s, const Eigen::VectorXd& q) {
+  const model::ChainPose pose = model::CalcChainPose(s.robot, q);
+  const int m = s.robot.task_dim();
+  control::TaskState t;
+  t.q = q;
+  t.x = model::WorldToTask(s.robot, pose.X_WT.translation());
+  t.J = model::CalcToolJacobian3(pose).topRows(m);
+  t.H = model::CalcTorqueHessian(s.robot, q, s.ref.F_d);
+  t.F = 0.9 * s.ref.F_d;
+  t.S_t = Eigen::MatrixXd::Identity(m, m);
+  return control::MakeVelocityQp(t, s.ref, control::Gains{}, s.bounds, 1000.0, s.form);
+}
+
+// Previous tick: the solution at a configuration one 1 ms step earlier.
+void WarmUp(TickSetup* s) {
+  const control::VelocityQp qp = AssembleQp(*s, s->q);
+  s->warm = control::SolveRnnEquilibrium(qp, control::RnnState::Zero(qp.num_dofs(), qp.num_equalities()),
+                                         control::RnnOptions{})
+                .state;
+  s->q += 1e-3 * s->warm.omega;
+}
+
+constexpr double kTolerance = 1e-6;  // the KKT target for the benchmark
+
+void BM_Converged(benchmark::State& state, int n) {
+  TickSetup s = MakeSetup(n);
+  WarmUp(&s);
+  control::RnnOptions options;
+  options.kkt_tolerance = kTolerance;
+  for (auto _ : state) {
+    const control::VelocityQp qp = AssembleQp(s, s.q);
+    const control::RnnResult r = control::SolveRnnEquilibrium(qp, s.warm, options);
+    if (r.summary.status != control::SolveStatus::kConverged) state.SkipWithError("not converged");
+    benchmark::DoNotOptimize(r.state.omega.data());
+  }
+}
+
+void BM_Sampled(benchmark::State& state, int n) {
+  TickSetup s = MakeSetup(n);
+  WarmUp(&s);
+  for (auto _ : state) {
+    const control::VelocityQp qp = AssembleQp(s, s.q);
+    const control::RnnResult r = control::StepRnnImplicit(qp, s.warm, 0.005 / 1e-3, control::RnnOptions{});
+    benchmark::DoNotOptimize(r.state.omega.data());
+  }
+}
+
+void BM_Continuous(benchmark::State& state, int n) {
+  TickSetup s = MakeSetup(n);
+  WarmUp(&s);
+  for (auto _ : state) {
+    const control::VelocityQp qp = AssembleQp(s, s.q);
+    const control::RnnFlow f = control::IntegrateRnnExactly(qp, s.warm, 0.005, 1e-3, 1e-3);
+    benchmark::DoNotOptimize(f.omega_mean.data());
+  }
+}
+
+void BM_Jmpi(benchmark::State& state, int n) {
+  TickSetup s = MakeSetup(n);
+  for (auto _ : state) {
+    const control::VelocityQp qp = AssembleQp(s, s.q);
+    const control::JmpiResult j = control::CalcJmpiCommand(qp, control::JmpiParams{});
+    benchmark::DoNotOptimize(j.omega.data());
+  }
+}
+
+// The literal transcription: explicit Euler on (23), from the same warm start,
+// until ‖Φ‖∞ ≤ 1e-6, with the largest step Δt/ε of {1, 1/2, 1/4, ...} that
+// reaches it (found once, outside the timing).
+void BM_PlainEuler(benchmark::State& state, int n) {
+  TickSetup s = MakeSetup(n);
+  WarmUp(&s);
+  const control::VelocityQp qp0 = AssembleQp(s, s.q);
+  double eta = 1.0;
+  int needed = 0;
+  for (; eta > 1e-6; eta *= 0.5) {
+    control::RnnState xi = s.warm;
+    int k = 0;
+    while (k < 2000000 && control::CalcKktResidual(qp0, xi) > kTolerance) {
+      xi = control::StepRnnExplicit(qp0, xi, 1.0, eta);
+      if (!xi.omega.allFinite()) break;
+      ++k;
+    }
+    if (xi.omega.allFinite() && control::CalcKktResidual(qp0, xi) <= kTolerance) {
+      needed = k;
+      break;
+    }
+  }
+  state.counters["steps"] = needed;
+  state.counters["eta"] = eta;
+  for (auto _ : state) {
+    const control::VelocityQp qp = AssembleQp(s, s.q);
+    control::RnnState xi = s.warm;
+    for (int k = 0; k < needed; ++k) xi = control::StepRnnExplicit(qp, xi, 1.0, eta);
+    benchmark::DoNotOptimize(xi.omega.data());
+  }
+}
+
+void BM_Kinematics(benchmark::State& state, int n) {
+  TickSetup s = MakeSetup(n);
+  for (auto _ : state) {
+    const control::VelocityQp qp = AssembleQp(s, s.q);
+    benchmark::DoNotOptimize(qp.c.data());
+  }
+}
+
+const int kRegistered = [] {
+  for (int n : {4, 7}) {
+    const std::string tag = "/n" + std::to_string(n);
+    benchmark::RegisterBenchmark(("tick/assembly_only" + tag).c_str(), BM_Kinematics, n);
+    benchmark::RegisterBenchmark(("tick/rnn_converged" + tag).c_str(), BM_Converged, n);
+    benchmark::RegisterBenchmark(("tick/rnn_sampled" + tag).c_str(), BM_Sampled, n);
+    benchmark::RegisterBenchmark(("tick/rnn_continuous" + tag).c_str(), BM_Continuous, n);
+    benchmark::RegisterBenchmark(("tick/jmpi" + tag).c_str(), BM_Jmpi, n);
+    benchmark::RegisterBenchmark(("tick/rnn_plain_euler" + tag).c_str(), BM_PlainEuler, n);
+  }
+  return 0;
+}();
+
+}  // namespace
+}  // namespace mfstudy
+
+BENCHMARK_MAIN();
