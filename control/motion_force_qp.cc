@@ -1,5 +1,7 @@
 #include "control/motion_force_qp.h"
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -78,6 +80,23 @@ void CalcTorqueRateConstraint(const TaskState& s, const TaskReference& r,
   *h << JtFdot - beta * (bounds.tau_min - tau), beta * (bounds.tau_max - tau) - JtFdot;
 }
 
+void CalcOrientationRows(const TaskState& s, const TaskReference& r, double k_o,
+                         Eigen::MatrixXd* rows, Eigen::VectorXd* rhs) {
+  const Eigen::Vector3d z_d = r.z_d.normalized();
+  const Eigen::Vector3d t1 = z_d.unitOrthogonal(), t2 = z_d.cross(t1);
+  const Eigen::Vector3d rate = k_o * s.z_tool.cross(z_d);
+  rows->resize(2, s.J_w.cols());
+  rows->row(0) = t1.transpose() * s.J_w;
+  rows->row(1) = t2.transpose() * s.J_w;
+  rhs->resize(2);
+  *rhs << t1.dot(rate), t2.dot(rate);
+}
+
+double CalcOrientationError(const TaskState& s, const TaskReference& r) {
+  const Eigen::Vector3d z_d = r.z_d.normalized();
+  return std::atan2(s.z_tool.cross(z_d).norm(), s.z_tool.dot(z_d));
+}
+
 double CalcTorqueObjective(const TaskState& s, const TaskReference& r) {
   return 0.5 * (s.J.transpose() * r.F_d).squaredNorm();
 }
@@ -105,6 +124,19 @@ VelocityQp MakeVelocityQp(const TaskState& s, const TaskReference& r, const Gain
     qp.b(m - 1) = nrm.dot(r.xdot_d) + (nrm.dot(r.Fdot_d) - gains.k * nrm.dot(s.F - r.F_d)) / k_f;
     qp.E *= form.row_scale;
     qp.b *= form.row_scale;
+  }
+  if (s.J_w.size() > 0) {
+    Require(s.J_w.rows() == 3 && s.J_w.cols() == n, "J_w must be 3 x n");
+    Eigen::MatrixXd rows;
+    Eigen::VectorXd rhs;
+    CalcOrientationRows(s, r, gains.k_orientation, &rows, &rhs);
+    const double scale = form.rows == Formulation::kLiteral ? 1.0 : form.row_scale;
+    Eigen::MatrixXd E(qp.E.rows() + 2, n);
+    E << qp.E, scale * rows;
+    Eigen::VectorXd b(qp.b.size() + 2);
+    b << qp.b, scale * rhs;
+    qp.E = E;
+    qp.b = b;
   }
   CalcVelocityBounds(s, bounds, gains.alpha, &qp.w_min, &qp.w_max);
   CalcTorqueRateConstraint(s, r, bounds, gains.beta, &qp.G, &qp.h);

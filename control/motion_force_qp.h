@@ -56,18 +56,24 @@ struct TaskState {
   Eigen::MatrixXd H;    ///< n × n, evaluated with F_d [N m/rad]
   Eigen::VectorXd F;    ///< measured force of tool on environment, m [N]
   Eigen::MatrixXd S_t;  ///< m × m tool frame, last row the outward normal
+  /// Optional orientation task (our extension, not in the paper): the tool
+  /// axis z_tool (unit, world) and its angular Jacobian J_w (3 × n); empty J_w: none.
+  Eigen::MatrixXd J_w;
+  Eigen::Vector3d z_tool{Eigen::Vector3d::UnitZ()};
 };
 
 /// Desired motion and force at one tick.
 struct TaskReference {
   Eigen::VectorXd x_d, xdot_d;  ///< m [m], [m/s]
   Eigen::VectorXd F_d, Fdot_d;  ///< m [N], [N/s]
+  Eigen::Vector3d z_d{Eigen::Vector3d::UnitZ()};  ///< desired tool axis (orientation task)
 };
 
 struct Gains {
   double k{8.0};       ///< task error gain, eq. (16) [1/s]
   double alpha{10.0};  ///< escape-velocity gain, eq. (17) [1/s]
   double beta{10.0};   ///< torque-rate gain, eq. (18) [1/s]
+  double k_orientation{8.0};  ///< tool-axis error gain of the orientation rows [1/s]
 };
 
 struct JointBounds {
@@ -124,6 +130,17 @@ void CalcVelocityBounds(const TaskState& s, const JointBounds& bounds, double al
 void CalcTorqueRateConstraint(const TaskState& s, const TaskReference& r,
                               const JointBounds& bounds, double beta, Eigen::MatrixXd* G,
                               Eigen::VectorXd* h);
+
+// Extension (Sec. VI keeps the tool vertical; the paper's equations are
+// position-only): two rows holding the tool axis, appended to (20b),
+//   tᵢᵀ J_w ω = k_o tᵢᵀ (z_tool × z_d),  i = 1, 2,  t₁, t₂ ⊥ z_d,
+// i.e. the tool turns about z_tool × z_d at k_o times the axis error; the spin
+// about z_d stays free for the optimisation.
+void CalcOrientationRows(const TaskState& s, const TaskReference& r, double k_o,
+                         Eigen::MatrixXd* rows, Eigen::VectorXd* rhs);
+
+/// Angle between the tool axis and z_d [rad].
+double CalcOrientationError(const TaskState& s, const TaskReference& r);
 
 /// G₂ = ½‖Jᵀ F_d‖², the static torque objective the QP descends.
 double CalcTorqueObjective(const TaskState& s, const TaskReference& r);

@@ -143,6 +143,18 @@ RnnState Sanitize(const RnnState& xi, const VelocityQp& qp) {
   return s;
 }
 
+// One backward-Euler step of length Δt = ε/μ; where Newton cannot solve it,
+// two steps of Δt/2 instead (μ doubles, and the step's Jacobian is closer to
+// μI), down to Δt/2¹⁰.
+bool StepImplicitSplitting(const VelocityQp& qp, const RnnState& xi, double mu,
+                           const RnnOptions& options, int depth, RnnState* out, int* iterations) {
+  if (SolveNewton(qp, xi, xi, mu, options, out, iterations)) return true;
+  if (depth >= 10) return false;
+  RnnState half;
+  return StepImplicitSplitting(qp, xi, 2 * mu, options, depth + 1, &half, iterations) &&
+         StepImplicitSplitting(qp, half, 2 * mu, options, depth + 1, out, iterations);
+}
+
 // The equilibrium Φ = 0. Fast path: Newton from the warm start (one or two
 // iterations on most ticks). Where Newton stalls (Φ's Jacobian is singular
 // when the clamped joints and (20b) overdetermine ω), the network is
@@ -289,8 +301,8 @@ RnnResult StepRnnImplicit(const VelocityQp& qp_in, const RnnState& xi, double mu
   VelocityQp qp = qp_in;
   result.summary.bounds_repaired = RepairBounds(&qp);
   const RnnState start = Sanitize(xi, qp);
-  const bool ok = SolveNewton(qp, start, start, mu, options, &result.state,
-                              &result.summary.iterations);
+  const bool ok = StepImplicitSplitting(qp, start, mu, options, 0, &result.state,
+                                        &result.summary.iterations);
   result.state.omega = result.state.omega.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
   result.summary.status = ok ? SolveStatus::kConverged : SolveStatus::kMaxIterations;
   result.summary.kkt_residual = CalcKktResidual(qp, result.state);

@@ -1,4 +1,4 @@
-add_library(mfstudy_study config.cc qp_certificate.cc run_log.cc runner.cc study_driver.cc)
+add_library(mfstudy_study config.cc paper_comparison.cc qp_certificate.cc run_log.cc runner.cc study_driver.cc)
 target_include_directories(mfstudy_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_study
   PUBLIC mfstudy_control mfstudy_model mfstudy_surfaces mfstudy_report nlohmann_json::nlohmann_json

@@ -10,6 +10,9 @@
 #include <set>
 #include <sstream>
 
+#include "model/kinematics.h"
+#include "study/paper_comparison.h"
+
 namespace mfstudy::study {
 namespace {
 
@@ -163,17 +166,48 @@ model::RobotModel ReadRobot(Reader r, RobotConfig* cfg) {
 }
 
 void ReadSurface(Reader r, SurfaceConfig* cfg) {
-  cfg->type = r.String("type", std::nullopt, {"plane"});
-  cfg->plane.point_W = r.Vector("point", 3, Eigen::Vector3d::Zero());
-  cfg->plane.normal_W = r.Vector("normal", 3);
-  if (cfg->plane.normal_W.norm() < 1e-12) r.Fail("normal", "must be a non-zero vector");
+  cfg->type = r.String("type", std::nullopt, {"plane", "cylinder"});
+  if (cfg->type == "plane") {
+    cfg->plane.point_W = r.Vector("point", 3, Eigen::Vector3d::Zero());
+    cfg->plane.normal_W = r.Vector("normal", 3);
+    if (cfg->plane.normal_W.norm() < 1e-12) r.Fail("normal", "must be a non-zero vector");
+  } else {
+    cfg->cylinder.center_W = r.Vector("center", 3);
+    cfg->cylinder.axis_W = r.Vector("axis", 3, Eigen::Vector3d::UnitZ());
+    if (cfg->cylinder.axis_W.norm() < 1e-12) r.Fail("axis", "must be a non-zero vector");
+    cfg->cylinder.radius_m = r.Positive("radius_m");
+  }
   r.Finish();
 }
 
 void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
-  cfg->type = r.String("type", std::nullopt, {"fixed_point"});
-  cfg->x_d = r.Vector("x_d", m);
-  cfg->F_d = r.Vector("F_d", m);
+  cfg->type = r.String("type", std::nullopt, {"fixed_point", "trajectory", "arc"});
+  if (cfg->type == "fixed_point") {
+    cfg->x_d = r.Vector("x_d", m);
+    cfg->F_d = r.Vector("F_d", m);
+  } else if (cfg->type == "trajectory") {
+    cfg->center = r.Vector("center", m);
+    cfg->cos_amplitude = r.Vector("cos_amplitude", m, Eigen::VectorXd::Zero(m));
+    cfg->sin_amplitude = r.Vector("sin_amplitude", m, Eigen::VectorXd::Zero(m));
+    cfg->omega_rad_per_s = r.Number("omega_rad_per_s");
+    cfg->F_d = r.Vector("F_d", m);
+  } else {
+    cfg->center = r.Vector("center", m);
+    cfg->radius_m = r.Positive("radius_m");
+    cfg->phi_start_rad = r.Number("phi_start_rad");
+    cfg->phi_end_rad = r.Number("phi_end_rad");
+    cfg->move_s = r.Positive("move_s");
+    cfg->force_N = r.NonNegative("force_N");
+  }
+  r.Finish();
+}
+
+void ReadOrientation(Reader r, bool present, const Eigen::Vector3d& z0, OrientationConfig* o) {
+  o->enabled = present;
+  o->z_d = r.Vector("axis", 3, z0);
+  if (o->z_d.norm() < 1e-12) r.Fail("axis", "must be a non-zero vector");
+  o->z_d.normalize();
+  o->gain_per_s = r.Positive("gain_per_s", 8.0);
   r.Finish();
 }
 
@@ -274,6 +308,9 @@ RunConfig ReadRun(const json& merged, const std::string& file, const std::string
   ReadSurface(r.Object("surface"), &cfg.surface);
   ReadReference(r.Object("reference"), m, &cfg.reference);
   cfg.q0 = r.Vector("q0", n);
+  const bool hold = r.Has("orientation");
+  ReadOrientation(r.Object("orientation"), hold,
+                  model::CalcChainPose(robot, cfg.q0).X_WT.linear().col(2), &cfg.orientation);
   ReadGains(r.Object("gains"), &cfg.gains, &cfg.controller.eps_s);
   ReadLimits(r.Object("limits"), robot, &cfg.bounds);
   ReadPlant(r.Object("plant"), n, &cfg.plant);
@@ -283,6 +320,7 @@ RunConfig ReadRun(const json& merged, const std::string& file, const std::string
   cfg.settle_s = r.NonNegative("settle_s", 0.0);
   if (cfg.settle_s >= cfg.duration_s) r.Fail("settle_s", "must be < duration_s");
   cfg.seed = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
+  if (r.Has("paper")) cfg.paper = r.Get("paper");
   if (cfg.duration_s * cfg.control_rate_hz > 1e8) {
     r.Fail("duration_s", "duration_s * control_rate_hz must be <= 1e8 ticks");
   }
@@ -349,6 +387,11 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
                                                      run_name + "]",
                                    case_name, run_name));
       study.runs.back().resolved["run"] = run_name;
+    }
+    if (cases[ci].contains("paper")) {
+      ValidatePaperSpec(cases[ci]["paper"],
+                        std::vector<std::string>(run_names.begin(), run_names.end()),
+                        path + ": " + cwhere + "(" + case_name + ")");
     }
   }
   return study;

@@ -30,14 +30,30 @@ struct RobotConfig {
 };
 
 struct SurfaceConfig {
-  std::string type{"plane"};
+  std::string type{"plane"};  ///< "plane" or "cylinder"
   surfaces::PlaneSpec plane;
+  surfaces::CylinderSpec cylinder;
 };
 
-/// x_d(t), F_d(t). `fixed_point`: both constant.
+/// x_d(t), F_d(t), in task components (m):
+///  `fixed_point`: x_d and F_d constant;
+///  `trajectory`:  x_d = center + cos_amplitude·cos(ωt) + sin_amplitude·sin(ωt), F_d constant;
+///  `arc`:         x_d on the circle (center, radius) of the first two components at the
+///                 angle φ(t) = φ₀ + (φ₁ − φ₀)(1 − cos(π t/move_s))/2 (held after move_s),
+///                 F_d = −force_N·(cos φ, sin φ): pressing towards the centre.
 struct ReferenceConfig {
   std::string type{"fixed_point"};
-  Eigen::VectorXd x_d, F_d;  ///< task components (m)
+  Eigen::VectorXd x_d, F_d;
+  Eigen::VectorXd center, cos_amplitude, sin_amplitude;
+  double omega_rad_per_s{0.0};
+  double radius_m{0.0}, phi_start_rad{0.0}, phi_end_rad{0.0}, move_s{1.0}, force_N{0.0};
+};
+
+/// Holding the tool axis (our extension; docs/controller.md).
+struct OrientationConfig {
+  bool enabled{false};
+  Eigen::Vector3d z_d{Eigen::Vector3d::UnitZ()};  ///< defaults to the tool axis at q0
+  double gain_per_s{8.0};
 };
 
 enum class Variant { kRnn, kRnnNoOpt, kJmpi };
@@ -70,6 +86,7 @@ struct RunConfig {
   RobotConfig robot;
   SurfaceConfig surface;
   ReferenceConfig reference;
+  OrientationConfig orientation;
   Eigen::VectorXd q0;
   control::Gains gains;
   control::JointBounds bounds;
@@ -79,6 +96,7 @@ struct RunConfig {
   double duration_s{};
   double settle_s{};
   std::uint64_t seed{0};
+  nlohmann::json paper = nlohmann::json::array();  ///< the case's `paper` figures
   nlohmann::json resolved;  ///< the merged, defaulted config, as written to the report
 };
 

@@ -16,6 +16,7 @@ struct TickRecord {
   double position_error_m{};       ///< ‖S_tᵀ Σ̄_f S_t (f(θ) − x_d)‖
   double force_error_N{};          ///< ‖F − F_d‖
   double tau_norm_Nm{};            ///< ‖Jᵀ F‖
+  double orientation_error_rad{};  ///< angle of the tool axis from z_d (0 without the task)
   std::string solver_status;
   double kkt_residual{};
   int iterations{};

@@ -18,6 +18,7 @@ namespace mfstudy::study {
 namespace {
 
 std::shared_ptr<const surfaces::Surface> MakeSurface(const SurfaceConfig& cfg) {
+  if (cfg.type == "cylinder") return surfaces::MakeCylinderSurface(cfg.cylinder);
   return surfaces::MakePlaneSurface(cfg.plane);
 }
 
@@ -31,9 +32,33 @@ Eigen::MatrixXd CalcTaskToolFrame(const model::RobotModel& robot,
   return S;
 }
 
-control::TaskReference CalcReference(const ReferenceConfig& ref, double /*t_s*/) {
-  const Eigen::Index m = ref.x_d.size();
-  return {ref.x_d, Eigen::VectorXd::Zero(m), ref.F_d, Eigen::VectorXd::Zero(m)};
+// x_d(t), ẋ_d(t), F_d(t), Ḟ_d(t) of the reference types in config.h.
+control::TaskReference CalcReference(const ReferenceConfig& ref, double t) {
+  control::TaskReference r;
+  if (ref.type == "fixed_point") {
+    const Eigen::Index m = ref.x_d.size();
+    r = {ref.x_d, Eigen::VectorXd::Zero(m), ref.F_d, Eigen::VectorXd::Zero(m)};
+  } else if (ref.type == "trajectory") {
+    const double w = ref.omega_rad_per_s;
+    r.x_d = ref.center + ref.cos_amplitude * std::cos(w * t) + ref.sin_amplitude * std::sin(w * t);
+    r.xdot_d = w * (-ref.cos_amplitude * std::sin(w * t) + ref.sin_amplitude * std::cos(w * t));
+    r.F_d = ref.F_d;
+    r.Fdot_d = Eigen::VectorXd::Zero(ref.F_d.size());
+  } else {  // arc
+    const double T = ref.move_s, u = std::min(t, T);
+    const double dphi = ref.phi_end_rad - ref.phi_start_rad;
+    const double phi = ref.phi_start_rad + dphi * 0.5 * (1 - std::cos(M_PI * u / T));
+    const double phidot = t < T ? dphi * 0.5 * M_PI / T * std::sin(M_PI * u / T) : 0.0;
+    const Eigen::Index m = ref.center.size();
+    Eigen::VectorXd radial = Eigen::VectorXd::Zero(m), tangent = Eigen::VectorXd::Zero(m);
+    radial.head(2) << std::cos(phi), std::sin(phi);
+    tangent.head(2) << -std::sin(phi), std::cos(phi);
+    r.x_d = ref.center + ref.radius_m * radial;
+    r.xdot_d = ref.radius_m * phidot * tangent;
+    r.F_d = -ref.force_N * radial;
+    r.Fdot_d = -ref.force_N * phidot * tangent;
+  }
+  return r;
 }
 
 // What one controller tick produced.
@@ -117,10 +142,8 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
   // JMPI pseudo-inverts the rows: give it the m independent ones.
   if (controller.variant == Variant::kJmpi)
     controller.formulation.rows = control::Formulation::kConditioned;
-  const int p = controller.formulation.rows == control::Formulation::kLiteral
-                    ? 2 * robot.task_dim()
-                    : robot.task_dim();
-  control::RnnState rnn = control::RnnState::Zero(n, p);
+  // Sized by the first tick's QP (the solvers resize a state that does not fit).
+  control::RnnState rnn = control::RnnState::Zero(n, 0);
   const double dt = 1.0 / cfg.control_rate_hz;
   const long num_ticks = std::lround(cfg.duration_s * cfg.control_rate_hz);
   out.log.num_dofs = n;
@@ -134,7 +157,8 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     const model::PlantSample s = sim.Sample();
     const model::ChainPose pose = model::CalcChainPose(robot, s.q);
     const Eigen::Vector3d p_W = pose.X_WT.translation();
-    const control::TaskReference ref = CalcReference(cfg.reference, t);
+    control::TaskReference ref = CalcReference(cfg.reference, t);
+    ref.z_d = cfg.orientation.z_d;
 
     control::TaskState task;
     task.q = s.q;
@@ -143,8 +167,14 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     task.H = model::CalcTorqueHessian(robot, s.q, ref.F_d);
     task.F = -model::WorldToTask(robot, s.f_W);  // the tool's force on the environment
     task.S_t = CalcTaskToolFrame(robot, *surface, p_W);
+    if (cfg.orientation.enabled) {
+      task.J_w = model::CalcToolAngularJacobian(pose);
+      task.z_tool = pose.X_WT.linear().col(2);
+    }
 
-    control::VelocityQp qp = control::MakeVelocityQp(task, ref, cfg.gains, cfg.bounds,
+    control::Gains gains = cfg.gains;
+    gains.k_orientation = cfg.orientation.gain_per_s;
+    control::VelocityQp qp = control::MakeVelocityQp(task, ref, gains, cfg.bounds,
                                                      controller.k_f_N_per_m, controller.formulation);
     const TickControl ctl = RunController(controller, qp, rnn, dt);
     rnn = ctl.next_state;
@@ -181,6 +211,8 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     rec.position_error_m = (control::CalcMotionSelector(task.S_t) * (task.x - ref.x_d)).norm();
     rec.force_error_N = (task.F - ref.F_d).norm();
     rec.tau_norm_Nm = rec.tau.norm();
+    rec.orientation_error_rad =
+        cfg.orientation.enabled ? control::CalcOrientationError(task, ref) : 0.0;
     rec.solver_status = status;
     rec.kkt_residual = ctl.kkt_residual;
     rec.iterations = ctl.iterations;
@@ -231,7 +263,7 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
   nlohmann::json m;
   const double tol = 1e-9;  // the threshold for a limit violation
   long v_pos = 0, v_vel = 0, v_tau = 0;
-  double j_tau = 0.0, sum_tau = 0.0, max_pos = 0.0, max_force = 0.0;
+  double j_tau = 0.0, sum_tau = 0.0, max_pos = 0.0, max_force = 0.0, max_orient = 0.0;
   double first_contact = -1.0;
   const double t_end = ticks.empty() ? 0.0 : ticks.back().t_s;
   double steady_sum = 0.0;
@@ -264,6 +296,7 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
     if (r.t_s >= cfg.settle_s) {
       max_pos = std::max(max_pos, r.position_error_m);
       max_force = std::max(max_force, r.force_error_N);
+      max_orient = std::max(max_orient, r.orientation_error_rad);
     }
     if (first_contact < 0 && r.depth_m > 0) first_contact = r.t_s;
     if (r.t_s >= 0.9 * cfg.duration_s) {
@@ -277,6 +310,7 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
   m["J_tau_Nms"] = j_tau;
   m["max_position_error_m"] = max_pos;
   m["max_force_error_N"] = max_force;
+  if (cfg.orientation.enabled) m["max_orientation_error_rad"] = max_orient;
   m["first_contact_s"] = first_contact >= 0 ? nlohmann::json(first_contact) : nlohmann::json();
   m["violations"] = {{"joint_position", v_pos}, {"joint_velocity", v_vel}, {"joint_torque", v_tau}};
   m["chattering"] = {{"total_variation_rad_per_s2", t_end > 0 ? tv / t_end : 0.0},

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "report/plot.h"
+#include "study/paper_comparison.h"
 #include "study/runner.h"
 
 namespace mfstudy::study {
@@ -119,6 +120,7 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
       r["message"] = out.message;
       r["metrics"] = CalcRunMetrics(cfg, out);
       r["solver"] = out.solver;
+      r["limit_events"] = CalcLimitEvents(cfg, out);
       r["csv"] = "runs/" + cfg.case_name + "/" + cfg.run_name + ".csv";
       r["config"] = "config/" + cfg.case_name + "/" + cfg.run_name + ".json";
       if (!by_case.count(cfg.case_name)) case_order.push_back(cfg.case_name);
@@ -127,7 +129,9 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     }
     for (const std::string& name : case_order) {
       const auto& [cfgs, outs] = by_case[name];
-      results["cases"][name]["figures"] = {PlotTauNorm(name, cfgs, outs, tmp / "figures")};
+      json& c = results["cases"][name];
+      c["figures"] = {PlotTauNorm(name, cfgs, outs, tmp / "figures")};
+      if (!cfgs.front()->paper.empty()) c.update(ComparePaper(cfgs.front()->paper, c["runs"]));
     }
     results["study_wall_s"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -45,4 +45,15 @@ struct PlaneSpec {
 /// @throws std::invalid_argument if the normal is zero or not finite.
 std::unique_ptr<Surface> MakePlaneSurface(const PlaneSpec& spec);
 
+/// Infinite circular cylinder (the paper's arc surface in the plane normal to
+/// its axis): the material is inside, the outward normal points away from the axis.
+struct CylinderSpec {
+  Eigen::Vector3d center_W{Eigen::Vector3d::Zero()};  ///< a point on the axis
+  Eigen::Vector3d axis_W{Eigen::Vector3d::UnitZ()};
+  double radius_m{0.1};
+};
+
+/// @throws std::invalid_argument on a zero axis or a radius ≤ 0.
+std::unique_ptr<Surface> MakeCylinderSurface(const CylinderSpec& spec);
+
 }  // namespace mfstudy::surfaces
