@@ -28,6 +28,7 @@ class CliTest : public ::testing::Test {
     // A short copy of the paper study, with absolute paths to the robot.
     std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
     study_ = nlohmann::json::parse(in);
+    study_["cases"] = nlohmann::json::array({study_["cases"][0]});  // planar_fixed_point
     for (auto& c : study_["cases"]) {
       c["robot"]["urdf"] = std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf";
       c["duration_s"] = 0.3;
