@@ -30,3 +30,4 @@ target_link_libraries(controller_bench PRIVATE mfstudy_model mfstudy_control ben
 target_compile_definitions(controller_bench PRIVATE MFSTUDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_mfstudy_test(jmpi_controller_test control/jmpi_controller_test.cc mfstudy_control)
 add_mfstudy_test(cylinder_surface_test surfaces/cylinder_surface_test.cc mfstudy_surfaces)
+add_mfstudy_test(paper_study_test study/paper_study_test.cc mfstudy_study)
