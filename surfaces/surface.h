@@ -1,8 +1,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace mfstudy::surfaces {
 
@@ -55,5 +57,28 @@ struct CylinderSpec {
 
 /// @throws std::invalid_argument on a zero axis or a radius ≤ 0.
 std::unique_ptr<Surface> MakeCylinderSurface(const CylinderSpec& spec);
+
+/// A triangle mesh: vertices [m] and faces (vertex indices, counter-clockwise
+/// seen from outside). An AABB tree is built once; a query returns the closest
+/// point, the vertex normals interpolated there (unit, outward) and the signed
+/// distance. Closed meshes: the sign comes from CGAL's inside test; open
+/// meshes (a plate): from the side of the interpolated normal.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> faces;
+};
+
+/// @param source names the mesh in error messages (e.g. its file).
+/// @throws std::invalid_argument for an empty mesh, bad indices, a mesh that
+///         is not a manifold surface, or (require_closed) an open one.
+std::unique_ptr<Surface> MakeMeshSurface(const TriangleMesh& mesh, const std::string& source,
+                                         bool require_closed = false);
+
+/// Reads OFF, OBJ, STL or PLY with CGAL's IO (by extension) into a MeshSurface.
+/// @throws std::invalid_argument naming the file and the rule it breaks.
+std::unique_ptr<Surface> LoadMeshSurface(const std::string& path, bool require_closed = false);
+
+/// Writes a mesh as OFF (for generated workpieces). @throws std::runtime_error.
+void WriteMeshOff(const TriangleMesh& mesh, const std::string& path);
 
 }  // namespace mfstudy::surfaces

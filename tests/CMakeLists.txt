@@ -40,3 +40,4 @@ target_compile_definitions(controller_bench PRIVATE MFSTUDY_SOURCE_DIR="${PROJEC
 add_mfstudy_test(jmpi_controller_test control/jmpi_controller_test.cc mfstudy_control)
 add_mfstudy_test(cylinder_surface_test surfaces/cylinder_surface_test.cc mfstudy_surfaces)
 add_mfstudy_suite(paper_study_test study/paper_study_test.cc mfstudy_study)
+add_mfstudy_test(mesh_surface_test surfaces/mesh_surface_test.cc mfstudy_surfaces)

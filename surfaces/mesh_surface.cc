@@ -1,0 +1,137 @@
+// Triangle-mesh surfaces: CGAL's Surface_mesh, AABB tree, Polygon Mesh
+// Processing normals and locate, Side_of_triangle_mesh. CGAL stays in this file.
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Polygon_mesh_processing/compute_normal.h>
+#include <CGAL/Polygon_mesh_processing/locate.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <fstream>
+#include <stdexcept>
+
+#include "surfaces/surface.h"
+
+namespace mfstudy::surfaces {
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Vector = K::Vector_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+using VertexNormals = Mesh::Property_map<Mesh::Vertex_index, Vector>;
+
+Eigen::Vector3d ToEigen(const Point& p) { return {p.x(), p.y(), p.z()}; }
+Eigen::Vector3d ToEigen(const Vector& v) { return {v.x(), v.y(), v.z()}; }
+
+[[noreturn]] void Fail(const std::string& source, const std::string& rule) {
+  throw std::invalid_argument(source + ": " + rule);
+}
+
+class MeshSurface final : public Surface {
+ public:
+  MeshSurface(const TriangleMesh& in, const std::string& source, bool require_closed) {
+    if (in.vertices.empty() || in.faces.empty()) Fail(source, "the mesh is empty");
+    std::vector<Point> points;
+    points.reserve(in.vertices.size());
+    for (const Eigen::Vector3d& v : in.vertices) {
+      if (!v.allFinite()) Fail(source, "a vertex is not finite");
+      points.emplace_back(v.x(), v.y(), v.z());
+    }
+    std::vector<std::vector<std::size_t>> polygons;
+    polygons.reserve(in.faces.size());
+    for (const auto& f : in.faces) {
+      for (int i : f)
+        if (i < 0 || i >= static_cast<int>(points.size())) Fail(source, "a face index is out of range");
+      polygons.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
+    }
+    if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
+      Fail(source, "not a manifold surface (an edge is shared by more than two faces, "
+                   "a vertex is non-manifold, or faces are inconsistently oriented)");
+    }
+    PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh_);
+    closed_ = CGAL::is_closed(mesh_);
+    if (require_closed && !closed_) Fail(source, "the mesh is open; a closed mesh is required");
+    normals_ = mesh_.add_property_map<Mesh::Vertex_index, Vector>("v:normal", CGAL::NULL_VECTOR).first;
+    PMP::compute_vertex_normals(mesh_, normals_);
+    tree_ = std::make_unique<Tree>(faces(mesh_).first, faces(mesh_).second, mesh_);
+    tree_->accelerate_distance_queries();
+    if (closed_) side_ = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, K>>(*tree_);
+  }
+
+  SurfaceProjection Project(const Eigen::Vector3d& p_WQ) const override {
+    const Point q(p_WQ.x(), p_WQ.y(), p_WQ.z());
+    const auto location = PMP::locate_with_AABB_tree(q, *tree_, mesh_);
+    const Point c = PMP::construct_point(location, mesh_);
+    // Vertex normals interpolated at the closest point: continuous across edges.
+    Vector n = CGAL::NULL_VECTOR;
+    const auto h = halfedge(location.first, mesh_);
+    const Mesh::Vertex_index v[3] = {source(h, mesh_), target(h, mesh_),
+                                     target(next(h, mesh_), mesh_)};
+    for (int i = 0; i < 3; ++i) n = n + location.second[i] * normals_[v[i]];
+    SurfaceProjection out;
+    out.p_WC = ToEigen(c);
+    out.n_W = ToEigen(n).normalized();
+    const double d = (p_WQ - out.p_WC).norm();
+    bool inside;
+    if (closed_) {
+      inside = (*side_)(q) == CGAL::ON_BOUNDED_SIDE;
+    } else {
+      inside = (p_WQ - out.p_WC).dot(out.n_W) < 0;
+    }
+    out.signed_distance_m = inside ? -d : d;
+    return out;
+  }
+
+  double FindCurvature(const Eigen::Vector3d&) const override { return 0.0; }
+  std::string kind() const override { return "mesh"; }
+
+ private:
+  Mesh mesh_;
+  VertexNormals normals_;
+  bool closed_{false};
+  std::unique_ptr<Tree> tree_;
+  std::unique_ptr<CGAL::Side_of_triangle_mesh<Mesh, K>> side_;
+};
+
+}  // namespace
+
+std::unique_ptr<Surface> MakeMeshSurface(const TriangleMesh& mesh, const std::string& source,
+                                         bool require_closed) {
+  return std::make_unique<MeshSurface>(mesh, source, require_closed);
+}
+
+std::unique_ptr<Surface> LoadMeshSurface(const std::string& path, bool require_closed) {
+  if (!std::ifstream(path).good()) Fail(path, "cannot open mesh file");
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  if (!CGAL::IO::read_polygon_soup(path, points, polygons) || points.empty()) {
+    Fail(path, "not a readable OFF, OBJ, STL or PLY mesh, or empty");
+  }
+  TriangleMesh mesh;
+  for (const Point& p : points) mesh.vertices.emplace_back(p.x(), p.y(), p.z());
+  for (const auto& poly : polygons) {
+    if (poly.size() != 3) Fail(path, "faces must be triangles");
+    mesh.faces.push_back({int(poly[0]), int(poly[1]), int(poly[2])});
+  }
+  return MakeMeshSurface(mesh, path, require_closed);
+}
+
+void WriteMeshOff(const TriangleMesh& mesh, const std::string& path) {
+  std::ofstream out(path);
+  out.precision(17);
+  out << "OFF\n" << mesh.vertices.size() << " " << mesh.faces.size() << " 0\n";
+  for (const Eigen::Vector3d& v : mesh.vertices) out << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const auto& f : mesh.faces) out << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
+  if (!out) throw std::runtime_error(path + ": cannot write");
+}
+
+}  // namespace mfstudy::surfaces

@@ -1,0 +1,109 @@
+// Tests for the mesh surface of surfaces/surface.h: tessellated plane, sphere
+// and cylinder against their closed forms within the tessellation's sagitta
+// bound, and every mesh error.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include "surfaces/mesh_generators.h"
+#include "surfaces/surface.h"
+
+namespace mfstudy::surfaces {
+namespace {
+
+TEST(MeshSurfaceTest, TessellatedPlaneIsExact) {
+  const auto mesh = MakeMeshSurface(
+      MakeHeightFieldPlate({-1, -1}, {2, 2}, 10, 10, [](double, double) { return 0.25; }), "plate");
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-0.9, 0.9);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d q(u(rng), u(rng), u(rng));
+    const SurfaceProjection p = mesh->Project(q);
+    EXPECT_NEAR(p.signed_distance_m, q.z() - 0.25, 1e-12);
+    EXPECT_LT((p.n_W - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  }
+}
+
+// A UV sphere with angular step Δ = π/n_lat (= 2π/n_lon here) lies within
+// R(1 − cos Δ) of the sphere (the sagitta of a chord spanning two steps, a
+// bound for a triangle's interior); its interpolated normals within Δ.
+TEST(MeshSurfaceTest, SphereWithinSagittaBound) {
+  const double R = 0.1;
+  const int n_lat = 40, n_lon = 80;
+  const double delta = M_PI / n_lat, sagitta = R * (1 - std::cos(delta));
+  const auto mesh = MakeMeshSurface(MakeUvSphere(Eigen::Vector3d(0.3, 0, 0.1), R, n_lat, n_lon), "sphere",
+                                    /*require_closed=*/true);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> g(0, 1);
+  std::uniform_real_distribution<double> r(0.5 * R, 1.5 * R);
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector3d dir = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const double rho = r(rng);
+    const Eigen::Vector3d q = Eigen::Vector3d(0.3, 0, 0.1) + rho * dir;
+    const SurfaceProjection p = mesh->Project(q);
+    EXPECT_NEAR(p.signed_distance_m, rho - R, sagitta) << i;
+    EXPECT_LT(std::acos(std::min(1.0, p.n_W.dot(dir))), delta) << i;
+    EXPECT_NEAR(p.n_W.norm(), 1.0, 1e-12);
+  }
+}
+
+TEST(MeshSurfaceTest, CylinderWithinSagittaBound) {
+  const double R = 0.2;
+  const int n = 128;
+  const double sagitta = R * (1 - std::cos(M_PI / n));
+  const auto mesh = MakeMeshSurface(MakeClosedCylinder({0.3, 0.3}, R, -1, 1, n), "cylinder", true);
+  const auto exact = MakeCylinderSurface({Eigen::Vector3d(0.3, 0.3, 0), Eigen::Vector3d::UnitZ(), R});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ang(0, 2 * M_PI), rad(0.15, 0.25), z(-0.5, 0.5);
+  for (int i = 0; i < 500; ++i) {
+    const double a = ang(rng), rho = rad(rng);
+    const Eigen::Vector3d q(0.3 + rho * std::cos(a), 0.3 + rho * std::sin(a), z(rng));
+    EXPECT_NEAR(mesh->Project(q).signed_distance_m, exact->Project(q).signed_distance_m, sagitta);
+  }
+}
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+void ExpectError(const std::function<void()>& f, const std::string& part) {
+  try {
+    f();
+    FAIL() << "expected an error containing " << part;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+TEST(MeshSurfaceTest, Errors) {
+  ExpectError([] { MakeMeshSurface(TriangleMesh{}, "empty.off"); }, "empty");
+  TriangleMesh fin;  // three triangles on one edge
+  fin.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
+  fin.faces = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+  ExpectError([&] { MakeMeshSurface(fin, "fin.off"); }, "not a manifold");
+  ExpectError([] { MakeMeshSurface(MakeHeightFieldPlate({0, 0}, {1, 1}, 2, 2, [](double, double) { return 0.0; }),
+                                   "plate.off", true); },
+              "open");
+  ExpectError([] { LoadMeshSurface("/nonexistent/mesh.off"); }, "cannot open");
+  const std::string quad = WriteTemp("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  ExpectError([&] { LoadMeshSurface(quad); }, "triangles");
+  const std::string junk = WriteTemp("junk.off", "this is not a mesh\n");
+  ExpectError([&] { LoadMeshSurface(junk); }, "not a readable");
+}
+
+TEST(MeshSurfaceTest, OffRoundTrip) {
+  const TriangleMesh m = MakeUvSphere(Eigen::Vector3d::Zero(), 0.1, 8, 16);
+  const std::string path = ::testing::TempDir() + "sphere.off";
+  WriteMeshOff(m, path);
+  const auto loaded = LoadMeshSurface(path, true);
+  EXPECT_LT(loaded->Project(Eigen::Vector3d::Zero()).signed_distance_m, 0);  // the centre is inside
+  EXPECT_GT(loaded->Project(Eigen::Vector3d(0.2, 0, 0)).signed_distance_m, 0);
+}
+
+}  // namespace
+}  // namespace mfstudy::surfaces
