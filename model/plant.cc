@@ -54,10 +54,13 @@ class ContactForce : public Force::Custom::Implementation {
     if (r.depth <= 0) return r;
     const Vec3 v = body_.findStationVelocityInGround(s, station_);
     r.depth_rate = -dot(r.normal, v);
-    // A penalty contact pushes only: the damper may not pull the tool in.
-    const Real fn = std::max<Real>(0, params_.stiffness_N_per_m * r.depth +
-                                          params_.damping_Ns_per_m * r.depth_rate);
+    const Real fn = CalcNormalForce(params_, r.depth, r.depth_rate);
     r.force = fn * r.normal;
+    if (params_.friction_coefficient > 0) {
+      const Vec3 v_t = v - dot(v, r.normal) * r.normal;
+      const Real eps = params_.friction_regularization_m_per_s;
+      r.force -= params_.friction_coefficient * fn / std::sqrt(v_t.normSqr() + eps * eps) * v_t;
+    }
     return r;
   }
 
@@ -69,10 +72,15 @@ class ContactForce : public Force::Custom::Implementation {
 
   Real calcPotentialEnergy(const State& s) const override {
     const Real d = Read(s).depth;
-    return d > 0 ? 0.5 * params_.stiffness_N_per_m * d * d : 0;
+    if (d <= 0) return 0;
+    const double n = params_.law == ContactLaw::kHuntCrossley ? params_.exponent : 1.0;
+    return params_.stiffness_N_per_m * std::pow(d, n + 1) / (n + 1);
   }
 
-  bool dependsOnlyOnPositions() const override { return params_.damping_Ns_per_m == 0; }
+  bool dependsOnlyOnPositions() const override {
+    return (params_.law == ContactLaw::kLinear || params_.damping_Ns_per_m == 0) &&
+           params_.friction_coefficient == 0;
+  }
 
  private:
   MobilizedBody body_;
@@ -128,6 +136,22 @@ class VelocityServo : public Force::Custom::Implementation {
 
 }  // namespace
 
+double CalcNormalForce(const ContactParams& p, double depth, double rate) {
+  if (depth <= 0) return 0.0;
+  switch (p.law) {
+    case ContactLaw::kLinear:
+      return p.stiffness_N_per_m * depth;
+    case ContactLaw::kKelvinVoigt:
+      // A penalty contact pushes only: the damper may not pull the tool in.
+      return std::max(0.0, p.stiffness_N_per_m * depth + p.damping_Ns_per_m * rate);
+    case ContactLaw::kHuntCrossley: {
+      const double dn = std::pow(depth, p.exponent);
+      return std::max(0.0, p.stiffness_N_per_m * dn + p.damping_Ns_per_m * dn * rate);
+    }
+  }
+  return 0.0;
+}
+
 struct Plant::Impl {
   RobotModel robot;
   PlantOptions options;
@@ -159,8 +183,11 @@ Plant::Plant(const RobotModel& robot, std::shared_ptr<const surfaces::Surface> s
     : impl_(std::make_unique<Impl>(robot, options)) {
   const int n = robot.num_dofs();
   if (!surface) throw std::invalid_argument("Plant: no surface");
-  if (options.contact.stiffness_N_per_m < 0 || options.contact.damping_Ns_per_m < 0) {
-    throw std::invalid_argument("Plant: contact stiffness and damping must be >= 0");
+  if (options.contact.stiffness_N_per_m < 0 || options.contact.damping_Ns_per_m < 0 ||
+      options.contact.exponent <= 0 || options.contact.friction_coefficient < 0 ||
+      options.contact.friction_regularization_m_per_s <= 0) {
+    throw std::invalid_argument(
+        "Plant: contact stiffness, damping and friction must be >= 0, the exponent and v_eps > 0");
   }
   if (options.motor_limit_Nm.size() != 0 && options.motor_limit_Nm.size() != n) {
     throw std::invalid_argument("Plant: motor_limit_Nm must have one entry per joint");

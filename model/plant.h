@@ -15,11 +15,26 @@ enum class Tracking {
   kServo,       ///< computed-torque velocity servo with motor torque limits
 };
 
-/// Penalty contact on the tool point: F = max(0, k δ + c δ̇) n for δ > 0.
+/// Contact laws of the penalty contact on the tool point (δ > 0 in contact):
+///   kLinear       F_n = k δ                         (the paper)
+///   kKelvinVoigt  F_n = max(0, k δ + c δ̇)
+///   kHuntCrossley F_n = max(0, k δⁿ + c δⁿ δ̇)       (k in N/mⁿ)
+/// and optional Coulomb friction F_t = −μ F_n v_t / √(|v_t|² + v_ε²), v_t the
+/// tool's sliding velocity (regularised below v_ε so the integrator sees a
+/// smooth force).
+enum class ContactLaw { kLinear, kKelvinVoigt, kHuntCrossley };
+
 struct ContactParams {
+  ContactLaw law{ContactLaw::kKelvinVoigt};
   double stiffness_N_per_m{1000.0};
   double damping_Ns_per_m{0.0};
+  double exponent{1.5};            ///< n of Hunt–Crossley
+  double friction_coefficient{0.0};  ///< μ
+  double friction_regularization_m_per_s{1e-3};  ///< v_ε
 };
+
+/// The normal force of the law at depth δ [m] and rate δ̇ [m/s] (0 for δ ≤ 0).
+double CalcNormalForce(const ContactParams& params, double depth_m, double depth_rate_m_per_s);
 
 struct PlantOptions {
   Tracking tracking{Tracking::kPrescribed};

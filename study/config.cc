@@ -166,8 +166,12 @@ model::RobotModel ReadRobot(Reader r, RobotConfig* cfg) {
 }
 
 void ReadSurface(Reader r, SurfaceConfig* cfg) {
-  cfg->type = r.String("type", std::nullopt, {"plane", "cylinder"});
-  if (cfg->type == "plane") {
+  cfg->type = r.String("type", std::nullopt, {"plane", "cylinder", "mesh"});
+  if (cfg->type == "mesh") {
+    cfg->mesh_path = ResolvePath(r.file(), r.String("path"));
+    cfg->require_closed = r.Bool("require_closed", false);
+    if (!fs::exists(cfg->mesh_path)) r.Fail("path", "file not found: " + cfg->mesh_path);
+  } else if (cfg->type == "plane") {
     cfg->plane.point_W = r.Vector("point", 3, Eigen::Vector3d::Zero());
     cfg->plane.normal_W = r.Vector("normal", 3);
     if (cfg->plane.normal_W.norm() < 1e-12) r.Fail("normal", "must be a non-zero vector");
@@ -181,8 +185,24 @@ void ReadSurface(Reader r, SurfaceConfig* cfg) {
 }
 
 void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
-  cfg->type = r.String("type", std::nullopt, {"fixed_point", "trajectory", "arc"});
-  if (cfg->type == "fixed_point") {
+  cfg->type = r.String("type", std::nullopt, {"fixed_point", "trajectory", "arc", "surface_path"});
+  if (cfg->type == "surface_path") {
+    const json& pts = r.Get("waypoints");
+    if (!pts.is_array() || pts.size() < 2) r.Fail("waypoints", "must be an array of >= 2 points");
+    for (size_t i = 0; i < pts.size(); ++i) {
+      if (!pts[i].is_array() || static_cast<int>(pts[i].size()) != m)
+        r.Fail("waypoints", "point " + std::to_string(i) + " must have " + std::to_string(m) + " numbers");
+      Eigen::VectorXd p(m);
+      for (int k = 0; k < m; ++k) {
+        if (!pts[i][k].is_number()) r.Fail("waypoints", "entries must be numbers");
+        p[k] = pts[i][k].get<double>();
+      }
+      cfg->waypoints.push_back(p);
+    }
+    cfg->speed_m_per_s = r.Positive("speed_m_per_s");
+    cfg->start_s = r.NonNegative("start_s", 0.0);
+    cfg->force_N = r.NonNegative("force_N");
+  } else if (cfg->type == "fixed_point") {
     cfg->x_d = r.Vector("x_d", m);
     cfg->F_d = r.Vector("F_d", m);
   } else if (cfg->type == "trajectory") {
@@ -253,8 +273,17 @@ void ReadLimits(Reader r, const model::RobotModel& robot, control::JointBounds* 
 void ReadPlant(Reader r, int n, model::PlantOptions* p) {
   const std::string tracking = r.String("tracking", "prescribed", {"prescribed", "servo"});
   p->tracking = tracking == "servo" ? model::Tracking::kServo : model::Tracking::kPrescribed;
+  const std::string law =
+      r.String("contact_law", "kelvin_voigt", {"linear", "kelvin_voigt", "hunt_crossley"});
+  p->contact.law = law == "linear"         ? model::ContactLaw::kLinear
+                   : law == "hunt_crossley" ? model::ContactLaw::kHuntCrossley
+                                            : model::ContactLaw::kKelvinVoigt;
   p->contact.stiffness_N_per_m = r.Positive("stiffness_N_per_m");
   p->contact.damping_Ns_per_m = r.NonNegative("damping_Ns_per_m", 0.0);
+  p->contact.exponent = r.Positive("exponent", 1.5);
+  p->contact.friction_coefficient = r.NonNegative("friction_coefficient", 0.0);
+  p->contact.friction_regularization_m_per_s =
+      r.Positive("friction_regularization_m_per_s", 1e-3);
   p->gravity_W = r.Vector("gravity_m_per_s2", 3, Eigen::Vector3d(0, 0, -9.81));
   p->servo_gain_per_s = r.Positive("servo_gain_per_s", 100.0);
   p->motor_limit_Nm = r.Vector("motor_limit_Nm", n, Eigen::VectorXd::Constant(n, 1e6));

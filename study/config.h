@@ -30,9 +30,11 @@ struct RobotConfig {
 };
 
 struct SurfaceConfig {
-  std::string type{"plane"};  ///< "plane" or "cylinder"
+  std::string type{"plane"};  ///< "plane", "cylinder" or "mesh"
   surfaces::PlaneSpec plane;
   surfaces::CylinderSpec cylinder;
+  std::string mesh_path;  ///< resolved against the study file's folder
+  bool require_closed{false};
 };
 
 /// x_d(t), F_d(t), in task components (m):
@@ -40,13 +42,19 @@ struct SurfaceConfig {
 ///  `trajectory`:  x_d = center + cos_amplitude·cos(ωt) + sin_amplitude·sin(ωt), F_d constant;
 ///  `arc`:         x_d on the circle (center, radius) of the first two components at the
 ///                 angle φ(t) = φ₀ + (φ₁ − φ₀)(1 − cos(π t/move_s))/2 (held after move_s),
-///                 F_d = −force_N·(cos φ, sin φ): pressing towards the centre.
+///                 F_d = −force_N·(cos φ, sin φ): pressing towards the centre;
+///  `surface_path`: the polyline through `waypoints`, walked at speed_m_per_s from
+///                 start_s on, projected onto the surface (closest point); F_d =
+///                 −force_N·n along the surface normal there, and the tool axis held
+///                 against the normal when the orientation task is on.
 struct ReferenceConfig {
   std::string type{"fixed_point"};
   Eigen::VectorXd x_d, F_d;
   Eigen::VectorXd center, cos_amplitude, sin_amplitude;
   double omega_rad_per_s{0.0};
   double radius_m{0.0}, phi_start_rad{0.0}, phi_end_rad{0.0}, move_s{1.0}, force_N{0.0};
+  std::vector<Eigen::VectorXd> waypoints;
+  double speed_m_per_s{0.0}, start_s{0.0};
 };
 
 /// Holding the tool axis (our extension; docs/controller.md).

@@ -27,7 +27,7 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
   for (const char* group : {"tau", "motor"})
     for (int i = 1; i <= n; ++i) header += "," + std::string(group) + std::to_string(i);
   header += ",position_error,force_error,tau_norm,solver_status,kkt_residual,iterations,rnn_gap,"
-            "g_max,damping,orientation_error";
+            "g_max,damping,orientation_error,normal_force_error";
   out << header << '\n';
   std::string line;
   for (const TickRecord& r : log.ticks) {
@@ -51,6 +51,7 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
     Put(&line, r.g_max);
     Put(&line, r.damping);
     Put(&line, r.orientation_error_rad);
+    Put(&line, r.normal_force_error_N);
     out << line << '\n';
   }
   if (!out) throw std::runtime_error(path + ": write failed");

@@ -15,6 +15,7 @@ struct TickRecord {
   Eigen::VectorXd tau, motor;      ///< contact torque Jᵀ F [N m], motor torques [N m]
   double position_error_m{};       ///< ‖S_tᵀ Σ̄_f S_t (f(θ) − x_d)‖
   double force_error_N{};          ///< ‖F − F_d‖
+  double normal_force_error_N{};   ///< |nᵀF − nᵀF_d|, n the normal at the tool
   double tau_norm_Nm{};            ///< ‖Jᵀ F‖
   double orientation_error_rad{};  ///< angle of the tool axis from z_d (0 without the task)
   std::string solver_status;

@@ -1,6 +1,7 @@
 #include "study/runner.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -18,6 +19,7 @@ namespace mfstudy::study {
 namespace {
 
 std::shared_ptr<const surfaces::Surface> MakeSurface(const SurfaceConfig& cfg) {
+  if (cfg.type == "mesh") return surfaces::LoadMeshSurface(cfg.mesh_path, cfg.require_closed);
   if (cfg.type == "cylinder") return surfaces::MakeCylinderSurface(cfg.cylinder);
   return surfaces::MakePlaneSurface(cfg.plane);
 }
@@ -32,10 +34,48 @@ Eigen::MatrixXd CalcTaskToolFrame(const model::RobotModel& robot,
   return S;
 }
 
+// The polyline through the waypoints at arc length s (clamped to its ends).
+Eigen::VectorXd WalkPolyline(const std::vector<Eigen::VectorXd>& pts, double s) {
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    const double len = (pts[i + 1] - pts[i]).norm();
+    if (s <= len || i + 2 == pts.size()) {
+      const double u = len > 0 ? std::clamp(s / len, 0.0, 1.0) : 0.0;
+      return pts[i] + u * (pts[i + 1] - pts[i]);
+    }
+    s -= len;
+  }
+  return pts.back();
+}
+
+// The path point at time t projected onto the surface, with the normal there.
+std::pair<Eigen::VectorXd, Eigen::Vector3d> CalcSurfacePathPoint(const ReferenceConfig& ref,
+                                                                 const model::RobotModel& robot,
+                                                                 const surfaces::Surface& surface,
+                                                                 double t) {
+  const double s = ref.speed_m_per_s * std::max(0.0, t - ref.start_s);
+  const Eigen::Vector3d p = model::TaskToWorld(robot, WalkPolyline(ref.waypoints, s));
+  const surfaces::SurfaceProjection proj = surface.Project(p);
+  return {model::WorldToTask(robot, proj.p_WC), proj.n_W};
+}
+
 // x_d(t), ẋ_d(t), F_d(t), Ḟ_d(t) of the reference types in config.h.
-control::TaskReference CalcReference(const ReferenceConfig& ref, double t) {
+control::TaskReference CalcReference(const ReferenceConfig& ref, const model::RobotModel& robot,
+                                     const surfaces::Surface& surface, double t) {
   control::TaskReference r;
-  if (ref.type == "fixed_point") {
+  if (ref.type == "surface_path") {
+    // Central differences over ±0.5 ms for the rates: the projected path has
+    // no closed form on a mesh.
+    const double h = 5e-4;
+    const auto [x, n] = CalcSurfacePathPoint(ref, robot, surface, t);
+    const auto [xp, np] = CalcSurfacePathPoint(ref, robot, surface, t + h);
+    const auto [xm, nm] = CalcSurfacePathPoint(ref, robot, surface, std::max(0.0, t - h));
+    const double span = t + h - std::max(0.0, t - h);
+    r.x_d = x;
+    r.xdot_d = (xp - xm) / span;
+    r.F_d = -ref.force_N * model::WorldToTask(robot, n);
+    r.Fdot_d = -ref.force_N * model::WorldToTask(robot, Eigen::Vector3d((np - nm) / span));
+    r.z_d = -n;
+  } else if (ref.type == "fixed_point") {
     const Eigen::Index m = ref.x_d.size();
     r = {ref.x_d, Eigen::VectorXd::Zero(m), ref.F_d, Eigen::VectorXd::Zero(m)};
   } else if (ref.type == "trajectory") {
@@ -157,8 +197,8 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     const model::PlantSample s = sim.Sample();
     const model::ChainPose pose = model::CalcChainPose(robot, s.q);
     const Eigen::Vector3d p_W = pose.X_WT.translation();
-    control::TaskReference ref = CalcReference(cfg.reference, t);
-    ref.z_d = cfg.orientation.z_d;
+    control::TaskReference ref = CalcReference(cfg.reference, robot, *surface, t);
+    if (cfg.reference.type != "surface_path") ref.z_d = cfg.orientation.z_d;
 
     control::TaskState task;
     task.q = s.q;
@@ -210,6 +250,8 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     rec.motor = s.motor_Nm;
     rec.position_error_m = (control::CalcMotionSelector(task.S_t) * (task.x - ref.x_d)).norm();
     rec.force_error_N = (task.F - ref.F_d).norm();
+    const Eigen::VectorXd n_task = task.S_t.row(task.S_t.rows() - 1).transpose();
+    rec.normal_force_error_N = std::abs(n_task.dot(task.F - ref.F_d));
     rec.tau_norm_Nm = rec.tau.norm();
     rec.orientation_error_rad =
         cfg.orientation.enabled ? control::CalcOrientationError(task, ref) : 0.0;
@@ -263,7 +305,8 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
   nlohmann::json m;
   const double tol = 1e-9;  // the threshold for a limit violation
   long v_pos = 0, v_vel = 0, v_tau = 0;
-  double j_tau = 0.0, sum_tau = 0.0, max_pos = 0.0, max_force = 0.0, max_orient = 0.0;
+  double j_tau = 0.0, sum_tau = 0.0, max_pos = 0.0, max_force = 0.0, max_orient = 0.0,
+         max_normal_force = 0.0;
   double first_contact = -1.0;
   const double t_end = ticks.empty() ? 0.0 : ticks.back().t_s;
   double steady_sum = 0.0;
@@ -296,6 +339,7 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
     if (r.t_s >= cfg.settle_s) {
       max_pos = std::max(max_pos, r.position_error_m);
       max_force = std::max(max_force, r.force_error_N);
+      max_normal_force = std::max(max_normal_force, r.normal_force_error_N);
       max_orient = std::max(max_orient, r.orientation_error_rad);
     }
     if (first_contact < 0 && r.depth_m > 0) first_contact = r.t_s;
@@ -310,6 +354,7 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
   m["J_tau_Nms"] = j_tau;
   m["max_position_error_m"] = max_pos;
   m["max_force_error_N"] = max_force;
+  m["max_normal_force_error_N"] = max_normal_force;
   if (cfg.orientation.enabled) m["max_orientation_error_rad"] = max_orient;
   m["first_contact_s"] = first_contact >= 0 ? nlohmann::json(first_contact) : nlohmann::json();
   m["violations"] = {{"joint_position", v_pos}, {"joint_velocity", v_vel}, {"joint_torque", v_tau}};

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "report/plot.h"
+#include "surfaces/mesh_generators.h"
 #include "study/paper_comparison.h"
 #include "study/runner.h"
 
@@ -156,10 +157,25 @@ int Main(int argc, char** argv) {
   run->add_option("--out", out_dir, "Output folder (default: out/<study name>)");
   run->add_option("--jobs,-j", jobs, "Runs simulated in parallel")->check(CLI::Range(1, 64));
   run->add_flag("--quiet,-q", quiet, "No progress on stderr");
+  std::string mesh_kind, mesh_out;
+  int cells = 60;
+  CLI::App* make_mesh = app.add_subcommand("make-mesh", "Generate a workpiece mesh (OFF)");
+  make_mesh->add_option("kind", mesh_kind, "Mesh to make")->required()->check(CLI::IsMember({"bumpy-plate"}));
+  make_mesh->add_option("--cells", cells, "Cells per side")->check(CLI::Range(2, 2000));
+  make_mesh->add_option("--out", mesh_out, "Output OFF file")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (make_mesh->parsed()) {
+    try {
+      surfaces::WriteMeshOff(surfaces::MakeBumpyPlate(cells), mesh_out);
+      return 0;
+    } catch (const std::exception& e) {
+      std::cerr << "mfstudy: error: " << e.what() << "\n";
+      return 1;
+    }
   }
   try {
     const StudyConfig study = LoadStudy(study_path);

@@ -10,6 +10,8 @@
 #include "control/motion_force_qp.h"
 #include "control/rnn_solver.h"
 #include "model/kinematics.h"
+#include "surfaces/mesh_generators.h"
+#include "surfaces/surface.h"
 
 namespace mfstudy {
 namespace {
@@ -157,7 +159,38 @@ void BM_Kinematics(benchmark::State& state, int n) {
   }
 }
 
+// 1e5 closest-point queries on a 100k-triangle plate (the bumpy workpiece at
+// 224 × 224 cells = 100 352 triangles): along a coherent tool path (what a run
+// asks), and at random points above the plate. The tree is built outside the timing.
+void BM_MeshQueries(benchmark::State& state, bool coherent) {
+  const auto mesh = surfaces::MakeMeshSurface(surfaces::MakeBumpyPlate(224), "bench");
+  std::vector<Eigen::Vector3d> points(100000);
+  uint64_t x = 12345;
+  auto uniform = [&x] {  // xorshift: a fixed, cheap sequence
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    return (x >> 11) * (1.0 / 9007199254740992.0);
+  };
+  for (size_t i = 0; i < points.size(); ++i) {
+    const double u = coherent ? 0.5 + 0.15 * std::cos(1e-4 * i) : 0.05 + 0.9 * uniform();
+    const double v = coherent ? 0.5 + 0.15 * std::sin(1e-4 * i) : 0.05 + 0.9 * uniform();
+    points[i] = Eigen::Vector3d(0.36 + 0.4 * u, -0.368 + 0.4 * v, 0.05 + 0.02 * uniform());
+  }
+  mesh->Project(points[0]);
+  for (auto _ : state) {
+    double sum = 0;
+    for (const Eigen::Vector3d& p : points) sum += mesh->Project(p).signed_distance_m;
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["queries"] = static_cast<double>(points.size());
+}
+
 const int kRegistered = [] {
+  benchmark::RegisterBenchmark("surface/closest_point_1e5/100k_triangles/path", BM_MeshQueries, true)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("surface/closest_point_1e5/100k_triangles/random", BM_MeshQueries, false)
+      ->Unit(benchmark::kMillisecond);
   for (int n : {4, 7}) {
     const std::string tag = "/n" + std::to_string(n);
     benchmark::RegisterBenchmark(("tick/assembly_only" + tag).c_str(), BM_Kinematics, n);

@@ -69,7 +69,8 @@ TEST(PlantTest, ContactDampingAddsToTheSpring) {
   const Eigen::Vector4d q0(-0.2, 0.1, -0.3, 0.05);
   const Eigen::Vector3d p = CalcChainPose(robot, q0).X_WT.translation();
   PlantOptions options;
-  options.contact = {1000.0, 20.0};
+  options.contact.stiffness_N_per_m = 1000.0;
+  options.contact.damping_Ns_per_m = 20.0;
   options.gravity_W.setZero();
   const Plant plant(robot, Floor(p.y() + 0.01), options);
   PlantRun run(plant, q0);
@@ -80,6 +81,46 @@ TEST(PlantTest, ContactDampingAddsToTheSpring) {
   const double rate = -s.v_WT.y();
   EXPECT_NEAR(s.depth_rate_m_per_s, rate, 1e-12);
   EXPECT_NEAR(s.f_W.y(), 1000.0 * s.depth_m + 20.0 * rate, 1e-9);
+}
+
+// For each law, the plant's contact force equals the law at the measured depth
+// and depth rate (one evaluation of the same numbers: round-off only).
+TEST(PlantTest, ContactForceFollowsEachLaw) {
+  const RobotModel robot = Planar();
+  const Eigen::Vector4d q0(-0.2, 0.1, -0.3, 0.05);
+  const Eigen::Vector3d p = CalcChainPose(robot, q0).X_WT.translation();
+  for (ContactLaw law : {ContactLaw::kLinear, ContactLaw::kKelvinVoigt, ContactLaw::kHuntCrossley}) {
+    PlantOptions options;
+    options.gravity_W.setZero();
+    options.contact.law = law;
+    options.contact.stiffness_N_per_m = law == ContactLaw::kHuntCrossley ? 2e5 : 1500.0;
+    options.contact.damping_Ns_per_m = 30.0;
+    options.contact.exponent = 1.5;
+    options.contact.friction_coefficient = 0.3;
+    const Plant plant(robot, Floor(p.y() + 0.008), options);
+    PlantRun run(plant, q0);
+    run.SetCommand(Eigen::Vector4d(0.4, -0.2, 0.1, 0.3));  // sliding and pressing
+    for (double t : {0.005, 0.01, 0.02}) {
+      run.AdvanceTo(t);
+      const PlantSample s = run.Sample();
+      ASSERT_GT(s.depth_m, 0);
+      const double fn = CalcNormalForce(options.contact, s.depth_m, s.depth_rate_m_per_s);
+      EXPECT_NEAR(s.f_W.dot(s.n_W), fn, 1e-9) << static_cast<int>(law) << " t = " << t;
+      // Coulomb: the tangential part opposes the sliding velocity, |F_t| = μ F_n |v_t|/√(|v_t|²+v_ε²).
+      const Eigen::Vector3d v_t = s.v_WT - s.v_WT.dot(s.n_W) * s.n_W;
+      const Eigen::Vector3d f_t = s.f_W - s.f_W.dot(s.n_W) * s.n_W;
+      const Eigen::Vector3d expected = -0.3 * fn / std::sqrt(v_t.squaredNorm() + 1e-6) * v_t;
+      EXPECT_LT((f_t - expected).norm(), 1e-9);
+    }
+  }
+  // Hunt–Crossley by hand, k δⁿ + c δⁿ δ̇ at δ = 1 mm, δ̇ = 0.1 m/s; nothing out of contact.
+  ContactParams hc;
+  hc.law = ContactLaw::kHuntCrossley;
+  hc.stiffness_N_per_m = 2e5;
+  hc.damping_Ns_per_m = 30.0;
+  hc.exponent = 1.5;
+  EXPECT_NEAR(CalcNormalForce(hc, 1e-3, 0.1), 2e5 * std::pow(1e-3, 1.5) + 30.0 * std::pow(1e-3, 1.5) * 0.1, 1e-12);
+  EXPECT_EQ(CalcNormalForce(hc, -1e-3, 0.1), 0.0);
 }
 
 TEST(PlantTest, ServoFollowsSpeedCommand) {
