@@ -22,6 +22,7 @@ find_package(Simbody 3.7 REQUIRED CONFIG)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
 find_package(Threads REQUIRED)
 
 # Debian's Simbody is built without NDEBUG and StateImpl.h changes layout under

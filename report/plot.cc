@@ -65,8 +65,10 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::stri
        << "set style line 4 lc rgb '#9467bd' lw 2 dt 5\n"
        << "plot";
     for (size_t i = 0; i < plot.series.size(); ++i) {
-      gp << (i ? ", \\\n    " : " ") << Quote(stem + ".dat") << " index " << i
-         << " using 1:2 with lines ls " << (i % 4 + 1) << " title " << Quote(Plain(plot.series[i].label));
+      const bool dots = i < plot.points.size() && plot.points[i];
+      gp << (i ? ", \\\n    " : " ") << Quote(stem + ".dat") << " index " << i << " using 1:2 with "
+         << (dots ? "points pt 7 ps 0.4 lc rgb '#7f7f7f'" : "lines ls " + std::to_string(i % 4 + 1))
+         << " title " << Quote(Plain(plot.series[i].label));
     }
     gp << "\n";
     if (!gp) throw std::runtime_error((base / (stem + ".gp")).string() + ": cannot write");

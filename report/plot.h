@@ -17,6 +17,7 @@ struct LinePlot {
   std::string title;  ///< plain text
   std::string x_label, y_label;  ///< gnuplot enhanced text with units, e.g. "t [s]"
   std::vector<Series> series;
+  std::vector<bool> points;  ///< per series: dots instead of a line (default: lines)
   int width_px{900}, height_px{560};
 };
 

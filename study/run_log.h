@@ -12,6 +12,8 @@ struct TickRecord {
   Eigen::VectorXd q, w, dq;        ///< [rad], commanded ω [rad/s], plant speeds [rad/s]
   Eigen::Vector3d p_W, f_W;        ///< tool point [m], contact force on the tool [N]
   double depth_m{};
+  double force_N{};                ///< normal force magnitude nᵀ f (identify's `force`)
+  double depth_rate_m_per_s{};
   Eigen::VectorXd tau, motor;      ///< contact torque Jᵀ F [N m], motor torques [N m]
   double position_error_m{};       ///< ‖S_tᵀ Σ̄_f S_t (f(θ) − x_d)‖
   double force_error_N{};          ///< ‖F − F_d‖

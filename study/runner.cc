@@ -246,6 +246,8 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     rec.p_W = s.p_WT;
     rec.f_W = s.f_W;
     rec.depth_m = std::max(0.0, s.depth_m);
+    rec.force_N = s.f_W.dot(s.n_W);
+    rec.depth_rate_m_per_s = s.depth_m > 0 ? s.depth_rate_m_per_s : 0.0;
     rec.tau = task.J.transpose() * task.F;
     rec.motor = s.motor_Nm;
     rec.position_error_m = (control::CalcMotionSelector(task.S_t) * (task.x - ref.x_d)).norm();

@@ -1,7 +1,5 @@
 #include "study/study_driver.h"
 
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
@@ -13,7 +11,9 @@
 
 #include "report/plot.h"
 #include "surfaces/mesh_generators.h"
+#include "study/identify.h"
 #include "study/paper_comparison.h"
+#include "study/publish.h"
 #include "study/runner.h"
 
 namespace mfstudy::study {
@@ -49,29 +49,12 @@ std::string PlotTauNorm(const std::string& case_name, const std::vector<const Ru
   return "figures/" + stem + ".png";
 }
 
-// Moves `fresh` onto `target`, keeping the old target until the new one is in place.
-void Publish(const fs::path& fresh, const fs::path& target) {
-  if (fs::exists(target)) {
-    const fs::path old = target.parent_path() /
-                         ("." + target.filename().string() + ".old." + std::to_string(getpid()));
-    fs::rename(target, old);
-    fs::rename(fresh, target);
-    fs::remove_all(old);
-  } else {
-    fs::rename(fresh, target);
-  }
-}
-
 }  // namespace
 
 json RunStudy(const StudyConfig& study, const StudyOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path target = fs::absolute(options.out_dir).lexically_normal();
-  const fs::path parent = target.parent_path();
-  fs::create_directories(parent);
-  const fs::path tmp =
-      parent / ("." + target.filename().string() + ".tmp." + std::to_string(getpid()));
-  fs::remove_all(tmp);
+  const fs::path tmp = MakeStagingDirectory(target);
   fs::create_directories(tmp / "figures");
   try {
     const size_t num_runs = study.runs.size();
@@ -137,7 +120,7 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     results["study_wall_s"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     WriteJson(results, tmp / "results.json");
-    Publish(tmp, target);
+    PublishDirectory(tmp, target);
     return results;
   } catch (...) {
     std::error_code ec;
@@ -163,10 +146,32 @@ int Main(int argc, char** argv) {
   make_mesh->add_option("kind", mesh_kind, "Mesh to make")->required()->check(CLI::IsMember({"bumpy-plate"}));
   make_mesh->add_option("--cells", cells, "Cells per side")->check(CLI::Range(2, 2000));
   make_mesh->add_option("--out", mesh_out, "Output OFF file")->required();
+  std::string log_path, law_model = "auto", identify_out = "out/identify";
+  bool identify_quiet = false;
+  CLI::App* identify = app.add_subcommand(
+      "identify", "Fit the contact law (stiffness, offset, damping, exponent) to a logged contact");
+  identify->add_option("log", log_path, "CSV with columns depth [m], force [N], optional depth_rate [m/s], t [s]")
+      ->required();
+  identify->add_option("--model", law_model, "Contact law, or auto (lowest BIC)")
+      ->check(CLI::IsMember({"linear", "kelvin-voigt", "hunt-crossley", "auto"}));
+  identify->add_option("--out", identify_out, "Output folder (identify.json, identify_fit.png)");
+  identify->add_flag("--quiet,-q", identify_quiet, "No progress on stderr");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (identify->parsed()) {
+    try {
+      RunIdentify(log_path, law_model, identify_out, identify_quiet);
+      return 0;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "mfstudy: error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "mfstudy: error: " << e.what() << "\n";
+      return 1;
+    }
   }
   if (make_mesh->parsed()) {
     try {

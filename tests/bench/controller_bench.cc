@@ -10,6 +10,7 @@
 #include "control/motion_force_qp.h"
 #include "control/rnn_solver.h"
 #include "model/kinematics.h"
+#include "study/identify.h"
 #include "surfaces/mesh_generators.h"
 #include "surfaces/surface.h"
 
@@ -186,7 +187,42 @@ void BM_MeshQueries(benchmark::State& state, bool coherent) {
   state.counters["queries"] = static_cast<double>(points.size());
 }
 
+// A Hunt–Crossley fit (k, offset, c, n) of 1e5 samples: a 2 Hz pressing
+// cycle over 10 s with 1 % force noise, as in tests/study/identify_test.cc.
+void BM_IdentifyHuntCrossley(benchmark::State& state) {
+  study::ContactLog log;
+  log.source = "bench";
+  uint64_t x = 99;
+  auto gauss = [&x] {  // a sum of 12 uniforms: Irwin–Hall, close enough to N(0, 1)
+    double s = -6;
+    for (int i = 0; i < 12; ++i) {
+      x ^= x << 13;
+      x ^= x >> 7;
+      x ^= x << 17;
+      s += (x >> 11) * (1.0 / 9007199254740992.0);
+    }
+    return s;
+  };
+  for (int i = 0; i < 100000; ++i) {
+    const double t = 10.0 * i / 100000, w = 2 * M_PI * 2.0;
+    const double depth = 0.002 * (1 + std::sin(w * t)), rate = 0.002 * w * std::cos(w * t);
+    const double d = depth - 0.001;
+    const double f = d > 0 ? std::max(0.0, 2e5 * std::pow(d, 1.5) * (1 + 10.0 * rate)) : 0.0;
+    log.t_s.push_back(t);
+    log.depth_m.push_back(depth);
+    log.depth_rate_m_per_s.push_back(rate);
+    log.force_N.push_back(f * (1 + 0.01 * gauss()));
+  }
+  for (auto _ : state) {
+    const study::LawFit fit = study::FitContactLaw(log, study::LawModel::kHuntCrossley, study::IdentifyOptions{});
+    if (fit.status != study::LawFit::Status::kConverged) state.SkipWithError("no convergence");
+    benchmark::DoNotOptimize(fit.rms_N);
+  }
+}
+
 const int kRegistered = [] {
+  benchmark::RegisterBenchmark("identify/hunt_crossley/1e5_samples", BM_IdentifyHuntCrossley)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("surface/closest_point_1e5/100k_triangles/path", BM_MeshQueries, true)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("surface/closest_point_1e5/100k_triangles/random", BM_MeshQueries, false)

@@ -1,0 +1,145 @@
+// Tests for study/identify.h: seeded synthetic contacts of each law with 1 %
+// force noise (estimates, ±2σ coverage, model selection) and every bad log.
+#include "study/identify.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace mfstudy::study {
+namespace {
+
+struct Truth {
+  LawModel law;
+  double k, offset, c, n;
+};
+
+double LawForce(const Truth& t, double depth, double rate) {
+  const double d = depth - t.offset;
+  if (d <= 0) return 0.0;
+  if (t.law == LawModel::kLinear) return t.k * d;
+  if (t.law == LawModel::kKelvinVoigt) return std::max(0.0, t.k * d + t.c * rate);
+  return std::max(0.0, t.k * std::pow(d, t.n) + t.c * std::pow(d, t.n) * rate);
+}
+
+// 2 s of a 2 Hz pressing cycle: depth from 1 mm above the surface to 3 mm in,
+// multiplicative 1 % Gaussian force noise. Hunt–Crossley's four correlated
+// unknowns need 10 kHz sampling for 1 % estimates; the others 1 kHz.
+ContactLog Synthetic(const Truth& truth, std::uint32_t seed, int samples = 2000) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  ContactLog log;
+  log.source = "synthetic";
+  for (int i = 0; i < samples; ++i) {
+    const double t = 2.0 * i / samples, w = 2 * M_PI * 2.0;
+    const double depth = truth.offset - 0.001 + 0.002 * (1 + std::sin(w * t));
+    const double rate = 0.002 * w * std::cos(w * t);
+    log.t_s.push_back(t);
+    log.depth_m.push_back(depth);
+    log.depth_rate_m_per_s.push_back(rate);
+    log.force_N.push_back(LawForce(truth, depth, rate) * (1 + noise(rng)));
+  }
+  return log;
+}
+
+const Truth kTruths[] = {{LawModel::kLinear, 2000.0, 0.001, 0.0, 1.0},
+                         {LawModel::kKelvinVoigt, 2000.0, 0.001, 50.0, 1.0},
+                         {LawModel::kHuntCrossley, 2e5, 0.001, 2e6, 1.5}};
+
+int Samples(const Truth& t) { return t.law == LawModel::kHuntCrossley ? 20000 : 2000; }
+
+class IdentifyLawTest : public ::testing::TestWithParam<Truth> {};
+
+TEST_P(IdentifyLawTest, EstimatesCoverageAndModelChoice) {
+  const Truth truth = GetParam();
+  int covered = 0, trials = 100;
+  std::map<std::string, double> truth_values = {{"k", truth.k}, {"offset", truth.offset}};
+  if (truth.law != LawModel::kLinear) truth_values["c"] = truth.c;
+  if (truth.law == LawModel::kHuntCrossley) truth_values["n"] = truth.n;
+  for (int trial = 0; trial < trials; ++trial) {
+    const ContactLog log = Synthetic(truth, 1000 + trial, Samples(truth));
+    const LawFit fit = FitContactLaw(log, truth.law, IdentifyOptions{});
+    ASSERT_EQ(fit.status, LawFit::Status::kConverged) << fit.message;
+    bool all_in = true;
+    for (const auto& [name, value] : truth_values) {
+      const auto [est, se] = fit.parameters.at(name);
+      EXPECT_NEAR(est, value, 0.01 * std::abs(value)) << name << " trial " << trial;
+      all_in &= std::abs(est - value) <= 2 * se;
+    }
+    covered += all_in;
+  }
+  // ±2σ covers 95 % per parameter for a correct model; ≥ 90 % jointly is the bar.
+  EXPECT_GE(covered, 90) << ToString(truth.law);
+  for (int trial = 0; trial < 5; ++trial) {
+    const ContactLog log = Synthetic(truth, 5000 + trial, Samples(truth));
+    double best_bic = INFINITY;
+    LawModel best = LawModel::kLinear;
+    for (LawModel law : {LawModel::kLinear, LawModel::kKelvinVoigt, LawModel::kHuntCrossley}) {
+      const LawFit f = FitContactLaw(log, law, IdentifyOptions{});
+      if (f.bic < best_bic) best_bic = f.bic, best = law;
+    }
+    EXPECT_EQ(best, truth.law) << "trial " << trial;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, IdentifyLawTest, ::testing::ValuesIn(kTruths),
+                         [](const auto& info) {
+                           std::string s = ToString(info.param.law);
+                           std::replace(s.begin(), s.end(), '-', '_');
+                           return s;
+                         });
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+void ExpectBadLog(const std::string& text, const std::string& part, const std::string& model = "auto") {
+  const std::string path = Write("bad.csv", text);
+  const std::string out = ::testing::TempDir() + "identify_out";
+  std::filesystem::remove_all(out);
+  try {
+    RunIdentify(path, model, out, true);
+    FAIL() << "expected an error containing " << part;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.csv"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));  // nothing written
+}
+
+TEST(IdentifyTest, BadLogs) {
+  ExpectBadLog("t,force\n0,1\n", "missing column \"depth\"");
+  ExpectBadLog("depth,f\n0.001,1\n", "missing column \"force\"");
+  ExpectBadLog("depth,force\n0.001,nan\n0.002,2\n", "not a finite number");
+  ExpectBadLog("depth,force\n0.001,1\n0.002,-2\n", "force must be >= 0");
+  ExpectBadLog("depth,force\n0.001,0\n0.002,0\n", "zero everywhere");
+  ExpectBadLog("depth,force\n0.001,1\n", "need more samples in contact than unknowns", "linear");
+  ExpectBadLog("depth,force\n0.001,1\n0.002,2\n0.003,3\n0.004,4\n", "needs a \"depth_rate\"", "kelvin-voigt");
+  ExpectBadLog("", "empty file");
+}
+
+TEST(IdentifyTest, WritesJsonAndFigure) {
+  const ContactLog log = Synthetic(kTruths[1], 7);
+  std::string text = "t,depth,force,depth_rate\n";
+  for (size_t i = 0; i < log.force_N.size(); ++i) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g\n", log.t_s[i], log.depth_m[i], log.force_N[i],
+                  log.depth_rate_m_per_s[i]);
+    text += buf;
+  }
+  const std::string out = ::testing::TempDir() + "identify_ok";
+  const nlohmann::json j = RunIdentify(Write("kv.csv", text), "auto", out, true);
+  EXPECT_EQ(j["model"], "kelvin-voigt");
+  EXPECT_NEAR(j["parameters"]["k"]["value"].get<double>(), 2000.0, 20.0);
+  EXPECT_TRUE(j["models"].contains("hunt-crossley"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/identify.json"));
+  EXPECT_GT(std::filesystem::file_size(out + "/identify_fit.png"), 1000u);
+}
+
+}  // namespace
+}  // namespace mfstudy::study
