@@ -23,10 +23,11 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
   std::string header = "t";
   for (const char* group : {"q", "w", "dq"})
     for (int i = 1; i <= n; ++i) header += "," + std::string(group) + std::to_string(i);
-  header += ",px,py,pz,fx,fy,fz,depth,force,depth_rate";
+  header += ",px,py,pz,fx,fy,fz,depth";
   for (const char* group : {"tau", "motor"})
     for (int i = 1; i <= n; ++i) header += "," + std::string(group) + std::to_string(i);
-  header += ",position_error,force_error,tau_norm,solver_status,kkt_residual,iterations,rnn_gap,"
+  header += ",force,depth_rate,position_error,force_error,tau_norm,solver_status,kkt_residual,"
+            "iterations,rnn_gap,"
             "g_max,damping,orientation_error,normal_force_error";
   out << header << '\n';
   std::string line;
@@ -39,10 +40,10 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
     for (int i = 0; i < 3; ++i) Put(&line, r.p_W[i]);
     for (int i = 0; i < 3; ++i) Put(&line, r.f_W[i]);
     Put(&line, r.depth_m);
-    Put(&line, r.force_N);
-    Put(&line, r.depth_rate_m_per_s);
     for (const Eigen::VectorXd* v : {&r.tau, &r.motor})
       for (int i = 0; i < n; ++i) Put(&line, (*v)[i]);
+    Put(&line, r.force_N);
+    Put(&line, r.depth_rate_m_per_s);
     Put(&line, r.position_error_m);
     Put(&line, r.force_error_N);
     Put(&line, r.tau_norm_Nm);
