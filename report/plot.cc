@@ -63,12 +63,21 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::stri
        << "set style line 2 lc rgb '#d62728' lw 2 dt 2\n"
        << "set style line 3 lc rgb '#2ca02c' lw 2 dt 4\n"
        << "set style line 4 lc rgb '#9467bd' lw 2 dt 5\n"
+       << "set style line 5 lc rgb '#ff7f0e' lw 2\n"
+       << "set style line 6 lc rgb '#8c564b' lw 2\n"
+       << "set style line 7 lc rgb '#e377c2' lw 2\n"
+       << "set style line 8 lc rgb '#17becf' lw 2\n"
+       << (plot.log_y ? "set logscale y\nset format y '10^{%L}'\n" : "")
+       << (plot.equal_axes ? "set size ratio -1\n" : "")
        << "plot";
     for (size_t i = 0; i < plot.series.size(); ++i) {
       const bool dots = i < plot.points.size() && plot.points[i];
+      const bool limit = static_cast<int>(i) >= static_cast<int>(plot.series.size()) - plot.dashed_tail;
+      std::string style = "lines ls " + std::to_string(i % 8 + 1);
+      if (dots) style = "points pt 7 ps 0.4 lc rgb '#7f7f7f'";
+      if (limit) style = "lines lc rgb '#000000' lw 1 dt 2";
       gp << (i ? ", \\\n    " : " ") << Quote(stem + ".dat") << " index " << i << " using 1:2 with "
-         << (dots ? "points pt 7 ps 0.4 lc rgb '#7f7f7f'" : "lines ls " + std::to_string(i % 4 + 1))
-         << " title " << Quote(Plain(plot.series[i].label));
+         << style << " title " << Quote(Plain(plot.series[i].label));
     }
     gp << "\n";
     if (!gp) throw std::runtime_error((base / (stem + ".gp")).string() + ": cannot write");

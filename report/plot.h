@@ -18,6 +18,9 @@ struct LinePlot {
   std::string x_label, y_label;  ///< gnuplot enhanced text with units, e.g. "t [s]"
   std::vector<Series> series;
   std::vector<bool> points;  ///< per series: dots instead of a line (default: lines)
+  int dashed_tail{0};        ///< the last N series drawn as thin black dashes (limit lines)
+  bool log_y{false};
+  bool equal_axes{false};    ///< 1 m is as long on both axes (paths)
   int width_px{900}, height_px{560};
 };
 

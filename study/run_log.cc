@@ -26,7 +26,7 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
   header += ",px,py,pz,fx,fy,fz,depth";
   for (const char* group : {"tau", "motor"})
     for (int i = 1; i <= n; ++i) header += "," + std::string(group) + std::to_string(i);
-  header += ",force,depth_rate,position_error,force_error,tau_norm,solver_status,kkt_residual,"
+  header += ",force,force_desired,depth_rate,position_error,force_error,tau_norm,solver_status,kkt_residual,"
             "iterations,rnn_gap,"
             "g_max,damping,orientation_error,normal_force_error";
   out << header << '\n';
@@ -43,6 +43,7 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
     for (const Eigen::VectorXd* v : {&r.tau, &r.motor})
       for (int i = 0; i < n; ++i) Put(&line, (*v)[i]);
     Put(&line, r.force_N);
+    Put(&line, r.force_desired_N);
     Put(&line, r.depth_rate_m_per_s);
     Put(&line, r.position_error_m);
     Put(&line, r.force_error_N);

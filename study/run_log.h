@@ -13,6 +13,7 @@ struct TickRecord {
   Eigen::Vector3d p_W, f_W;        ///< tool point [m], contact force on the tool [N]
   double depth_m{};
   double force_N{};                ///< normal force magnitude nᵀ f (identify's `force`)
+  double force_desired_N{};        ///< −nᵀ F_d, the desired normal force
   double depth_rate_m_per_s{};
   Eigen::VectorXd tau, motor;      ///< contact torque Jᵀ F [N m], motor torques [N m]
   double position_error_m{};       ///< ‖S_tᵀ Σ̄_f S_t (f(θ) − x_d)‖

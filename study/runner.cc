@@ -254,6 +254,7 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     rec.force_error_N = (task.F - ref.F_d).norm();
     const Eigen::VectorXd n_task = task.S_t.row(task.S_t.rows() - 1).transpose();
     rec.normal_force_error_N = std::abs(n_task.dot(task.F - ref.F_d));
+    rec.force_desired_N = -n_task.dot(ref.F_d);
     rec.tau_norm_Nm = rec.tau.norm();
     rec.orientation_error_rad =
         cfg.orientation.enabled ? control::CalcOrientationError(task, ref) : 0.0;

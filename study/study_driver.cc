@@ -9,8 +9,10 @@
 #include <mutex>
 #include <thread>
 
+#include "report/html_report.h"
 #include "report/plot.h"
 #include "surfaces/mesh_generators.h"
+#include "study/case_figures.h"
 #include "study/identify.h"
 #include "study/paper_comparison.h"
 #include "study/publish.h"
@@ -26,27 +28,6 @@ void WriteJson(const json& j, const fs::path& path) {
   std::ofstream out(path);
   out << j.dump(2) << '\n';
   if (!out) throw std::runtime_error(path.string() + ": cannot write");
-}
-
-// One figure per case: ‖τ‖(t) of every run.
-std::string PlotTauNorm(const std::string& case_name, const std::vector<const RunConfig*>& cfgs,
-                        const std::vector<const RunOutcome*>& outs, const fs::path& dir) {
-  report::LinePlot plot;
-  plot.title = case_name + ": norm of the contact joint torque";
-  plot.x_label = "t [s]";
-  plot.y_label = "||{/Symbol t}|| = ||J^T F|| [N m]";
-  for (size_t i = 0; i < cfgs.size(); ++i) {
-    report::Series s;
-    s.label = cfgs[i]->run_name;
-    for (const TickRecord& r : outs[i]->log.ticks) {
-      s.x.push_back(r.t_s);
-      s.y.push_back(r.tau_norm_Nm);
-    }
-    plot.series.push_back(std::move(s));
-  }
-  const std::string stem = case_name + "_tau_norm";
-  report::WriteLinePlot(plot, dir.string(), stem);
-  return "figures/" + stem + ".png";
 }
 
 }  // namespace
@@ -114,12 +95,13 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     for (const std::string& name : case_order) {
       const auto& [cfgs, outs] = by_case[name];
       json& c = results["cases"][name];
-      c["figures"] = {PlotTauNorm(name, cfgs, outs, tmp / "figures")};
+      c["figures"] = WriteCaseFigures(name, cfgs, outs, tmp / "figures");
       if (!cfgs.front()->paper.empty()) c.update(ComparePaper(cfgs.front()->paper, c["runs"]));
     }
     results["study_wall_s"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     WriteJson(results, tmp / "results.json");
+    report::WriteIndexHtml(results, (tmp / "index.html").string());
     PublishDirectory(tmp, target);
     return results;
   } catch (...) {

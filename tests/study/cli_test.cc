@@ -78,6 +78,28 @@ TEST_F(CliTest, RunWritesResultsCsvAndFigure) {
     EXPECT_EQ(e.path().filename().string().find(".out.tmp"), std::string::npos);
 }
 
+// Every image and link of index.html is a relative path that exists.
+TEST_F(CliTest, ReportLinksResolve) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli("run " + Write(study_, "s.json") + " --out " + out.string() + " -q"), 0);
+  std::ifstream in(out / "index.html");
+  const std::string html(std::istreambuf_iterator<char>(in), {});
+  ASSERT_NE(html.find("planar_fixed_point"), std::string::npos);
+  int checked = 0;
+  for (const std::string attr : {"src=\"", "href=\""}) {
+    for (size_t pos = html.find(attr); pos != std::string::npos; pos = html.find(attr, pos + 1)) {
+      const size_t start = pos + attr.size(), end = html.find('"', start);
+      const std::string target = html.substr(start, end - start);
+      if (target.rfind("#", 0) == 0) continue;  // in-page anchors
+      EXPECT_EQ(target.find("://"), std::string::npos) << target;  // no network
+      EXPECT_NE(target.front(), '/') << target;                     // relative only
+      EXPECT_TRUE(fs::exists(out / target)) << target;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10);
+}
+
 TEST_F(CliTest, SameConfigGivesByteIdenticalRunLogs) {
   const std::string s = Write(study_, "s.json");
   ASSERT_EQ(RunCli("run " + s + " --out " + (dir_ / "a").string() + " -q -j 1"), 0);
