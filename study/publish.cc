@@ -1,6 +1,9 @@
 #include "study/publish.h"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <string>
 
@@ -10,6 +13,19 @@ namespace fs = std::filesystem;
 
 fs::path MakeStagingDirectory(const fs::path& target) {
   fs::create_directories(target.parent_path());
+  // Staging folders of killed runs are removed when their process is gone
+  // (best effort: a reused pid keeps one for a later run to remove).
+  const std::string prefix = "." + target.filename().string() + ".tmp.";
+  for (const auto& entry : fs::directory_iterator(target.parent_path())) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid = name.substr(prefix.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH) {
+      std::error_code ec;
+      fs::remove_all(entry.path(), ec);
+    }
+  }
   const fs::path tmp = target.parent_path() /
                        ("." + target.filename().string() + ".tmp." + std::to_string(getpid()));
   fs::remove_all(tmp);

@@ -275,7 +275,7 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
       out.message = "t = " + std::to_string(t) + " s: " + e.what();
       break;
     }
-    if (progress && k % 500 == 0) progress(t, cfg.duration_s);
+    if (progress && k % 2000 == 0) progress(t, cfg.duration_s);
   }
   if (out.status != "failed" && counts["converged"] != static_cast<long>(out.log.ticks.size()))
     out.status = "degraded";

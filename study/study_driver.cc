@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cstdio>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -50,7 +51,21 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
           std::cerr << "mfstudy: " << cfg.case_name << "/" << cfg.run_name << " started ("
                     << cfg.duration_s << " s simulated)\n";
         }
-        outcomes[i] = ExecuteRun(cfg);
+        // Progress: simulated time and an ETA from this run's own pace.
+        const auto run_start = std::chrono::steady_clock::now();
+        ProgressFn progress;
+        if (!options.quiet) {
+          progress = [&, run_start](double t, double duration) {
+            const double wall =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
+            if (t <= 0 || wall < 2.0) return;  // short runs print only start and end
+            std::lock_guard<std::mutex> lock(err_mutex);
+            std::fprintf(stderr, "mfstudy: %s/%s t = %.1f of %.1f s, ETA %.0f s\n",
+                         cfg.case_name.c_str(), cfg.run_name.c_str(), t, duration,
+                         wall * (duration - t) / t);
+          };
+        }
+        outcomes[i] = ExecuteRun(cfg, progress);
         if (!options.quiet) {
           std::lock_guard<std::mutex> lock(err_mutex);
           std::cerr << "mfstudy: " << cfg.case_name << "/" << cfg.run_name << " "

@@ -126,4 +126,22 @@ TEST_F(CliTest, BadConfigExitsNonZeroAndKeepsThePreviousOutput) {
   EXPECT_FALSE(fs::exists(fresh));
 }
 
+// A run killed midway (SIGKILL: no chance to clean up) leaves the previous
+// output exactly as it was: everything is staged in a hidden sibling first.
+TEST_F(CliTest, KilledRunLeavesThePreviousOutputIntact) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli("run " + Write(study_, "s.json") + " --out " + out.string() + " -q"), 0);
+  const auto stamp = fs::last_write_time(out / "results.json");
+  nlohmann::json longer = study_;
+  longer["cases"][0]["duration_s"] = 60.0;  // ~10 s of work: killed long before the end
+  const std::string cmd = "timeout -s KILL 1 " + std::string(MFSTUDY_BINARY) + " run " +
+                          Write(longer, "long.json") + " --out " + out.string() + " -q >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 137);  // timeout's status for a killed child
+  EXPECT_EQ(fs::last_write_time(out / "results.json"), stamp);
+  EXPECT_TRUE(fs::exists(out / "index.html"));
+  EXPECT_TRUE(fs::exists(out / "runs/planar_fixed_point/rnn.csv"));
+}
+
 }  // namespace
