@@ -24,6 +24,11 @@ find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)
+find_package(GIF REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(GLU REQUIRED IMPORTED_TARGET glu)
 
 # Debian's Simbody is built without NDEBUG and StateImpl.h changes layout under
 # it; every target whose sources include Simbody headers must undefine it.

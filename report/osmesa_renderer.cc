@@ -1,0 +1,231 @@
+// Offscreen rendering with OSMesa; OSMesa and GL stay in this file. Never link
+// libGL/libOpenGL into the same program: GL calls would go to glvnd.
+#include "report/osmesa_renderer.h"
+
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glu.h>
+#include <gif_lib.h>
+#include <png.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace mfstudy::report {
+namespace {
+
+void Color(const Rgb& c) { glColor3f(c.r, c.g, c.b); }
+
+// Rotates +z onto `d` (unit) for gluCylinder, which draws along +z.
+void AlignZ(const Eigen::Vector3d& d) {
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d axis = z.cross(d);
+  const double angle = std::atan2(axis.norm(), z.dot(d));
+  if (axis.norm() > 1e-12) {
+    glRotated(angle * 180.0 / M_PI, axis.x(), axis.y(), axis.z());
+  } else if (d.z() < 0) {
+    glRotated(180.0, 1, 0, 0);
+  }
+}
+
+void DrawCylinder(GLUquadric* q, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double r0,
+                  double r1) {
+  const Eigen::Vector3d d = p1 - p0;
+  const double len = d.norm();
+  if (len < 1e-12) return;
+  glPushMatrix();
+  glTranslated(p0.x(), p0.y(), p0.z());
+  AlignZ(d / len);
+  gluCylinder(q, r0, r1, len, 24, 1);
+  glPopMatrix();
+}
+
+void DrawSphere(GLUquadric* q, const Eigen::Vector3d& c, double r) {
+  glPushMatrix();
+  glTranslated(c.x(), c.y(), c.z());
+  gluSphere(q, r, 24, 16);
+  glPopMatrix();
+}
+
+}  // namespace
+
+struct OsMesaRenderer::Impl {
+  OSMesaContext context{nullptr};
+  std::vector<unsigned char> buffer;  // RGBA, bottom row first
+  int width, height;
+  GLUquadric* quadric{nullptr};
+
+  Impl(int w, int h) : buffer(static_cast<size_t>(w) * h * 4), width(w), height(h) {
+    context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+    if (!context) throw std::runtime_error("OSMesaCreateContextExt failed");
+    if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, w, h)) {
+      OSMesaDestroyContext(context);
+      throw std::runtime_error("OSMesaMakeCurrent failed");
+    }
+    quadric = gluNewQuadric();
+    gluQuadricNormals(quadric, GLU_SMOOTH);
+  }
+  ~Impl() {
+    if (quadric) gluDeleteQuadric(quadric);
+    if (context) OSMesaDestroyContext(context);
+  }
+};
+
+OsMesaRenderer::OsMesaRenderer(int width, int height) : impl_(std::make_unique<Impl>(width, height)) {}
+OsMesaRenderer::~OsMesaRenderer() = default;
+OsMesaRenderer::OsMesaRenderer(OsMesaRenderer&&) noexcept = default;
+OsMesaRenderer& OsMesaRenderer::operator=(OsMesaRenderer&&) noexcept = default;
+
+Image OsMesaRenderer::Render(const Scene& s) {
+  Impl& m = *impl_;
+  if (!OSMesaMakeCurrent(m.context, m.buffer.data(), GL_UNSIGNED_BYTE, m.width, m.height))
+    throw std::runtime_error("OSMesaMakeCurrent failed");
+  glViewport(0, 0, m.width, m.height);
+  glClearColor(s.background.r, s.background.g, s.background.b, 1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  const double dist = (s.camera.eye - s.camera.target).norm();
+  gluPerspective(s.camera.fov_deg, double(m.width) / m.height, 0.01 * dist, 100 * dist);
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  gluLookAt(s.camera.eye.x(), s.camera.eye.y(), s.camera.eye.z(), s.camera.target.x(),
+            s.camera.target.y(), s.camera.target.z(), s.camera.up.x(), s.camera.up.y(), s.camera.up.z());
+  // A headlight from behind the camera's right shoulder, plus ambient.
+  const Eigen::Vector3d light = (s.camera.eye - s.camera.target).normalized() + 0.3 * s.camera.up.normalized();
+  const GLfloat position[] = {float(light.x()), float(light.y()), float(light.z()), 0.0f};
+  const GLfloat ambient[] = {0.35f, 0.35f, 0.35f, 1}, diffuse[] = {0.75f, 0.75f, 0.75f, 1};
+  glEnable(GL_LIGHTING);
+  glEnable(GL_LIGHT0);
+  glLightfv(GL_LIGHT0, GL_POSITION, position);
+  glLightfv(GL_LIGHT0, GL_AMBIENT, ambient);
+  glLightfv(GL_LIGHT0, GL_DIFFUSE, diffuse);
+  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+  glEnable(GL_COLOR_MATERIAL);
+  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  glEnable(GL_NORMALIZE);
+  glShadeModel(GL_SMOOTH);
+
+  for (const Scene::Mesh& mesh : s.meshes) {
+    Color(mesh.color);
+    glBegin(GL_TRIANGLES);
+    for (const auto& f : mesh.faces)
+      for (int i : f) {
+        const Eigen::Vector3d& n = mesh.normals[i];
+        const Eigen::Vector3d& v = mesh.vertices[i];
+        glNormal3d(n.x(), n.y(), n.z());
+        glVertex3d(v.x(), v.y(), v.z());
+      }
+    glEnd();
+  }
+  for (const Scene::Capsule& c : s.capsules) {
+    Color(c.color);
+    DrawCylinder(m.quadric, c.p0, c.p1, c.radius, c.radius);
+    DrawSphere(m.quadric, c.p0, c.radius);
+    DrawSphere(m.quadric, c.p1, c.radius);
+  }
+  for (const Scene::Sphere& sp : s.spheres) {
+    Color(sp.color);
+    DrawSphere(m.quadric, sp.center, sp.radius);
+  }
+  for (const Scene::Arrow& a : s.arrows) {
+    const double len = a.vector.norm();
+    if (len < 1e-9) continue;
+    Color(a.color);
+    const Eigen::Vector3d tip = a.base + a.vector, neck = a.base + a.vector * std::max(0.0, 1 - 4 * a.radius / len);
+    DrawCylinder(m.quadric, a.base, neck, a.radius, a.radius);
+    DrawCylinder(m.quadric, neck, tip, 2.2 * a.radius, 0.0);
+  }
+  glDisable(GL_LIGHTING);
+  for (const Scene::Polyline& l : s.lines) {
+    Color(l.color);
+    glLineWidth(l.width_px);
+    glBegin(GL_LINE_STRIP);
+    for (const Eigen::Vector3d& p : l.points) glVertex3d(p.x(), p.y(), p.z());
+    glEnd();
+  }
+  glFinish();
+  Image img;
+  img.width = m.width;
+  img.height = m.height;
+  img.rgb.resize(static_cast<size_t>(m.width) * m.height * 3);
+  // GL's row 0 is the bottom row.
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        img.rgb[3 * (static_cast<size_t>(y) * m.width + x) + c] =
+            m.buffer[4 * (static_cast<size_t>(m.height - 1 - y) * m.width + x) + c];
+  return img;
+}
+
+void WritePng(const Image& image, const std::string& path) {
+  FILE* fp = std::fopen(path.c_str(), "wb");
+  if (!fp) throw std::runtime_error(path + ": cannot write");
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info || setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::fclose(fp);
+    throw std::runtime_error(path + ": libpng failed");
+  }
+  png_init_io(png, fp);
+  png_set_compression_level(png, 3);
+  png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < image.height; ++y)
+    png_write_row(png, const_cast<png_bytep>(&image.rgb[3 * static_cast<size_t>(y) * image.width]));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  std::fclose(fp);
+}
+
+void WriteGif(const std::vector<Image>& frames, int delay_cs, const std::string& path) {
+  if (frames.empty()) throw std::runtime_error(path + ": no frames");
+  int error = 0;
+  GifFileType* gif = EGifOpenFileName(path.c_str(), false, &error);
+  if (!gif) throw std::runtime_error(path + ": cannot write GIF");
+  // A 6×7×6 colour cube: 252 colours, enough for flat-shaded frames.
+  std::vector<GifColorType> colors(256);
+  for (int r = 0; r < 6; ++r)
+    for (int g = 0; g < 7; ++g)
+      for (int b = 0; b < 6; ++b) {
+        GifColorType& c = colors[r * 42 + g * 6 + b];
+        c.Red = static_cast<GifByteType>(r * 51);
+        c.Green = static_cast<GifByteType>(std::lround(g * 42.5));
+        c.Blue = static_cast<GifByteType>(b * 51);
+      }
+  ColorMapObject* map = GifMakeMapObject(256, colors.data());
+  const int w = frames[0].width, h = frames[0].height;
+  EGifSetGifVersion(gif, true);  // GIF89a: frame delays and looping
+  bool ok = EGifPutScreenDesc(gif, w, h, 8, 0, map) == GIF_OK;
+  // NETSCAPE2.0 application extension: loop forever.
+  const unsigned char netscape[] = "NETSCAPE2.0";
+  const unsigned char loop[] = {1, 0, 0};
+  ok = ok && EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE) == GIF_OK &&
+       EGifPutExtensionBlock(gif, 11, netscape) == GIF_OK &&
+       EGifPutExtensionBlock(gif, 3, loop) == GIF_OK && EGifPutExtensionTrailer(gif) == GIF_OK;
+  std::vector<GifByteType> line(w);
+  for (const Image& f : frames) {
+    if (!ok) break;
+    const unsigned char gce[] = {0, static_cast<unsigned char>(delay_cs & 0xff),
+                                 static_cast<unsigned char>(delay_cs >> 8), 0};
+    ok = EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, 4, gce) == GIF_OK &&
+         EGifPutImageDesc(gif, 0, 0, w, h, false, nullptr) == GIF_OK;
+    for (int y = 0; ok && y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const auto p = f.At(x, y);
+        line[x] = static_cast<GifByteType>(std::lround(p[0] / 51.0) * 42 + std::lround(p[1] / 42.5) * 6 +
+                                           std::lround(p[2] / 51.0));
+      }
+      ok = EGifPutLine(gif, line.data(), w) == GIF_OK;
+    }
+  }
+  GifFreeMapObject(map);
+  if (EGifCloseFile(gif, &error) != GIF_OK || !ok) throw std::runtime_error(path + ": GIF write failed");
+}
+
+}  // namespace mfstudy::report
