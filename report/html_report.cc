@@ -59,7 +59,8 @@ void WriteIndexHtml(const json& results, const std::string& path) {
       << ".figs img{width:440px;margin:4px;border:1px solid #ddd}\n"
       << "</style></head><body>\n<h1>mfstudy: " << Escape(study) << "</h1>\n"
       << "<p>Source: <code>" << Format(results.value("source", json())) << "</code>. Study wall time: "
-      << Format(results.value("study_wall_s", json())) << " s. Data: <a href=\"results.json\">results.json</a>.</p>\n";
+      << Format(results.value("study_wall_s", json())) << " s (figures and frames "
+      << Format(results.value("report_wall_s", json())) << " s). Data: <a href=\"results.json\">results.json</a>.</p>\n";
   out << "<ul>";
   for (const auto& c : results.at("cases").items())
     out << "<li><a href=\"#" << Escape(c.key()) << "\">" << Escape(c.key()) << "</a></li>";
@@ -114,6 +115,15 @@ void WriteIndexHtml(const json& results, const std::string& path) {
           << "\"></a>\n";
     }
     out << "</div>\n";
+    if (cs.contains("frames")) {
+      out << "<h3>3-D frames and animations</h3>\n<div class=\"figs\">\n";
+      for (const json& f : cs["frames"]) {
+        const std::string src = f;
+        out << "<a href=\"" << Escape(src) << "\"><img src=\"" << Escape(src) << "\" alt=\"" << Escape(src)
+            << "\"></a>\n";
+      }
+      out << "</div>\n";
+    }
   }
   out << "<h2>Machine</h2><p>" << Escape(Machine()) << "; " << MFSTUDY_LIBRARY_VERSIONS
       << ".</p>\n</body></html>\n";

@@ -350,6 +350,15 @@ RunConfig ReadRun(const json& merged, const std::string& file, const std::string
   if (cfg.settle_s >= cfg.duration_s) r.Fail("settle_s", "must be < duration_s");
   cfg.seed = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
   if (r.Has("paper")) cfg.paper = r.Get("paper");
+  if (r.Has("frames_s")) {
+    const json& f = r.Get("frames_s");
+    if (!f.is_array()) r.Fail("frames_s", "must be an array of times [s]");
+    for (const json& t : f) {
+      if (!t.is_number() || t.get<double>() < 0 || t.get<double>() > cfg.duration_s)
+        r.Fail("frames_s", "times must be numbers in [0, duration_s]");
+      cfg.frame_times_s.push_back(t.get<double>());
+    }
+  }
   if (cfg.duration_s * cfg.control_rate_hz > 1e8) {
     r.Fail("duration_s", "duration_s * control_rate_hz must be <= 1e8 ticks");
   }

@@ -105,6 +105,7 @@ struct RunConfig {
   double settle_s{};
   std::uint64_t seed{0};
   nlohmann::json paper = nlohmann::json::array();  ///< the case's `paper` figures
+  std::vector<double> frame_times_s;  ///< instants of the 3-D frames (empty: six spread over the run)
   nlohmann::json resolved;  ///< the merged, defaulted config, as written to the report
 };
 

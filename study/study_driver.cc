@@ -14,6 +14,7 @@
 #include "report/plot.h"
 #include "surfaces/mesh_generators.h"
 #include "study/case_figures.h"
+#include "study/case_frames.h"
 #include "study/identify.h"
 #include "study/paper_comparison.h"
 #include "study/publish.h"
@@ -107,12 +108,17 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
       by_case[cfg.case_name].first.push_back(&cfg);
       by_case[cfg.case_name].second.push_back(&out);
     }
+    const auto report_start = std::chrono::steady_clock::now();
+    fs::create_directories(tmp / "frames");
     for (const std::string& name : case_order) {
       const auto& [cfgs, outs] = by_case[name];
       json& c = results["cases"][name];
       c["figures"] = WriteCaseFigures(name, cfgs, outs, tmp / "figures");
+      c["frames"] = WriteCaseFrames(name, cfgs, outs, tmp / "frames");
       if (!cfgs.front()->paper.empty()) c.update(ComparePaper(cfgs.front()->paper, c["runs"]));
     }
+    results["report_wall_s"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - report_start).count();
     results["study_wall_s"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     WriteJson(results, tmp / "results.json");

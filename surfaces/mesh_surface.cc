@@ -109,7 +109,7 @@ std::unique_ptr<Surface> MakeMeshSurface(const TriangleMesh& mesh, const std::st
   return std::make_unique<MeshSurface>(mesh, source, require_closed);
 }
 
-std::unique_ptr<Surface> LoadMeshSurface(const std::string& path, bool require_closed) {
+TriangleMesh LoadTriangleMesh(const std::string& path) {
   if (!std::ifstream(path).good()) Fail(path, "cannot open mesh file");
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polygons;
@@ -122,7 +122,25 @@ std::unique_ptr<Surface> LoadMeshSurface(const std::string& path, bool require_c
     if (poly.size() != 3) Fail(path, "faces must be triangles");
     mesh.faces.push_back({int(poly[0]), int(poly[1]), int(poly[2])});
   }
-  return MakeMeshSurface(mesh, path, require_closed);
+  return mesh;
+}
+
+std::unique_ptr<Surface> LoadMeshSurface(const std::string& path, bool require_closed) {
+  return MakeMeshSurface(LoadTriangleMesh(path), path, require_closed);
+}
+
+std::vector<Eigen::Vector3d> CalcVertexNormals(const TriangleMesh& in) {
+  std::vector<Point> points;
+  for (const Eigen::Vector3d& v : in.vertices) points.emplace_back(v.x(), v.y(), v.z());
+  std::vector<std::vector<std::size_t>> polygons;
+  for (const auto& f : in.faces) polygons.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
+  Mesh mesh;
+  PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
+  auto normals = mesh.add_property_map<Mesh::Vertex_index, Vector>("v:normal", CGAL::NULL_VECTOR).first;
+  PMP::compute_vertex_normals(mesh, normals);
+  std::vector<Eigen::Vector3d> out;
+  for (Mesh::Vertex_index v : mesh.vertices()) out.push_back(ToEigen(normals[v]));
+  return out;
 }
 
 void WriteMeshOff(const TriangleMesh& mesh, const std::string& path) {

@@ -78,6 +78,14 @@ std::unique_ptr<Surface> MakeMeshSurface(const TriangleMesh& mesh, const std::st
 /// @throws std::invalid_argument naming the file and the rule it breaks.
 std::unique_ptr<Surface> LoadMeshSurface(const std::string& path, bool require_closed = false);
 
+/// Reads the triangles of an OFF, OBJ, STL or PLY file (CGAL's IO).
+/// @throws std::invalid_argument naming the file and the rule it breaks.
+TriangleMesh LoadTriangleMesh(const std::string& path);
+
+/// Unit vertex normals of a manifold mesh (CGAL's Polygon Mesh Processing),
+/// one per vertex, e.g. for smooth rendering.
+std::vector<Eigen::Vector3d> CalcVertexNormals(const TriangleMesh& mesh);
+
 /// Writes a mesh as OFF (for generated workpieces). @throws std::runtime_error.
 void WriteMeshOff(const TriangleMesh& mesh, const std::string& path);
 

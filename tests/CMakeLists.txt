@@ -44,3 +44,5 @@ add_mfstudy_test(mesh_surface_test surfaces/mesh_surface_test.cc mfstudy_surface
 add_mfstudy_test(surfaces_study_test study/surfaces_study_test.cc mfstudy_study)
 add_mfstudy_test(identify_test study/identify_test.cc mfstudy_study)
 add_mfstudy_test(osmesa_renderer_test report/osmesa_renderer_test.cc mfstudy_report)
+add_mfstudy_test(report_browser_test report/report_browser_test.cc nlohmann_json::nlohmann_json)
+add_dependencies(report_browser_test mfstudy)
