@@ -68,8 +68,14 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::stri
        << "set style line 7 lc rgb '#e377c2' lw 2\n"
        << "set style line 8 lc rgb '#17becf' lw 2\n"
        << (plot.log_y ? "set logscale y\nset format y '10^{%L}'\n" : "")
-       << (plot.equal_axes ? "set size ratio -1\n" : "")
-       << "plot";
+       << (plot.equal_axes ? "set size ratio -1\n" : "");
+    if (plot.fixed_axes.size() == 4) {
+      gp << "set lmargin at screen 0.1\nset rmargin at screen 0.9\n"
+         << "set bmargin at screen 0.1\nset tmargin at screen 0.9\n"
+         << "set xrange [" << plot.fixed_axes[0] << ":" << plot.fixed_axes[1] << "]\n"
+         << "set yrange [" << plot.fixed_axes[2] << ":" << plot.fixed_axes[3] << "]\n";
+    }
+    gp << "plot";
     for (size_t i = 0; i < plot.series.size(); ++i) {
       const bool dots = i < plot.points.size() && plot.points[i];
       const bool limit = static_cast<int>(i) >= static_cast<int>(plot.series.size()) - plot.dashed_tail;

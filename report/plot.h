@@ -21,6 +21,9 @@ struct LinePlot {
   int dashed_tail{0};        ///< the last N series drawn as thin black dashes (limit lines)
   bool log_y{false};
   bool equal_axes{false};    ///< 1 m is as long on both axes (paths)
+  /// Fixed axes [x0, x1] × [y0, y1] and a plot area from 10 % to 90 % of the
+  /// image on both axes (so a value's pixel is known, e.g. to probe it); empty: automatic.
+  std::vector<double> fixed_axes;
   int width_px{900}, height_px{560};
 };
 
