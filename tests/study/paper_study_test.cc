@@ -95,6 +95,9 @@ TEST_F(PaperStudyTest, ArcJmpiLeavesTheBoundsTheRnnKeeps) {
     EXPECT_LT(M(run, "max_position_error_m"), 1e-3) << run;
     EXPECT_LT(M(run, "max_force_error_N"), 0.5) << run;
   }
+  // Issue C's arc case: the RNN's normal force within 0.1 N, position within 1 mm.
+  EXPECT_LT(M("planar_arc/rnn", "max_normal_force_error_N"), 0.1);
+  EXPECT_LT(M("planar_arc/rnn", "max_position_error_m"), 1e-3);
 }
 
 TEST_F(PaperStudyTest, IiwaSetPoint) {
