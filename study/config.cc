@@ -343,6 +343,17 @@ RunConfig ReadRun(const json& merged, const std::string& file, const std::string
   ReadGains(r.Object("gains"), &cfg.gains, &cfg.controller.eps_s);
   ReadLimits(r.Object("limits"), robot, &cfg.bounds);
   ReadPlant(r.Object("plant"), n, &cfg.plant);
+  {
+    Reader sr = r.Object("sensors");
+    SensorConfig& sc = cfg.sensors;
+    sc.force_noise_N = sr.NonNegative("force_noise_N", 0.0);
+    sc.force_bias_N = sr.Number("force_bias_N", 0.0);
+    sc.force_quantization_N = sr.NonNegative("force_quantization_N", 0.0);
+    sc.encoder_noise_rad = sr.NonNegative("encoder_noise_rad", 0.0);
+    sc.encoder_bias_rad = sr.Number("encoder_bias_rad", 0.0);
+    sc.encoder_quantization_rad = sr.NonNegative("encoder_quantization_rad", 0.0);
+    sr.Finish();
+  }
   ReadController(r.Object("controller"), cfg.plant.contact.stiffness_N_per_m, &cfg.controller);
   cfg.control_rate_hz = r.Positive("control_rate_hz", 1000.0);
   cfg.duration_s = r.Positive("duration_s");

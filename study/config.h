@@ -88,6 +88,13 @@ struct ControllerConfig {
   double k_f_N_per_m{};  ///< the controller's k̂_f (defaults to the plant's)
 };
 
+/// Imperfect sensors (seeded from the run's `seed`): what the controller sees,
+/// per channel value = quantise(true + bias + N(0, noise²)); quantum 0: none.
+struct SensorConfig {
+  double force_noise_N{0}, force_bias_N{0}, force_quantization_N{0};        ///< per axis of the force sensor
+  double encoder_noise_rad{0}, encoder_bias_rad{0}, encoder_quantization_rad{0};  ///< per joint
+};
+
 /// One run: a case with one run's overrides applied, fully validated.
 struct RunConfig {
   std::string case_name, run_name;
@@ -100,6 +107,7 @@ struct RunConfig {
   control::JointBounds bounds;
   ControllerConfig controller;
   model::PlantOptions plant;
+  SensorConfig sensors;
   double control_rate_hz{1000.0};
   double duration_s{};
   double settle_s{};

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <random>
 
 #include "control/jmpi_controller.h"
 #include "control/motion_force_qp.h"
@@ -166,6 +167,13 @@ TickControl RunController(const ControllerConfig& c, const control::VelocityQp& 
   return out;
 }
 
+// One sensor channel: quantise(true + bias + N(0, σ²)).
+double Measure(double truth, double noise, double bias, double quantum, std::mt19937_64* rng) {
+  double v = truth + bias;
+  if (noise > 0) v += std::normal_distribution<double>(0.0, noise)(*rng);
+  return quantum > 0 ? quantum * std::round(v / quantum) : v;
+}
+
 }  // namespace
 
 RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
@@ -192,20 +200,31 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
   double kkt_max = 0.0, gap_max = 0.0, g_max = -std::numeric_limits<double>::infinity();
   long iterations = 0, repaired = 0, outside = 0, exact_infeasible = 0;
 
+  std::mt19937_64 rng(cfg.seed);  // every draw of the run comes from its seed
+  const SensorConfig& sensors = cfg.sensors;
   for (long k = 0; k <= num_ticks; ++k) {
     const double t = k * dt;
     const model::PlantSample s = sim.Sample();
-    const model::ChainPose pose = model::CalcChainPose(robot, s.q);
+    // What the controller sees: encoders and force sensor, as configured.
+    Eigen::VectorXd q_meas = s.q;
+    for (int i = 0; i < n; ++i)
+      q_meas[i] = Measure(s.q[i], sensors.encoder_noise_rad, sensors.encoder_bias_rad,
+                          sensors.encoder_quantization_rad, &rng);
+    Eigen::Vector3d f_meas = s.f_W;
+    for (int i = 0; i < 3; ++i)
+      f_meas[i] = Measure(s.f_W[i], sensors.force_noise_N, sensors.force_bias_N,
+                          sensors.force_quantization_N, &rng);
+    const model::ChainPose pose = model::CalcChainPose(robot, q_meas);
     const Eigen::Vector3d p_W = pose.X_WT.translation();
     control::TaskReference ref = CalcReference(cfg.reference, robot, *surface, t);
     if (cfg.reference.type != "surface_path") ref.z_d = cfg.orientation.z_d;
 
     control::TaskState task;
-    task.q = s.q;
+    task.q = q_meas;
     task.x = model::WorldToTask(robot, p_W);
     task.J = model::CalcToolJacobian3(pose).topRows(robot.task_dim());
-    task.H = model::CalcTorqueHessian(robot, s.q, ref.F_d);
-    task.F = -model::WorldToTask(robot, s.f_W);  // the tool's force on the environment
+    task.H = model::CalcTorqueHessian(robot, q_meas, ref.F_d);
+    task.F = -model::WorldToTask(robot, f_meas);  // the tool's force on the environment, as sensed
     task.S_t = CalcTaskToolFrame(robot, *surface, p_W);
     if (cfg.orientation.enabled) {
       task.J_w = model::CalcToolAngularJacobian(pose);
@@ -246,14 +265,20 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     rec.p_W = s.p_WT;
     rec.f_W = s.f_W;
     rec.depth_m = std::max(0.0, s.depth_m);
-    rec.force_N = s.f_W.dot(s.n_W);
+    rec.force_N = f_meas.dot(s.n_W);  // the force sensor's normal reading
     rec.depth_rate_m_per_s = s.depth_m > 0 ? s.depth_rate_m_per_s : 0.0;
-    rec.tau = task.J.transpose() * task.F;
+    // The log and the metrics use the plant's truth, not the sensed values.
+    const bool sensed = q_meas != s.q || f_meas != s.f_W;
+    const model::ChainPose true_pose = sensed ? model::CalcChainPose(robot, s.q) : pose;
+    const Eigen::MatrixXd J_true = model::CalcToolJacobian3(true_pose).topRows(robot.task_dim());
+    const Eigen::VectorXd x_true = model::WorldToTask(robot, true_pose.X_WT.translation());
+    const Eigen::VectorXd F_true = -model::WorldToTask(robot, s.f_W);
+    rec.tau = J_true.transpose() * F_true;
     rec.motor = s.motor_Nm;
-    rec.position_error_m = (control::CalcMotionSelector(task.S_t) * (task.x - ref.x_d)).norm();
-    rec.force_error_N = (task.F - ref.F_d).norm();
+    rec.position_error_m = (control::CalcMotionSelector(task.S_t) * (x_true - ref.x_d)).norm();
+    rec.force_error_N = (F_true - ref.F_d).norm();
     const Eigen::VectorXd n_task = task.S_t.row(task.S_t.rows() - 1).transpose();
-    rec.normal_force_error_N = std::abs(n_task.dot(task.F - ref.F_d));
+    rec.normal_force_error_N = std::abs(n_task.dot(F_true - ref.F_d));
     rec.force_desired_N = -n_task.dot(ref.F_d);
     rec.tau_norm_Nm = rec.tau.norm();
     rec.orientation_error_rad =

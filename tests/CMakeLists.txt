@@ -48,3 +48,4 @@ add_mfstudy_test(report_browser_test report/report_browser_test.cc nlohmann_json
 add_dependencies(report_browser_test mfstudy)
 add_mfstudy_test(plot_test report/plot_test.cc mfstudy_report PNG::PNG)
 add_mfstudy_test(case_frames_test study/case_frames_test.cc mfstudy_study)
+add_mfstudy_test(sensors_test study/sensors_test.cc mfstudy_study)
