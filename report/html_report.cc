@@ -115,6 +115,34 @@ void WriteIndexHtml(const json& results, const std::string& path) {
           << "\"></a>\n";
     }
     out << "</div>\n";
+    if (cs.contains("experiment")) {
+      const json& e = cs["experiment"];
+      out << "<h3>Experiment: " << Format(e["type"]) << " (" << Format(e["model"]) << " law, true k = "
+          << Format(e["k_true_N_per_m"]) << " N/m)</h3>\n<table>";
+      if (e.contains("factors")) {
+        out << "<tr><th>k̂/k</th><th>identified k [N/m]</th><th>± [N/m]</th><th>force RMS before [N]</th>"
+               "<th>settling before [s]</th><th>force RMS after [N]</th><th>settling after [s]</th></tr>\n";
+        out << "<tr><td>true k</td><td></td><td></td><td>" << Format(e["true_k"]["force_rms_error_N"])
+            << "</td><td>" << Format(e["true_k"]["settling_s"]) << "</td><td></td><td></td></tr>\n";
+        for (const json& r : e["factors"]) {
+          out << "<tr><td>" << Format(r["factor"]) << "</td><td>" << Format(r.value("identified_k_N_per_m", json()))
+              << "</td><td>" << Format(r.value("identified_k_stderr_N_per_m", json())) << "</td><td>"
+              << Format(r["before"]["force_rms_error_N"]) << "</td><td>" << Format(r["before"]["settling_s"])
+              << "</td><td>" << Format(r.contains("after") ? r["after"]["force_rms_error_N"] : json())
+              << "</td><td>" << Format(r.contains("after") ? r["after"]["settling_s"] : json()) << "</td></tr>\n";
+        }
+      } else {
+        out << "<tr><th>force noise [N]</th><th>excitation</th><th>trials</th><th>bias of k̂</th>"
+               "<th>spread of k̂</th><th>±2σ coverage</th><th>failed</th></tr>\n";
+        for (const json& p : e.value("points", json::array())) {
+          out << "<tr><td>" << Format(p["force_noise_N"]) << "</td><td>" << Format(p["excitation"]) << "</td><td>"
+              << Format(p["trials"]) << "</td><td>" << Format(p["bias_rel"]) << "</td><td>"
+              << Format(p["spread_rel"]) << "</td><td>" << Format(p["coverage_2sigma"]) << "</td><td>"
+              << Format(p["failed"]) << "</td></tr>\n";
+        }
+      }
+      out << "</table>\n";
+    }
     if (cs.contains("frames")) {
       out << "<h3>3-D frames and animations</h3>\n<div class=\"figs\">\n";
       for (const json& f : cs["frames"]) {

@@ -1,4 +1,4 @@
-add_library(mfstudy_study case_figures.cc case_frames.cc config.cc identify.cc paper_comparison.cc publish.cc qp_certificate.cc run_log.cc
+add_library(mfstudy_study case_figures.cc case_frames.cc config.cc experiments.cc identify.cc paper_comparison.cc publish.cc qp_certificate.cc run_log.cc
   runner.cc study_driver.cc)
 target_include_directories(mfstudy_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_study

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "model/kinematics.h"
+#include "study/experiments.h"
 #include "study/paper_comparison.h"
 
 namespace mfstudy::study {
@@ -205,6 +206,8 @@ void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
   } else if (cfg->type == "fixed_point") {
     cfg->x_d = r.Vector("x_d", m);
     cfg->F_d = r.Vector("F_d", m);
+    cfg->force_amplitude = r.NonNegative("force_amplitude", 0.0);
+    cfg->force_omega_rad_per_s = r.NonNegative("force_omega_rad_per_s", 0.0);
   } else if (cfg->type == "trajectory") {
     cfg->center = r.Vector("center", m);
     cfg->cos_amplitude = r.Vector("cos_amplitude", m, Eigen::VectorXd::Zero(m));
@@ -361,6 +364,10 @@ RunConfig ReadRun(const json& merged, const std::string& file, const std::string
   if (cfg.settle_s >= cfg.duration_s) r.Fail("settle_s", "must be < duration_s");
   cfg.seed = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
   if (r.Has("paper")) cfg.paper = r.Get("paper");
+  if (r.Has("experiment")) {
+    cfg.experiment = r.Get("experiment");
+    ValidateExperiment(cfg.experiment, r.file() + ": " + r.Path(""));
+  }
   if (r.Has("frames_s")) {
     const json& f = r.Get("frames_s");
     if (!f.is_array()) r.Fail("frames_s", "must be an array of times [s]");

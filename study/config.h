@@ -55,6 +55,8 @@ struct ReferenceConfig {
   double radius_m{0.0}, phi_start_rad{0.0}, phi_end_rad{0.0}, move_s{1.0}, force_N{0.0};
   std::vector<Eigen::VectorXd> waypoints;
   double speed_m_per_s{0.0}, start_s{0.0};
+  /// fixed_point and trajectory: F_d(t) = F_d (1 + force_amplitude sin(ω_F t)).
+  double force_amplitude{0.0}, force_omega_rad_per_s{0.0};
 };
 
 /// Holding the tool axis (our extension; docs/controller.md).
@@ -113,7 +115,8 @@ struct RunConfig {
   double settle_s{};
   std::uint64_t seed{0};
   nlohmann::json paper = nlohmann::json::array();  ///< the case's `paper` figures
-  std::vector<double> frame_times_s;  ///< instants of the 3-D frames (empty: six spread over the run)
+  std::vector<double> frame_times_s;
+  nlohmann::json experiment;  ///< the case's `experiment` (null: none)  ///< instants of the 3-D frames (empty: six spread over the run)
   nlohmann::json resolved;  ///< the merged, defaulted config, as written to the report
 };
 

@@ -78,7 +78,9 @@ control::TaskReference CalcReference(const ReferenceConfig& ref, const model::Ro
     r.z_d = -n;
   } else if (ref.type == "fixed_point") {
     const Eigen::Index m = ref.x_d.size();
-    r = {ref.x_d, Eigen::VectorXd::Zero(m), ref.F_d, Eigen::VectorXd::Zero(m)};
+    const double a = ref.force_amplitude, w = ref.force_omega_rad_per_s;
+    r = {ref.x_d, Eigen::VectorXd::Zero(m), ref.F_d * (1 + a * std::sin(w * t)),
+         ref.F_d * (a * w * std::cos(w * t))};
   } else if (ref.type == "trajectory") {
     const double w = ref.omega_rad_per_s;
     r.x_d = ref.center + ref.cos_amplitude * std::cos(w * t) + ref.sin_amplitude * std::sin(w * t);

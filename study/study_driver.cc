@@ -15,6 +15,7 @@
 #include "surfaces/mesh_generators.h"
 #include "study/case_figures.h"
 #include "study/case_frames.h"
+#include "study/experiments.h"
 #include "study/identify.h"
 #include "study/paper_comparison.h"
 #include "study/publish.h"
@@ -108,6 +109,12 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
       by_case[cfg.case_name].first.push_back(&cfg);
       by_case[cfg.case_name].second.push_back(&out);
     }
+    for (const std::string& name : case_order) {
+      const RunConfig& first = *by_case[name].first.front();
+      if (first.experiment.is_null()) continue;
+      if (!options.quiet) std::cerr << "mfstudy: " << name << ": experiment " << first.experiment["type"] << "\n";
+      results["cases"][name]["experiment"] = RunExperiment(first, first.experiment);
+    }
     const auto report_start = std::chrono::steady_clock::now();
     fs::create_directories(tmp / "frames");
     for (const std::string& name : case_order) {
@@ -116,6 +123,7 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
       c["figures"] = WriteCaseFigures(name, cfgs, outs, tmp / "figures");
       c["frames"] = WriteCaseFrames(name, cfgs, outs, tmp / "frames");
       if (!cfgs.front()->paper.empty()) c.update(ComparePaper(cfgs.front()->paper, c["runs"]));
+
     }
     results["report_wall_s"] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - report_start).count();
