@@ -54,7 +54,7 @@ Scene::Mesh SurfaceMesh(const RunConfig& cfg, const Eigen::Vector3d& p0) {
     return m;
   }
   const Eigen::Vector3d n = cfg.surface.plane.normal_W.normalized();
-  const Eigen::Vector3d c = cfg.surface.plane.point_W + (p0 - cfg.surface.plane.point_W).dot(n) * 0.0 * n;
+  const Eigen::Vector3d c = cfg.surface.plane.point_W;
   if (planar) {
     // The material below the line in the plane of motion: a strip 5 cm deep.
     const Eigen::Vector3d t(-n.y(), n.x(), 0);
@@ -71,6 +71,11 @@ Scene::Mesh SurfaceMesh(const RunConfig& cfg, const Eigen::Vector3d& p0) {
 Scene MakeRunScene(const RunConfig& cfg, const RunOutcome& out, size_t tick) {
   const model::RobotModel robot =
       model::RobotModel::LoadUrdf(cfg.robot.urdf_path, cfg.robot.tool_link, cfg.robot.task_space);
+  return MakeRunScene(cfg, robot, SurfaceMesh(cfg, out.log.ticks.front().p_W), out, tick);
+}
+
+Scene MakeRunScene(const RunConfig& cfg, const model::RobotModel& robot,
+                   const Scene::Mesh& surface, const RunOutcome& out, size_t tick) {
   const bool planar = cfg.robot.task_space == model::TaskSpace::kXY;
   const TickRecord& r = out.log.ticks.at(tick);
   Scene s;
@@ -79,9 +84,11 @@ Scene MakeRunScene(const RunConfig& cfg, const RunOutcome& out, size_t tick) {
   } else {
     s.camera = {Eigen::Vector3d(1.75, -1.55, 1.15), Eigen::Vector3d(0.35, -0.1, 0.35), Eigen::Vector3d::UnitZ(), 34};
   }
-  s.meshes.push_back(SurfaceMesh(cfg, out.log.ticks.front().p_W));
+  s.meshes.push_back(surface);
   const model::ChainPose pose = model::CalcChainPose(robot, r.q);
-  std::vector<Eigen::Vector3d> points = pose.p_WJ;
+  // From the robot's root (the world origin) through every joint to the tool.
+  std::vector<Eigen::Vector3d> points = {Eigen::Vector3d::Zero()};
+  points.insert(points.end(), pose.p_WJ.begin(), pose.p_WJ.end());
   points.push_back(pose.X_WT.translation());
   const double radius = planar ? 0.006 : 0.035;
   for (size_t i = 0; i + 1 < points.size(); ++i) {
@@ -110,6 +117,10 @@ std::vector<std::string> WriteCaseFrames(const std::string& name,
     const RunOutcome& out = *outs[i];
     if (out.log.ticks.empty()) continue;
     const size_t last = out.log.ticks.size() - 1;
+    // Built once per run: the URDF and the surface (a mesh file is read once).
+    const model::RobotModel robot =
+        model::RobotModel::LoadUrdf(cfg.robot.urdf_path, cfg.robot.tool_link, cfg.robot.task_space);
+    const Scene::Mesh surface = SurfaceMesh(cfg, out.log.ticks.front().p_W);
     auto tick_at = [&](double t) {
       return std::min(last, static_cast<size_t>(std::lround(t * cfg.control_rate_hz)));
     };
@@ -119,12 +130,14 @@ std::vector<std::string> WriteCaseFrames(const std::string& name,
     for (size_t k = 0; k < times.size(); ++k) {
       char stem[256];
       std::snprintf(stem, sizeof stem, "%s_%s_%zu_t%.1fs.png", name.c_str(), cfg.run_name.c_str(), k, times[k]);
-      report::WritePng(big.Render(MakeRunScene(cfg, out, tick_at(times[k]))), (dir / stem).string());
+      report::WritePng(big.Render(MakeRunScene(cfg, robot, surface, out, tick_at(times[k]))),
+                       (dir / stem).string());
       paths.push_back(std::string("frames/") + stem);
     }
     std::vector<report::Image> anim;
     const int frames = 30;
-    for (int k = 0; k < frames; ++k) anim.push_back(small.Render(MakeRunScene(cfg, out, last * k / (frames - 1))));
+    for (int k = 0; k < frames; ++k)
+      anim.push_back(small.Render(MakeRunScene(cfg, robot, surface, out, last * k / (frames - 1))));
     const std::string gif = name + "_" + cfg.run_name + ".gif";
     report::WriteGif(anim, 15, (dir / gif).string());
     paths.push_back("frames/" + gif);
