@@ -28,7 +28,9 @@ json ForceFigures(const RunConfig& cfg, const RunOutcome& out) {
   }
   return {{"force_rms_error_N", count ? std::sqrt(sum2 / count) : 0.0},
           {"settling_s", settle},
-          {"status", out.status}};
+          {"status", out.status},
+          {"g_max", out.solver.value("g_max", 0.0)},
+          {"command_outside_bounds_ticks", out.solver.value("command_outside_bounds_ticks", 0L)}};
 }
 
 }  // namespace

@@ -23,6 +23,10 @@ TEST(IdentificationStudyTest, ReidentifiedStiffnessRestoresTheForceLoop) {
   ASSERT_EQ(e["factors"].size(), 4u);
   for (const auto& row : e["factors"]) {
     ASSERT_TRUE(row.contains("after")) << row.dump();
+    for (const char* phase : {"before", "after"}) {  // the RNN's invariants in every run
+      EXPECT_LE(row[phase]["g_max"].get<double>(), 1e-9) << phase;
+      EXPECT_EQ(row[phase]["command_outside_bounds_ticks"], 0) << phase;
+    }
     // Within 10 % of the run with the true k_f, for every factor.
     EXPECT_NEAR(row["after"]["force_rms_error_N"].get<double>(), rms_true, 0.1 * rms_true) << row.dump();
     // The log identifies k_f to better than 1 % whatever k̂ produced it.
