@@ -72,11 +72,15 @@ Eigen::MatrixXd CalcToolJacobian(const RobotModel& model,
 Eigen::MatrixXd CalcTorqueHessian(const RobotModel& model,
                                   const Eigen::Ref<const Eigen::VectorXd>& q,
                                   const Eigen::Ref<const Eigen::VectorXd>& F) {
+  return CalcTorqueHessian(model, CalcChainPose(model, q), F);
+}
+
+Eigen::MatrixXd CalcTorqueHessian(const RobotModel& model, const ChainPose& pose,
+                                  const Eigen::Ref<const Eigen::VectorXd>& F) {
   if (F.size() != model.task_dim()) {
     throw std::invalid_argument("F has size " + std::to_string(F.size()) +
                                 "; the task space has " + std::to_string(model.task_dim()));
   }
-  const ChainPose pose = CalcChainPose(model, q);
   const Eigen::Vector3d F_W = TaskToWorld(model, F);
   const Eigen::Vector3d p_WT = pose.X_WT.translation();
   const int n = model.num_dofs();

@@ -40,6 +40,10 @@ Eigen::MatrixXd CalcTorqueHessian(const RobotModel& model,
                                   const Eigen::Ref<const Eigen::VectorXd>& q,
                                   const Eigen::Ref<const Eigen::VectorXd>& F);
 
+/// The same at a pose already computed (the control loop has it).
+Eigen::MatrixXd CalcTorqueHessian(const RobotModel& model, const ChainPose& pose,
+                                  const Eigen::Ref<const Eigen::VectorXd>& F);
+
 /// Expands task components (m) into a world 3-vector (zeros elsewhere).
 Eigen::Vector3d TaskToWorld(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& v);
 /// Takes the task components (m) of a world 3-vector.

@@ -225,7 +225,7 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     task.q = q_meas;
     task.x = model::WorldToTask(robot, p_W);
     task.J = model::CalcToolJacobian3(pose).topRows(robot.task_dim());
-    task.H = model::CalcTorqueHessian(robot, q_meas, ref.F_d);
+    task.H = model::CalcTorqueHessian(robot, pose, ref.F_d);
     task.F = -model::WorldToTask(robot, f_meas);  // the tool's force on the environment, as sensed
     task.S_t = CalcTaskToolFrame(robot, *surface, p_W);
     if (cfg.orientation.enabled) {

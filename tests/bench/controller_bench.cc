@@ -61,7 +61,7 @@ control::VelocityQp AssembleQp(const TickSetup& s, const Eigen::VectorXd& q) {
   t.q = q;
   t.x = model::WorldToTask(s.robot, pose.X_WT.translation());
   t.J = model::CalcToolJacobian3(pose).topRows(m);
-  t.H = model::CalcTorqueHessian(s.robot, q, s.ref.F_d);
+  t.H = model::CalcTorqueHessian(s.robot, pose, s.ref.F_d);
   t.F = 0.9 * s.ref.F_d;
   t.S_t = Eigen::MatrixXd::Identity(m, m);
   return control::MakeVelocityQp(t, s.ref, control::Gains{}, s.bounds, 1000.0, s.form);
