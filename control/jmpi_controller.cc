@@ -18,7 +18,8 @@ JmpiResult CalcJmpiCommand(const VelocityQp& qp, const JmpiParams& params) {
       qp.E * qp.E.transpose() + out.damping * Eigen::MatrixXd::Identity(p, p);
   // E⁺ = Eᵀ (E Eᵀ + λ² I)⁻¹, solved, not inverted.
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(EEt);
-  const Eigen::MatrixXd E_pinv = qp.E.transpose() * ldlt.solve(Eigen::MatrixXd::Identity(p, p));
+  const Eigen::MatrixXd E_pinv =
+      qp.E.transpose() * ldlt.solve(Eigen::MatrixXd::Identity(p, p));
   const Eigen::MatrixXd N = Eigen::MatrixXd::Identity(n, n) - E_pinv * qp.E;
   out.omega = E_pinv * qp.b - params.kappa * N * qp.c;
   return out;

@@ -5,7 +5,8 @@
 //   ω = E⁺ b − κ (I − E⁺ E) Hᵀ Jᵀ F_d
 //
 // with E ω = b the task rows of (20b) and E⁺ the damped least-squares inverse
-//   E⁺ = Eᵀ (E Eᵀ + λ² I)⁻¹,   λ² = λ_max² (1 − (σ_min/σ₀)²) if σ_min < σ₀, else 0,
+//   E⁺ = Eᵀ (E Eᵀ + λ² I)⁻¹,   λ² = λ_max² (1 − (σ_min/σ₀)²) if σ_min < σ₀,
+//   else 0,
 // σ_min the smallest singular value of E (Maciejewski–Klein damping). It has no
 // inequality handling: joint, speed and torque limits are not enforced; the
 // study counts their violations.
@@ -17,15 +18,16 @@
 namespace mfstudy::control {
 
 struct JmpiParams {
-  double kappa{1.0};            ///< null-space gain κ [rad²/((N m)² s)]
-  double lambda_max{0.01};      ///< largest damping λ_max [m/rad]
-  double sigma_threshold{0.02}; ///< σ₀: damping starts below this σ_min [m/rad]
+  double kappa{1.0};        ///< null-space gain κ [rad²/((N m)² s)]
+  double lambda_max{0.01};  ///< largest damping λ_max [m/rad]
+  double sigma_threshold{
+      0.02};  ///< σ₀: damping starts below this σ_min [m/rad]
 };
 
 struct JmpiResult {
-  Eigen::VectorXd omega;    ///< n [rad/s]
-  double damping{0.0};      ///< λ² used this tick
-  double sigma_min{0.0};    ///< smallest singular value of E
+  Eigen::VectorXd omega;  ///< n [rad/s]
+  double damping{0.0};    ///< λ² used this tick
+  double sigma_min{0.0};  ///< smallest singular value of E
 };
 
 /// One JMPI command from the tick's QP data (uses E, b and c = Hᵀ Jᵀ F_d).

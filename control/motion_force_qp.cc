@@ -12,19 +12,25 @@ void Require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("MakeVelocityQp: " + what);
 }
 
-void CheckSizes(const TaskState& s, const TaskReference& r, const JointBounds& b) {
+void CheckSizes(const TaskState& s, const TaskReference& r,
+                const JointBounds& b) {
   const Eigen::Index n = s.q.size(), m = s.x.size();
   Require(n > 0 && m > 0, "empty task state");
   Require(s.J.rows() == m && s.J.cols() == n, "J must be m x n");
   Require(s.H.rows() == n && s.H.cols() == n, "H must be n x n");
-  Require(s.F.size() == m && s.S_t.rows() == m && s.S_t.cols() == m, "F, S_t must be of size m");
-  Require(r.x_d.size() == m && r.xdot_d.size() == m && r.F_d.size() == m && r.Fdot_d.size() == m,
+  Require(s.F.size() == m && s.S_t.rows() == m && s.S_t.cols() == m,
+          "F, S_t must be of size m");
+  Require(r.x_d.size() == m && r.xdot_d.size() == m && r.F_d.size() == m &&
+              r.Fdot_d.size() == m,
           "reference vectors must be of size m");
-  for (const Eigen::VectorXd* v : {&b.q_min, &b.q_max, &b.dq_min, &b.dq_max, &b.tau_min, &b.tau_max})
+  for (const Eigen::VectorXd* v :
+       {&b.q_min, &b.q_max, &b.dq_min, &b.dq_max, &b.tau_min, &b.tau_max})
     Require(v->size() == n, "joint bounds must be of size n");
 }
 
-Eigen::VectorXd Normal(const Eigen::MatrixXd& S_t) { return S_t.row(S_t.rows() - 1).transpose(); }
+Eigen::VectorXd Normal(const Eigen::MatrixXd& S_t) {
+  return S_t.row(S_t.rows() - 1).transpose();
+}
 
 }  // namespace
 
@@ -34,7 +40,8 @@ Eigen::MatrixXd CalcForceSelector(const Eigen::MatrixXd& S_t) {
 }
 
 Eigen::MatrixXd CalcMotionSelector(const Eigen::MatrixXd& S_t) {
-  return Eigen::MatrixXd::Identity(S_t.rows(), S_t.rows()) - CalcForceSelector(S_t);
+  return Eigen::MatrixXd::Identity(S_t.rows(), S_t.rows()) -
+         CalcForceSelector(S_t);
 }
 
 Eigen::MatrixXd CalcA(const Eigen::MatrixXd& S_t, double k_f) {
@@ -51,33 +58,37 @@ Eigen::VectorXd CalcTaskError(const TaskState& s, const TaskReference& r) {
   return e;
 }
 
-Eigen::VectorXd CalcRr(const TaskState& s, const TaskReference& r, double k_f, double k) {
+Eigen::VectorXd CalcRr(const TaskState& s, const TaskReference& r, double k_f,
+                       double k) {
   const Eigen::Index m = s.x.size();
   Eigen::VectorXd rdot_d = Eigen::VectorXd::Zero(2 * m);
   rdot_d.head(m) = r.Fdot_d;
   return rdot_d + CalcA(s.S_t, k_f) * r.xdot_d - k * CalcTaskError(s, r);
 }
 
-Eigen::VectorXd CalcObjectiveGradient(const TaskState& s, const TaskReference& r) {
+Eigen::VectorXd CalcObjectiveGradient(const TaskState& s,
+                                      const TaskReference& r) {
   return s.H.transpose() * (s.J.transpose() * r.F_d);
 }
 
-void CalcVelocityBounds(const TaskState& s, const JointBounds& bounds, double alpha,
-                        Eigen::VectorXd* w_min, Eigen::VectorXd* w_max) {
+void CalcVelocityBounds(const TaskState& s, const JointBounds& bounds,
+                        double alpha, Eigen::VectorXd* w_min,
+                        Eigen::VectorXd* w_max) {
   *w_min = (alpha * (bounds.q_min - s.q)).cwiseMax(bounds.dq_min);
   *w_max = (alpha * (bounds.q_max - s.q)).cwiseMin(bounds.dq_max);
 }
 
 void CalcTorqueRateConstraint(const TaskState& s, const TaskReference& r,
-                              const JointBounds& bounds, double beta, Eigen::MatrixXd* G,
-                              Eigen::VectorXd* h) {
+                              const JointBounds& bounds, double beta,
+                              Eigen::MatrixXd* G, Eigen::VectorXd* h) {
   const Eigen::Index n = s.q.size();
   const Eigen::VectorXd tau = s.J.transpose() * s.F;
   const Eigen::VectorXd JtFdot = s.J.transpose() * r.Fdot_d;
   G->resize(2 * n, n);
   *G << -s.H, s.H;
   h->resize(2 * n);
-  *h << JtFdot - beta * (bounds.tau_min - tau), beta * (bounds.tau_max - tau) - JtFdot;
+  *h << JtFdot - beta * (bounds.tau_min - tau),
+      beta * (bounds.tau_max - tau) - JtFdot;
 }
 
 void CalcOrientationRows(const TaskState& s, const TaskReference& r, double k_o,
@@ -101,8 +112,9 @@ double CalcTorqueObjective(const TaskState& s, const TaskReference& r) {
   return 0.5 * (s.J.transpose() * r.F_d).squaredNorm();
 }
 
-VelocityQp MakeVelocityQp(const TaskState& s, const TaskReference& r, const Gains& gains,
-                          const JointBounds& bounds, double k_f, const QpFormulation& form) {
+VelocityQp MakeVelocityQp(const TaskState& s, const TaskReference& r,
+                          const Gains& gains, const JointBounds& bounds,
+                          double k_f, const QpFormulation& form) {
   CheckSizes(s, r, bounds);
   Require(k_f > 0, "k_f must be > 0");
   Require(form.rho >= 0, "rho must be >= 0");
@@ -121,7 +133,8 @@ VelocityQp MakeVelocityQp(const TaskState& s, const TaskReference& r, const Gain
     qp.b.resize(m);
     qp.b.head(m - 1) =
         s.S_t.topRows(m - 1) * (r.xdot_d - gains.k * (s.x - r.x_d));
-    qp.b(m - 1) = nrm.dot(r.xdot_d) + (nrm.dot(r.Fdot_d) - gains.k * nrm.dot(s.F - r.F_d)) / k_f;
+    qp.b(m - 1) = nrm.dot(r.xdot_d) +
+                  (nrm.dot(r.Fdot_d) - gains.k * nrm.dot(s.F - r.F_d)) / k_f;
     qp.E *= form.row_scale;
     qp.b *= form.row_scale;
   }
@@ -130,7 +143,8 @@ VelocityQp MakeVelocityQp(const TaskState& s, const TaskReference& r, const Gain
     Eigen::MatrixXd rows;
     Eigen::VectorXd rhs;
     CalcOrientationRows(s, r, gains.k_orientation, &rows, &rhs);
-    const double scale = form.rows == Formulation::kLiteral ? 1.0 : form.row_scale;
+    const double scale =
+        form.rows == Formulation::kLiteral ? 1.0 : form.row_scale;
     Eigen::MatrixXd E(qp.E.rows() + 2, n);
     E << qp.E, scale * rows;
     Eigen::VectorXd b(qp.b.size() + 2);

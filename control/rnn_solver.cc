@@ -3,19 +3,19 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/QR>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
 namespace mfstudy::control {
 namespace {
 
 struct NaturalMap {
-  Eigen::VectorXd phi;  // [Φ1 (n); Φ2 (p); Φ3 (2n)]
-  Eigen::Array<bool, Eigen::Dynamic, 1> free1;    // ω − ∂L/∂ω strictly inside Ω
+  Eigen::VectorXd phi;                          // [Φ1 (n); Φ2 (p); Φ3 (2n)]
+  Eigen::Array<bool, Eigen::Dynamic, 1> free1;  // ω − ∂L/∂ω strictly inside Ω
   Eigen::Array<bool, Eigen::Dynamic, 1> active3;  // λ₂ⱼ + gⱼ(ω) > 0
 };
 
@@ -31,8 +31,10 @@ RnnState Unstack(const Eigen::VectorXd& v, const VelocityQp& qp) {
 }
 
 // ∂L/∂ω of (21) with the penalty of weight 1 as in (23a) and the damping ρω.
-Eigen::VectorXd CalcLagrangianGradient(const VelocityQp& qp, const RnnState& xi) {
-  return qp.c + qp.rho * xi.omega + qp.E.transpose() * (qp.E * xi.omega - qp.b) -
+Eigen::VectorXd CalcLagrangianGradient(const VelocityQp& qp,
+                                       const RnnState& xi) {
+  return qp.c + qp.rho * xi.omega +
+         qp.E.transpose() * (qp.E * xi.omega - qp.b) -
          qp.E.transpose() * xi.lambda1 + qp.G.transpose() * xi.lambda2;
 }
 
@@ -51,18 +53,22 @@ NaturalMap EvalNaturalMap(const VelocityQp& qp, const RnnState& xi) {
 }
 
 // Ψ(ξ) = μ(ξ − ξ₀) + DΦ(ξ) with D = diag(I, −I, I) (the sign of ε ξ̇ flipped).
-Eigen::VectorXd CalcStepResidual(const NaturalMap& map, const Eigen::VectorXd& v,
-                                 const Eigen::VectorXd& v0, double mu, int n, int p) {
+Eigen::VectorXd CalcStepResidual(const NaturalMap& map,
+                                 const Eigen::VectorXd& v,
+                                 const Eigen::VectorXd& v0, double mu, int n,
+                                 int p) {
   Eigen::VectorXd psi = map.phi;
   psi.segment(n, p) *= -1.0;
   return psi + mu * (v - v0);
 }
 
 // Generalised Jacobian of Ψ (the Clarke element picked by the active sets).
-Eigen::MatrixXd CalcStepJacobian(const VelocityQp& qp, const NaturalMap& map, double mu) {
+Eigen::MatrixXd CalcStepJacobian(const VelocityQp& qp, const NaturalMap& map,
+                                 double mu) {
   const int n = qp.num_dofs(), p = qp.num_equalities(), N = n + p + 2 * n;
   Eigen::MatrixXd Jac = mu * Eigen::MatrixXd::Identity(N, N);
-  const Eigen::MatrixXd Q = qp.rho * Eigen::MatrixXd::Identity(n, n) + qp.E.transpose() * qp.E;
+  const Eigen::MatrixXd Q =
+      qp.rho * Eigen::MatrixXd::Identity(n, n) + qp.E.transpose() * qp.E;
   for (int i = 0; i < n; ++i) {
     if (map.free1(i)) {
       Jac.block(i, 0, 1, n) += Q.row(i);
@@ -86,7 +92,8 @@ Eigen::MatrixXd CalcStepJacobian(const VelocityQp& qp, const NaturalMap& map, do
 // LU first (the common, nonsingular case); where the Jacobian is singular
 // (the literal rows are rank-deficient, or clamped joints overdetermine ω)
 // the rank-revealing least-squares step instead.
-Eigen::VectorXd SolveNewtonSystem(const Eigen::MatrixXd& Jac, const Eigen::VectorXd& psi) {
+Eigen::VectorXd SolveNewtonSystem(const Eigen::MatrixXd& Jac,
+                                  const Eigen::VectorXd& psi) {
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jac);
   const Eigen::VectorXd step = lu.solve(psi);
   if (step.allFinite() && (Jac * step - psi).lpNorm<Eigen::Infinity>() <=
@@ -97,8 +104,9 @@ Eigen::VectorXd SolveNewtonSystem(const Eigen::MatrixXd& Jac, const Eigen::Vecto
 }
 
 // Semismooth Newton on Ψ = 0 from `start`. Returns true when ‖Ψ‖∞ ≤ tolerance.
-bool SolveNewton(const VelocityQp& qp, const RnnState& xi0, const RnnState& start, double mu,
-                 const RnnOptions& options, RnnState* out, int* iterations) {
+bool SolveNewton(const VelocityQp& qp, const RnnState& xi0,
+                 const RnnState& start, double mu, const RnnOptions& options,
+                 RnnState* out, int* iterations) {
   const int n = qp.num_dofs(), p = qp.num_equalities();
   const Eigen::VectorXd v0 = Stack(xi0);
   Eigen::VectorXd v = Stack(start);
@@ -129,16 +137,20 @@ bool SolveNewton(const VelocityQp& qp, const RnnState& xi0, const RnnState& star
 // Bounds may be infinite (no bound); everything else must be finite.
 bool AllFinite(const VelocityQp& qp) {
   auto no_nan = [](const Eigen::VectorXd& v) { return !v.hasNaN(); };
-  return qp.c.allFinite() && qp.E.allFinite() && qp.b.allFinite() && std::isfinite(qp.rho) &&
-         no_nan(qp.w_min) && no_nan(qp.w_max) && qp.G.allFinite() && no_nan(qp.h);
+  return qp.c.allFinite() && qp.E.allFinite() && qp.b.allFinite() &&
+         std::isfinite(qp.rho) && no_nan(qp.w_min) && no_nan(qp.w_max) &&
+         qp.G.allFinite() && no_nan(qp.h);
 }
 
 RnnState Sanitize(const RnnState& xi, const VelocityQp& qp) {
   const int n = qp.num_dofs(), p = qp.num_equalities();
   RnnState s = xi;
-  if (s.omega.size() != n || !s.omega.allFinite()) s.omega = Eigen::VectorXd::Zero(n);
-  if (s.lambda1.size() != p || !s.lambda1.allFinite()) s.lambda1 = Eigen::VectorXd::Zero(p);
-  if (s.lambda2.size() != 2 * n || !s.lambda2.allFinite()) s.lambda2 = Eigen::VectorXd::Zero(2 * n);
+  if (s.omega.size() != n || !s.omega.allFinite())
+    s.omega = Eigen::VectorXd::Zero(n);
+  if (s.lambda1.size() != p || !s.lambda1.allFinite())
+    s.lambda1 = Eigen::VectorXd::Zero(p);
+  if (s.lambda2.size() != 2 * n || !s.lambda2.allFinite())
+    s.lambda2 = Eigen::VectorXd::Zero(2 * n);
   s.lambda2 = s.lambda2.cwiseMax(0.0);
   return s;
 }
@@ -147,21 +159,26 @@ RnnState Sanitize(const RnnState& xi, const VelocityQp& qp) {
 // two steps of Δt/2 instead (μ doubles, and the step's Jacobian is closer to
 // μI), down to Δt/2¹⁰.
 bool StepImplicitSplitting(const VelocityQp& qp, const RnnState& xi, double mu,
-                           const RnnOptions& options, int depth, RnnState* out, int* iterations) {
+                           const RnnOptions& options, int depth, RnnState* out,
+                           int* iterations) {
   if (SolveNewton(qp, xi, xi, mu, options, out, iterations)) return true;
   if (depth >= 10) return false;
   RnnState half;
-  return StepImplicitSplitting(qp, xi, 2 * mu, options, depth + 1, &half, iterations) &&
-         StepImplicitSplitting(qp, half, 2 * mu, options, depth + 1, out, iterations);
+  return StepImplicitSplitting(qp, xi, 2 * mu, options, depth + 1, &half,
+                               iterations) &&
+         StepImplicitSplitting(qp, half, 2 * mu, options, depth + 1, out,
+                               iterations);
 }
 
 // The equilibrium Φ = 0. Fast path: Newton from the warm start (one or two
 // iterations on most ticks). Where Newton stalls (Φ's Jacobian is singular
 // when the clamped joints and (20b) overdetermine ω), the network is
 // integrated with implicit steps of growing length: a step with μ > 0 has a
-// nonsingular Jacobian, and as Δt → ∞ (μ → 0) the step lands on the equilibrium.
-bool SolveEquilibrium(const VelocityQp& qp, const RnnState& warm, const RnnOptions& options,
-                      RnnState* out, int* iterations) {
+// nonsingular Jacobian, and as Δt → ∞ (μ → 0) the step lands on the
+// equilibrium.
+bool SolveEquilibrium(const VelocityQp& qp, const RnnState& warm,
+                      const RnnOptions& options, RnnState* out,
+                      int* iterations) {
   if (SolveNewton(qp, warm, warm, 0.0, options, out, iterations)) return true;
   RnnState xi = warm;
   // μ starts at the curvature scale ‖Q‖ (a step then contracts) and shrinks
@@ -171,7 +188,8 @@ bool SolveEquilibrium(const VelocityQp& qp, const RnnState& warm, const RnnOptio
     RnnState next;
     if (SolveNewton(qp, xi, xi, mu, options, &next, iterations)) {
       xi = next;
-      if (EvalNaturalMap(qp, xi).phi.lpNorm<Eigen::Infinity>() <= options.kkt_tolerance) {
+      if (EvalNaturalMap(qp, xi).phi.lpNorm<Eigen::Infinity>() <=
+          options.kkt_tolerance) {
         *out = xi;
         return true;
       }
@@ -197,21 +215,26 @@ bool SolveRelaxation(const VelocityQp& qp, double w, const RnnOptions& options,
     return Eigen::VectorXd(v.cwiseMax(qp.w_min).cwiseMin(qp.w_max));
   };
   auto value = [&](const Eigen::VectorXd& v) {
-    return qp.c.dot(v) + 0.5 * rho * v.squaredNorm() + 0.5 * w * (qp.E * v - qp.b).squaredNorm() +
+    return qp.c.dot(v) + 0.5 * rho * v.squaredNorm() +
+           0.5 * w * (qp.E * v - qp.b).squaredNorm() +
            0.5 * w * (qp.G * v - qp.h).cwiseMax(0.0).squaredNorm();
   };
-  Eigen::VectorXd x = project(omega->size() == n ? *omega : Eigen::VectorXd::Zero(n));
+  Eigen::VectorXd x =
+      project(omega->size() == n ? *omega : Eigen::VectorXd::Zero(n));
   for (int it = 0; it < 200; ++it) {
     const Eigen::VectorXd viol = (qp.G * x - qp.h).cwiseMax(0.0);
-    const Eigen::VectorXd grad =
-        qp.c + rho * x + w * qp.E.transpose() * (qp.E * x - qp.b) + w * qp.G.transpose() * viol;
-    Eigen::MatrixXd hess = rho * Eigen::MatrixXd::Identity(n, n) + w * qp.E.transpose() * qp.E;
+    const Eigen::VectorXd grad = qp.c + rho * x +
+                                 w * qp.E.transpose() * (qp.E * x - qp.b) +
+                                 w * qp.G.transpose() * viol;
+    Eigen::MatrixXd hess =
+        rho * Eigen::MatrixXd::Identity(n, n) + w * qp.E.transpose() * qp.E;
     for (int j = 0; j < qp.G.rows(); ++j)
       if (viol[j] > 0) hess += w * qp.G.row(j).transpose() * qp.G.row(j);
     // Stationarity in ω units (gradient over curvature): the penalty weight
     // and the literal rows' k_f make the raw gradient's scale arbitrary.
     const double curvature = hess.diagonal().maxCoeff();
-    const double stat = (x - project(x - grad / curvature)).lpNorm<Eigen::Infinity>();
+    const double stat =
+        (x - project(x - grad / curvature)).lpNorm<Eigen::Infinity>();
     if (stat <= options.kkt_tolerance) {
       *omega = x;
       return true;
@@ -254,23 +277,30 @@ bool SolveRelaxation(const VelocityQp& qp, double w, const RnnOptions& options,
 }  // namespace
 
 RnnState RnnState::Zero(int n, int p) {
-  return {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(p), Eigen::VectorXd::Zero(2 * n)};
+  return {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(p),
+          Eigen::VectorXd::Zero(2 * n)};
 }
 
 std::string_view ToString(SolveStatus status) {
   switch (status) {
-    case SolveStatus::kConverged: return "converged";
-    case SolveStatus::kMaxIterations: return "max_iterations";
-    case SolveStatus::kInfeasible: return "infeasible";
-    case SolveStatus::kNonFinite: return "non_finite";
+    case SolveStatus::kConverged:
+      return "converged";
+    case SolveStatus::kMaxIterations:
+      return "max_iterations";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kNonFinite:
+      return "non_finite";
   }
   return "unknown";
 }
 
-RnnState CalcRnnDerivative(const VelocityQp& qp, const RnnState& xi, double eps) {
+RnnState CalcRnnDerivative(const VelocityQp& qp, const RnnState& xi,
+                           double eps) {
   const NaturalMap map = EvalNaturalMap(qp, xi);
   const int n = qp.num_dofs(), p = qp.num_equalities();
-  return {-map.phi.head(n) / eps, map.phi.segment(n, p) / eps, -map.phi.tail(2 * n) / eps};
+  return {-map.phi.head(n) / eps, map.phi.segment(n, p) / eps,
+          -map.phi.tail(2 * n) / eps};
 }
 
 double CalcKktResidual(const VelocityQp& qp, const RnnState& xi) {
@@ -278,33 +308,38 @@ double CalcKktResidual(const VelocityQp& qp, const RnnState& xi) {
 }
 
 bool RepairBounds(VelocityQp* qp) {
-  const Eigen::Array<bool, Eigen::Dynamic, 1> crossed = qp->w_min.array() > qp->w_max.array();
+  const Eigen::Array<bool, Eigen::Dynamic, 1> crossed =
+      qp->w_min.array() > qp->w_max.array();
   if (!crossed.any()) return false;
   // Crossed only when θ is beyond a limit: the escape bound on that side is
   // then the binding one, so the joint returns at the speed bound.
   for (int i = 0; i < qp->num_dofs(); ++i) {
     if (!crossed(i)) continue;
-    if (qp->w_max(i) < 0) qp->w_max(i) = qp->w_min(i);
-    else qp->w_min(i) = qp->w_max(i);
+    if (qp->w_max(i) < 0)
+      qp->w_max(i) = qp->w_min(i);
+    else
+      qp->w_min(i) = qp->w_max(i);
   }
   return true;
 }
 
-RnnResult StepRnnImplicit(const VelocityQp& qp_in, const RnnState& xi, double mu,
-                          const RnnOptions& options) {
+RnnResult StepRnnImplicit(const VelocityQp& qp_in, const RnnState& xi,
+                          double mu, const RnnOptions& options) {
   RnnResult result;
   if (!AllFinite(qp_in)) {
     result.state = RnnState::Zero(qp_in.num_dofs(), qp_in.num_equalities());
-    result.summary = {SolveStatus::kNonFinite, 0, 0.0, false, "non-finite QP data; omega = 0"};
+    result.summary = {SolveStatus::kNonFinite, 0, 0.0, false,
+                      "non-finite QP data; omega = 0"};
     return result;
   }
   VelocityQp qp = qp_in;
   result.summary.bounds_repaired = RepairBounds(&qp);
   const RnnState start = Sanitize(xi, qp);
-  const bool ok = StepImplicitSplitting(qp, start, mu, options, 0, &result.state,
-                                        &result.summary.iterations);
+  const bool ok = StepImplicitSplitting(
+      qp, start, mu, options, 0, &result.state, &result.summary.iterations);
   result.state.omega = result.state.omega.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
-  result.summary.status = ok ? SolveStatus::kConverged : SolveStatus::kMaxIterations;
+  result.summary.status =
+      ok ? SolveStatus::kConverged : SolveStatus::kMaxIterations;
   result.summary.kkt_residual = CalcKktResidual(qp, result.state);
   return result;
 }
@@ -315,7 +350,8 @@ RnnResult SolveRnnEquilibrium(const VelocityQp& qp_in, const RnnState& xi,
   RnnSummary& sum = result.summary;
   if (!AllFinite(qp_in)) {
     result.state = RnnState::Zero(qp_in.num_dofs(), qp_in.num_equalities());
-    sum = {SolveStatus::kNonFinite, 0, 0.0, false, "non-finite QP data; omega = 0"};
+    sum = {SolveStatus::kNonFinite, 0, 0.0, false,
+           "non-finite QP data; omega = 0"};
     return result;
   }
   VelocityQp qp = qp_in;
@@ -327,18 +363,24 @@ RnnResult SolveRnnEquilibrium(const VelocityQp& qp_in, const RnnState& xi,
     // (20b) and (20c) may be unreachable inside Ω: take the relaxation's ω.
     RnnState relaxed = RnnState::Zero(qp.num_dofs(), qp.num_equalities());
     relaxed.omega = warm.omega;
-    const bool soft_ok = SolveRelaxation(qp, options.infeasible_penalty, options,
-                                         &relaxed.omega, &sum.iterations);
-    const double eq_residual = (qp.E * relaxed.omega - qp.b).lpNorm<Eigen::Infinity>();
+    const bool soft_ok =
+        SolveRelaxation(qp, options.infeasible_penalty, options, &relaxed.omega,
+                        &sum.iterations);
+    const double eq_residual =
+        (qp.E * relaxed.omega - qp.b).lpNorm<Eigen::Infinity>();
     const double g_violation = (qp.G * relaxed.omega - qp.h).maxCoeff();
     const bool infeasible =
-        soft_ok && (eq_residual > 1e-6 * (1.0 + qp.b.lpNorm<Eigen::Infinity>()) ||
-                    g_violation > 1e-6 * (1.0 + qp.h.cwiseAbs().maxCoeff()));
-    sum.status = infeasible ? SolveStatus::kInfeasible : SolveStatus::kMaxIterations;
+        soft_ok &&
+        (eq_residual > 1e-6 * (1.0 + qp.b.lpNorm<Eigen::Infinity>()) ||
+         g_violation > 1e-6 * (1.0 + qp.h.cwiseAbs().maxCoeff()));
+    sum.status =
+        infeasible ? SolveStatus::kInfeasible : SolveStatus::kMaxIterations;
     if (soft_ok) result.state = relaxed;
     std::ostringstream msg;
-    msg << (infeasible ? "constraints unreachable inside the bounds" : "no KKT point found")
-        << "; |E w - b|_inf = " << eq_residual << ", max g(w) = " << g_violation;
+    msg << (infeasible ? "constraints unreachable inside the bounds"
+                       : "no KKT point found")
+        << "; |E w - b|_inf = " << eq_residual
+        << ", max g(w) = " << g_violation;
     sum.message = msg.str();
   }
   result.state.omega = result.state.omega.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
@@ -369,11 +411,13 @@ Region FindRegion(const VelocityQp& qp, const RnnState& xi) {
 }
 
 // The generator K of d/dt [ξ; 1; ∫ω] = K [ξ; 1; ∫ω] inside one region.
-Eigen::MatrixXd MakeFlowGenerator(const VelocityQp& qp, const Region& r, double eps) {
+Eigen::MatrixXd MakeFlowGenerator(const VelocityQp& qp, const Region& r,
+                                  double eps) {
   const int n = qp.num_dofs(), p = qp.num_equalities(), N = n + p + 2 * n;
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(N, N);  // Φ(ξ) = A ξ + a
   Eigen::VectorXd a = Eigen::VectorXd::Zero(N);
-  const Eigen::MatrixXd Q = qp.rho * Eigen::MatrixXd::Identity(n, n) + qp.E.transpose() * qp.E;
+  const Eigen::MatrixXd Q =
+      qp.rho * Eigen::MatrixXd::Identity(n, n) + qp.E.transpose() * qp.E;
   for (int i = 0; i < n; ++i) {
     if (r.clamp[i] == 0) {  // Φ1ᵢ = ∂L/∂ωᵢ
       A.block(i, 0, 1, n) = Q.row(i);
@@ -407,8 +451,8 @@ Eigen::MatrixXd MakeFlowGenerator(const VelocityQp& qp, const Region& r, double 
 
 }  // namespace
 
-RnnFlow IntegrateRnnExactly(const VelocityQp& qp_in, const RnnState& xi, double eps, double T,
-                            double max_substep_s) {
+RnnFlow IntegrateRnnExactly(const VelocityQp& qp_in, const RnnState& xi,
+                            double eps, double T, double max_substep_s) {
   RnnFlow flow;
   const int n = qp_in.num_dofs(), p = qp_in.num_equalities(), N = n + p + 2 * n;
   if (!AllFinite(qp_in)) {
@@ -437,8 +481,10 @@ RnnFlow IntegrateRnnExactly(const VelocityQp& qp_in, const RnnState& xi, double 
       double lo = 0.0, hi = h;
       while (hi - lo > 1e-12 * T) {
         const double mid = 0.5 * (lo + hi);
-        if (FindRegion(qp, Unstack(advance(K, mid).head(N), qp)) == region) lo = mid;
-        else hi = mid;
+        if (FindRegion(qp, Unstack(advance(K, mid).head(N), qp)) == region)
+          lo = mid;
+        else
+          hi = mid;
       }
       h = hi;
       y = advance(K, h);
@@ -454,9 +500,11 @@ RnnFlow IntegrateRnnExactly(const VelocityQp& qp_in, const RnnState& xi, double 
   return flow;
 }
 
-RnnState StepRnnExplicit(const VelocityQp& qp, const RnnState& xi, double eps, double dt) {
+RnnState StepRnnExplicit(const VelocityQp& qp, const RnnState& xi, double eps,
+                         double dt) {
   const RnnState d = CalcRnnDerivative(qp, xi, eps);
-  return {xi.omega + dt * d.omega, xi.lambda1 + dt * d.lambda1, xi.lambda2 + dt * d.lambda2};
+  return {xi.omega + dt * d.omega, xi.lambda1 + dt * d.lambda1,
+          xi.lambda2 + dt * d.lambda2};
 }
 
 }  // namespace mfstudy::control

@@ -5,14 +5,16 @@
 //
 //   ε ω̇  = −ω + P_Ω(ω − ∂L/∂ω)                                    (23a)
 //   ε λ̇₁ = b − E ω                                                 (23b)
-//   ε λ̇₂ = −λ₂ + (λ₂ + g(ω))⁺                                      (23c) fixed sign
-//   ∂L/∂ω = c + ρω + Eᵀ(E ω − b) − Eᵀ λ₁ + Gᵀ λ₂
+//   ε λ̇₂ = −λ₂ + (λ₂ + g(ω))⁺                                      (23c) fixed
+//   sign ∂L/∂ω = c + ρω + Eᵀ(E ω − b) − Eᵀ λ₁ + Gᵀ λ₂
 //
 // Its equilibria are exactly the KKT points of (20): writing the natural map
-//   Φ(ξ) = [ω − P_Ω(ω − ∂L/∂ω) ; b − E ω ; λ₂ − (λ₂ + g(ω))⁺ ],  ξ = (ω, λ₁, λ₂),
+//   Φ(ξ) = [ω − P_Ω(ω − ∂L/∂ω) ; b − E ω ; λ₂ − (λ₂ + g(ω))⁺ ],  ξ = (ω, λ₁,
+//   λ₂),
 // the network reads ε ξ̇ = D Φ(ξ) with D = diag(−I, I, −I), and Φ(ξ) = 0 is KKT.
 //
-// Discretisation (docs/controller.md): one backward-Euler step of size Δt solves
+// Discretisation (docs/controller.md): one backward-Euler step of size Δt
+// solves
 //   μ (ξ⁺ − ξ) + D Φ(ξ⁺) = 0,  μ = ε/Δt,
 // by semismooth Newton (Φ is piecewise linear, so Newton ends in finitely many
 // steps once the active set is right). μ → 0 (Δt → ∞) is the equilibrium
@@ -39,36 +41,41 @@ struct RnnState {
 };
 
 enum class SolveStatus {
-  kConverged,       ///< KKT residual ≤ tolerance
-  kMaxIterations,   ///< iteration budget spent; best iterate returned
-  kInfeasible,      ///< E ω = b cannot hold inside Ω and g ≤ 0: least-squares ω returned
-  kNonFinite,       ///< NaN/Inf in the QP data: ω = 0 returned, state reset
+  kConverged,      ///< KKT residual ≤ tolerance
+  kMaxIterations,  ///< iteration budget spent; best iterate returned
+  kInfeasible,  ///< E ω = b cannot hold inside Ω and g ≤ 0: least-squares ω
+                ///< returned
+  kNonFinite,  ///< NaN/Inf in the QP data: ω = 0 returned, state reset
 };
 std::string_view ToString(SolveStatus status);
 
 struct RnnOptions {
   double kkt_tolerance{1e-10};  ///< on ‖Φ‖∞
   int max_newton_iterations{30};
-  int max_proximal_steps{400};  ///< implicit network steps when Newton on Φ = 0 stalls
-  double proximal_mu{1.0};      ///< first μ = ε/Δt of those steps, relative to ‖Q‖
-  double infeasible_penalty{1e3};  ///< weight of ‖Eω − b‖² in the least-squares fallback
+  int max_proximal_steps{
+      400};  ///< implicit network steps when Newton on Φ = 0 stalls
+  double proximal_mu{1.0};  ///< first μ = ε/Δt of those steps, relative to ‖Q‖
+  double infeasible_penalty{
+      1e3};  ///< weight of ‖Eω − b‖² in the least-squares fallback
 };
 
 struct RnnSummary {
   SolveStatus status{SolveStatus::kMaxIterations};
-  int iterations{0};          ///< Newton iterations in all
-  double kkt_residual{0.0};   ///< ‖Φ‖∞ at the returned state
-  bool bounds_repaired{false};  ///< ω_min > ω_max somewhere; set to the speed bound
+  int iterations{0};         ///< Newton iterations in all
+  double kkt_residual{0.0};  ///< ‖Φ‖∞ at the returned state
+  bool bounds_repaired{
+      false};  ///< ω_min > ω_max somewhere; set to the speed bound
   std::string message;
 };
 
 struct RnnResult {
-  RnnState state;        ///< network state after the solve (ω inside Ω)
+  RnnState state;  ///< network state after the solve (ω inside Ω)
   RnnSummary summary;
 };
 
 /// ε ξ̇ of (23), split in the three blocks.
-RnnState CalcRnnDerivative(const VelocityQp& qp, const RnnState& xi, double eps);
+RnnState CalcRnnDerivative(const VelocityQp& qp, const RnnState& xi,
+                           double eps);
 
 /// ‖Φ(ξ)‖∞, the distance from KKT of (20).
 double CalcKktResidual(const VelocityQp& qp, const RnnState& xi);
@@ -87,9 +94,10 @@ RnnResult SolveRnnEquilibrium(const VelocityQp& qp, const RnnState& xi,
 
 /// Result of integrating the network over one control tick.
 struct RnnFlow {
-  RnnState state;             ///< ξ(T)
-  Eigen::VectorXd omega_mean; ///< (1/T)∫ω dt over the tick: what a held command must be
-  int region_changes{0};      ///< active-set switches located inside the tick
+  RnnState state;  ///< ξ(T)
+  Eigen::VectorXd
+      omega_mean;  ///< (1/T)∫ω dt over the tick: what a held command must be
+  int region_changes{0};  ///< active-set switches located inside the tick
   SolveStatus status{SolveStatus::kConverged};
 };
 
@@ -97,11 +105,13 @@ struct RnnFlow {
 /// held. Φ is affine between active-set switches, so each piece is solved
 /// exactly with a matrix exponential; switches are located by bisection to
 /// 1e-12 T. `max_substep_s` bounds how far the flow runs before the active set
-/// is checked again (a switch and its reversal inside one substep would be missed).
-RnnFlow IntegrateRnnExactly(const VelocityQp& qp, const RnnState& xi, double eps, double T,
-                            double max_substep_s);
+/// is checked again (a switch and its reversal inside one substep would be
+/// missed).
+RnnFlow IntegrateRnnExactly(const VelocityQp& qp, const RnnState& xi,
+                            double eps, double T, double max_substep_s);
 
 /// One explicit-Euler step of (23) with step Δt (the literal transcription).
-RnnState StepRnnExplicit(const VelocityQp& qp, const RnnState& xi, double eps, double dt);
+RnnState StepRnnExplicit(const VelocityQp& qp, const RnnState& xi, double eps,
+                         double dt);
 
 }  // namespace mfstudy::control

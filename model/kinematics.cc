@@ -8,15 +8,16 @@ namespace {
 
 void CheckSize(const RobotModel& model, Eigen::Index size, const char* what) {
   if (size != model.num_dofs()) {
-    throw std::invalid_argument(std::string(what) + " has size " + std::to_string(size) +
-                                "; the robot has " + std::to_string(model.num_dofs()) +
-                                " joints");
+    throw std::invalid_argument(std::string(what) + " has size " +
+                                std::to_string(size) + "; the robot has " +
+                                std::to_string(model.num_dofs()) + " joints");
   }
 }
 
 }  // namespace
 
-ChainPose CalcChainPose(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
+ChainPose CalcChainPose(const RobotModel& model,
+                        const Eigen::Ref<const Eigen::VectorXd>& q) {
   CheckSize(model, q.size(), "q");
   ChainPose pose;
   const int n = model.num_dofs();
@@ -34,13 +35,15 @@ ChainPose CalcChainPose(const RobotModel& model, const Eigen::Ref<const Eigen::V
   return pose;
 }
 
-Eigen::Vector3d TaskToWorld(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& v) {
+Eigen::Vector3d TaskToWorld(const RobotModel& model,
+                            const Eigen::Ref<const Eigen::VectorXd>& v) {
   Eigen::Vector3d w = Eigen::Vector3d::Zero();
   w.head(model.task_dim()) = v;
   return w;
 }
 
-Eigen::VectorXd WorldToTask(const RobotModel& model, const Eigen::Vector3d& v_W) {
+Eigen::VectorXd WorldToTask(const RobotModel& model,
+                            const Eigen::Vector3d& v_W) {
   return v_W.head(model.task_dim());
 }
 
@@ -53,7 +56,8 @@ Eigen::MatrixXd CalcToolJacobian3(const ChainPose& pose) {
   const int n = static_cast<int>(pose.p_WJ.size());
   Eigen::MatrixXd J(3, n);
   const Eigen::Vector3d p_WT = pose.X_WT.translation();
-  for (int i = 0; i < n; ++i) J.col(i) = pose.axis_W[i].cross(p_WT - pose.p_WJ[i]);
+  for (int i = 0; i < n; ++i)
+    J.col(i) = pose.axis_W[i].cross(p_WT - pose.p_WJ[i]);
   return J;
 }
 
@@ -75,11 +79,13 @@ Eigen::MatrixXd CalcTorqueHessian(const RobotModel& model,
   return CalcTorqueHessian(model, CalcChainPose(model, q), F);
 }
 
-Eigen::MatrixXd CalcTorqueHessian(const RobotModel& model, const ChainPose& pose,
+Eigen::MatrixXd CalcTorqueHessian(const RobotModel& model,
+                                  const ChainPose& pose,
                                   const Eigen::Ref<const Eigen::VectorXd>& F) {
   if (F.size() != model.task_dim()) {
     throw std::invalid_argument("F has size " + std::to_string(F.size()) +
-                                "; the task space has " + std::to_string(model.task_dim()));
+                                "; the task space has " +
+                                std::to_string(model.task_dim()));
   }
   const Eigen::Vector3d F_W = TaskToWorld(model, F);
   const Eigen::Vector3d p_WT = pose.X_WT.translation();

@@ -10,7 +10,8 @@
 #include <vector>
 
 namespace mfstudy::model {
-using namespace SimTK;  // inside our namespace only: SimTK's operator!= breaks Eigen globally
+using namespace SimTK;  // inside our namespace only: SimTK's operator!= breaks
+                        // Eigen globally
 
 namespace {
 
@@ -28,7 +29,8 @@ Rotation ToSimTK(const Eigen::Matrix3d& R) {
   return Rotation(m, true);
 }
 Transform ToSimTK(const Eigen::Isometry3d& X) {
-  return Transform(ToSimTK(Eigen::Matrix3d(X.linear())), ToSimTK(Eigen::Vector3d(X.translation())));
+  return Transform(ToSimTK(Eigen::Matrix3d(X.linear())),
+                   ToSimTK(Eigen::Vector3d(X.translation())));
 }
 
 struct ContactReading {
@@ -38,12 +40,17 @@ struct ContactReading {
   Real depth_rate{0};
 };
 
-// Penalty contact on the tool point, evaluated whenever Simbody asks for forces.
+// Penalty contact on the tool point, evaluated whenever Simbody asks for
+// forces.
 class ContactForce : public Force::Custom::Implementation {
  public:
   ContactForce(const MobilizedBody& body, const Vec3& station,
-               std::shared_ptr<const surfaces::Surface> surface, const ContactParams& params)
-      : body_(body), station_(station), surface_(std::move(surface)), params_(params) {}
+               std::shared_ptr<const surfaces::Surface> surface,
+               const ContactParams& params)
+      : body_(body),
+        station_(station),
+        surface_(std::move(surface)),
+        params_(params) {}
 
   ContactReading Read(const State& s) const {
     ContactReading r;
@@ -59,26 +66,30 @@ class ContactForce : public Force::Custom::Implementation {
     if (params_.friction_coefficient > 0) {
       const Vec3 v_t = v - dot(v, r.normal) * r.normal;
       const Real eps = params_.friction_regularization_m_per_s;
-      r.force -= params_.friction_coefficient * fn / std::sqrt(v_t.normSqr() + eps * eps) * v_t;
+      r.force -= params_.friction_coefficient * fn /
+                 std::sqrt(v_t.normSqr() + eps * eps) * v_t;
     }
     return r;
   }
 
-  void calcForce(const State& s, Vector_<SpatialVec>& body_forces, Vector_<Vec3>&,
-                 Vector&) const override {
+  void calcForce(const State& s, Vector_<SpatialVec>& body_forces,
+                 Vector_<Vec3>&, Vector&) const override {
     const ContactReading r = Read(s);
-    if (r.depth > 0) body_.applyForceToBodyPoint(s, station_, r.force, body_forces);
+    if (r.depth > 0)
+      body_.applyForceToBodyPoint(s, station_, r.force, body_forces);
   }
 
   Real calcPotentialEnergy(const State& s) const override {
     const Real d = Read(s).depth;
     if (d <= 0) return 0;
-    const double n = params_.law == ContactLaw::kHuntCrossley ? params_.exponent : 1.0;
+    const double n =
+        params_.law == ContactLaw::kHuntCrossley ? params_.exponent : 1.0;
     return params_.stiffness_N_per_m * std::pow(d, n + 1) / (n + 1);
   }
 
   bool dependsOnlyOnPositions() const override {
-    return (params_.law == ContactLaw::kLinear || params_.damping_Ns_per_m == 0) &&
+    return (params_.law == ContactLaw::kLinear ||
+            params_.damping_Ns_per_m == 0) &&
            params_.friction_coefficient == 0;
   }
 
@@ -93,26 +104,35 @@ class ContactForce : public Force::Custom::Implementation {
 // the motor limits; ω is a Dynamics-stage discrete variable of the State.
 class VelocityServo : public Force::Custom::Implementation {
  public:
-  VelocityServo(const GeneralForceSubsystem& forces, const SimbodyMatterSubsystem& matter,
-                const Force::Gravity& gravity, double gain, const Eigen::VectorXd& limit)
-      : forces_(forces), matter_(matter), gravity_(gravity), gain_(gain), limit_(limit) {}
+  VelocityServo(const GeneralForceSubsystem& forces,
+                const SimbodyMatterSubsystem& matter,
+                const Force::Gravity& gravity, double gain,
+                const Eigen::VectorXd& limit)
+      : forces_(forces),
+        matter_(matter),
+        gravity_(gravity),
+        gain_(gain),
+        limit_(limit) {}
 
   // Simbody allocates per-State variables during the const realizeTopology();
   // the index is topology, the same for every State of this System.
   void realizeTopology(State& s) const override {
     command_index_ = forces_.allocateDiscreteVariable(
-        s, Stage::Dynamics, new Value<Vector>(Vector(matter_.getNumMobilities(), 0.0)));
+        s, Stage::Dynamics,
+        new Value<Vector>(Vector(matter_.getNumMobilities(), 0.0)));
   }
 
   Vector& updCommand(State& s) const {
-    return Value<Vector>::updDowncast(forces_.updDiscreteVariable(s, command_index_));
+    return Value<Vector>::updDowncast(
+        forces_.updDiscreteVariable(s, command_index_));
   }
 
   Vector CalcTorque(const State& s) const {
-    const Vector& w = Value<Vector>::downcast(forces_.getDiscreteVariable(s, command_index_));
+    const Vector& w =
+        Value<Vector>::downcast(forces_.getDiscreteVariable(s, command_index_));
     Vector tau;
-    matter_.calcResidualForceIgnoringConstraints(s, Vector(), gravity_.getBodyForces(s),
-                                                 gain_ * (w - s.getU()), tau);
+    matter_.calcResidualForceIgnoringConstraints(
+        s, Vector(), gravity_.getBodyForces(s), gain_ * (w - s.getU()), tau);
     for (int i = 0; i < tau.size() && limit_.size() > 0; ++i) {
       tau[i] = std::clamp<Real>(tau[i], -limit_[i], limit_[i]);
     }
@@ -143,10 +163,12 @@ double CalcNormalForce(const ContactParams& p, double depth, double rate) {
       return p.stiffness_N_per_m * depth;
     case ContactLaw::kKelvinVoigt:
       // A penalty contact pushes only: the damper may not pull the tool in.
-      return std::max(0.0, p.stiffness_N_per_m * depth + p.damping_Ns_per_m * rate);
+      return std::max(0.0,
+                      p.stiffness_N_per_m * depth + p.damping_Ns_per_m * rate);
     case ContactLaw::kHuntCrossley: {
       const double dn = std::pow(depth, p.exponent);
-      return std::max(0.0, p.stiffness_N_per_m * dn + p.damping_Ns_per_m * dn * rate);
+      return std::max(
+          0.0, p.stiffness_N_per_m * dn + p.damping_Ns_per_m * dn * rate);
     }
   }
   return 0.0;
@@ -178,19 +200,24 @@ struct Plant::Impl {
   }
 };
 
-Plant::Plant(const RobotModel& robot, std::shared_ptr<const surfaces::Surface> surface,
+Plant::Plant(const RobotModel& robot,
+             std::shared_ptr<const surfaces::Surface> surface,
              const PlantOptions& options)
     : impl_(std::make_unique<Impl>(robot, options)) {
   const int n = robot.num_dofs();
   if (!surface) throw std::invalid_argument("Plant: no surface");
-  if (options.contact.stiffness_N_per_m < 0 || options.contact.damping_Ns_per_m < 0 ||
-      options.contact.exponent <= 0 || options.contact.friction_coefficient < 0 ||
+  if (options.contact.stiffness_N_per_m < 0 ||
+      options.contact.damping_Ns_per_m < 0 || options.contact.exponent <= 0 ||
+      options.contact.friction_coefficient < 0 ||
       options.contact.friction_regularization_m_per_s <= 0) {
     throw std::invalid_argument(
-        "Plant: contact stiffness, damping and friction must be >= 0, the exponent and v_eps > 0");
+        "Plant: contact stiffness, damping and friction must be >= 0, the "
+        "exponent and v_eps > 0");
   }
-  if (options.motor_limit_Nm.size() != 0 && options.motor_limit_Nm.size() != n) {
-    throw std::invalid_argument("Plant: motor_limit_Nm must have one entry per joint");
+  if (options.motor_limit_Nm.size() != 0 &&
+      options.motor_limit_Nm.size() != n) {
+    throw std::invalid_argument(
+        "Plant: motor_limit_Nm must have one entry per joint");
   }
   Impl& m = *impl_;
   const double g = options.gravity_W.norm();
@@ -210,18 +237,22 @@ Plant::Plant(const RobotModel& robot, std::shared_ptr<const surfaces::Surface> s
       for (int c = 0; c < 3; ++c) I(r, c) = in.I_com(r, c);
     const Inertia I_origin = Inertia(I).shiftFromMassCenter(com, in.mass_kg);
     Body::Rigid body(MassProperties(in.mass_kg, com, I_origin));
-    m.pins.emplace_back(parent, ToSimTK(j.X_PJ) * Transform(R_JM), body, Transform(R_JM));
+    m.pins.emplace_back(parent, ToSimTK(j.X_PJ) * Transform(R_JM), body,
+                        Transform(R_JM));
     parent = m.pins.back();
-    if (options.tracking == Tracking::kPrescribed) m.motions.emplace_back(m.pins.back(), 0.0);
+    if (options.tracking == Tracking::kPrescribed)
+      m.motions.emplace_back(m.pins.back(), 0.0);
   }
   m.tool_station = ToSimTK(Eigen::Vector3d(robot.X_NT().translation()));
   m.R_NT = ToSimTK(Eigen::Matrix3d(robot.X_NT().linear()));
-  auto* contact = new ContactForce(m.tool_body(), m.tool_station, surface, options.contact);
+  auto* contact =
+      new ContactForce(m.tool_body(), m.tool_station, surface, options.contact);
   Force::Custom(m.forces, contact);  // the subsystem takes ownership
   m.contact = contact;
   if (options.tracking == Tracking::kServo) {
-    auto* servo = new VelocityServo(m.forces, m.matter, m.gravity, options.servo_gain_per_s,
-                                    options.motor_limit_Nm);
+    auto* servo =
+        new VelocityServo(m.forces, m.matter, m.gravity,
+                          options.servo_gain_per_s, options.motor_limit_Nm);
     Force::Custom(m.forces, servo);
     m.servo = servo;
   }
@@ -233,11 +264,12 @@ Plant::~Plant() = default;
 const RobotModel& Plant::robot() const { return impl_->robot; }
 const PlantOptions& Plant::options() const { return impl_->options; }
 
-Eigen::MatrixXd Plant::CalcSimbodyStationJacobian(const Eigen::VectorXd& q) const {
+Eigen::MatrixXd Plant::CalcSimbodyStationJacobian(
+    const Eigen::VectorXd& q) const {
   const State s = impl_->MakeState(q);
   Matrix J;
-  impl_->matter.calcStationJacobian(s, impl_->tool_body().getMobilizedBodyIndex(),
-                                    impl_->tool_station, J);
+  impl_->matter.calcStationJacobian(
+      s, impl_->tool_body().getMobilizedBodyIndex(), impl_->tool_station, J);
   Eigen::MatrixXd out(J.nrow(), J.ncol());
   for (int r = 0; r < J.nrow(); ++r)
     for (int c = 0; c < J.ncol(); ++c) out(r, c) = J(r, c);
@@ -246,16 +278,19 @@ Eigen::MatrixXd Plant::CalcSimbodyStationJacobian(const Eigen::VectorXd& q) cons
 
 Eigen::Vector3d Plant::CalcSimbodyToolPosition(const Eigen::VectorXd& q) const {
   const State s = impl_->MakeState(q);
-  return ToEigen(impl_->tool_body().findStationLocationInGround(s, impl_->tool_station));
+  return ToEigen(
+      impl_->tool_body().findStationLocationInGround(s, impl_->tool_station));
 }
 
 struct PlantRun::Impl {
   const Plant::Impl& plant;
   RungeKuttaMersonIntegrator integ;
 
-  Impl(const Plant::Impl& p, const Eigen::VectorXd& q0) : plant(p), integ(p.system) {
+  Impl(const Plant::Impl& p, const Eigen::VectorXd& q0)
+      : plant(p), integ(p.system) {
     if (q0.size() != p.robot.num_dofs() || !q0.allFinite()) {
-      throw std::invalid_argument("PlantRun: q0 must be finite with one entry per joint");
+      throw std::invalid_argument(
+          "PlantRun: q0 must be finite with one entry per joint");
     }
     State s = p.MakeState(q0);
     if (!p.motions.empty()) {
@@ -305,7 +340,8 @@ PlantSample PlantRun::Sample() const {
 void PlantRun::SetCommand(const Eigen::VectorXd& omega) {
   const Plant::Impl& p = impl_->plant;
   if (omega.size() != p.robot.num_dofs()) {
-    throw std::invalid_argument("PlantRun::SetCommand: omega has the wrong size");
+    throw std::invalid_argument(
+        "PlantRun::SetCommand: omega has the wrong size");
   }
   State& s = impl_->integ.updAdvancedState();
   if (p.servo) {
@@ -314,7 +350,8 @@ void PlantRun::SetCommand(const Eigen::VectorXd& omega) {
     impl_->integ.reinitialize(Stage::Dynamics, false);
     return;
   }
-  for (size_t i = 0; i < p.motions.size(); ++i) p.motions[i].setRate(s, omega[i]);
+  for (size_t i = 0; i < p.motions.size(); ++i)
+    p.motions[i].setRate(s, omega[i]);
   p.system.realize(s, Stage::Time);
   p.system.prescribe(s);
   impl_->integ.reinitialize(Stage::Instance, false);
@@ -324,7 +361,8 @@ void PlantRun::AdvanceTo(double t_s) {
   try {
     while (impl_->integ.getTime() < t_s - 1e-12) impl_->integ.stepTo(t_s, t_s);
   } catch (const std::exception& e) {
-    throw std::runtime_error(std::string("Simbody integrator failed: ") + e.what());
+    throw std::runtime_error(std::string("Simbody integrator failed: ") +
+                             e.what());
   }
 }
 

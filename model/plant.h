@@ -11,7 +11,8 @@ namespace mfstudy::model {
 
 /// How the joints follow the commanded ω between control ticks.
 enum class Tracking {
-  kPrescribed,  ///< ideal: joint speeds prescribed (Motion::Steady), as the paper assumes
+  kPrescribed,  ///< ideal: joint speeds prescribed (Motion::Steady), as the
+                ///< paper assumes
   kServo,       ///< computed-torque velocity servo with motor torque limits
 };
 
@@ -28,34 +29,36 @@ struct ContactParams {
   ContactLaw law{ContactLaw::kKelvinVoigt};
   double stiffness_N_per_m{1000.0};
   double damping_Ns_per_m{0.0};
-  double exponent{1.5};            ///< n of Hunt–Crossley
-  double friction_coefficient{0.0};  ///< μ
+  double exponent{1.5};                          ///< n of Hunt–Crossley
+  double friction_coefficient{0.0};              ///< μ
   double friction_regularization_m_per_s{1e-3};  ///< v_ε
 };
 
 /// The normal force of the law at depth δ [m] and rate δ̇ [m/s] (0 for δ ≤ 0).
-double CalcNormalForce(const ContactParams& params, double depth_m, double depth_rate_m_per_s);
+double CalcNormalForce(const ContactParams& params, double depth_m,
+                       double depth_rate_m_per_s);
 
 struct PlantOptions {
   Tracking tracking{Tracking::kPrescribed};
-  double servo_gain_per_s{100.0};      ///< K_v of τ = M K_v (ω − θ̇) + c(θ,θ̇) − g(θ)
-  Eigen::VectorXd motor_limit_Nm;      ///< servo torque limits, size n (empty: none)
+  double servo_gain_per_s{100.0};  ///< K_v of τ = M K_v (ω − θ̇) + c(θ,θ̇) − g(θ)
+  Eigen::VectorXd
+      motor_limit_Nm;  ///< servo torque limits, size n (empty: none)
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  ///< [m/s²]
   ContactParams contact;
-  double integrator_accuracy{1e-6};    ///< RungeKuttaMerson relative accuracy
+  double integrator_accuracy{1e-6};  ///< RungeKuttaMerson relative accuracy
 };
 
 /// What the sensors read at one instant.
 struct PlantSample {
   double t_s{};
-  Eigen::VectorXd q, dq;         ///< joint angles [rad], speeds [rad/s]
-  Eigen::VectorXd motor_Nm;      ///< joint torques the motors apply
-  Eigen::Vector3d p_WT, v_WT;    ///< tool point position [m] and velocity [m/s]
-  Eigen::Matrix3d R_WT;          ///< tool frame orientation
-  Eigen::Vector3d f_W;           ///< contact force on the tool [N]
-  Eigen::Vector3d n_W;           ///< outward surface normal at the closest point
-  double depth_m{};              ///< penetration δ (> 0 in contact)
-  double depth_rate_m_per_s{};   ///< δ̇
+  Eigen::VectorXd q, dq;        ///< joint angles [rad], speeds [rad/s]
+  Eigen::VectorXd motor_Nm;     ///< joint torques the motors apply
+  Eigen::Vector3d p_WT, v_WT;   ///< tool point position [m] and velocity [m/s]
+  Eigen::Matrix3d R_WT;         ///< tool frame orientation
+  Eigen::Vector3d f_W;          ///< contact force on the tool [N]
+  Eigen::Vector3d n_W;          ///< outward surface normal at the closest point
+  double depth_m{};             ///< penetration δ (> 0 in contact)
+  double depth_rate_m_per_s{};  ///< δ̇
 };
 
 /// The Simbody multibody plant of a robot pressing on a surface. Immutable
@@ -63,7 +66,8 @@ struct PlantSample {
 class Plant {
  public:
   /// @throws std::invalid_argument on inconsistent options.
-  Plant(const RobotModel& robot, std::shared_ptr<const surfaces::Surface> surface,
+  Plant(const RobotModel& robot,
+        std::shared_ptr<const surfaces::Surface> surface,
         const PlantOptions& options);
   ~Plant();
   Plant(const Plant&) = delete;
@@ -72,7 +76,8 @@ class Plant {
   const RobotModel& robot() const;
   const PlantOptions& options() const;
 
-  /// Simbody's own station Jacobian of the tool point (3 × n), for cross-checks.
+  /// Simbody's own station Jacobian of the tool point (3 × n), for
+  /// cross-checks.
   Eigen::MatrixXd CalcSimbodyStationJacobian(const Eigen::VectorXd& q) const;
   /// Simbody's own tool point location in W.
   Eigen::Vector3d CalcSimbodyToolPosition(const Eigen::VectorXd& q) const;
@@ -96,7 +101,8 @@ class PlantRun {
   PlantSample Sample() const;
   /// Joint velocity command ω [rad/s], held until the next call.
   void SetCommand(const Eigen::VectorXd& omega);
-  /// Integrates to time t_s. @throws std::runtime_error if the integrator fails.
+  /// Integrates to time t_s. @throws std::runtime_error if the integrator
+  /// fails.
   void AdvanceTo(double t_s);
 
  private:

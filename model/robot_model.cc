@@ -21,7 +21,8 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
 }
 
 // Mass properties of `link` expressed in a frame F with X_FL placing the link.
-BodyInertia InertiaInFrame(const urdf::Link& link, const Eigen::Isometry3d& X_FL) {
+BodyInertia InertiaInFrame(const urdf::Link& link,
+                           const Eigen::Isometry3d& X_FL) {
   BodyInertia b;
   if (!link.inertial) return b;
   const urdf::Inertial& in = *link.inertial;
@@ -43,8 +44,9 @@ BodyInertia Merge(const BodyInertia& a, const BodyInertia& b) {
   c.p_com = (a.mass_kg * a.p_com + b.mass_kg * b.p_com) / m;
   auto shift = [&](const BodyInertia& x) {
     const Eigen::Vector3d d = x.p_com - c.p_com;
-    return Eigen::Matrix3d(x.I_com + x.mass_kg * (d.squaredNorm() * Eigen::Matrix3d::Identity() -
-                                                 d * d.transpose()));
+    return Eigen::Matrix3d(
+        x.I_com + x.mass_kg * (d.squaredNorm() * Eigen::Matrix3d::Identity() -
+                               d * d.transpose()));
   };
   c.I_com = shift(a) + shift(b);
   return c;
@@ -58,15 +60,19 @@ BodyInertia Merge(const BodyInertia& a, const BodyInertia& b) {
 
 RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
                                 const std::string& tool_link, TaskSpace task) {
-  if (!std::ifstream(urdf_path).good()) Fail(urdf_path, "cannot open URDF file");
+  if (!std::ifstream(urdf_path).good())
+    Fail(urdf_path, "cannot open URDF file");
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdf_path);
-  if (!urdf) Fail(urdf_path, "not a valid URDF document (urdfdom could not parse it)");
+  if (!urdf)
+    Fail(urdf_path, "not a valid URDF document (urdfdom could not parse it)");
   urdf::LinkConstSharedPtr tip = urdf->getLink(tool_link);
-  if (!tip) Fail(urdf_path, "robot.tool_link = \"" + tool_link + "\": no such link");
+  if (!tip)
+    Fail(urdf_path, "robot.tool_link = \"" + tool_link + "\": no such link");
 
   // Walk from the tool up to the root, then replay root -> tool.
   std::vector<urdf::LinkConstSharedPtr> path;
-  for (urdf::LinkConstSharedPtr l = tip; l; l = l->getParent()) path.push_back(l);
+  for (urdf::LinkConstSharedPtr l = tip; l; l = l->getParent())
+    path.push_back(l);
   std::reverse(path.begin(), path.end());
 
   RobotModel model;
@@ -76,11 +82,13 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
   Eigen::Isometry3d X_accum = Eigen::Isometry3d::Identity();
   for (size_t i = 1; i < path.size(); ++i) {
     const urdf::Joint& uj = *path[i]->parent_joint;
-    const Eigen::Isometry3d X_PC = ToIsometry(uj.parent_to_joint_origin_transform);
+    const Eigen::Isometry3d X_PC =
+        ToIsometry(uj.parent_to_joint_origin_transform);
     if (uj.type == urdf::Joint::FIXED) {
       X_accum = X_accum * X_PC;
       if (!model.joints_.empty()) {
-        model.bodies_.back() = Merge(model.bodies_.back(), InertiaInFrame(*path[i], X_accum));
+        model.bodies_.back() =
+            Merge(model.bodies_.back(), InertiaInFrame(*path[i], X_accum));
       }
       continue;
     }
@@ -88,7 +96,8 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
       Fail(urdf_path, "joint \"" + uj.name +
                           "\": only revolute and fixed joints are supported");
     }
-    if (!uj.limits) Fail(urdf_path, "joint \"" + uj.name + "\": missing <limit>");
+    if (!uj.limits)
+      Fail(urdf_path, "joint \"" + uj.name + "\": missing <limit>");
     Joint j;
     j.name = uj.name;
     j.X_PJ = X_accum * X_PC;
@@ -102,10 +111,12 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
       Fail(urdf_path, "joint \"" + uj.name + "\": limit lower must be < upper");
     }
     model.joints_.push_back(j);
-    model.bodies_.push_back(InertiaInFrame(*path[i], Eigen::Isometry3d::Identity()));
+    model.bodies_.push_back(
+        InertiaInFrame(*path[i], Eigen::Isometry3d::Identity()));
     X_accum.setIdentity();
   }
-  if (model.joints_.empty()) Fail(urdf_path, "no revolute joint between root and tool");
+  if (model.joints_.empty())
+    Fail(urdf_path, "no revolute joint between root and tool");
   model.X_NT_ = X_accum;
   return model;
 }

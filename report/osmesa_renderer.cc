@@ -2,9 +2,9 @@
 // libGL/libOpenGL into the same program: GL calls would go to glvnd.
 #include "report/osmesa_renderer.h"
 
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glu.h>
+#include <GL/osmesa.h>
 #include <gif_lib.h>
 #include <png.h>
 
@@ -30,8 +30,8 @@ void AlignZ(const Eigen::Vector3d& d) {
   }
 }
 
-void DrawCylinder(GLUquadric* q, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double r0,
-                  double r1) {
+void DrawCylinder(GLUquadric* q, const Eigen::Vector3d& p0,
+                  const Eigen::Vector3d& p1, double r0, double r1) {
   const Eigen::Vector3d d = p1 - p0;
   const double len = d.norm();
   if (len < 1e-12) return;
@@ -57,7 +57,8 @@ struct OsMesaRenderer::Impl {
   int width, height;
   GLUquadric* quadric{nullptr};
 
-  Impl(int w, int h) : buffer(static_cast<size_t>(w) * h * 4), width(w), height(h) {
+  Impl(int w, int h)
+      : buffer(static_cast<size_t>(w) * h * 4), width(w), height(h) {
     context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
     if (!context) throw std::runtime_error("OSMesaCreateContextExt failed");
     if (!OSMesaMakeCurrent(context, buffer.data(), GL_UNSIGNED_BYTE, w, h)) {
@@ -73,14 +74,16 @@ struct OsMesaRenderer::Impl {
   }
 };
 
-OsMesaRenderer::OsMesaRenderer(int width, int height) : impl_(std::make_unique<Impl>(width, height)) {}
+OsMesaRenderer::OsMesaRenderer(int width, int height)
+    : impl_(std::make_unique<Impl>(width, height)) {}
 OsMesaRenderer::~OsMesaRenderer() = default;
 OsMesaRenderer::OsMesaRenderer(OsMesaRenderer&&) noexcept = default;
 OsMesaRenderer& OsMesaRenderer::operator=(OsMesaRenderer&&) noexcept = default;
 
 Image OsMesaRenderer::Render(const Scene& s) {
   Impl& m = *impl_;
-  if (!OSMesaMakeCurrent(m.context, m.buffer.data(), GL_UNSIGNED_BYTE, m.width, m.height))
+  if (!OSMesaMakeCurrent(m.context, m.buffer.data(), GL_UNSIGNED_BYTE, m.width,
+                         m.height))
     throw std::runtime_error("OSMesaMakeCurrent failed");
   glViewport(0, 0, m.width, m.height);
   glClearColor(s.background.r, s.background.g, s.background.b, 1);
@@ -89,15 +92,20 @@ Image OsMesaRenderer::Render(const Scene& s) {
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
   const double dist = (s.camera.eye - s.camera.target).norm();
-  gluPerspective(s.camera.fov_deg, double(m.width) / m.height, 0.01 * dist, 100 * dist);
+  gluPerspective(s.camera.fov_deg, double(m.width) / m.height, 0.01 * dist,
+                 100 * dist);
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
-  gluLookAt(s.camera.eye.x(), s.camera.eye.y(), s.camera.eye.z(), s.camera.target.x(),
-            s.camera.target.y(), s.camera.target.z(), s.camera.up.x(), s.camera.up.y(), s.camera.up.z());
+  gluLookAt(s.camera.eye.x(), s.camera.eye.y(), s.camera.eye.z(),
+            s.camera.target.x(), s.camera.target.y(), s.camera.target.z(),
+            s.camera.up.x(), s.camera.up.y(), s.camera.up.z());
   // A headlight from behind the camera's right shoulder, plus ambient.
-  const Eigen::Vector3d light = (s.camera.eye - s.camera.target).normalized() + 0.3 * s.camera.up.normalized();
-  const GLfloat position[] = {float(light.x()), float(light.y()), float(light.z()), 0.0f};
-  const GLfloat ambient[] = {0.35f, 0.35f, 0.35f, 1}, diffuse[] = {0.75f, 0.75f, 0.75f, 1};
+  const Eigen::Vector3d light = (s.camera.eye - s.camera.target).normalized() +
+                                0.3 * s.camera.up.normalized();
+  const GLfloat position[] = {float(light.x()), float(light.y()),
+                              float(light.z()), 0.0f};
+  const GLfloat ambient[] = {0.35f, 0.35f, 0.35f, 1},
+                diffuse[] = {0.75f, 0.75f, 0.75f, 1};
   glEnable(GL_LIGHTING);
   glEnable(GL_LIGHT0);
   glLightfv(GL_LIGHT0, GL_POSITION, position);
@@ -135,7 +143,10 @@ Image OsMesaRenderer::Render(const Scene& s) {
     const double len = a.vector.norm();
     if (len < 1e-9) continue;
     Color(a.color);
-    const Eigen::Vector3d tip = a.base + a.vector, neck = a.base + a.vector * std::max(0.0, 1 - 4 * a.radius / len);
+    const Eigen::Vector3d tip = a.base + a.vector,
+                          neck =
+                              a.base +
+                              a.vector * std::max(0.0, 1 - 4 * a.radius / len);
     DrawCylinder(m.quadric, a.base, neck, a.radius, a.radius);
     DrawCylinder(m.quadric, neck, tip, 2.2 * a.radius, 0.0);
   }
@@ -157,14 +168,16 @@ Image OsMesaRenderer::Render(const Scene& s) {
     for (int x = 0; x < m.width; ++x)
       for (int c = 0; c < 3; ++c)
         img.rgb[3 * (static_cast<size_t>(y) * m.width + x) + c] =
-            m.buffer[4 * (static_cast<size_t>(m.height - 1 - y) * m.width + x) + c];
+            m.buffer[4 * (static_cast<size_t>(m.height - 1 - y) * m.width + x) +
+                     c];
   return img;
 }
 
 void WritePng(const Image& image, const std::string& path) {
   FILE* fp = std::fopen(path.c_str(), "wb");
   if (!fp) throw std::runtime_error(path + ": cannot write");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
@@ -173,17 +186,21 @@ void WritePng(const Image& image, const std::string& path) {
   }
   png_init_io(png, fp);
   png_set_compression_level(png, 3);
-  png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   for (int y = 0; y < image.height; ++y)
-    png_write_row(png, const_cast<png_bytep>(&image.rgb[3 * static_cast<size_t>(y) * image.width]));
+    png_write_row(png,
+                  const_cast<png_bytep>(
+                      &image.rgb[3 * static_cast<size_t>(y) * image.width]));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   std::fclose(fp);
 }
 
-void WriteGif(const std::vector<Image>& frames, int delay_cs, const std::string& path) {
+void WriteGif(const std::vector<Image>& frames, int delay_cs,
+              const std::string& path) {
   if (frames.empty()) throw std::runtime_error(path + ": no frames");
   int error = 0;
   GifFileType* gif = EGifOpenFileName(path.c_str(), false, &error);
@@ -207,7 +224,8 @@ void WriteGif(const std::vector<Image>& frames, int delay_cs, const std::string&
   const unsigned char loop[] = {1, 0, 0};
   ok = ok && EGifPutExtensionLeader(gif, APPLICATION_EXT_FUNC_CODE) == GIF_OK &&
        EGifPutExtensionBlock(gif, 11, netscape) == GIF_OK &&
-       EGifPutExtensionBlock(gif, 3, loop) == GIF_OK && EGifPutExtensionTrailer(gif) == GIF_OK;
+       EGifPutExtensionBlock(gif, 3, loop) == GIF_OK &&
+       EGifPutExtensionTrailer(gif) == GIF_OK;
   std::vector<GifByteType> line(w);
   for (const Image& f : frames) {
     if (!ok) break;
@@ -218,14 +236,16 @@ void WriteGif(const std::vector<Image>& frames, int delay_cs, const std::string&
     for (int y = 0; ok && y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const auto p = f.At(x, y);
-        line[x] = static_cast<GifByteType>(std::lround(p[0] / 51.0) * 42 + std::lround(p[1] / 42.5) * 6 +
+        line[x] = static_cast<GifByteType>(std::lround(p[0] / 51.0) * 42 +
+                                           std::lround(p[1] / 42.5) * 6 +
                                            std::lround(p[2] / 51.0));
       }
       ok = EGifPutLine(gif, line.data(), w) == GIF_OK;
     }
   }
   GifFreeMapObject(map);
-  if (EGifCloseFile(gif, &error) != GIF_OK || !ok) throw std::runtime_error(path + ": GIF write failed");
+  if (EGifCloseFile(gif, &error) != GIF_OK || !ok)
+    throw std::runtime_error(path + ": GIF write failed");
 }
 
 }  // namespace mfstudy::report

@@ -31,6 +31,7 @@ void WritePng(const Image& image, const std::string& path);
 /// Writes an animated GIF with giflib (a fixed 6×7×6 colour cube, no
 /// dithering), `delay_cs` hundredths of a second per frame, looping.
 /// @throws std::runtime_error.
-void WriteGif(const std::vector<Image>& frames, int delay_cs, const std::string& path);
+void WriteGif(const std::vector<Image>& frames, int delay_cs,
+              const std::string& path);
 
 }  // namespace mfstudy::report

@@ -16,7 +16,8 @@ std::string Quote(const std::string& s) {
   return out + "'";
 }
 
-// Plain text inside an enhanced-mode string: '_', '^', '{', '}', '@', '&', '~' are markup.
+// Plain text inside an enhanced-mode string: '_', '^', '{', '}', '@', '&', '~'
+// are markup.
 std::string Plain(const std::string& s) {
   std::string out;
   for (char c : s) {
@@ -34,12 +35,15 @@ std::string ShellQuote(const std::string& s) {
 
 }  // namespace
 
-void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::string& stem) {
+void WriteLinePlot(const LinePlot& plot, const std::string& dir,
+                   const std::string& stem) {
   namespace fs = std::filesystem;
   const fs::path base(dir);
   {
     std::ofstream dat(base / (stem + ".dat"));
-    if (!dat) throw std::runtime_error((base / (stem + ".dat")).string() + ": cannot write");
+    if (!dat)
+      throw std::runtime_error((base / (stem + ".dat")).string() +
+                               ": cannot write");
     for (const Series& s : plot.series) {
       dat << "# " << s.label << '\n';
       char buf[64];
@@ -52,8 +56,8 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::stri
   }
   {
     std::ofstream gp(base / (stem + ".gp"));
-    gp << "set terminal pngcairo size " << plot.width_px << "," << plot.height_px
-       << " enhanced font 'DejaVu Sans,12' linewidth 1.5\n"
+    gp << "set terminal pngcairo size " << plot.width_px << ","
+       << plot.height_px << " enhanced font 'DejaVu Sans,12' linewidth 1.5\n"
        << "set output " << Quote(stem + ".png") << "\n"
        << "set title " << Quote(Plain(plot.title)) << "\n"
        << "set xlabel " << Quote(plot.x_label) << "\n"
@@ -72,24 +76,31 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::stri
     if (plot.fixed_axes.size() == 4) {
       gp << "set lmargin at screen 0.1\nset rmargin at screen 0.9\n"
          << "set bmargin at screen 0.1\nset tmargin at screen 0.9\n"
-         << "set xrange [" << plot.fixed_axes[0] << ":" << plot.fixed_axes[1] << "]\n"
-         << "set yrange [" << plot.fixed_axes[2] << ":" << plot.fixed_axes[3] << "]\n";
+         << "set xrange [" << plot.fixed_axes[0] << ":" << plot.fixed_axes[1]
+         << "]\n"
+         << "set yrange [" << plot.fixed_axes[2] << ":" << plot.fixed_axes[3]
+         << "]\n";
     }
     gp << "plot";
     for (size_t i = 0; i < plot.series.size(); ++i) {
       const bool dots = i < plot.points.size() && plot.points[i];
-      const bool limit = static_cast<int>(i) >= static_cast<int>(plot.series.size()) - plot.dashed_tail;
+      const bool limit =
+          static_cast<int>(i) >=
+          static_cast<int>(plot.series.size()) - plot.dashed_tail;
       std::string style = "lines ls " + std::to_string(i % 8 + 1);
       if (dots) style = "points pt 7 ps 0.4 lc rgb '#7f7f7f'";
       if (limit) style = "lines lc rgb '#000000' lw 1 dt 2";
-      gp << (i ? ", \\\n    " : " ") << Quote(stem + ".dat") << " index " << i << " using 1:2 with "
-         << style << " title " << Quote(Plain(plot.series[i].label));
+      gp << (i ? ", \\\n    " : " ") << Quote(stem + ".dat") << " index " << i
+         << " using 1:2 with " << style << " title "
+         << Quote(Plain(plot.series[i].label));
     }
     gp << "\n";
-    if (!gp) throw std::runtime_error((base / (stem + ".gp")).string() + ": cannot write");
+    if (!gp)
+      throw std::runtime_error((base / (stem + ".gp")).string() +
+                               ": cannot write");
   }
-  const std::string cmd =
-      "cd " + ShellQuote(base.string()) + " && gnuplot " + ShellQuote(stem + ".gp") + " 2>&1";
+  const std::string cmd = "cd " + ShellQuote(base.string()) + " && gnuplot " +
+                          ShellQuote(stem + ".gp") + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) throw std::runtime_error("cannot start gnuplot");
   std::string messages;
@@ -97,7 +108,8 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::stri
   while (fgets(buf, sizeof buf, pipe)) messages += buf;
   const int rc = pclose(pipe);
   if (rc != 0 || !fs::exists(base / (stem + ".png"))) {
-    throw std::runtime_error("gnuplot failed on " + (base / (stem + ".gp")).string() +
+    throw std::runtime_error("gnuplot failed on " +
+                             (base / (stem + ".gp")).string() +
                              " (is gnuplot-nox installed?): " + messages);
   }
 }

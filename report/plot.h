@@ -15,20 +15,25 @@ struct Series {
 /// (`gnuplot NAME.gp` in that folder).
 struct LinePlot {
   std::string title;  ///< plain text
-  std::string x_label, y_label;  ///< gnuplot enhanced text with units, e.g. "t [s]"
+  std::string x_label,
+      y_label;  ///< gnuplot enhanced text with units, e.g. "t [s]"
   std::vector<Series> series;
-  std::vector<bool> points;  ///< per series: dots instead of a line (default: lines)
-  int dashed_tail{0};        ///< the last N series drawn as thin black dashes (limit lines)
+  std::vector<bool>
+      points;  ///< per series: dots instead of a line (default: lines)
+  int dashed_tail{
+      0};  ///< the last N series drawn as thin black dashes (limit lines)
   bool log_y{false};
-  bool equal_axes{false};    ///< 1 m is as long on both axes (paths)
+  bool equal_axes{false};  ///< 1 m is as long on both axes (paths)
   /// Fixed axes [x0, x1] × [y0, y1] and a plot area from 10 % to 90 % of the
-  /// image on both axes (so a value's pixel is known, e.g. to probe it); empty: automatic.
+  /// image on both axes (so a value's pixel is known, e.g. to probe it); empty:
+  /// automatic.
   std::vector<double> fixed_axes;
   int width_px{900}, height_px{560};
 };
 
 /// Writes DIR/STEM.dat, DIR/STEM.gp and DIR/STEM.png.
 /// @throws std::runtime_error if gnuplot is missing or fails.
-void WriteLinePlot(const LinePlot& plot, const std::string& dir, const std::string& stem);
+void WriteLinePlot(const LinePlot& plot, const std::string& dir,
+                   const std::string& stem);
 
 }  // namespace mfstudy::report

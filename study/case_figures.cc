@@ -11,10 +11,13 @@ namespace {
 namespace fs = std::filesystem;
 
 // At most ~4000 points per curve: enough for a 900 px figure.
-size_t Stride(const RunOutcome& out) { return std::max<size_t>(1, out.log.ticks.size() / 4000); }
+size_t Stride(const RunOutcome& out) {
+  return std::max<size_t>(1, out.log.ticks.size() / 4000);
+}
 
-report::Series TimeSeries(const std::string& label, const RunOutcome& out,
-                          const std::function<double(const TickRecord&)>& value) {
+report::Series TimeSeries(
+    const std::string& label, const RunOutcome& out,
+    const std::function<double(const TickRecord&)>& value) {
   report::Series s;
   s.label = label;
   for (size_t k = 0; k < out.log.ticks.size(); k += Stride(out)) {
@@ -24,25 +27,27 @@ report::Series TimeSeries(const std::string& label, const RunOutcome& out,
   return s;
 }
 
-report::Series Constant(const std::string& label, double t0, double t1, double y) {
+report::Series Constant(const std::string& label, double t0, double t1,
+                        double y) {
   return {label, {t0, t1}, {y, y}};
 }
 
-std::string Write(report::LinePlot plot, const fs::path& dir, const std::string& stem) {
+std::string Write(report::LinePlot plot, const fs::path& dir,
+                  const std::string& stem) {
   report::WriteLinePlot(plot, dir.string(), stem);
   return "figures/" + stem + ".png";
 }
 
 }  // namespace
 
-std::vector<std::string> WriteCaseFigures(const std::string& name,
-                                          const std::vector<const RunConfig*>& cfgs,
-                                          const std::vector<const RunOutcome*>& outs,
-                                          const fs::path& dir) {
+std::vector<std::string> WriteCaseFigures(
+    const std::string& name, const std::vector<const RunConfig*>& cfgs,
+    const std::vector<const RunOutcome*>& outs, const fs::path& dir) {
   std::vector<std::string> paths;
   auto for_runs = [&](const std::function<double(const TickRecord&)>& value) {
     std::vector<report::Series> series;
-    for (size_t i = 0; i < cfgs.size(); ++i) series.push_back(TimeSeries(cfgs[i]->run_name, *outs[i], value));
+    for (size_t i = 0; i < cfgs.size(); ++i)
+      series.push_back(TimeSeries(cfgs[i]->run_name, *outs[i], value));
     return series;
   };
   {
@@ -59,7 +64,9 @@ std::vector<std::string> WriteCaseFigures(const std::string& name,
     p.x_label = "t [s]";
     p.y_label = "normal force [N]";
     p.series = for_runs([](const TickRecord& r) { return r.force_N; });
-    p.series.push_back(TimeSeries("F_d", *outs[0], [](const TickRecord& r) { return r.force_desired_N; }));
+    p.series.push_back(TimeSeries("F_d", *outs[0], [](const TickRecord& r) {
+      return r.force_desired_N;
+    }));
     paths.push_back(Write(p, dir, name + "_force"));
   }
   {
@@ -68,7 +75,9 @@ std::vector<std::string> WriteCaseFigures(const std::string& name,
     p.x_label = "t [s]";
     p.y_label = "position error [m]";
     p.log_y = true;
-    p.series = for_runs([](const TickRecord& r) { return std::max(r.position_error_m, 1e-12); });
+    p.series = for_runs([](const TickRecord& r) {
+      return std::max(r.position_error_m, 1e-12);
+    });
     paths.push_back(Write(p, dir, name + "_position_error"));
   }
   for (size_t i = 0; i < cfgs.size(); ++i) {
@@ -79,33 +88,40 @@ std::vector<std::string> WriteCaseFigures(const std::string& name,
     const double t0 = out.log.ticks.front().t_s, t1 = out.log.ticks.back().t_s;
     for (int kind = 0; kind < 2; ++kind) {
       report::LinePlot p;
-      p.title = name + " / " + cfg.run_name + (kind == 0 ? ": joint angles" : ": joint speeds");
+      p.title = name + " / " + cfg.run_name +
+                (kind == 0 ? ": joint angles" : ": joint speeds");
       p.x_label = "t [s]";
       p.y_label = kind == 0 ? "{/Symbol q} [rad]" : "d{/Symbol q}/dt [rad/s]";
       for (int j = 0; j < n; ++j) {
-        p.series.push_back(TimeSeries("joint " + std::to_string(j + 1), out, [=](const TickRecord& r) {
-          return kind == 0 ? r.q[j] : r.dq[j];
-        }));
+        p.series.push_back(TimeSeries(
+            "joint " + std::to_string(j + 1), out,
+            [=](const TickRecord& r) { return kind == 0 ? r.q[j] : r.dq[j]; }));
       }
-      const Eigen::VectorXd& lo = kind == 0 ? cfg.bounds.q_min : cfg.bounds.dq_min;
-      const Eigen::VectorXd& hi = kind == 0 ? cfg.bounds.q_max : cfg.bounds.dq_max;
+      const Eigen::VectorXd& lo =
+          kind == 0 ? cfg.bounds.q_min : cfg.bounds.dq_min;
+      const Eigen::VectorXd& hi =
+          kind == 0 ? cfg.bounds.q_max : cfg.bounds.dq_max;
       p.series.push_back(Constant("lower limit", t0, t1, lo.minCoeff()));
       p.series.push_back(Constant("upper limit", t0, t1, hi.maxCoeff()));
       p.dashed_tail = 2;
-      paths.push_back(Write(p, dir, name + "_" + cfg.run_name + (kind == 0 ? "_joints" : "_joint_speeds")));
+      paths.push_back(Write(p, dir,
+                            name + "_" + cfg.run_name +
+                                (kind == 0 ? "_joints" : "_joint_speeds")));
     }
     if (cfg.robot.task_space != model::TaskSpace::kXY) continue;
     // Fig. 4(a) style: the tool path and the arm at six instants.
-    const model::RobotModel robot =
-        model::RobotModel::LoadUrdf(cfg.robot.urdf_path, cfg.robot.tool_link, cfg.robot.task_space);
+    const model::RobotModel robot = model::RobotModel::LoadUrdf(
+        cfg.robot.urdf_path, cfg.robot.tool_link, cfg.robot.task_space);
     report::LinePlot p;
     p.title = name + " / " + cfg.run_name + ": tool path and arm poses";
     p.x_label = "x [m]";
     p.y_label = "y [m]";
     p.equal_axes = true;
-    p.series.push_back(TimeSeries("tool path", out, [](const TickRecord& r) { return r.p_W.y(); }));
+    p.series.push_back(TimeSeries(
+        "tool path", out, [](const TickRecord& r) { return r.p_W.y(); }));
     p.series.back().x.clear();
-    for (size_t k = 0; k < out.log.ticks.size(); k += Stride(out)) p.series.back().x.push_back(out.log.ticks[k].p_W.x());
+    for (size_t k = 0; k < out.log.ticks.size(); k += Stride(out))
+      p.series.back().x.push_back(out.log.ticks[k].p_W.x());
     for (int s = 0; s < 6; ++s) {
       const TickRecord& r = out.log.ticks[(out.log.ticks.size() - 1) * s / 5];
       const model::ChainPose pose = model::CalcChainPose(robot, r.q);
@@ -125,12 +141,15 @@ std::vector<std::string> WriteCaseFigures(const std::string& name,
     if (cfg.surface.type == "cylinder") {
       for (int a = 0; a <= 90; ++a) {
         const double phi = 2 * M_PI * a / 90;
-        surface.x.push_back(cfg.surface.cylinder.center_W.x() + cfg.surface.cylinder.radius_m * std::cos(phi));
-        surface.y.push_back(cfg.surface.cylinder.center_W.y() + cfg.surface.cylinder.radius_m * std::sin(phi));
+        surface.x.push_back(cfg.surface.cylinder.center_W.x() +
+                            cfg.surface.cylinder.radius_m * std::cos(phi));
+        surface.y.push_back(cfg.surface.cylinder.center_W.y() +
+                            cfg.surface.cylinder.radius_m * std::sin(phi));
       }
     } else if (cfg.surface.type == "plane") {
       // The plane's trace in the x-y plane, across the arm's reach.
-      const Eigen::Vector3d n = cfg.surface.plane.normal_W.normalized(), c = cfg.surface.plane.point_W;
+      const Eigen::Vector3d n = cfg.surface.plane.normal_W.normalized(),
+                            c = cfg.surface.plane.point_W;
       const Eigen::Vector3d t(-n.y(), n.x(), 0);
       for (double s : {-0.5, 0.5}) {
         surface.x.push_back(c.x() + s * t.x());

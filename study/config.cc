@@ -1,10 +1,10 @@
 #include "study/config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <algorithm>
 #include <map>
 #include <optional>
 #include <set>
@@ -29,7 +29,8 @@ class Reader {
     if (!j_.is_object()) Fail("", "must be a JSON object");
   }
 
-  [[noreturn]] void Fail(const std::string& key, const std::string& rule) const {
+  [[noreturn]] void Fail(const std::string& key,
+                         const std::string& rule) const {
     std::ostringstream msg;
     msg << file_ << ": " << Path(key);
     if (!key.empty() && j_.contains(key)) msg << " = " << j_.at(key).dump();
@@ -48,7 +49,8 @@ class Reader {
     return j_.at(key);
   }
 
-  double Number(const std::string& key, std::optional<double> fallback = std::nullopt) {
+  double Number(const std::string& key,
+                std::optional<double> fallback = std::nullopt) {
     if (!Has(key)) {
       seen_.insert(key);
       if (fallback) return *fallback;
@@ -60,12 +62,14 @@ class Reader {
     if (!std::isfinite(x)) Fail(key, "must be finite");
     return x;
   }
-  double Positive(const std::string& key, std::optional<double> fallback = std::nullopt) {
+  double Positive(const std::string& key,
+                  std::optional<double> fallback = std::nullopt) {
     const double x = Number(key, fallback);
     if (!(x > 0)) Fail(key, "must be > 0");
     return x;
   }
-  double NonNegative(const std::string& key, std::optional<double> fallback = std::nullopt) {
+  double NonNegative(const std::string& key,
+                     std::optional<double> fallback = std::nullopt) {
     const double x = Number(key, fallback);
     if (!(x >= 0)) Fail(key, "must be >= 0");
     return x;
@@ -82,7 +86,8 @@ class Reader {
       Fail(key, "must be an integer >= " + std::to_string(min_value));
     return static_cast<int>(x);
   }
-  std::string String(const std::string& key, std::optional<std::string> fallback = std::nullopt,
+  std::string String(const std::string& key,
+                     std::optional<std::string> fallback = std::nullopt,
                      const std::vector<std::string>& allowed = {}) {
     std::string s;
     if (!Has(key)) {
@@ -94,15 +99,18 @@ class Reader {
       if (!v.is_string()) Fail(key, "must be a string");
       s = v.get<std::string>();
     }
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
+    if (!allowed.empty() &&
+        std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
       std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+      for (const auto& a : allowed)
+        list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
       Fail(key, "must be one of " + list);
     }
     return s;
   }
-  Eigen::VectorXd Vector(const std::string& key, int size,
-                         std::optional<Eigen::VectorXd> fallback = std::nullopt) {
+  Eigen::VectorXd Vector(
+      const std::string& key, int size,
+      std::optional<Eigen::VectorXd> fallback = std::nullopt) {
     if (!Has(key)) {
       seen_.insert(key);
       if (fallback) return *fallback;
@@ -114,7 +122,8 @@ class Reader {
     Eigen::VectorXd out(size);
     for (int i = 0; i < size; ++i) {
       if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
-        Fail(key, "must be an array of " + std::to_string(size) + " finite numbers");
+        Fail(key,
+             "must be an array of " + std::to_string(size) + " finite numbers");
       out[i] = v[i].get<double>();
     }
     return out;
@@ -149,18 +158,23 @@ class Reader {
 std::string ResolvePath(const std::string& study_path, const std::string& p) {
   const fs::path path(p);
   if (path.is_absolute()) return path.string();
-  return (fs::path(study_path).parent_path() / path).lexically_normal().string();
+  return (fs::path(study_path).parent_path() / path)
+      .lexically_normal()
+      .string();
 }
 
 model::RobotModel ReadRobot(Reader r, RobotConfig* cfg) {
   cfg->urdf_path = ResolvePath(r.file(), r.String("urdf"));
   cfg->tool_link = r.String("tool_link");
   const std::string task = r.String("task_space", "xyz", {"xy", "xyz"});
-  cfg->task_space = task == "xy" ? model::TaskSpace::kXY : model::TaskSpace::kXYZ;
+  cfg->task_space =
+      task == "xy" ? model::TaskSpace::kXY : model::TaskSpace::kXYZ;
   r.Finish();
-  if (!fs::exists(cfg->urdf_path)) r.Fail("urdf", "file not found: " + cfg->urdf_path);
+  if (!fs::exists(cfg->urdf_path))
+    r.Fail("urdf", "file not found: " + cfg->urdf_path);
   try {
-    return model::RobotModel::LoadUrdf(cfg->urdf_path, cfg->tool_link, cfg->task_space);
+    return model::RobotModel::LoadUrdf(cfg->urdf_path, cfg->tool_link,
+                                       cfg->task_space);
   } catch (const std::invalid_argument& e) {
     r.Fail("urdf", e.what());
   }
@@ -171,31 +185,38 @@ void ReadSurface(Reader r, SurfaceConfig* cfg) {
   if (cfg->type == "mesh") {
     cfg->mesh_path = ResolvePath(r.file(), r.String("path"));
     cfg->require_closed = r.Bool("require_closed", false);
-    if (!fs::exists(cfg->mesh_path)) r.Fail("path", "file not found: " + cfg->mesh_path);
+    if (!fs::exists(cfg->mesh_path))
+      r.Fail("path", "file not found: " + cfg->mesh_path);
   } else if (cfg->type == "plane") {
     cfg->plane.point_W = r.Vector("point", 3, Eigen::Vector3d::Zero());
     cfg->plane.normal_W = r.Vector("normal", 3);
-    if (cfg->plane.normal_W.norm() < 1e-12) r.Fail("normal", "must be a non-zero vector");
+    if (cfg->plane.normal_W.norm() < 1e-12)
+      r.Fail("normal", "must be a non-zero vector");
   } else {
     cfg->cylinder.center_W = r.Vector("center", 3);
     cfg->cylinder.axis_W = r.Vector("axis", 3, Eigen::Vector3d::UnitZ());
-    if (cfg->cylinder.axis_W.norm() < 1e-12) r.Fail("axis", "must be a non-zero vector");
+    if (cfg->cylinder.axis_W.norm() < 1e-12)
+      r.Fail("axis", "must be a non-zero vector");
     cfg->cylinder.radius_m = r.Positive("radius_m");
   }
   r.Finish();
 }
 
 void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
-  cfg->type = r.String("type", std::nullopt, {"fixed_point", "trajectory", "arc", "surface_path"});
+  cfg->type = r.String("type", std::nullopt,
+                       {"fixed_point", "trajectory", "arc", "surface_path"});
   if (cfg->type == "surface_path") {
     const json& pts = r.Get("waypoints");
-    if (!pts.is_array() || pts.size() < 2) r.Fail("waypoints", "must be an array of >= 2 points");
+    if (!pts.is_array() || pts.size() < 2)
+      r.Fail("waypoints", "must be an array of >= 2 points");
     for (size_t i = 0; i < pts.size(); ++i) {
       if (!pts[i].is_array() || static_cast<int>(pts[i].size()) != m)
-        r.Fail("waypoints", "point " + std::to_string(i) + " must have " + std::to_string(m) + " numbers");
+        r.Fail("waypoints", "point " + std::to_string(i) + " must have " +
+                                std::to_string(m) + " numbers");
       Eigen::VectorXd p(m);
       for (int k = 0; k < m; ++k) {
-        if (!pts[i][k].is_number()) r.Fail("waypoints", "entries must be numbers");
+        if (!pts[i][k].is_number())
+          r.Fail("waypoints", "entries must be numbers");
         p[k] = pts[i][k].get<double>();
       }
       cfg->waypoints.push_back(p);
@@ -225,7 +246,8 @@ void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
   r.Finish();
 }
 
-void ReadOrientation(Reader r, bool present, const Eigen::Vector3d& z0, OrientationConfig* o) {
+void ReadOrientation(Reader r, bool present, const Eigen::Vector3d& z0,
+                     OrientationConfig* o) {
   o->enabled = present;
   o->z_d = r.Vector("axis", 3, z0);
   if (o->z_d.norm() < 1e-12) r.Fail("axis", "must be a non-zero vector");
@@ -242,7 +264,8 @@ void ReadGains(Reader r, control::Gains* gains, double* eps) {
   r.Finish();
 }
 
-void ReadLimits(Reader r, const model::RobotModel& robot, control::JointBounds* b) {
+void ReadLimits(Reader r, const model::RobotModel& robot,
+                control::JointBounds* b) {
   const int n = robot.num_dofs();
   Eigen::VectorXd q_min(n), q_max(n), dq(n), tau(n);
   for (int i = 0; i < n; ++i) {
@@ -259,12 +282,12 @@ void ReadLimits(Reader r, const model::RobotModel& robot, control::JointBounds* 
   b->tau_max = r.Vector("tau_max", n, tau);
   b->tau_min = r.Vector("tau_min", n, Eigen::VectorXd(-b->tau_max));
   r.Finish();
-  auto check = [&](const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, const std::string& key,
-                   const std::string& lo_name) {
+  auto check = [&](const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                   const std::string& key, const std::string& lo_name) {
     for (int i = 0; i < n; ++i) {
       if (!(lo[i] < hi[i])) {
-        r.Fail(key, "entry " + std::to_string(i) + " must be > " + lo_name + "[" +
-                        std::to_string(i) + "] (min must be < max)");
+        r.Fail(key, "entry " + std::to_string(i) + " must be > " + lo_name +
+                        "[" + std::to_string(i) + "] (min must be < max)");
       }
     }
   };
@@ -274,11 +297,13 @@ void ReadLimits(Reader r, const model::RobotModel& robot, control::JointBounds* 
 }
 
 void ReadPlant(Reader r, int n, model::PlantOptions* p) {
-  const std::string tracking = r.String("tracking", "prescribed", {"prescribed", "servo"});
-  p->tracking = tracking == "servo" ? model::Tracking::kServo : model::Tracking::kPrescribed;
-  const std::string law =
-      r.String("contact_law", "kelvin_voigt", {"linear", "kelvin_voigt", "hunt_crossley"});
-  p->contact.law = law == "linear"         ? model::ContactLaw::kLinear
+  const std::string tracking =
+      r.String("tracking", "prescribed", {"prescribed", "servo"});
+  p->tracking = tracking == "servo" ? model::Tracking::kServo
+                                    : model::Tracking::kPrescribed;
+  const std::string law = r.String("contact_law", "kelvin_voigt",
+                                   {"linear", "kelvin_voigt", "hunt_crossley"});
+  p->contact.law = law == "linear"          ? model::ContactLaw::kLinear
                    : law == "hunt_crossley" ? model::ContactLaw::kHuntCrossley
                                             : model::ContactLaw::kKelvinVoigt;
   p->contact.stiffness_N_per_m = r.Positive("stiffness_N_per_m");
@@ -289,10 +314,13 @@ void ReadPlant(Reader r, int n, model::PlantOptions* p) {
       r.Positive("friction_regularization_m_per_s", 1e-3);
   p->gravity_W = r.Vector("gravity_m_per_s2", 3, Eigen::Vector3d(0, 0, -9.81));
   p->servo_gain_per_s = r.Positive("servo_gain_per_s", 100.0);
-  p->motor_limit_Nm = r.Vector("motor_limit_Nm", n, Eigen::VectorXd::Constant(n, 1e6));
-  if ((p->motor_limit_Nm.array() <= 0).any()) r.Fail("motor_limit_Nm", "entries must be > 0");
+  p->motor_limit_Nm =
+      r.Vector("motor_limit_Nm", n, Eigen::VectorXd::Constant(n, 1e6));
+  if ((p->motor_limit_Nm.array() <= 0).any())
+    r.Fail("motor_limit_Nm", "entries must be > 0");
   p->integrator_accuracy = r.Positive("integrator_accuracy", 1e-6);
-  if (p->integrator_accuracy > 1e-2) r.Fail("integrator_accuracy", "must be <= 1e-2");
+  if (p->integrator_accuracy > 1e-2)
+    r.Fail("integrator_accuracy", "must be <= 1e-2");
   r.Finish();
 }
 
@@ -309,12 +337,14 @@ void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
                : c->variant_name == "rnn_noopt" ? Variant::kRnnNoOpt
                                                 : Variant::kJmpi;
   c->formulation.optimise = c->variant != Variant::kRnnNoOpt;
-  const std::string form = r.String("formulation", "conditioned", {"conditioned", "literal"});
-  c->formulation.rows =
-      form == "literal" ? control::Formulation::kLiteral : control::Formulation::kConditioned;
+  const std::string form =
+      r.String("formulation", "conditioned", {"conditioned", "literal"});
+  c->formulation.rows = form == "literal" ? control::Formulation::kLiteral
+                                          : control::Formulation::kConditioned;
   c->formulation.rho = r.NonNegative("rho", form == "literal" ? 0.0 : 0.05);
   c->formulation.row_scale = r.Positive("row_scale", 10.0);
-  c->mode_name = r.String("mode", "converged", {"converged", "sampled", "continuous"});
+  c->mode_name =
+      r.String("mode", "converged", {"converged", "sampled", "continuous"});
   c->mode = c->mode_name == "sampled"      ? RnnMode::kSampled
             : c->mode_name == "continuous" ? RnnMode::kContinuous
                                            : RnnMode::kConverged;
@@ -328,8 +358,9 @@ void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
   r.Finish();
 }
 
-RunConfig ReadRun(const json& merged, const std::string& file, const std::string& where,
-                  const std::string& case_name, const std::string& run_name) {
+RunConfig ReadRun(const json& merged, const std::string& file,
+                  const std::string& where, const std::string& case_name,
+                  const std::string& run_name) {
   RunConfig cfg;
   cfg.case_name = case_name;
   cfg.run_name = run_name;
@@ -342,7 +373,8 @@ RunConfig ReadRun(const json& merged, const std::string& file, const std::string
   cfg.q0 = r.Vector("q0", n);
   const bool hold = r.Has("orientation");
   ReadOrientation(r.Object("orientation"), hold,
-                  model::CalcChainPose(robot, cfg.q0).X_WT.linear().col(2), &cfg.orientation);
+                  model::CalcChainPose(robot, cfg.q0).X_WT.linear().col(2),
+                  &cfg.orientation);
   ReadGains(r.Object("gains"), &cfg.gains, &cfg.controller.eps_s);
   ReadLimits(r.Object("limits"), robot, &cfg.bounds);
   ReadPlant(r.Object("plant"), n, &cfg.plant);
@@ -354,14 +386,17 @@ RunConfig ReadRun(const json& merged, const std::string& file, const std::string
     sc.force_quantization_N = sr.NonNegative("force_quantization_N", 0.0);
     sc.encoder_noise_rad = sr.NonNegative("encoder_noise_rad", 0.0);
     sc.encoder_bias_rad = sr.Number("encoder_bias_rad", 0.0);
-    sc.encoder_quantization_rad = sr.NonNegative("encoder_quantization_rad", 0.0);
+    sc.encoder_quantization_rad =
+        sr.NonNegative("encoder_quantization_rad", 0.0);
     sr.Finish();
   }
-  ReadController(r.Object("controller"), cfg.plant.contact.stiffness_N_per_m, &cfg.controller);
+  ReadController(r.Object("controller"), cfg.plant.contact.stiffness_N_per_m,
+                 &cfg.controller);
   cfg.control_rate_hz = r.Positive("control_rate_hz", 1000.0);
   cfg.duration_s = r.Positive("duration_s");
   cfg.settle_s = r.NonNegative("settle_s", 0.0);
-  if (cfg.settle_s >= cfg.duration_s) r.Fail("settle_s", "must be < duration_s");
+  if (cfg.settle_s >= cfg.duration_s)
+    r.Fail("settle_s", "must be < duration_s");
   cfg.seed = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
   if (r.Has("paper")) cfg.paper = r.Get("paper");
   if (r.Has("experiment")) {
@@ -372,7 +407,8 @@ RunConfig ReadRun(const json& merged, const std::string& file, const std::string
     const json& f = r.Get("frames_s");
     if (!f.is_array()) r.Fail("frames_s", "must be an array of times [s]");
     for (const json& t : f) {
-      if (!t.is_number() || t.get<double>() < 0 || t.get<double>() > cfg.duration_s)
+      if (!t.is_number() || t.get<double>() < 0 ||
+          t.get<double>() > cfg.duration_s)
         r.Fail("frames_s", "times must be numbers in [0, duration_s]");
       cfg.frame_times_s.push_back(t.get<double>());
     }
@@ -388,7 +424,8 @@ RunConfig ReadRun(const json& merged, const std::string& file, const std::string
 void RejectNulls(const json& j, const Reader& r, const std::string& path) {
   for (const auto& item : j.items()) {
     const std::string key = path.empty() ? item.key() : path + "." + item.key();
-    if (item.value().is_null()) r.Fail(key, "null is not a value; leave the key out instead");
+    if (item.value().is_null())
+      r.Fail(key, "null is not a value; leave the key out instead");
     if (item.value().is_object()) RejectNulls(item.value(), r, key);
   }
 }
@@ -406,13 +443,15 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
   study.source_path = path;
   Reader top(root, path, "");
   study.name = top.String("study");
-  if (study.name.empty() || study.name.find_first_of("/\\") != std::string::npos ||
+  if (study.name.empty() ||
+      study.name.find_first_of("/\\") != std::string::npos ||
       study.name[0] == '.') {
     top.Fail("study", "must be a non-empty name without '/' or a leading '.'");
   }
   top.String("description", "");
   const json& cases = top.Get("cases");
-  if (!cases.is_array() || cases.empty()) top.Fail("cases", "must be a non-empty array");
+  if (!cases.is_array() || cases.empty())
+    top.Fail("cases", "must be a non-empty array");
   top.Finish();
 
   std::set<std::string> case_names;
@@ -420,9 +459,11 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
     const std::string cwhere = "cases[" + std::to_string(ci) + "]";
     Reader c(cases[ci], path, cwhere);
     const std::string case_name = c.String("name");
-    if (!case_names.insert(case_name).second) c.Fail("name", "duplicate case name");
+    if (!case_names.insert(case_name).second)
+      c.Fail("name", "duplicate case name");
     const json& runs = c.Get("runs");
-    if (!runs.is_array() || runs.empty()) c.Fail("runs", "must be a non-empty array");
+    if (!runs.is_array() || runs.empty())
+      c.Fail("runs", "must be a non-empty array");
     json base = cases[ci];
     base.erase("runs");
     std::set<std::string> run_names;
@@ -430,24 +471,27 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
       const std::string rwhere = cwhere + ".runs[" + std::to_string(ri) + "]";
       Reader rr(runs[ri], path, rwhere);
       const std::string run_name = rr.String("name");
-      if (run_name.empty() || run_name.find_first_of("/\\") != std::string::npos)
+      if (run_name.empty() ||
+          run_name.find_first_of("/\\") != std::string::npos)
         rr.Fail("name", "must be a non-empty name without '/'");
-      if (!run_names.insert(run_name).second) rr.Fail("name", "duplicate run name");
+      if (!run_names.insert(run_name).second)
+        rr.Fail("name", "duplicate run name");
       json patch = runs[ri];
       patch.erase("name");
       // Merge-patch semantics would silently drop a null key (a typo included).
       RejectNulls(patch, rr, "");
       json merged = base;
       merged.merge_patch(patch);
-      study.runs.push_back(ReadRun(merged, path, cwhere + "(" + case_name + ").runs[" +
-                                                     run_name + "]",
-                                   case_name, run_name));
+      study.runs.push_back(ReadRun(
+          merged, path, cwhere + "(" + case_name + ").runs[" + run_name + "]",
+          case_name, run_name));
       study.runs.back().resolved["run"] = run_name;
     }
     if (cases[ci].contains("paper")) {
-      ValidatePaperSpec(cases[ci]["paper"],
-                        std::vector<std::string>(run_names.begin(), run_names.end()),
-                        path + ": " + cwhere + "(" + case_name + ")");
+      ValidatePaperSpec(
+          cases[ci]["paper"],
+          std::vector<std::string>(run_names.begin(), run_names.end()),
+          path + ": " + cwhere + "(" + case_name + ")");
     }
   }
   return study;

@@ -39,20 +39,25 @@ struct SurfaceConfig {
 
 /// x_d(t), F_d(t), in task components (m):
 ///  `fixed_point`: x_d and F_d constant;
-///  `trajectory`:  x_d = center + cos_amplitude·cos(ωt) + sin_amplitude·sin(ωt), F_d constant;
-///  `arc`:         x_d on the circle (center, radius) of the first two components at the
-///                 angle φ(t) = φ₀ + (φ₁ − φ₀)(1 − cos(π t/move_s))/2 (held after move_s),
-///                 F_d = −force_N·(cos φ, sin φ): pressing towards the centre;
-///  `surface_path`: the polyline through `waypoints`, walked at speed_m_per_s from
-///                 start_s on, projected onto the surface (closest point); F_d =
-///                 −force_N·n along the surface normal there, and the tool axis held
-///                 against the normal when the orientation task is on.
+///  `trajectory`:  x_d = center + cos_amplitude·cos(ωt) +
+///  sin_amplitude·sin(ωt), F_d constant; `arc`:         x_d on the circle
+///  (center, radius) of the first two components at the
+///                 angle φ(t) = φ₀ + (φ₁ − φ₀)(1 − cos(π t/move_s))/2 (held
+///                 after move_s), F_d = −force_N·(cos φ, sin φ): pressing
+///                 towards the centre;
+///  `surface_path`: the polyline through `waypoints`, walked at speed_m_per_s
+///  from
+///                 start_s on, projected onto the surface (closest point); F_d
+///                 = −force_N·n along the surface normal there, and the tool
+///                 axis held against the normal when the orientation task is
+///                 on.
 struct ReferenceConfig {
   std::string type{"fixed_point"};
   Eigen::VectorXd x_d, F_d;
   Eigen::VectorXd center, cos_amplitude, sin_amplitude;
   double omega_rad_per_s{0.0};
-  double radius_m{0.0}, phi_start_rad{0.0}, phi_end_rad{0.0}, move_s{1.0}, force_N{0.0};
+  double radius_m{0.0}, phi_start_rad{0.0}, phi_end_rad{0.0}, move_s{1.0},
+      force_N{0.0};
   std::vector<Eigen::VectorXd> waypoints;
   double speed_m_per_s{0.0}, start_s{0.0};
   /// fixed_point and trajectory: F_d(t) = F_d (1 + force_amplitude sin(ω_F t)).
@@ -62,7 +67,8 @@ struct ReferenceConfig {
 /// Holding the tool axis (our extension; docs/controller.md).
 struct OrientationConfig {
   bool enabled{false};
-  Eigen::Vector3d z_d{Eigen::Vector3d::UnitZ()};  ///< defaults to the tool axis at q0
+  Eigen::Vector3d z_d{
+      Eigen::Vector3d::UnitZ()};  ///< defaults to the tool axis at q0
   double gain_per_s{8.0};
 };
 
@@ -70,9 +76,10 @@ enum class Variant { kRnn, kRnnNoOpt, kJmpi };
 
 /// How the RNN runs each control tick (docs/controller.md).
 enum class RnnMode {
-  kConverged,  ///< to its equilibrium (KKT tolerance), warm-started from the last tick
-  kSampled,    ///< a fixed number of implicit network updates per tick
-  kContinuous, ///< the network's ODE integrated exactly over each tick
+  kConverged,   ///< to its equilibrium (KKT tolerance), warm-started from the
+                ///< last tick
+  kSampled,     ///< a fixed number of implicit network updates per tick
+  kContinuous,  ///< the network's ODE integrated exactly over each tick
 };
 
 struct ControllerConfig {
@@ -82,19 +89,23 @@ struct ControllerConfig {
   RnnMode mode{RnnMode::kConverged};
   std::string mode_name{"converged"};
   int updates_per_tick{1};  ///< sampled mode
-  double max_substep_s{0.0};  ///< continuous mode: active-set check interval (0: one tick)
+  double max_substep_s{
+      0.0};  ///< continuous mode: active-set check interval (0: one tick)
   control::RnnOptions rnn;
   control::JmpiParams jmpi;
-  bool certify{true};  ///< solve every tick's QP exactly with CGAL as a certificate
-  double eps_s{0.005};  ///< ε of (23) [s]
+  bool certify{
+      true};  ///< solve every tick's QP exactly with CGAL as a certificate
+  double eps_s{0.005};   ///< ε of (23) [s]
   double k_f_N_per_m{};  ///< the controller's k̂_f (defaults to the plant's)
 };
 
 /// Imperfect sensors (seeded from the run's `seed`): what the controller sees,
 /// per channel value = quantise(true + bias + N(0, noise²)); quantum 0: none.
 struct SensorConfig {
-  double force_noise_N{0}, force_bias_N{0}, force_quantization_N{0};        ///< per axis of the force sensor
-  double encoder_noise_rad{0}, encoder_bias_rad{0}, encoder_quantization_rad{0};  ///< per joint
+  double force_noise_N{0}, force_bias_N{0},
+      force_quantization_N{0};  ///< per axis of the force sensor
+  double encoder_noise_rad{0}, encoder_bias_rad{0},
+      encoder_quantization_rad{0};  ///< per joint
 };
 
 /// One run: a case with one run's overrides applied, fully validated.
@@ -114,10 +125,14 @@ struct RunConfig {
   double duration_s{};
   double settle_s{};
   std::uint64_t seed{0};
-  nlohmann::json paper = nlohmann::json::array();  ///< the case's `paper` figures
+  nlohmann::json paper =
+      nlohmann::json::array();  ///< the case's `paper` figures
   std::vector<double> frame_times_s;
-  nlohmann::json experiment;  ///< the case's `experiment` (null: none)  ///< instants of the 3-D frames (empty: six spread over the run)
-  nlohmann::json resolved;  ///< the merged, defaulted config, as written to the report
+  nlohmann::json
+      experiment;  ///< the case's `experiment` (null: none)  ///< instants of
+                   ///< the 3-D frames (empty: six spread over the run)
+  nlohmann::json
+      resolved;  ///< the merged, defaulted config, as written to the report
 };
 
 struct StudyConfig {
@@ -130,7 +145,8 @@ struct StudyConfig {
 /// @throws ConfigError (file, key, value, rule) on any bad input.
 StudyConfig LoadStudy(const std::string& path);
 
-/// Same, from text; `path` names the source in messages and anchors relative paths.
+/// Same, from text; `path` names the source in messages and anchors relative
+/// paths.
 StudyConfig ParseStudy(const std::string& text, const std::string& path);
 
 }  // namespace mfstudy::study

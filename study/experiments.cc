@@ -8,7 +8,7 @@ namespace {
 using nlohmann::json;
 
 LawModel ParseLaw(const std::string& s) {
-  return s == "kelvin-voigt" ? LawModel::kKelvinVoigt
+  return s == "kelvin-voigt"    ? LawModel::kKelvinVoigt
          : s == "hunt-crossley" ? LawModel::kHuntCrossley
                                 : LawModel::kLinear;
 }
@@ -30,7 +30,8 @@ json ForceFigures(const RunConfig& cfg, const RunOutcome& out) {
           {"settling_s", settle},
           {"status", out.status},
           {"g_max", out.solver.value("g_max", 0.0)},
-          {"command_outside_bounds_ticks", out.solver.value("command_outside_bounds_ticks", 0L)}};
+          {"command_outside_bounds_ticks",
+           out.solver.value("command_outside_bounds_ticks", 0L)}};
 }
 
 }  // namespace
@@ -54,28 +55,39 @@ void ValidateExperiment(const json& spec, const std::string& where) {
   std::vector<std::string> keys = {"type", "model"};
   if (type == "identify_then_control") {
     keys.push_back("factors");
-    if (!spec.contains("factors") || !spec["factors"].is_array() || spec["factors"].empty())
-      throw ConfigError(where + ".experiment.factors: required non-empty array of numbers > 0");
+    if (!spec.contains("factors") || !spec["factors"].is_array() ||
+        spec["factors"].empty())
+      throw ConfigError(
+          where +
+          ".experiment.factors: required non-empty array of numbers > 0");
     for (const json& f : spec["factors"])
       if (!f.is_number() || !(f.get<double>() > 0))
-        throw ConfigError(where + ".experiment.factors = " + spec["factors"].dump() + ": entries must be > 0");
+        throw ConfigError(where + ".experiment.factors = " +
+                          spec["factors"].dump() + ": entries must be > 0");
   } else if (type == "identification_accuracy") {
-    keys.insert(keys.end(), {"noise_levels_N", "excitations", "trials", "force_amplitude", "force_omega_rad_per_s"});
+    keys.insert(keys.end(), {"noise_levels_N", "excitations", "trials",
+                             "force_amplitude", "force_omega_rad_per_s"});
     if (!spec.contains("noise_levels_N") || !spec["noise_levels_N"].is_array())
-      throw ConfigError(where + ".experiment.noise_levels_N: required array of numbers >= 0");
-    if (!spec.contains("trials") || !spec["trials"].is_number_integer() || spec["trials"].get<int>() < 2)
+      throw ConfigError(
+          where + ".experiment.noise_levels_N: required array of numbers >= 0");
+    if (!spec.contains("trials") || !spec["trials"].is_number_integer() ||
+        spec["trials"].get<int>() < 2)
       throw ConfigError(where + ".experiment.trials: required integer >= 2");
   } else {
-    throw ConfigError(where + ".experiment.type = " + spec["type"].dump() +
-                      ": must be \"identify_then_control\" or \"identification_accuracy\"");
+    throw ConfigError(
+        where + ".experiment.type = " + spec["type"].dump() +
+        ": must be \"identify_then_control\" or \"identification_accuracy\"");
   }
   for (const auto& item : spec.items())
     if (std::find(keys.begin(), keys.end(), item.key()) == keys.end())
       throw ConfigError(where + ".experiment." + item.key() + ": unknown key");
-  if (spec.contains("model") && (!spec["model"].is_string() ||
-                                 (spec["model"] != "linear" && spec["model"] != "kelvin-voigt" &&
-                                  spec["model"] != "hunt-crossley")))
-    throw ConfigError(where + ".experiment.model: must be \"linear\", \"kelvin-voigt\" or \"hunt-crossley\"");
+  if (spec.contains("model") &&
+      (!spec["model"].is_string() ||
+       (spec["model"] != "linear" && spec["model"] != "kelvin-voigt" &&
+        spec["model"] != "hunt-crossley")))
+    throw ConfigError(where +
+                      ".experiment.model: must be \"linear\", \"kelvin-voigt\" "
+                      "or \"hunt-crossley\"");
 }
 
 json RunExperiment(const RunConfig& base_in, const json& spec) {
@@ -83,7 +95,9 @@ json RunExperiment(const RunConfig& base_in, const json& spec) {
   base.controller.certify = false;  // the certificate is not what these measure
   const LawModel law = ParseLaw(spec.value("model", "linear"));
   const double k_true = base.plant.contact.stiffness_N_per_m;
-  json out = {{"type", spec["type"]}, {"model", ToString(law)}, {"k_true_N_per_m", k_true}};
+  json out = {{"type", spec["type"]},
+              {"model", ToString(law)},
+              {"k_true_N_per_m", k_true}};
   if (spec["type"] == "identify_then_control") {
     RunConfig truth = base;
     truth.controller.k_f_N_per_m = k_true;
@@ -93,9 +107,12 @@ json RunExperiment(const RunConfig& base_in, const json& spec) {
       RunConfig before = base;
       before.controller.k_f_N_per_m = factor * k_true;
       const RunOutcome run_before = ExecuteRun(before);
-      json row = {{"factor", factor}, {"k_hat_N_per_m", factor * k_true}, {"before", ForceFigures(before, run_before)}};
+      json row = {{"factor", factor},
+                  {"k_hat_N_per_m", factor * k_true},
+                  {"before", ForceFigures(before, run_before)}};
       try {
-        const LawFit fit = FitContactLaw(MakeContactLog(run_before, base.case_name), law, IdentifyOptions{});
+        const LawFit fit = FitContactLaw(
+            MakeContactLog(run_before, base.case_name), law, IdentifyOptions{});
         const double k_id = fit.parameters.at("k").first;
         row["identified_k_N_per_m"] = k_id;
         row["identified_k_stderr_N_per_m"] = fit.parameters.at("k").second;
@@ -111,9 +128,11 @@ json RunExperiment(const RunConfig& base_in, const json& spec) {
   }
   // identification_accuracy
   const int trials = spec["trials"];
-  const double amp = spec.value("force_amplitude", 0.3), w = spec.value("force_omega_rad_per_s", 2 * M_PI);
+  const double amp = spec.value("force_amplitude", 0.3),
+               w = spec.value("force_omega_rad_per_s", 2 * M_PI);
   std::vector<std::string> excitations = {"constant", "sinusoidal"};
-  if (spec.contains("excitations")) excitations = spec["excitations"].get<std::vector<std::string>>();
+  if (spec.contains("excitations"))
+    excitations = spec["excitations"].get<std::vector<std::string>>();
   for (const double noise : spec["noise_levels_N"].get<std::vector<double>>()) {
     for (const std::string& excitation : excitations) {
       std::vector<double> k_hat;
@@ -127,7 +146,9 @@ json RunExperiment(const RunConfig& base_in, const json& spec) {
           cfg.reference.force_omega_rad_per_s = w;
         }
         try {
-          const LawFit fit = FitContactLaw(MakeContactLog(ExecuteRun(cfg), base.case_name), law, IdentifyOptions{});
+          const LawFit fit =
+              FitContactLaw(MakeContactLog(ExecuteRun(cfg), base.case_name),
+                            law, IdentifyOptions{});
           const auto [k, se] = fit.parameters.at("k");
           k_hat.push_back(k);
           covered += std::abs(k - k_true) <= 2 * se;
@@ -137,14 +158,19 @@ json RunExperiment(const RunConfig& base_in, const json& spec) {
       }
       double mean = 0, var = 0;
       for (double k : k_hat) mean += k / k_hat.size();
-      for (double k : k_hat) var += (k - mean) * (k - mean) / std::max<size_t>(1, k_hat.size() - 1);
-      out["points"].push_back({{"force_noise_N", noise},
-                               {"excitation", excitation},
-                               {"trials", trials},
-                               {"failed", failed},
-                               {"bias_rel", k_hat.empty() ? json() : json((mean - k_true) / k_true)},
-                               {"spread_rel", k_hat.empty() ? json() : json(std::sqrt(var) / k_true)},
-                               {"coverage_2sigma", k_hat.empty() ? json() : json(double(covered) / k_hat.size())}});
+      for (double k : k_hat)
+        var += (k - mean) * (k - mean) / std::max<size_t>(1, k_hat.size() - 1);
+      out["points"].push_back(
+          {{"force_noise_N", noise},
+           {"excitation", excitation},
+           {"trials", trials},
+           {"failed", failed},
+           {"bias_rel",
+            k_hat.empty() ? json() : json((mean - k_true) / k_true)},
+           {"spread_rel",
+            k_hat.empty() ? json() : json(std::sqrt(var) / k_true)},
+           {"coverage_2sigma",
+            k_hat.empty() ? json() : json(double(covered) / k_hat.size())}});
     }
   }
   return out;

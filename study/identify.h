@@ -33,9 +33,13 @@ struct IdentifyOptions {
 /// Result of fitting one law (outputs only).
 struct LawFit {
   LawModel law{LawModel::kLinear};
-  enum class Status { kConverged, kNoConvergence } status{Status::kNoConvergence};
+  enum class Status {
+    kConverged,
+    kNoConvergence
+  } status{Status::kNoConvergence};
   std::string message;
-  std::map<std::string, std::pair<double, double>> parameters;  ///< name → (value, stderr)
+  std::map<std::string, std::pair<double, double>>
+      parameters;  ///< name → (value, stderr)
   double rms_N{}, aic{}, bic{};
   int samples{}, unknowns{};
 };
@@ -45,11 +49,13 @@ struct LawFit {
 /// log k, n ∈ [0.5, 3]), standard errors from ceres::Covariance.
 /// @throws std::invalid_argument when the log cannot determine the law
 ///         (fewer samples than unknowns, no depth rate for a damped law).
-LawFit FitContactLaw(const ContactLog& log, LawModel law, const IdentifyOptions& options);
+LawFit FitContactLaw(const ContactLog& log, LawModel law,
+                     const IdentifyOptions& options);
 
 /// `mfstudy identify`: fits one law or (auto) all three and picks the lowest
 /// BIC; writes identify.json and identify_fit.png into out_dir atomically.
-nlohmann::json RunIdentify(const std::string& log_path, const std::string& model,
-                           const std::string& out_dir, bool quiet);
+nlohmann::json RunIdentify(const std::string& log_path,
+                           const std::string& model, const std::string& out_dir,
+                           bool quiet);
 
 }  // namespace mfstudy::study

@@ -47,7 +47,8 @@ bool ParseExpr(const std::string& s, Expr* e) {
 std::vector<std::string> RunsOf(const Expr& e) {
   std::vector<std::string> runs;
   if (e.fn == "" || e.fn == "reduction") {
-    for (const std::string& a : e.args) runs.push_back(a.substr(0, a.find('.')));
+    for (const std::string& a : e.args)
+      runs.push_back(a.substr(0, a.find('.')));
   } else {
     runs.push_back(e.args[0]);
   }
@@ -71,7 +72,8 @@ json Evaluate(const Expr& e, const json& runs) {
   const json& run = runs.at(e.args[0]);
   if (e.fn == "keeps_bounds") {
     const json& v = run.at("metrics").at("violations");
-    return v.at("joint_position") == 0 && v.at("joint_velocity") == 0 && v.at("joint_torque") == 0;
+    return v.at("joint_position") == 0 && v.at("joint_velocity") == 0 &&
+           v.at("joint_torque") == 0;
   }
   const int joint = std::stoi(e.args[1]);
   for (const json& ev : run.at("limit_events")) {
@@ -96,9 +98,10 @@ json CalcLimitEvents(const RunConfig& cfg, const RunOutcome& out) {
     const Eigen::VectorXd* hi;
     int which;  // 0 q, 1 dq, 2 tau
   };
-  const Channel channels[] = {{"q_min", "q_max", &b.q_min, &b.q_max, 0},
-                              {"dq_min", "dq_max", &b.dq_min, &b.dq_max, 1},
-                              {"tau_min", "tau_max", &b.tau_min, &b.tau_max, 2}};
+  const Channel channels[] = {
+      {"q_min", "q_max", &b.q_min, &b.q_max, 0},
+      {"dq_min", "dq_max", &b.dq_min, &b.dq_max, 1},
+      {"tau_min", "tau_max", &b.tau_min, &b.tau_max, 2}};
   auto value = [&](const TickRecord& r, int which, int i) {
     return which == 0 ? r.q[i] : which == 1 ? r.dq[i] : r.tau[i];
   };
@@ -106,8 +109,10 @@ json CalcLimitEvents(const RunConfig& cfg, const RunOutcome& out) {
     for (int i = 0; i < n; ++i) {
       for (int side = 0; side < 2; ++side) {
         const double bound = side == 0 ? (*ch.lo)[i] : (*ch.hi)[i];
-        const double sign = side == 0 ? -1.0 : 1.0;  // beyond = sign·(v − bound) > 0
-        // 0: inside, 1: at the bound (within 1e-6), 2: beyond it by more than 1e-9.
+        const double sign =
+            side == 0 ? -1.0 : 1.0;  // beyond = sign·(v − bound) > 0
+        // 0: inside, 1: at the bound (within 1e-6), 2: beyond it by more than
+        // 1e-9.
         auto state = [&](double v) {
           const double over = sign * (v - bound);
           return over > 1e-9 ? 2 : (over > -1e-6 ? 1 : 0);
@@ -115,7 +120,8 @@ json CalcLimitEvents(const RunConfig& cfg, const RunOutcome& out) {
         int current = 0;
         double t0 = 0, extreme = 0;
         for (size_t k = 0; k <= ticks.size(); ++k) {
-          const int s = k < ticks.size() ? state(value(ticks[k], ch.which, i)) : 0;
+          const int s =
+              k < ticks.size() ? state(value(ticks[k], ch.which, i)) : 0;
           if (s != current) {
             if (current != 0 && events.size() < 200) {
               events.push_back({{"joint", i + 1},
@@ -142,43 +148,57 @@ json CalcLimitEvents(const RunConfig& cfg, const RunOutcome& out) {
   return events;
 }
 
-void ValidatePaperSpec(const json& spec, const std::vector<std::string>& run_names,
+void ValidatePaperSpec(const json& spec,
+                       const std::vector<std::string>& run_names,
                        const std::string& where) {
-  if (!spec.is_array()) throw ConfigError(where + ".paper: must be an array of figures");
+  if (!spec.is_array())
+    throw ConfigError(where + ".paper: must be an array of figures");
   for (size_t i = 0; i < spec.size(); ++i) {
     const std::string at = where + ".paper[" + std::to_string(i) + "]";
     const json& f = spec[i];
     for (const auto& item : f.items()) {
-      static const std::vector<std::string> keys = {"figure", "paper", "ours", "tolerance", "note"};
+      static const std::vector<std::string> keys = {"figure", "paper", "ours",
+                                                    "tolerance", "note"};
       if (std::find(keys.begin(), keys.end(), item.key()) == keys.end())
         throw ConfigError(at + "." + item.key() + ": unknown key");
     }
     if (!f.contains("figure") || !f["figure"].is_string())
       throw ConfigError(at + ".figure: required string");
-    if (!f.contains("paper") || !(f["paper"].is_number() || f["paper"].is_boolean()))
+    if (!f.contains("paper") ||
+        !(f["paper"].is_number() || f["paper"].is_boolean()))
       throw ConfigError(at + ".paper: required number or boolean");
     if (!f.contains("ours") || !f["ours"].is_string())
       throw ConfigError(at + ".ours: required string");
     Expr e;
-    static const std::vector<std::string> bounds = {"q_min", "q_max", "dq_min", "dq_max", "tau_min", "tau_max"};
+    static const std::vector<std::string> bounds = {
+        "q_min", "q_max", "dq_min", "dq_max", "tau_min", "tau_max"};
     if (ParseExpr(f["ours"], &e) && (e.fn == "exceeds" || e.fn == "reaches") &&
         (std::find(bounds.begin(), bounds.end(), e.args[2]) == bounds.end() ||
-         e.args[1].find_first_not_of("0123456789") != std::string::npos || e.args[1].empty())) {
-      throw ConfigError(at + ".ours = " + f["ours"].dump() + ": expects (RUN, JOINT number, BOUND)");
+         e.args[1].find_first_not_of("0123456789") != std::string::npos ||
+         e.args[1].empty())) {
+      throw ConfigError(at + ".ours = " + f["ours"].dump() +
+                        ": expects (RUN, JOINT number, BOUND)");
     }
-    if (!ParseExpr(f["ours"], &e)) throw ConfigError(at + ".ours = " + f["ours"].dump() + ": not an expression (see docs/studies.md)");
+    if (!ParseExpr(f["ours"], &e))
+      throw ConfigError(at + ".ours = " + f["ours"].dump() +
+                        ": not an expression (see docs/studies.md)");
     for (const std::string& run : RunsOf(e)) {
       if (std::find(run_names.begin(), run_names.end(), run) == run_names.end())
-        throw ConfigError(at + ".ours = " + f["ours"].dump() + ": no run named \"" + run + "\"");
+        throw ConfigError(at + ".ours = " + f["ours"].dump() +
+                          ": no run named \"" + run + "\"");
     }
-    if (f.contains("tolerance") && !(f["tolerance"].is_number() && f["tolerance"].get<double>() >= 0))
+    if (f.contains("tolerance") &&
+        !(f["tolerance"].is_number() && f["tolerance"].get<double>() >= 0))
       throw ConfigError(at + ".tolerance: must be a number >= 0");
   }
 }
 
 json ComparePaper(const json& spec, const json& runs) {
-  json out = {{"paper", json::object()}, {"ours", json::object()}, {"deviation", json::object()},
-              {"verdict", json::object()}, {"notes", json::object()}};
+  json out = {{"paper", json::object()},
+              {"ours", json::object()},
+              {"deviation", json::object()},
+              {"verdict", json::object()},
+              {"notes", json::object()}};
   for (const json& f : spec) {
     const std::string name = f["figure"];
     Expr e;

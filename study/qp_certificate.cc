@@ -10,7 +10,8 @@
 
 namespace mfstudy::study {
 
-double CalcQpObjective(const control::VelocityQp& qp, const Eigen::VectorXd& omega) {
+double CalcQpObjective(const control::VelocityQp& qp,
+                       const Eigen::VectorXd& omega) {
   return qp.c.dot(omega) + 0.5 * (qp.E * omega - qp.b).squaredNorm() +
          0.5 * qp.rho * omega.squaredNorm();
 }
@@ -74,7 +75,8 @@ ExactQpSolution SolveQpExactly(const control::VelocityQp& qp) {
   out.status = ExactQpSolution::Status::kOptimal;
   out.omega.resize(n);
   int j = 0;
-  for (auto it = solution.variable_values_begin(); it != solution.variable_values_end(); ++it)
+  for (auto it = solution.variable_values_begin();
+       it != solution.variable_values_end(); ++it)
     out.omega[j++] = CGAL::to_double(*it);
   out.objective = CalcQpObjective(qp, out.omega);
   return out;

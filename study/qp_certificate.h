@@ -13,14 +13,16 @@ namespace mfstudy::study {
 struct ExactQpSolution {
   enum class Status { kOptimal, kInfeasible, kUnbounded };
   Status status{Status::kInfeasible};
-  Eigen::VectorXd omega;  ///< the optimum, rounded to double (valid if kOptimal)
-  double objective{};     ///< cᵀω + ½‖Eω − b‖² + ½ρ‖ω‖² at the optimum
+  Eigen::VectorXd
+      omega;           ///< the optimum, rounded to double (valid if kOptimal)
+  double objective{};  ///< cᵀω + ½‖Eω − b‖² + ½ρ‖ω‖² at the optimum
 };
 
 /// Solves the QP exactly. Infinite bounds are treated as absent.
 ExactQpSolution SolveQpExactly(const control::VelocityQp& qp);
 
 /// The QP objective cᵀω + ½‖Eω − b‖² + ½ρ‖ω‖² in double precision.
-double CalcQpObjective(const control::VelocityQp& qp, const Eigen::VectorXd& omega);
+double CalcQpObjective(const control::VelocityQp& qp,
+                       const Eigen::VectorXd& omega);
 
 }  // namespace mfstudy::study

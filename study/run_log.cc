@@ -22,13 +22,17 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
   const int n = log.num_dofs;
   std::string header = "t";
   for (const char* group : {"q", "w", "dq"})
-    for (int i = 1; i <= n; ++i) header += "," + std::string(group) + std::to_string(i);
+    for (int i = 1; i <= n; ++i)
+      header += "," + std::string(group) + std::to_string(i);
   header += ",px,py,pz,fx,fy,fz,depth";
   for (const char* group : {"tau", "motor"})
-    for (int i = 1; i <= n; ++i) header += "," + std::string(group) + std::to_string(i);
-  header += ",force,force_desired,depth_rate,position_error,force_error,tau_norm,solver_status,kkt_residual,"
-            "iterations,rnn_gap,"
-            "g_max,damping,orientation_error,normal_force_error";
+    for (int i = 1; i <= n; ++i)
+      header += "," + std::string(group) + std::to_string(i);
+  header +=
+      ",force,force_desired,depth_rate,position_error,force_error,tau_norm,"
+      "solver_status,kkt_residual,"
+      "iterations,rnn_gap,"
+      "g_max,damping,orientation_error,normal_force_error";
   out << header << '\n';
   std::string line;
   for (const TickRecord& r : log.ticks) {

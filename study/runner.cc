@@ -20,15 +20,19 @@ namespace mfstudy::study {
 namespace {
 
 std::shared_ptr<const surfaces::Surface> MakeSurface(const SurfaceConfig& cfg) {
-  if (cfg.type == "mesh") return surfaces::LoadMeshSurface(cfg.mesh_path, cfg.require_closed);
-  if (cfg.type == "cylinder") return surfaces::MakeCylinderSurface(cfg.cylinder);
+  if (cfg.type == "mesh")
+    return surfaces::LoadMeshSurface(cfg.mesh_path, cfg.require_closed);
+  if (cfg.type == "cylinder")
+    return surfaces::MakeCylinderSurface(cfg.cylinder);
   return surfaces::MakePlaneSurface(cfg.plane);
 }
 
 // Tool frame S_t in task components: rows = tangents, then the outward normal.
 Eigen::MatrixXd CalcTaskToolFrame(const model::RobotModel& robot,
-                                  const surfaces::Surface& surface, const Eigen::Vector3d& p_W) {
-  if (robot.task_space() == model::TaskSpace::kXYZ) return surface.CalcToolFrame(p_W);
+                                  const surfaces::Surface& surface,
+                                  const Eigen::Vector3d& p_W) {
+  if (robot.task_space() == model::TaskSpace::kXYZ)
+    return surface.CalcToolFrame(p_W);
   const Eigen::Vector2d n = surface.Project(p_W).n_W.head<2>().normalized();
   Eigen::MatrixXd S(2, 2);
   S << n.y(), -n.x(), n.x(), n.y();
@@ -36,7 +40,8 @@ Eigen::MatrixXd CalcTaskToolFrame(const model::RobotModel& robot,
 }
 
 // The polyline through the waypoints at arc length s (clamped to its ends).
-Eigen::VectorXd WalkPolyline(const std::vector<Eigen::VectorXd>& pts, double s) {
+Eigen::VectorXd WalkPolyline(const std::vector<Eigen::VectorXd>& pts,
+                             double s) {
   for (size_t i = 0; i + 1 < pts.size(); ++i) {
     const double len = (pts[i + 1] - pts[i]).norm();
     if (s <= len || i + 2 == pts.size()) {
@@ -49,19 +54,21 @@ Eigen::VectorXd WalkPolyline(const std::vector<Eigen::VectorXd>& pts, double s) 
 }
 
 // The path point at time t projected onto the surface, with the normal there.
-std::pair<Eigen::VectorXd, Eigen::Vector3d> CalcSurfacePathPoint(const ReferenceConfig& ref,
-                                                                 const model::RobotModel& robot,
-                                                                 const surfaces::Surface& surface,
-                                                                 double t) {
+std::pair<Eigen::VectorXd, Eigen::Vector3d> CalcSurfacePathPoint(
+    const ReferenceConfig& ref, const model::RobotModel& robot,
+    const surfaces::Surface& surface, double t) {
   const double s = ref.speed_m_per_s * std::max(0.0, t - ref.start_s);
-  const Eigen::Vector3d p = model::TaskToWorld(robot, WalkPolyline(ref.waypoints, s));
+  const Eigen::Vector3d p =
+      model::TaskToWorld(robot, WalkPolyline(ref.waypoints, s));
   const surfaces::SurfaceProjection proj = surface.Project(p);
   return {model::WorldToTask(robot, proj.p_WC), proj.n_W};
 }
 
 // x_d(t), ẋ_d(t), F_d(t), Ḟ_d(t) of the reference types in config.h.
-control::TaskReference CalcReference(const ReferenceConfig& ref, const model::RobotModel& robot,
-                                     const surfaces::Surface& surface, double t) {
+control::TaskReference CalcReference(const ReferenceConfig& ref,
+                                     const model::RobotModel& robot,
+                                     const surfaces::Surface& surface,
+                                     double t) {
   control::TaskReference r;
   if (ref.type == "surface_path") {
     // Central differences over ±0.5 ms for the rates: the projected path has
@@ -69,12 +76,14 @@ control::TaskReference CalcReference(const ReferenceConfig& ref, const model::Ro
     const double h = 5e-4;
     const auto [x, n] = CalcSurfacePathPoint(ref, robot, surface, t);
     const auto [xp, np] = CalcSurfacePathPoint(ref, robot, surface, t + h);
-    const auto [xm, nm] = CalcSurfacePathPoint(ref, robot, surface, std::max(0.0, t - h));
+    const auto [xm, nm] =
+        CalcSurfacePathPoint(ref, robot, surface, std::max(0.0, t - h));
     const double span = t + h - std::max(0.0, t - h);
     r.x_d = x;
     r.xdot_d = (xp - xm) / span;
     r.F_d = -ref.force_N * model::WorldToTask(robot, n);
-    r.Fdot_d = -ref.force_N * model::WorldToTask(robot, Eigen::Vector3d((np - nm) / span));
+    r.Fdot_d = -ref.force_N *
+               model::WorldToTask(robot, Eigen::Vector3d((np - nm) / span));
     r.z_d = -n;
   } else if (ref.type == "fixed_point") {
     const Eigen::Index m = ref.x_d.size();
@@ -83,17 +92,22 @@ control::TaskReference CalcReference(const ReferenceConfig& ref, const model::Ro
          ref.F_d * (a * w * std::cos(w * t))};
   } else if (ref.type == "trajectory") {
     const double w = ref.omega_rad_per_s;
-    r.x_d = ref.center + ref.cos_amplitude * std::cos(w * t) + ref.sin_amplitude * std::sin(w * t);
-    r.xdot_d = w * (-ref.cos_amplitude * std::sin(w * t) + ref.sin_amplitude * std::cos(w * t));
+    r.x_d = ref.center + ref.cos_amplitude * std::cos(w * t) +
+            ref.sin_amplitude * std::sin(w * t);
+    r.xdot_d = w * (-ref.cos_amplitude * std::sin(w * t) +
+                    ref.sin_amplitude * std::cos(w * t));
     r.F_d = ref.F_d;
     r.Fdot_d = Eigen::VectorXd::Zero(ref.F_d.size());
   } else {  // arc
     const double T = ref.move_s, u = std::min(t, T);
     const double dphi = ref.phi_end_rad - ref.phi_start_rad;
-    const double phi = ref.phi_start_rad + dphi * 0.5 * (1 - std::cos(M_PI * u / T));
-    const double phidot = t < T ? dphi * 0.5 * M_PI / T * std::sin(M_PI * u / T) : 0.0;
+    const double phi =
+        ref.phi_start_rad + dphi * 0.5 * (1 - std::cos(M_PI * u / T));
+    const double phidot =
+        t < T ? dphi * 0.5 * M_PI / T * std::sin(M_PI * u / T) : 0.0;
     const Eigen::Index m = ref.center.size();
-    Eigen::VectorXd radial = Eigen::VectorXd::Zero(m), tangent = Eigen::VectorXd::Zero(m);
+    Eigen::VectorXd radial = Eigen::VectorXd::Zero(m),
+                    tangent = Eigen::VectorXd::Zero(m);
     radial.head(2) << std::cos(phi), std::sin(phi);
     tangent.head(2) << -std::sin(phi), std::cos(phi);
     r.x_d = ref.center + ref.radius_m * radial;
@@ -116,7 +130,8 @@ struct TickControl {
   double damping{};
 };
 
-TickControl RunController(const ControllerConfig& c, const control::VelocityQp& qp,
+TickControl RunController(const ControllerConfig& c,
+                          const control::VelocityQp& qp,
                           const control::RnnState& state, double tick_s) {
   TickControl out;
   if (c.variant == Variant::kJmpi) {
@@ -134,7 +149,8 @@ TickControl RunController(const ControllerConfig& c, const control::VelocityQp& 
     const double substep = c.max_substep_s > 0 ? c.max_substep_s : tick_s;
     const control::RnnFlow flow =
         control::IntegrateRnnExactly(qp, state, c.eps_s, tick_s, substep);
-    out.omega = flow.omega_mean;  // the held command that moves the joints by ∫ω dt
+    out.omega =
+        flow.omega_mean;  // the held command that moves the joints by ∫ω dt
     out.next_state = flow.state;
     out.status = flow.status;
     out.iterations = flow.region_changes;
@@ -147,7 +163,8 @@ TickControl RunController(const ControllerConfig& c, const control::VelocityQp& 
     r.state = state;
     const double mu = c.eps_s / (tick_s / c.updates_per_tick);
     for (int u = 0; u < c.updates_per_tick; ++u) {
-      const control::RnnResult step = control::StepRnnImplicit(qp, r.state, mu, c.rnn);
+      const control::RnnResult step =
+          control::StepRnnImplicit(qp, r.state, mu, c.rnn);
       r.state = step.state;
       r.summary.iterations += step.summary.iterations;
       r.summary.bounds_repaired |= step.summary.bounds_repaired;
@@ -170,7 +187,8 @@ TickControl RunController(const ControllerConfig& c, const control::VelocityQp& 
 }
 
 // One sensor channel: quantise(true + bias + N(0, σ²)).
-double Measure(double truth, double noise, double bias, double quantum, std::mt19937_64* rng) {
+double Measure(double truth, double noise, double bias, double quantum,
+               std::mt19937_64* rng) {
   double v = truth + bias;
   if (noise > 0) v += std::normal_distribution<double>(0.0, noise)(*rng);
   return quantum > 0 ? quantum * std::round(v / quantum) : v;
@@ -181,10 +199,11 @@ double Measure(double truth, double noise, double bias, double quantum, std::mt1
 RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
   const auto start = std::chrono::steady_clock::now();
   RunOutcome out;
-  const model::RobotModel robot =
-      model::RobotModel::LoadUrdf(cfg.robot.urdf_path, cfg.robot.tool_link, cfg.robot.task_space);
+  const model::RobotModel robot = model::RobotModel::LoadUrdf(
+      cfg.robot.urdf_path, cfg.robot.tool_link, cfg.robot.task_space);
   const int n = robot.num_dofs();
-  const std::shared_ptr<const surfaces::Surface> surface = MakeSurface(cfg.surface);
+  const std::shared_ptr<const surfaces::Surface> surface =
+      MakeSurface(cfg.surface);
   const model::Plant plant(robot, surface, cfg.plant);
   model::PlantRun sim(plant, cfg.q0);
 
@@ -192,14 +211,16 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
   // JMPI pseudo-inverts the rows: give it the m independent ones.
   if (controller.variant == Variant::kJmpi)
     controller.formulation.rows = control::Formulation::kConditioned;
-  // Sized by the first tick's QP (the solvers resize a state that does not fit).
+  // Sized by the first tick's QP (the solvers resize a state that does not
+  // fit).
   control::RnnState rnn = control::RnnState::Zero(n, 0);
   const double dt = 1.0 / cfg.control_rate_hz;
   const long num_ticks = std::lround(cfg.duration_s * cfg.control_rate_hz);
   out.log.num_dofs = n;
   out.log.ticks.reserve(num_ticks + 1);
   std::map<std::string, long> counts;
-  double kkt_max = 0.0, gap_max = 0.0, g_max = -std::numeric_limits<double>::infinity();
+  double kkt_max = 0.0, gap_max = 0.0,
+         g_max = -std::numeric_limits<double>::infinity();
   long iterations = 0, repaired = 0, outside = 0, exact_infeasible = 0;
 
   std::mt19937_64 rng(cfg.seed);  // every draw of the run comes from its seed
@@ -210,15 +231,17 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     // What the controller sees: encoders and force sensor, as configured.
     Eigen::VectorXd q_meas = s.q;
     for (int i = 0; i < n; ++i)
-      q_meas[i] = Measure(s.q[i], sensors.encoder_noise_rad, sensors.encoder_bias_rad,
-                          sensors.encoder_quantization_rad, &rng);
+      q_meas[i] =
+          Measure(s.q[i], sensors.encoder_noise_rad, sensors.encoder_bias_rad,
+                  sensors.encoder_quantization_rad, &rng);
     Eigen::Vector3d f_meas = s.f_W;
     for (int i = 0; i < 3; ++i)
       f_meas[i] = Measure(s.f_W[i], sensors.force_noise_N, sensors.force_bias_N,
                           sensors.force_quantization_N, &rng);
     const model::ChainPose pose = model::CalcChainPose(robot, q_meas);
     const Eigen::Vector3d p_W = pose.X_WT.translation();
-    control::TaskReference ref = CalcReference(cfg.reference, robot, *surface, t);
+    control::TaskReference ref =
+        CalcReference(cfg.reference, robot, *surface, t);
     if (cfg.reference.type != "surface_path") ref.z_d = cfg.orientation.z_d;
 
     control::TaskState task;
@@ -226,7 +249,8 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     task.x = model::WorldToTask(robot, p_W);
     task.J = model::CalcToolJacobian3(pose).topRows(robot.task_dim());
     task.H = model::CalcTorqueHessian(robot, pose, ref.F_d);
-    task.F = -model::WorldToTask(robot, f_meas);  // the tool's force on the environment, as sensed
+    task.F = -model::WorldToTask(
+        robot, f_meas);  // the tool's force on the environment, as sensed
     task.S_t = CalcTaskToolFrame(robot, *surface, p_W);
     if (cfg.orientation.enabled) {
       task.J_w = model::CalcToolAngularJacobian(pose);
@@ -235,15 +259,17 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
 
     control::Gains gains = cfg.gains;
     gains.k_orientation = cfg.orientation.gain_per_s;
-    control::VelocityQp qp = control::MakeVelocityQp(task, ref, gains, cfg.bounds,
-                                                     controller.k_f_N_per_m, controller.formulation);
+    control::VelocityQp qp =
+        control::MakeVelocityQp(task, ref, gains, cfg.bounds,
+                                controller.k_f_N_per_m, controller.formulation);
     const TickControl ctl = RunController(controller, qp, rnn, dt);
     rnn = ctl.next_state;
     const std::string status(control::ToString(ctl.status));
     ++counts[status];
     repaired += ctl.bounds_repaired;
     iterations += ctl.iterations;
-    if (ctl.status != control::SolveStatus::kNonFinite) kkt_max = std::max(kkt_max, ctl.kkt_residual);
+    if (ctl.status != control::SolveStatus::kNonFinite)
+      kkt_max = std::max(kkt_max, ctl.kkt_residual);
 
     TickRecord rec;
     rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
@@ -258,8 +284,11 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
       }
     }
     rec.g_max = (qp.G * ctl.omega - qp.h).maxCoeff();
-    if (controller.variant != Variant::kJmpi) g_max = std::max(g_max, rec.g_max);
-    outside += ((ctl.omega.array() < qp.w_min.array()) || (ctl.omega.array() > qp.w_max.array())).any();
+    if (controller.variant != Variant::kJmpi)
+      g_max = std::max(g_max, rec.g_max);
+    outside += ((ctl.omega.array() < qp.w_min.array()) ||
+                (ctl.omega.array() > qp.w_max.array()))
+                   .any();
     rec.t_s = t;
     rec.q = s.q;
     rec.w = ctl.omega;
@@ -271,27 +300,34 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     rec.depth_rate_m_per_s = s.depth_m > 0 ? s.depth_rate_m_per_s : 0.0;
     // The log and the metrics use the plant's truth, not the sensed values.
     const bool sensed = q_meas != s.q || f_meas != s.f_W;
-    const model::ChainPose true_pose = sensed ? model::CalcChainPose(robot, s.q) : pose;
-    const Eigen::MatrixXd J_true = model::CalcToolJacobian3(true_pose).topRows(robot.task_dim());
-    const Eigen::VectorXd x_true = model::WorldToTask(robot, true_pose.X_WT.translation());
+    const model::ChainPose true_pose =
+        sensed ? model::CalcChainPose(robot, s.q) : pose;
+    const Eigen::MatrixXd J_true =
+        model::CalcToolJacobian3(true_pose).topRows(robot.task_dim());
+    const Eigen::VectorXd x_true =
+        model::WorldToTask(robot, true_pose.X_WT.translation());
     const Eigen::VectorXd F_true = -model::WorldToTask(robot, s.f_W);
     rec.tau = J_true.transpose() * F_true;
     rec.motor = s.motor_Nm;
-    rec.position_error_m = (control::CalcMotionSelector(task.S_t) * (x_true - ref.x_d)).norm();
+    rec.position_error_m =
+        (control::CalcMotionSelector(task.S_t) * (x_true - ref.x_d)).norm();
     rec.force_error_N = (F_true - ref.F_d).norm();
-    const Eigen::VectorXd n_task = task.S_t.row(task.S_t.rows() - 1).transpose();
+    const Eigen::VectorXd n_task =
+        task.S_t.row(task.S_t.rows() - 1).transpose();
     rec.normal_force_error_N = std::abs(n_task.dot(F_true - ref.F_d));
     rec.force_desired_N = -n_task.dot(ref.F_d);
     rec.tau_norm_Nm = rec.tau.norm();
-    rec.orientation_error_rad =
-        cfg.orientation.enabled ? control::CalcOrientationError(task, ref) : 0.0;
+    rec.orientation_error_rad = cfg.orientation.enabled
+                                    ? control::CalcOrientationError(task, ref)
+                                    : 0.0;
     rec.solver_status = status;
     rec.kkt_residual = ctl.kkt_residual;
     rec.iterations = ctl.iterations;
     rec.damping = ctl.damping;
     out.log.ticks.push_back(std::move(rec));
     if (ctl.status != control::SolveStatus::kConverged && out.message.empty()) {
-      out.message = "t = " + std::to_string(t) + " s: " + status + " " + ctl.message;
+      out.message =
+          "t = " + std::to_string(t) + " s: " + status + " " + ctl.message;
     }
     if (k == num_ticks) break;
     try {
@@ -304,18 +340,21 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
     }
     if (progress && k % 2000 == 0) progress(t, cfg.duration_s);
   }
-  if (out.status != "failed" && counts["converged"] != static_cast<long>(out.log.ticks.size()))
+  if (out.status != "failed" &&
+      counts["converged"] != static_cast<long>(out.log.ticks.size()))
     out.status = "degraded";
   nlohmann::json status_counts = nlohmann::json::object();
   for (const auto& [name, c] : counts)
     if (c > 0) status_counts[name] = c;
-  out.solver = {{"ticks", out.log.ticks.size()},
-                {"status_counts", status_counts},
-                {"kkt_residual_max", kkt_max},
-                {"bounds_repaired_ticks", repaired},
-                {"command_outside_bounds_ticks", outside},
-                {"newton_iterations_mean",
-                 out.log.ticks.empty() ? 0.0 : double(iterations) / out.log.ticks.size()}};
+  out.solver = {
+      {"ticks", out.log.ticks.size()},
+      {"status_counts", status_counts},
+      {"kkt_residual_max", kkt_max},
+      {"bounds_repaired_ticks", repaired},
+      {"command_outside_bounds_ticks", outside},
+      {"newton_iterations_mean",
+       out.log.ticks.empty() ? 0.0
+                             : double(iterations) / out.log.ticks.size()}};
   if (controller.variant == Variant::kJmpi) {
     out.solver["solver"] = "jmpi";
   } else {
@@ -326,7 +365,9 @@ RunOutcome ExecuteRun(const RunConfig& cfg, const ProgressFn& progress) {
       out.solver["exact_infeasible_ticks"] = exact_infeasible;
     }
   }
-  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
   return out;
 }
 
@@ -335,22 +376,29 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
   nlohmann::json m;
   const double tol = 1e-9;  // the threshold for a limit violation
   long v_pos = 0, v_vel = 0, v_tau = 0;
-  double j_tau = 0.0, sum_tau = 0.0, max_pos = 0.0, max_force = 0.0, max_orient = 0.0,
-         max_normal_force = 0.0;
+  double j_tau = 0.0, sum_tau = 0.0, max_pos = 0.0, max_force = 0.0,
+         max_orient = 0.0, max_normal_force = 0.0;
   double first_contact = -1.0;
   const double t_end = ticks.empty() ? 0.0 : ticks.back().t_s;
   double steady_sum = 0.0;
   long steady_count = 0;
-  // Chattering: total variation of the command, over the run and after settle_s,
-  // and how often a joint's command reverses direction after settle_s.
+  // Chattering: total variation of the command, over the run and after
+  // settle_s, and how often a joint's command reverses direction after
+  // settle_s.
   double tv = 0.0, tv_settled = 0.0;
   long reversals = 0;
   for (size_t k = 0; k < ticks.size(); ++k) {
     const TickRecord& r = ticks[k];
     const control::JointBounds& b = cfg.bounds;
-    v_pos += ((r.q.array() < b.q_min.array() - tol) || (r.q.array() > b.q_max.array() + tol)).any();
-    v_vel += ((r.dq.array() < b.dq_min.array() - tol) || (r.dq.array() > b.dq_max.array() + tol)).any();
-    v_tau += ((r.tau.array() < b.tau_min.array() - tol) || (r.tau.array() > b.tau_max.array() + tol)).any();
+    v_pos += ((r.q.array() < b.q_min.array() - tol) ||
+              (r.q.array() > b.q_max.array() + tol))
+                 .any();
+    v_vel += ((r.dq.array() < b.dq_min.array() - tol) ||
+              (r.dq.array() > b.dq_max.array() + tol))
+                 .any();
+    v_tau += ((r.tau.array() < b.tau_min.array() - tol) ||
+              (r.tau.array() > b.tau_max.array() + tol))
+                 .any();
     sum_tau += r.tau_norm_Nm;
     if (k > 0) {
       const TickRecord& prev = ticks[k - 1];
@@ -360,9 +408,11 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
       if (r.t_s > cfg.settle_s) {
         tv_settled += step;
         if (k > 1) {
-          const Eigen::ArrayXd d1 = (r.w - prev.w).array(), d0 = (prev.w - ticks[k - 2].w).array();
+          const Eigen::ArrayXd d1 = (r.w - prev.w).array(),
+                               d0 = (prev.w - ticks[k - 2].w).array();
           // A reversal counts only above round-off (1e-9 rad/s per tick).
-          reversals += ((d1 * d0 < 0) && (d1.abs() > 1e-9) && (d0.abs() > 1e-9)).count();
+          reversals +=
+              ((d1 * d0 < 0) && (d1.abs() > 1e-9) && (d0.abs() > 1e-9)).count();
         }
       }
     }
@@ -386,12 +436,17 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
   m["max_force_error_N"] = max_force;
   m["max_normal_force_error_N"] = max_normal_force;
   if (cfg.orientation.enabled) m["max_orientation_error_rad"] = max_orient;
-  m["first_contact_s"] = first_contact >= 0 ? nlohmann::json(first_contact) : nlohmann::json();
-  m["violations"] = {{"joint_position", v_pos}, {"joint_velocity", v_vel}, {"joint_torque", v_tau}};
-  m["chattering"] = {{"total_variation_rad_per_s2", t_end > 0 ? tv / t_end : 0.0},
-                     {"settled_total_variation_rad_per_s2", tv_settled / settled_s},
-                     {"settled_reversals_per_s", reversals / settled_s}};
-  if (out.solver.contains("rnn_gap_max")) m["rnn_gap_max"] = out.solver["rnn_gap_max"];
+  m["first_contact_s"] =
+      first_contact >= 0 ? nlohmann::json(first_contact) : nlohmann::json();
+  m["violations"] = {{"joint_position", v_pos},
+                     {"joint_velocity", v_vel},
+                     {"joint_torque", v_tau}};
+  m["chattering"] = {
+      {"total_variation_rad_per_s2", t_end > 0 ? tv / t_end : 0.0},
+      {"settled_total_variation_rad_per_s2", tv_settled / settled_s},
+      {"settled_reversals_per_s", reversals / settled_s}};
+  if (out.solver.contains("rnn_gap_max"))
+    m["rnn_gap_max"] = out.solver["rnn_gap_max"];
   m["kkt_residual_max"] = out.solver.value("kkt_residual_max", 0.0);
   m["simulated_s"] = t_end;
   m["wall_s"] = out.wall_s;

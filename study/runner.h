@@ -16,7 +16,8 @@ struct RunOutcome {
   std::string status{"ok"};
   std::string message;
   RunLog log;
-  nlohmann::json solver;   ///< tick counts per solver status, KKT residual max, iterations
+  nlohmann::json
+      solver;  ///< tick counts per solver status, KKT residual max, iterations
   double wall_s{};
 };
 
@@ -27,6 +28,7 @@ using ProgressFn = std::function<void(double, double)>;
 RunOutcome ExecuteRun(const RunConfig& config, const ProgressFn& progress = {});
 
 /// The metrics of issue A from a run's log (documented in docs/outputs.md).
-nlohmann::json CalcRunMetrics(const RunConfig& config, const RunOutcome& outcome);
+nlohmann::json CalcRunMetrics(const RunConfig& config,
+                              const RunOutcome& outcome);
 
 }  // namespace mfstudy::study

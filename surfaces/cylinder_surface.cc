@@ -13,7 +13,8 @@ class CylinderSurface final : public Surface {
   explicit CylinderSurface(const CylinderSpec& spec)
       : c_(spec.center_W), a_(spec.axis_W.normalized()), r_(spec.radius_m) {
     if (!spec.axis_W.allFinite() || spec.axis_W.norm() < 1e-12)
-      throw std::invalid_argument("surface.axis must be a finite non-zero vector");
+      throw std::invalid_argument(
+          "surface.axis must be a finite non-zero vector");
     if (!(spec.radius_m > 0) || !std::isfinite(spec.radius_m))
       throw std::invalid_argument("surface.radius_m must be > 0");
   }
@@ -24,7 +25,8 @@ class CylinderSurface final : public Surface {
     Eigen::Vector3d radial = d - axial;
     const double rho = radial.norm();
     // On the axis every direction is closest: pick one perpendicular to it.
-    const Eigen::Vector3d n = rho > 1e-15 ? Eigen::Vector3d(radial / rho) : a_.unitOrthogonal();
+    const Eigen::Vector3d n =
+        rho > 1e-15 ? Eigen::Vector3d(radial / rho) : a_.unitOrthogonal();
     SurfaceProjection out;
     out.n_W = n;
     out.p_WC = c_ + axial + r_ * n;
@@ -32,7 +34,9 @@ class CylinderSurface final : public Surface {
     return out;
   }
 
-  double FindCurvature(const Eigen::Vector3d&) const override { return 0.5 / r_; }
+  double FindCurvature(const Eigen::Vector3d&) const override {
+    return 0.5 / r_;
+  }
   std::string kind() const override { return "cylinder"; }
 
  private:

@@ -1,5 +1,6 @@
 // Triangle-mesh surfaces: CGAL's Surface_mesh, AABB tree, Polygon Mesh
-// Processing normals and locate, Side_of_triangle_mesh. CGAL stays in this file.
+// Processing normals and locate, Side_of_triangle_mesh. CGAL stays in this
+// file.
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -38,8 +39,10 @@ Eigen::Vector3d ToEigen(const Vector& v) { return {v.x(), v.y(), v.z()}; }
 
 class MeshSurface final : public Surface {
  public:
-  MeshSurface(const TriangleMesh& in, const std::string& source, bool require_closed) {
-    if (in.vertices.empty() || in.faces.empty()) Fail(source, "the mesh is empty");
+  MeshSurface(const TriangleMesh& in, const std::string& source,
+              bool require_closed) {
+    if (in.vertices.empty() || in.faces.empty())
+      Fail(source, "the mesh is empty");
     std::vector<Point> points;
     points.reserve(in.vertices.size());
     for (const Eigen::Vector3d& v : in.vertices) {
@@ -50,28 +53,38 @@ class MeshSurface final : public Surface {
     polygons.reserve(in.faces.size());
     for (const auto& f : in.faces) {
       for (int i : f)
-        if (i < 0 || i >= static_cast<int>(points.size())) Fail(source, "a face index is out of range");
-      polygons.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
+        if (i < 0 || i >= static_cast<int>(points.size()))
+          Fail(source, "a face index is out of range");
+      polygons.push_back(
+          {std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
     }
     if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) {
-      Fail(source, "not a manifold surface (an edge is shared by more than two faces, "
-                   "a vertex is non-manifold, or faces are inconsistently oriented)");
+      Fail(source,
+           "not a manifold surface (an edge is shared by more than two faces, "
+           "a vertex is non-manifold, or faces are inconsistently oriented)");
     }
     PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh_);
     closed_ = CGAL::is_closed(mesh_);
-    if (require_closed && !closed_) Fail(source, "the mesh is open; a closed mesh is required");
-    normals_ = mesh_.add_property_map<Mesh::Vertex_index, Vector>("v:normal", CGAL::NULL_VECTOR).first;
+    if (require_closed && !closed_)
+      Fail(source, "the mesh is open; a closed mesh is required");
+    normals_ = mesh_
+                   .add_property_map<Mesh::Vertex_index, Vector>(
+                       "v:normal", CGAL::NULL_VECTOR)
+                   .first;
     PMP::compute_vertex_normals(mesh_, normals_);
-    tree_ = std::make_unique<Tree>(faces(mesh_).first, faces(mesh_).second, mesh_);
+    tree_ =
+        std::make_unique<Tree>(faces(mesh_).first, faces(mesh_).second, mesh_);
     tree_->accelerate_distance_queries();
-    if (closed_) side_ = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, K>>(*tree_);
+    if (closed_)
+      side_ = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, K>>(*tree_);
   }
 
   SurfaceProjection Project(const Eigen::Vector3d& p_WQ) const override {
     const Point q(p_WQ.x(), p_WQ.y(), p_WQ.z());
     const auto location = PMP::locate_with_AABB_tree(q, *tree_, mesh_);
     const Point c = PMP::construct_point(location, mesh_);
-    // Vertex normals interpolated at the closest point: continuous across edges.
+    // Vertex normals interpolated at the closest point: continuous across
+    // edges.
     Vector n = CGAL::NULL_VECTOR;
     const auto h = halfedge(location.first, mesh_);
     const Mesh::Vertex_index v[3] = {source(h, mesh_), target(h, mesh_),
@@ -104,7 +117,8 @@ class MeshSurface final : public Surface {
 
 }  // namespace
 
-std::unique_ptr<Surface> MakeMeshSurface(const TriangleMesh& mesh, const std::string& source,
+std::unique_ptr<Surface> MakeMeshSurface(const TriangleMesh& mesh,
+                                         const std::string& source,
                                          bool require_closed) {
   return std::make_unique<MeshSurface>(mesh, source, require_closed);
 }
@@ -125,21 +139,28 @@ TriangleMesh LoadTriangleMesh(const std::string& path) {
   return mesh;
 }
 
-std::unique_ptr<Surface> LoadMeshSurface(const std::string& path, bool require_closed) {
+std::unique_ptr<Surface> LoadMeshSurface(const std::string& path,
+                                         bool require_closed) {
   return MakeMeshSurface(LoadTriangleMesh(path), path, require_closed);
 }
 
 std::vector<Eigen::Vector3d> CalcVertexNormals(const TriangleMesh& in) {
   std::vector<Point> points;
-  for (const Eigen::Vector3d& v : in.vertices) points.emplace_back(v.x(), v.y(), v.z());
+  for (const Eigen::Vector3d& v : in.vertices)
+    points.emplace_back(v.x(), v.y(), v.z());
   std::vector<std::vector<std::size_t>> polygons;
-  for (const auto& f : in.faces) polygons.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
+  for (const auto& f : in.faces)
+    polygons.push_back(
+        {std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
   Mesh mesh;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh);
-  auto normals = mesh.add_property_map<Mesh::Vertex_index, Vector>("v:normal", CGAL::NULL_VECTOR).first;
+  auto normals = mesh.add_property_map<Mesh::Vertex_index, Vector>(
+                         "v:normal", CGAL::NULL_VECTOR)
+                     .first;
   PMP::compute_vertex_normals(mesh, normals);
   std::vector<Eigen::Vector3d> out;
-  for (Mesh::Vertex_index v : mesh.vertices()) out.push_back(ToEigen(normals[v]));
+  for (Mesh::Vertex_index v : mesh.vertices())
+    out.push_back(ToEigen(normals[v]));
   return out;
 }
 
@@ -147,8 +168,10 @@ void WriteMeshOff(const TriangleMesh& mesh, const std::string& path) {
   std::ofstream out(path);
   out.precision(17);
   out << "OFF\n" << mesh.vertices.size() << " " << mesh.faces.size() << " 0\n";
-  for (const Eigen::Vector3d& v : mesh.vertices) out << v.x() << " " << v.y() << " " << v.z() << "\n";
-  for (const auto& f : mesh.faces) out << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
+  for (const Eigen::Vector3d& v : mesh.vertices)
+    out << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const auto& f : mesh.faces)
+    out << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
   if (!out) throw std::runtime_error(path + ": cannot write");
 }
 

@@ -19,9 +19,11 @@ class PlaneSurface final : public Surface {
   explicit PlaneSurface(const PlaneSpec& spec) {
     const Eigen::Vector3d n = spec.normal_W;
     if (!n.allFinite() || n.norm() < 1e-12) {
-      throw std::invalid_argument("surface.normal must be a finite non-zero vector");
+      throw std::invalid_argument(
+          "surface.normal must be a finite non-zero vector");
     }
-    if (!spec.point_W.allFinite()) throw std::invalid_argument("surface.point must be finite");
+    if (!spec.point_W.allFinite())
+      throw std::invalid_argument("surface.point must be finite");
     const Eigen::Vector3d u = n.normalized();
     plane_ = K::Plane_3(ToCgal(spec.point_W), K::Vector_3(u.x(), u.y(), u.z()));
     n_W_ = u;
@@ -33,7 +35,8 @@ class PlaneSurface final : public Surface {
     out.p_WC = ToEigen(plane_.projection(q));
     out.n_W = n_W_;
     const double d = std::sqrt(CGAL::squared_distance(plane_, q));
-    out.signed_distance_m = plane_.oriented_side(q) == CGAL::ON_NEGATIVE_SIDE ? -d : d;
+    out.signed_distance_m =
+        plane_.oriented_side(q) == CGAL::ON_NEGATIVE_SIDE ? -d : d;
     return out;
   }
 

@@ -34,8 +34,9 @@ class Surface {
   /// Tool frame S_t at the closest point to p_WQ: rows are x_t, y_t, z_t in W,
   /// with z_t the outward normal and x_t the projection of `x_hint_W` (world x
   /// by default) onto the tangent plane; S_t v_W gives tool components.
-  Eigen::Matrix3d CalcToolFrame(const Eigen::Vector3d& p_WQ,
-                                const Eigen::Vector3d& x_hint_W = Eigen::Vector3d::UnitX()) const;
+  Eigen::Matrix3d CalcToolFrame(
+      const Eigen::Vector3d& p_WQ,
+      const Eigen::Vector3d& x_hint_W = Eigen::Vector3d::UnitX()) const;
 };
 
 /// Infinite plane through `point_W` with outward normal `normal_W`.
@@ -48,7 +49,8 @@ struct PlaneSpec {
 std::unique_ptr<Surface> MakePlaneSurface(const PlaneSpec& spec);
 
 /// Infinite circular cylinder (the paper's arc surface in the plane normal to
-/// its axis): the material is inside, the outward normal points away from the axis.
+/// its axis): the material is inside, the outward normal points away from the
+/// axis.
 struct CylinderSpec {
   Eigen::Vector3d center_W{Eigen::Vector3d::Zero()};  ///< a point on the axis
   Eigen::Vector3d axis_W{Eigen::Vector3d::UnitZ()};
@@ -71,12 +73,14 @@ struct TriangleMesh {
 /// @param source names the mesh in error messages (e.g. its file).
 /// @throws std::invalid_argument for an empty mesh, bad indices, a mesh that
 ///         is not a manifold surface, or (require_closed) an open one.
-std::unique_ptr<Surface> MakeMeshSurface(const TriangleMesh& mesh, const std::string& source,
+std::unique_ptr<Surface> MakeMeshSurface(const TriangleMesh& mesh,
+                                         const std::string& source,
                                          bool require_closed = false);
 
 /// Reads OFF, OBJ, STL or PLY with CGAL's IO (by extension) into a MeshSurface.
 /// @throws std::invalid_argument naming the file and the rule it breaks.
-std::unique_ptr<Surface> LoadMeshSurface(const std::string& path, bool require_closed = false);
+std::unique_ptr<Surface> LoadMeshSurface(const std::string& path,
+                                         bool require_closed = false);
 
 /// Reads the triangles of an OFF, OBJ, STL or PLY file (CGAL's IO).
 /// @throws std::invalid_argument naming the file and the rule it breaks.

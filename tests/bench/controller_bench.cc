@@ -1,6 +1,7 @@
 // Benchmarks of one controller tick (kinematics, QP assembly, solve) for the
 // planar arm (n4) and the iiwa (n7), for every RNN mode, JMPI, and the plain
-// explicit-Euler RNN iterated to the same KKT tolerance. Run by scripts/bench.sh.
+// explicit-Euler RNN iterated to the same KKT tolerance. Run by
+// scripts/bench.sh.
 #include <benchmark/benchmark.h>
 
 #include <functional>
@@ -30,9 +31,15 @@ struct TickSetup {
 
 TickSetup MakeSetup(int n) {
   const std::string dir = std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/";
-  TickSetup s{n == 4 ? model::RobotModel::LoadUrdf(dir + "planar4.urdf", "tool", model::TaskSpace::kXY)
-                     : model::RobotModel::LoadUrdf(dir + "iiwa7.urdf", "tool", model::TaskSpace::kXYZ),
-              {}, {}, {}, {}, {}};
+  TickSetup s{n == 4 ? model::RobotModel::LoadUrdf(dir + "planar4.urdf", "tool",
+                                                   model::TaskSpace::kXY)
+                     : model::RobotModel::LoadUrdf(dir + "iiwa7.urdf", "tool",
+                                                   model::TaskSpace::kXYZ),
+              {},
+              {},
+              {},
+              {},
+              {}};
   const int m = s.robot.task_dim();
   s.q.resize(n);
   if (n == 4) {
@@ -48,9 +55,10 @@ TickSetup MakeSetup(int n) {
   s.ref.x_d = x;
   s.ref.x_d[0] += 0.002;
   s.ref.xdot_d = Eigen::VectorXd::Zero(m);
-  s.bounds = {Eigen::VectorXd::Constant(n, -2.0), Eigen::VectorXd::Constant(n, 2.0),
-              Eigen::VectorXd::Constant(n, -2.0), Eigen::VectorXd::Constant(n, 2.0),
-              Eigen::VectorXd::Constant(n, -10.0), Eigen::VectorXd::Constant(n, 10.0)};
+  s.bounds = {
+      Eigen::VectorXd::Constant(n, -2.0),  Eigen::VectorXd::Constant(n, 2.0),
+      Eigen::VectorXd::Constant(n, -2.0),  Eigen::VectorXd::Constant(n, 2.0),
+      Eigen::VectorXd::Constant(n, -10.0), Eigen::VectorXd::Constant(n, 10.0)};
   return s;
 }
 
@@ -64,14 +72,16 @@ control::VelocityQp AssembleQp(const TickSetup& s, const Eigen::VectorXd& q) {
   t.H = model::CalcTorqueHessian(s.robot, pose, s.ref.F_d);
   t.F = 0.9 * s.ref.F_d;
   t.S_t = Eigen::MatrixXd::Identity(m, m);
-  return control::MakeVelocityQp(t, s.ref, control::Gains{}, s.bounds, 1000.0, s.form);
+  return control::MakeVelocityQp(t, s.ref, control::Gains{}, s.bounds, 1000.0,
+                                 s.form);
 }
 
 // Previous tick: the solution at a configuration one 1 ms step earlier.
 void WarmUp(TickSetup* s) {
   const control::VelocityQp qp = AssembleQp(*s, s->q);
-  s->warm = control::SolveRnnEquilibrium(qp, control::RnnState::Zero(qp.num_dofs(), qp.num_equalities()),
-                                         control::RnnOptions{})
+  s->warm = control::SolveRnnEquilibrium(
+                qp, control::RnnState::Zero(qp.num_dofs(), qp.num_equalities()),
+                control::RnnOptions{})
                 .state;
   s->q += 1e-3 * s->warm.omega;
 }
@@ -85,8 +95,10 @@ void BM_Converged(benchmark::State& state, int n) {
   options.kkt_tolerance = kTolerance;
   for (auto _ : state) {
     const control::VelocityQp qp = AssembleQp(s, s.q);
-    const control::RnnResult r = control::SolveRnnEquilibrium(qp, s.warm, options);
-    if (r.summary.status != control::SolveStatus::kConverged) state.SkipWithError("not converged");
+    const control::RnnResult r =
+        control::SolveRnnEquilibrium(qp, s.warm, options);
+    if (r.summary.status != control::SolveStatus::kConverged)
+      state.SkipWithError("not converged");
     benchmark::DoNotOptimize(r.state.omega.data());
   }
 }
@@ -96,7 +108,8 @@ void BM_Sampled(benchmark::State& state, int n) {
   WarmUp(&s);
   for (auto _ : state) {
     const control::VelocityQp qp = AssembleQp(s, s.q);
-    const control::RnnResult r = control::StepRnnImplicit(qp, s.warm, 0.005 / 1e-3, control::RnnOptions{});
+    const control::RnnResult r = control::StepRnnImplicit(
+        qp, s.warm, 0.005 / 1e-3, control::RnnOptions{});
     benchmark::DoNotOptimize(r.state.omega.data());
   }
 }
@@ -106,7 +119,8 @@ void BM_Continuous(benchmark::State& state, int n) {
   WarmUp(&s);
   for (auto _ : state) {
     const control::VelocityQp qp = AssembleQp(s, s.q);
-    const control::RnnFlow f = control::IntegrateRnnExactly(qp, s.warm, 0.005, 1e-3, 1e-3);
+    const control::RnnFlow f =
+        control::IntegrateRnnExactly(qp, s.warm, 0.005, 1e-3, 1e-3);
     benchmark::DoNotOptimize(f.omega_mean.data());
   }
 }
@@ -115,7 +129,8 @@ void BM_Jmpi(benchmark::State& state, int n) {
   TickSetup s = MakeSetup(n);
   for (auto _ : state) {
     const control::VelocityQp qp = AssembleQp(s, s.q);
-    const control::JmpiResult j = control::CalcJmpiCommand(qp, control::JmpiParams{});
+    const control::JmpiResult j =
+        control::CalcJmpiCommand(qp, control::JmpiParams{});
     benchmark::DoNotOptimize(j.omega.data());
   }
 }
@@ -137,7 +152,8 @@ void BM_PlainEuler(benchmark::State& state, int n) {
       if (!xi.omega.allFinite()) break;
       ++k;
     }
-    if (xi.omega.allFinite() && control::CalcKktResidual(qp0, xi) <= kTolerance) {
+    if (xi.omega.allFinite() &&
+        control::CalcKktResidual(qp0, xi) <= kTolerance) {
       needed = k;
       break;
     }
@@ -147,7 +163,8 @@ void BM_PlainEuler(benchmark::State& state, int n) {
   for (auto _ : state) {
     const control::VelocityQp qp = AssembleQp(s, s.q);
     control::RnnState xi = s.warm;
-    for (int k = 0; k < needed; ++k) xi = control::StepRnnExplicit(qp, xi, 1.0, eta);
+    for (int k = 0; k < needed; ++k)
+      xi = control::StepRnnExplicit(qp, xi, 1.0, eta);
     benchmark::DoNotOptimize(xi.omega.data());
   }
 }
@@ -162,9 +179,11 @@ void BM_Kinematics(benchmark::State& state, int n) {
 
 // 1e5 closest-point queries on a 100k-triangle plate (the bumpy workpiece at
 // 224 × 224 cells = 100 352 triangles): along a coherent tool path (what a run
-// asks), and at random points above the plate. The tree is built outside the timing.
+// asks), and at random points above the plate. The tree is built outside the
+// timing.
 void BM_MeshQueries(benchmark::State& state, bool coherent) {
-  const auto mesh = surfaces::MakeMeshSurface(surfaces::MakeBumpyPlate(224), "bench");
+  const auto mesh =
+      surfaces::MakeMeshSurface(surfaces::MakeBumpyPlate(224), "bench");
   std::vector<Eigen::Vector3d> points(100000);
   uint64_t x = 12345;
   auto uniform = [&x] {  // xorshift: a fixed, cheap sequence
@@ -174,14 +193,18 @@ void BM_MeshQueries(benchmark::State& state, bool coherent) {
     return (x >> 11) * (1.0 / 9007199254740992.0);
   };
   for (size_t i = 0; i < points.size(); ++i) {
-    const double u = coherent ? 0.5 + 0.15 * std::cos(1e-4 * i) : 0.05 + 0.9 * uniform();
-    const double v = coherent ? 0.5 + 0.15 * std::sin(1e-4 * i) : 0.05 + 0.9 * uniform();
-    points[i] = Eigen::Vector3d(0.36 + 0.4 * u, -0.368 + 0.4 * v, 0.05 + 0.02 * uniform());
+    const double u =
+        coherent ? 0.5 + 0.15 * std::cos(1e-4 * i) : 0.05 + 0.9 * uniform();
+    const double v =
+        coherent ? 0.5 + 0.15 * std::sin(1e-4 * i) : 0.05 + 0.9 * uniform();
+    points[i] = Eigen::Vector3d(0.36 + 0.4 * u, -0.368 + 0.4 * v,
+                                0.05 + 0.02 * uniform());
   }
   mesh->Project(points[0]);
   for (auto _ : state) {
     double sum = 0;
-    for (const Eigen::Vector3d& p : points) sum += mesh->Project(p).signed_distance_m;
+    for (const Eigen::Vector3d& p : points)
+      sum += mesh->Project(p).signed_distance_m;
     benchmark::DoNotOptimize(sum);
   }
   state.counters["queries"] = static_cast<double>(points.size());
@@ -193,48 +216,61 @@ void BM_IdentifyHuntCrossley(benchmark::State& state) {
   study::ContactLog log;
   log.source = "bench";
   uint64_t x = 99;
-  auto gauss = [&x] {  // a sum of 12 uniforms: Irwin–Hall, close enough to N(0, 1)
-    double s = -6;
-    for (int i = 0; i < 12; ++i) {
-      x ^= x << 13;
-      x ^= x >> 7;
-      x ^= x << 17;
-      s += (x >> 11) * (1.0 / 9007199254740992.0);
-    }
-    return s;
-  };
+  auto gauss =
+      [&x] {  // a sum of 12 uniforms: Irwin–Hall, close enough to N(0, 1)
+        double s = -6;
+        for (int i = 0; i < 12; ++i) {
+          x ^= x << 13;
+          x ^= x >> 7;
+          x ^= x << 17;
+          s += (x >> 11) * (1.0 / 9007199254740992.0);
+        }
+        return s;
+      };
   for (int i = 0; i < 100000; ++i) {
     const double t = 10.0 * i / 100000, w = 2 * M_PI * 2.0;
-    const double depth = 0.002 * (1 + std::sin(w * t)), rate = 0.002 * w * std::cos(w * t);
+    const double depth = 0.002 * (1 + std::sin(w * t)),
+                 rate = 0.002 * w * std::cos(w * t);
     const double d = depth - 0.001;
-    const double f = d > 0 ? std::max(0.0, 2e5 * std::pow(d, 1.5) * (1 + 10.0 * rate)) : 0.0;
+    const double f =
+        d > 0 ? std::max(0.0, 2e5 * std::pow(d, 1.5) * (1 + 10.0 * rate)) : 0.0;
     log.t_s.push_back(t);
     log.depth_m.push_back(depth);
     log.depth_rate_m_per_s.push_back(rate);
     log.force_N.push_back(f * (1 + 0.01 * gauss()));
   }
   for (auto _ : state) {
-    const study::LawFit fit = study::FitContactLaw(log, study::LawModel::kHuntCrossley, study::IdentifyOptions{});
-    if (fit.status != study::LawFit::Status::kConverged) state.SkipWithError("no convergence");
+    const study::LawFit fit = study::FitContactLaw(
+        log, study::LawModel::kHuntCrossley, study::IdentifyOptions{});
+    if (fit.status != study::LawFit::Status::kConverged)
+      state.SkipWithError("no convergence");
     benchmark::DoNotOptimize(fit.rms_N);
   }
 }
 
 const int kRegistered = [] {
-  benchmark::RegisterBenchmark("identify/hunt_crossley/1e5_samples", BM_IdentifyHuntCrossley)
+  benchmark::RegisterBenchmark("identify/hunt_crossley/1e5_samples",
+                               BM_IdentifyHuntCrossley)
       ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("surface/closest_point_1e5/100k_triangles/path", BM_MeshQueries, true)
+  benchmark::RegisterBenchmark("surface/closest_point_1e5/100k_triangles/path",
+                               BM_MeshQueries, true)
       ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("surface/closest_point_1e5/100k_triangles/random", BM_MeshQueries, false)
+  benchmark::RegisterBenchmark(
+      "surface/closest_point_1e5/100k_triangles/random", BM_MeshQueries, false)
       ->Unit(benchmark::kMillisecond);
   for (int n : {4, 7}) {
     const std::string tag = "/n" + std::to_string(n);
-    benchmark::RegisterBenchmark(("tick/assembly_only" + tag).c_str(), BM_Kinematics, n);
-    benchmark::RegisterBenchmark(("tick/rnn_converged" + tag).c_str(), BM_Converged, n);
-    benchmark::RegisterBenchmark(("tick/rnn_sampled" + tag).c_str(), BM_Sampled, n);
-    benchmark::RegisterBenchmark(("tick/rnn_continuous" + tag).c_str(), BM_Continuous, n);
+    benchmark::RegisterBenchmark(("tick/assembly_only" + tag).c_str(),
+                                 BM_Kinematics, n);
+    benchmark::RegisterBenchmark(("tick/rnn_converged" + tag).c_str(),
+                                 BM_Converged, n);
+    benchmark::RegisterBenchmark(("tick/rnn_sampled" + tag).c_str(), BM_Sampled,
+                                 n);
+    benchmark::RegisterBenchmark(("tick/rnn_continuous" + tag).c_str(),
+                                 BM_Continuous, n);
     benchmark::RegisterBenchmark(("tick/jmpi" + tag).c_str(), BM_Jmpi, n);
-    benchmark::RegisterBenchmark(("tick/rnn_plain_euler" + tag).c_str(), BM_PlainEuler, n);
+    benchmark::RegisterBenchmark(("tick/rnn_plain_euler" + tag).c_str(),
+                                 BM_PlainEuler, n);
   }
   return 0;
 }();

@@ -25,17 +25,20 @@ TEST(JmpiTest, UndampedMatchesThePseudoInverseOnFullRank) {
   params.sigma_threshold = 1e-6;  // far below σ_min: no damping
   const JmpiResult r = CalcJmpiCommand(qp, params);
   EXPECT_EQ(r.damping, 0.0);
-  const Eigen::MatrixXd pinv = E.completeOrthogonalDecomposition().pseudoInverse();
+  const Eigen::MatrixXd pinv =
+      E.completeOrthogonalDecomposition().pseudoInverse();
   const Eigen::MatrixXd N = Eigen::MatrixXd::Identity(4, 4) - pinv * E;
   const Eigen::VectorXd expected = pinv * qp.b - params.kappa * N * qp.c;
   // Two factorisations of a well-conditioned 2×4 (σ ≈ 0.2–0.4): round-off.
   EXPECT_LT((r.omega - expected).norm(), 1e-12);
-  EXPECT_LT((E * r.omega - qp.b).norm(), 1e-12);  // the null-space term leaves the task alone
+  EXPECT_LT((E * r.omega - qp.b).norm(),
+            1e-12);  // the null-space term leaves the task alone
 }
 
 TEST(JmpiTest, DampingKeepsTheCommandBoundedAtASingularity) {
   Eigen::MatrixXd E(2, 3);
-  E << 0.2, 0.1, 0.05, 0.2, 0.1, 0.05 + 1e-9;  // rows nearly parallel: σ_min ≈ 5e-10
+  E << 0.2, 0.1, 0.05, 0.2, 0.1,
+      0.05 + 1e-9;  // rows nearly parallel: σ_min ≈ 5e-10
   const VelocityQp qp = MakeQp(E);
   const JmpiResult r = CalcJmpiCommand(qp, JmpiParams{});
   EXPECT_GT(r.damping, 0.0);

@@ -13,7 +13,8 @@ namespace {
 // A planar 3R arm with unit links, closed form, as an independent model.
 Eigen::Vector2d Tip(const Eigen::Vector3d& q) {
   const double a = q[0], b = a + q[1], c = b + q[2];
-  return {std::cos(a) + std::cos(b) + std::cos(c), std::sin(a) + std::sin(b) + std::sin(c)};
+  return {std::cos(a) + std::cos(b) + std::cos(c),
+          std::sin(a) + std::sin(b) + std::sin(c)};
 }
 Eigen::MatrixXd Jac(const Eigen::Vector3d& q) {
   Eigen::MatrixXd J(2, 3);
@@ -40,8 +41,8 @@ TaskState MakeState(const Eigen::Vector3d& q, const Eigen::Vector2d& F) {
 }
 
 TaskReference MakeRef() {
-  return {Eigen::Vector2d(1.5, 0.0), Eigen::Vector2d(0.1, 0.0), Eigen::Vector2d(0, -10),
-          Eigen::Vector2d(0, -1)};
+  return {Eigen::Vector2d(1.5, 0.0), Eigen::Vector2d(0.1, 0.0),
+          Eigen::Vector2d(0, -10), Eigen::Vector2d(0, -1)};
 }
 
 JointBounds MakeBounds() {
@@ -64,15 +65,16 @@ TEST(MotionForceQpTest, SelectorsSplitForceAndMotion) {
 }
 
 TEST(MotionForceQpTest, TaskErrorUsesMeasuredForce) {
-  const TaskState s = MakeState(Eigen::Vector3d(0.4, -0.5, -0.6), Eigen::Vector2d(0.0, -7.0));
+  const TaskState s =
+      MakeState(Eigen::Vector3d(0.4, -0.5, -0.6), Eigen::Vector2d(0.0, -7.0));
   const TaskReference r = MakeRef();
   const Eigen::VectorXd e = CalcTaskError(s, r);
   EXPECT_DOUBLE_EQ(e[0], 0.0);
-  EXPECT_DOUBLE_EQ(e[1], 3.0);              // F − F_d = −7 − (−10)
-  EXPECT_DOUBLE_EQ(e[2], s.x[0] - 1.5);     // tangential position error
-  EXPECT_DOUBLE_EQ(e[3], 0.0);              // the normal position is left to the force
+  EXPECT_DOUBLE_EQ(e[1], 3.0);           // F − F_d = −7 − (−10)
+  EXPECT_DOUBLE_EQ(e[2], s.x[0] - 1.5);  // tangential position error
+  EXPECT_DOUBLE_EQ(e[3], 0.0);  // the normal position is left to the force
   const Eigen::VectorXd rr = CalcRr(s, r, 1000.0, 8.0);
-  EXPECT_DOUBLE_EQ(rr[1], -1.0 - 8.0 * 3.0);              // Ḟ_d − k(F − F_d); ẋ_d has no y
+  EXPECT_DOUBLE_EQ(rr[1], -1.0 - 8.0 * 3.0);  // Ḟ_d − k(F − F_d); ẋ_d has no y
   EXPECT_DOUBLE_EQ(rr[2], 0.1 - 8.0 * (s.x[0] - 1.5));
 }
 
@@ -85,8 +87,10 @@ TEST(MotionForceQpTest, ConditionedRowsHaveTheLiteralSolutionSet) {
     const TaskReference r = MakeRef();
     QpFormulation lit{Formulation::kLiteral, 0.0, true};
     QpFormulation con{Formulation::kConditioned, 0.0, true};
-    const VelocityQp a = MakeVelocityQp(s, r, Gains{}, MakeBounds(), 1000.0, lit);
-    const VelocityQp b = MakeVelocityQp(s, r, Gains{}, MakeBounds(), 1000.0, con);
+    const VelocityQp a =
+        MakeVelocityQp(s, r, Gains{}, MakeBounds(), 1000.0, lit);
+    const VelocityQp b =
+        MakeVelocityQp(s, r, Gains{}, MakeBounds(), 1000.0, con);
     // A solution of the conditioned rows solves the literal ones, and the
     // conditioned null space is the literal one.
     const Eigen::VectorXd w = b.E.completeOrthogonalDecomposition().solve(b.b);
@@ -98,7 +102,8 @@ TEST(MotionForceQpTest, ConditionedRowsHaveTheLiteralSolutionSet) {
 }
 
 TEST(MotionForceQpTest, EscapeVelocityBoundsFollowEq17) {
-  TaskState s = MakeState(Eigen::Vector3d(1.95, 0.0, -1.99), Eigen::Vector2d::Zero());
+  TaskState s =
+      MakeState(Eigen::Vector3d(1.95, 0.0, -1.99), Eigen::Vector2d::Zero());
   Eigen::VectorXd lo, hi;
   CalcVelocityBounds(s, MakeBounds(), 10.0, &lo, &hi);
   EXPECT_DOUBLE_EQ(hi[0], 10.0 * (2.0 - 1.95));  // the escape bound binds
@@ -108,7 +113,8 @@ TEST(MotionForceQpTest, EscapeVelocityBoundsFollowEq17) {
 }
 
 TEST(MotionForceQpTest, TorqueRateRowsFollowEq18) {
-  TaskState s = MakeState(Eigen::Vector3d(0.4, -0.5, -0.6), Eigen::Vector2d(0.0, -7.0));
+  TaskState s =
+      MakeState(Eigen::Vector3d(0.4, -0.5, -0.6), Eigen::Vector2d(0.0, -7.0));
   s.H = Eigen::MatrixXd::Random(3, 3);
   const TaskReference r = MakeRef();
   Eigen::MatrixXd G;
@@ -124,7 +130,8 @@ TEST(MotionForceQpTest, TorqueRateRowsFollowEq18) {
 }
 
 TEST(MotionForceQpTest, ObjectiveGradientIsTheGradientOfG2) {
-  // c = Hᵀ Jᵀ F_d must equal ∂G₂/∂θ with G₂ = ½‖Jᵀ F_d‖², H from its definition.
+  // c = Hᵀ Jᵀ F_d must equal ∂G₂/∂θ with G₂ = ½‖Jᵀ F_d‖², H from its
+  // definition.
   const Eigen::Vector3d q(0.4, -0.5, -0.6);
   const Eigen::Vector2d Fd(0.0, -10.0);
   TaskState s = MakeState(q, Eigen::Vector2d::Zero());
@@ -151,7 +158,8 @@ TEST(MotionForceQpTest, ObjectiveGradientIsTheGradientOfG2) {
 TEST(MotionForceQpTest, RejectsSizeMismatch) {
   TaskState s = MakeState(Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero());
   s.H = Eigen::MatrixXd::Zero(2, 2);
-  EXPECT_THROW(MakeVelocityQp(s, MakeRef(), Gains{}, MakeBounds(), 1000.0, QpFormulation{}),
+  EXPECT_THROW(MakeVelocityQp(s, MakeRef(), Gains{}, MakeBounds(), 1000.0,
+                              QpFormulation{}),
                std::invalid_argument);
 }
 

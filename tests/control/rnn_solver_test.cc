@@ -12,7 +12,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // min ½‖ω‖² + ω₁ + ½‖Eω − b‖²  s.t.  ω₁ + ω₂ = 1 (and optional bounds).
-// KKT by hand: ω = Eᵀλ − c, so ω = (λ − 1, λ) and 2λ − 1 = 1: ω* = (0, 1), λ₁* = 1.
+// KKT by hand: ω = Eᵀλ − c, so ω = (λ − 1, λ) and 2λ − 1 = 1: ω* = (0, 1), λ₁*
+// = 1.
 VelocityQp EqualityOnly() {
   VelocityQp qp;
   qp.c = Eigen::Vector2d(1.0, 0.0);
@@ -31,7 +32,8 @@ VelocityQp EqualityOnly() {
 constexpr double kTol = 1e-9;
 
 TEST(RnnSolverTest, EqualityOnly) {
-  const RnnResult r = SolveRnnEquilibrium(EqualityOnly(), RnnState::Zero(2, 1), RnnOptions{});
+  const RnnResult r =
+      SolveRnnEquilibrium(EqualityOnly(), RnnState::Zero(2, 1), RnnOptions{});
   EXPECT_EQ(r.summary.status, SolveStatus::kConverged);
   EXPECT_NEAR(r.state.omega[0], 0.0, kTol);
   EXPECT_NEAR(r.state.omega[1], 1.0, kTol);
@@ -43,20 +45,22 @@ TEST(RnnSolverTest, EqualityOnly) {
 TEST(RnnSolverTest, OneBoxBoundActive) {
   VelocityQp qp = EqualityOnly();
   qp.w_max[1] = 0.5;
-  const RnnResult r = SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
+  const RnnResult r =
+      SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
   EXPECT_EQ(r.summary.status, SolveStatus::kConverged);
   EXPECT_NEAR(r.state.omega[0], 0.5, kTol);
   EXPECT_NEAR(r.state.omega[1], 0.5, kTol);
   EXPECT_NEAR(r.state.lambda1[0], 1.5, kTol);
 }
 
-// The same bound written as a torque-rate row g₀ = ω₂ − 0.5 ≤ 0: its dual is the
-// bound's multiplier ν = λ − ω₂ = 1.
+// The same bound written as a torque-rate row g₀ = ω₂ − 0.5 ≤ 0: its dual is
+// the bound's multiplier ν = λ − ω₂ = 1.
 TEST(RnnSolverTest, TorqueRateBoundActive) {
   VelocityQp qp = EqualityOnly();
   qp.G(0, 1) = 1.0;
   qp.h[0] = 0.5;
-  const RnnResult r = SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
+  const RnnResult r =
+      SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
   EXPECT_EQ(r.summary.status, SolveStatus::kConverged);
   EXPECT_NEAR(r.state.omega[0], 0.5, kTol);
   EXPECT_NEAR(r.state.omega[1], 0.5, kTol);
@@ -70,7 +74,8 @@ TEST(RnnSolverTest, RedundantEqualityRows) {
   qp.E = Eigen::MatrixXd(2, 2);
   qp.E << 1, 1, 2, 2;  // the literal A J has m such redundant rows
   qp.b = Eigen::Vector2d(1.0, 2.0);
-  const RnnResult r = SolveRnnEquilibrium(qp, RnnState::Zero(2, 2), RnnOptions{});
+  const RnnResult r =
+      SolveRnnEquilibrium(qp, RnnState::Zero(2, 2), RnnOptions{});
   EXPECT_EQ(r.summary.status, SolveStatus::kConverged);
   EXPECT_NEAR(r.state.omega[0], 0.0, kTol);
   EXPECT_NEAR(r.state.omega[1], 1.0, kTol);
@@ -78,15 +83,18 @@ TEST(RnnSolverTest, RedundantEqualityRows) {
   EXPECT_NEAR(r.state.lambda1[0] + 2 * r.state.lambda1[1], 1.0, kTol);
 }
 
-// ω₁ + ω₂ = 10 inside |ω| ≤ 1 is impossible: reported, and the least-squares ω (1, 1) returned.
+// ω₁ + ω₂ = 10 inside |ω| ≤ 1 is impossible: reported, and the least-squares ω
+// (1, 1) returned.
 TEST(RnnSolverTest, InfeasibleEqualityIsReported) {
   VelocityQp qp = EqualityOnly();
   qp.b[0] = 10.0;
   qp.w_min = Eigen::Vector2d(-1, -1);
   qp.w_max = Eigen::Vector2d(1, 1);
-  const RnnResult r = SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
+  const RnnResult r =
+      SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
   EXPECT_EQ(r.summary.status, SolveStatus::kInfeasible);
-  EXPECT_NE(r.summary.message.find("unreachable inside the bounds"), std::string::npos);
+  EXPECT_NE(r.summary.message.find("unreachable inside the bounds"),
+            std::string::npos);
   EXPECT_NEAR(r.state.omega[0], 1.0, 1e-9);
   EXPECT_NEAR(r.state.omega[1], 1.0, 1e-9);
 }
@@ -94,7 +102,8 @@ TEST(RnnSolverTest, InfeasibleEqualityIsReported) {
 TEST(RnnSolverTest, NonFiniteInputIsReported) {
   VelocityQp qp = EqualityOnly();
   qp.b[0] = std::numeric_limits<double>::quiet_NaN();
-  const RnnResult r = SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
+  const RnnResult r =
+      SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
   EXPECT_EQ(r.summary.status, SolveStatus::kNonFinite);
   EXPECT_EQ(r.state.omega, Eigen::Vector2d::Zero());
 }
@@ -102,7 +111,8 @@ TEST(RnnSolverTest, NonFiniteInputIsReported) {
 TEST(RnnSolverTest, CrossedBoundsAreRepaired) {
   VelocityQp qp = EqualityOnly();
   qp.w_min = Eigen::Vector2d(-2, -2);
-  qp.w_max = Eigen::Vector2d(-3, 2);  // joint 1 beyond its upper limit: escape −3 < −2
+  qp.w_max =
+      Eigen::Vector2d(-3, 2);  // joint 1 beyond its upper limit: escape −3 < −2
   EXPECT_TRUE(RepairBounds(&qp));
   EXPECT_EQ(qp.w_max[0], -2);
   EXPECT_EQ(qp.w_min[0], -2);
@@ -110,7 +120,8 @@ TEST(RnnSolverTest, CrossedBoundsAreRepaired) {
 
 TEST(RnnSolverTest, WarmStartAtTheOptimumTakesNoIteration) {
   const VelocityQp qp = EqualityOnly();
-  const RnnResult first = SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
+  const RnnResult first =
+      SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
   const RnnResult again = SolveRnnEquilibrium(qp, first.state, RnnOptions{});
   EXPECT_EQ(again.summary.iterations, 0);
   EXPECT_EQ(again.summary.status, SolveStatus::kConverged);
@@ -121,7 +132,8 @@ TEST(RnnSolverTest, WarmStartAtTheOptimumTakesNoIteration) {
 TEST(RnnSolverTest, ExplicitNetworkConvergesToTheEquilibrium) {
   VelocityQp qp = EqualityOnly();
   qp.w_max[1] = 0.5;
-  const RnnResult eq = SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
+  const RnnResult eq =
+      SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
   const RnnState d = CalcRnnDerivative(qp, eq.state, 1.0);
   EXPECT_LT(d.omega.norm() + d.lambda1.norm() + d.lambda2.norm(), 1e-9);
   RnnState xi = RnnState::Zero(2, 1);
@@ -132,7 +144,8 @@ TEST(RnnSolverTest, ExplicitNetworkConvergesToTheEquilibrium) {
   EXPECT_NEAR(xi.lambda1[0], 1.5, 1e-6);
 }
 
-// One implicit step satisfies the backward-Euler relation ε(ξ⁺ − ξ)/Δt = (23)(ξ⁺).
+// One implicit step satisfies the backward-Euler relation ε(ξ⁺ − ξ)/Δt =
+// (23)(ξ⁺).
 TEST(RnnSolverTest, ImplicitStepIsBackwardEuler) {
   const VelocityQp qp = EqualityOnly();
   const double eps = 0.005, dt = 0.001;

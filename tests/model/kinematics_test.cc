@@ -17,15 +17,18 @@ struct RobotCase {
 };
 
 RobotModel Load(const RobotCase& c) {
-  return RobotModel::LoadUrdf(std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/" + c.urdf, "tool",
-                              c.task);
+  return RobotModel::LoadUrdf(
+      std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/" + c.urdf, "tool",
+      c.task);
 }
 
-Eigen::VectorXd RandomConfiguration(const RobotModel& robot, std::mt19937* rng) {
+Eigen::VectorXd RandomConfiguration(const RobotModel& robot,
+                                    std::mt19937* rng) {
   Eigen::VectorXd q(robot.num_dofs());
   for (int i = 0; i < robot.num_dofs(); ++i) {
     const JointLimits& l = robot.joints()[i].limits;
-    q[i] = std::uniform_real_distribution<double>(l.q_min_rad, l.q_max_rad)(*rng);
+    q[i] =
+        std::uniform_real_distribution<double>(l.q_min_rad, l.q_max_rad)(*rng);
   }
   return q;
 }
@@ -48,7 +51,8 @@ TEST_P(KinematicsTest, JacobianMatchesFiniteDifferences) {
       qp[i] += kFdStep;
       qm[i] -= kFdStep;
       const Eigen::VectorXd fd =
-          (CalcToolPosition(robot, qp) - CalcToolPosition(robot, qm)) / (2 * kFdStep);
+          (CalcToolPosition(robot, qp) - CalcToolPosition(robot, qm)) /
+          (2 * kFdStep);
       EXPECT_LT((J.col(i) - fd).norm(), kFdTol) << "joint " << i;
     }
   }
@@ -78,26 +82,32 @@ TEST_P(KinematicsTest, TorqueHessianMatchesFiniteDifferences) {
 
 TEST_P(KinematicsTest, MatchesSimbodyStationJacobian) {
   const RobotModel robot = Load(GetParam());
-  auto surface = std::shared_ptr<const surfaces::Surface>(
-      surfaces::MakePlaneSurface({Eigen::Vector3d(0, 0, -10), Eigen::Vector3d::UnitZ()}));
+  auto surface =
+      std::shared_ptr<const surfaces::Surface>(surfaces::MakePlaneSurface(
+          {Eigen::Vector3d(0, 0, -10), Eigen::Vector3d::UnitZ()}));
   const Plant plant(robot, surface, PlantOptions{});
   std::mt19937 rng(3);
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::VectorXd q = RandomConfiguration(robot, &rng);
     const ChainPose pose = CalcChainPose(robot, q);
     // Two independent routes through the same transforms: 1e-12 m is round-off.
-    EXPECT_LT((pose.X_WT.translation() - plant.CalcSimbodyToolPosition(q)).norm(), 1e-12);
-    EXPECT_LT((CalcToolJacobian3(pose) - plant.CalcSimbodyStationJacobian(q)).norm(), 1e-9);
+    EXPECT_LT(
+        (pose.X_WT.translation() - plant.CalcSimbodyToolPosition(q)).norm(),
+        1e-12);
+    EXPECT_LT(
+        (CalcToolJacobian3(pose) - plant.CalcSimbodyStationJacobian(q)).norm(),
+        1e-9);
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Robots, KinematicsTest,
-                         ::testing::Values(RobotCase{"planar4.urdf", TaskSpace::kXY},
-                                           RobotCase{"iiwa7.urdf", TaskSpace::kXYZ}),
-                         [](const auto& info) {
-                           return std::string(info.param.task == TaskSpace::kXY ? "planar4"
-                                                                                : "iiwa7");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Robots, KinematicsTest,
+    ::testing::Values(RobotCase{"planar4.urdf", TaskSpace::kXY},
+                      RobotCase{"iiwa7.urdf", TaskSpace::kXYZ}),
+    [](const auto& info) {
+      return std::string(info.param.task == TaskSpace::kXY ? "planar4"
+                                                           : "iiwa7");
+    });
 
 TEST(KinematicsTest, PlanarArmMatchesClosedForm) {
   const RobotModel robot = Load({"planar4.urdf", TaskSpace::kXY});
@@ -118,7 +128,8 @@ TEST(KinematicsTest, IiwaToolTipAtPaperInitialPose) {
   Eigen::VectorXd q(7);
   q << -0.118, 0.736, -0.004, -1.574, 0.004, 0.831, -0.909;
   const Eigen::Vector3d p = CalcChainPose(robot, q).X_WT.translation();
-  EXPECT_LT((p - Eigen::Vector3d(0.56, -0.068, 0.046)).norm(), 1e-3) << p.transpose();
+  EXPECT_LT((p - Eigen::Vector3d(0.56, -0.068, 0.046)).norm(), 1e-3)
+      << p.transpose();
   // The tool points straight down there (the experiment's vertical tool).
   const Eigen::Vector3d z_tool = CalcChainPose(robot, q).X_WT.linear().col(2);
   EXPECT_GT(-z_tool.z(), 0.999);
@@ -126,8 +137,9 @@ TEST(KinematicsTest, IiwaToolTipAtPaperInitialPose) {
 
 TEST(RobotModelTest, RejectsUnknownToolLink) {
   try {
-    RobotModel::LoadUrdf(std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf", "nope",
-                         TaskSpace::kXY);
+    RobotModel::LoadUrdf(
+        std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf", "nope",
+        TaskSpace::kXY);
     FAIL() << "expected an exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("planar4.urdf"), std::string::npos);
@@ -136,8 +148,9 @@ TEST(RobotModelTest, RejectsUnknownToolLink) {
 }
 
 TEST(RobotModelTest, RejectsMissingFile) {
-  EXPECT_THROW(RobotModel::LoadUrdf("/nonexistent.urdf", "tool", TaskSpace::kXY),
-               std::invalid_argument);
+  EXPECT_THROW(
+      RobotModel::LoadUrdf("/nonexistent.urdf", "tool", TaskSpace::kXY),
+      std::invalid_argument);
 }
 
 }  // namespace

@@ -11,12 +11,14 @@ namespace mfstudy::model {
 namespace {
 
 RobotModel Planar() {
-  return RobotModel::LoadUrdf(std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf",
-                              "tool", TaskSpace::kXY);
+  return RobotModel::LoadUrdf(
+      std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf", "tool",
+      TaskSpace::kXY);
 }
 
 std::shared_ptr<const surfaces::Surface> Floor(double y) {
-  return surfaces::MakePlaneSurface({Eigen::Vector3d(0, y, 0), Eigen::Vector3d::UnitY()});
+  return surfaces::MakePlaneSurface(
+      {Eigen::Vector3d(0, y, 0), Eigen::Vector3d::UnitY()});
 }
 
 TEST(PlantTest, PrescribedSpeedsIntegrateExactly) {
@@ -26,14 +28,16 @@ TEST(PlantTest, PrescribedSpeedsIntegrateExactly) {
   run.SetCommand(w);
   run.AdvanceTo(0.3);
   const PlantSample s = run.Sample();
-  // q = q0 + w t is the exact solution; the integrator's error on a linear q(t) is round-off.
+  // q = q0 + w t is the exact solution; the integrator's error on a linear q(t)
+  // is round-off.
   EXPECT_LT((s.q - (q0 + 0.3 * w)).norm(), 1e-9);
   EXPECT_LT((s.dq - w).norm(), 1e-12);
   EXPECT_NEAR(s.t_s, 0.3, 1e-12);
 }
 
-// Arm straight down-right with the tool 4 mm below a floor: F = k δ along +y, and the
-// motors hold gravity plus the reaction, τ = −Jᵀ f − g(q) computed by hand.
+// Arm straight down-right with the tool 4 mm below a floor: F = k δ along +y,
+// and the motors hold gravity plus the reaction, τ = −Jᵀ f − g(q) computed by
+// hand.
 TEST(PlantTest, StaticContactForceAndMotorTorques) {
   const RobotModel robot = Planar();
   const Eigen::Vector4d q0(-0.2, 0.1, -0.3, 0.05);
@@ -46,8 +50,10 @@ TEST(PlantTest, StaticContactForceAndMotorTorques) {
   PlantRun run(plant, q0);
   const PlantSample s = run.Sample();
   EXPECT_NEAR(s.depth_m, depth, 1e-15);
-  EXPECT_LT((s.f_W - Eigen::Vector3d(0, k * depth, 0)).norm(), 1e-9);  // k δ to round-off
-  // Gravity torque of link masses at their mid-points, by hand (links 0.1 m, 0.2 kg).
+  EXPECT_LT((s.f_W - Eigen::Vector3d(0, k * depth, 0)).norm(),
+            1e-9);  // k δ to round-off
+  // Gravity torque of link masses at their mid-points, by hand (links 0.1 m,
+  // 0.2 kg).
   Eigen::Vector4d tau_g = Eigen::Vector4d::Zero();
   double phi = 0, x = 0;
   std::vector<double> x_joint, x_com;
@@ -58,10 +64,12 @@ TEST(PlantTest, StaticContactForceAndMotorTorques) {
     x += 0.1 * std::cos(phi);
   }
   for (int j = 0; j < 4; ++j)
-    for (int i = j; i < 4; ++i) tau_g[j] += -0.2 * 9.81 * (x_com[i] - x_joint[j]);
+    for (int i = j; i < 4; ++i)
+      tau_g[j] += -0.2 * 9.81 * (x_com[i] - x_joint[j]);
   const Eigen::MatrixXd J = CalcToolJacobian(robot, q0);
   const Eigen::Vector4d expected = -(tau_g + J.transpose() * s.f_W.head<2>());
-  EXPECT_LT((s.motor_Nm - expected).norm(), 1e-9) << s.motor_Nm.transpose() << " vs " << expected.transpose();
+  EXPECT_LT((s.motor_Nm - expected).norm(), 1e-9)
+      << s.motor_Nm.transpose() << " vs " << expected.transpose();
 }
 
 TEST(PlantTest, ContactDampingAddsToTheSpring) {
@@ -89,37 +97,47 @@ TEST(PlantTest, ContactForceFollowsEachLaw) {
   const RobotModel robot = Planar();
   const Eigen::Vector4d q0(-0.2, 0.1, -0.3, 0.05);
   const Eigen::Vector3d p = CalcChainPose(robot, q0).X_WT.translation();
-  for (ContactLaw law : {ContactLaw::kLinear, ContactLaw::kKelvinVoigt, ContactLaw::kHuntCrossley}) {
+  for (ContactLaw law : {ContactLaw::kLinear, ContactLaw::kKelvinVoigt,
+                         ContactLaw::kHuntCrossley}) {
     PlantOptions options;
     options.gravity_W.setZero();
     options.contact.law = law;
-    options.contact.stiffness_N_per_m = law == ContactLaw::kHuntCrossley ? 2e5 : 1500.0;
+    options.contact.stiffness_N_per_m =
+        law == ContactLaw::kHuntCrossley ? 2e5 : 1500.0;
     options.contact.damping_Ns_per_m = 30.0;
     options.contact.exponent = 1.5;
     options.contact.friction_coefficient = 0.3;
     const Plant plant(robot, Floor(p.y() + 0.008), options);
     PlantRun run(plant, q0);
-    run.SetCommand(Eigen::Vector4d(0.4, -0.2, 0.1, 0.3));  // sliding and pressing
+    run.SetCommand(
+        Eigen::Vector4d(0.4, -0.2, 0.1, 0.3));  // sliding and pressing
     for (double t : {0.005, 0.01, 0.02}) {
       run.AdvanceTo(t);
       const PlantSample s = run.Sample();
       ASSERT_GT(s.depth_m, 0);
-      const double fn = CalcNormalForce(options.contact, s.depth_m, s.depth_rate_m_per_s);
-      EXPECT_NEAR(s.f_W.dot(s.n_W), fn, 1e-9) << static_cast<int>(law) << " t = " << t;
-      // Coulomb: the tangential part opposes the sliding velocity, |F_t| = μ F_n |v_t|/√(|v_t|²+v_ε²).
+      const double fn =
+          CalcNormalForce(options.contact, s.depth_m, s.depth_rate_m_per_s);
+      EXPECT_NEAR(s.f_W.dot(s.n_W), fn, 1e-9)
+          << static_cast<int>(law) << " t = " << t;
+      // Coulomb: the tangential part opposes the sliding velocity, |F_t| = μ
+      // F_n |v_t|/√(|v_t|²+v_ε²).
       const Eigen::Vector3d v_t = s.v_WT - s.v_WT.dot(s.n_W) * s.n_W;
       const Eigen::Vector3d f_t = s.f_W - s.f_W.dot(s.n_W) * s.n_W;
-      const Eigen::Vector3d expected = -0.3 * fn / std::sqrt(v_t.squaredNorm() + 1e-6) * v_t;
+      const Eigen::Vector3d expected =
+          -0.3 * fn / std::sqrt(v_t.squaredNorm() + 1e-6) * v_t;
       EXPECT_LT((f_t - expected).norm(), 1e-9);
     }
   }
-  // Hunt–Crossley by hand, k δⁿ + c δⁿ δ̇ at δ = 1 mm, δ̇ = 0.1 m/s; nothing out of contact.
+  // Hunt–Crossley by hand, k δⁿ + c δⁿ δ̇ at δ = 1 mm, δ̇ = 0.1 m/s; nothing out
+  // of contact.
   ContactParams hc;
   hc.law = ContactLaw::kHuntCrossley;
   hc.stiffness_N_per_m = 2e5;
   hc.damping_Ns_per_m = 30.0;
   hc.exponent = 1.5;
-  EXPECT_NEAR(CalcNormalForce(hc, 1e-3, 0.1), 2e5 * std::pow(1e-3, 1.5) + 30.0 * std::pow(1e-3, 1.5) * 0.1, 1e-12);
+  EXPECT_NEAR(CalcNormalForce(hc, 1e-3, 0.1),
+              2e5 * std::pow(1e-3, 1.5) + 30.0 * std::pow(1e-3, 1.5) * 0.1,
+              1e-12);
   EXPECT_EQ(CalcNormalForce(hc, -1e-3, 0.1), 0.0);
 }
 
@@ -133,7 +151,8 @@ TEST(PlantTest, ServoFollowsSpeedCommand) {
   const Eigen::Vector4d w(0.5, -0.5, 0.2, 0.1);
   run.SetCommand(w);
   run.AdvanceTo(0.05);
-  // Computed torque makes each speed error decay as e^{−K_v t}: e^{−5} of the step.
+  // Computed torque makes each speed error decay as e^{−K_v t}: e^{−5} of the
+  // step.
   const PlantSample s = run.Sample();
   EXPECT_LT((s.dq - w).norm(), std::exp(-5.0) * w.norm() * 1.01 + 1e-6);
   EXPECT_GT((s.dq - w).norm(), std::exp(-5.0) * w.norm() * 0.99 - 1e-6);

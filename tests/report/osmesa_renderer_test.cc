@@ -24,12 +24,14 @@ TEST(OsMesaRendererTest, SphereInTheCentreOnWhite) {
   const Image img = renderer.Render(OneSphere());
   ASSERT_EQ(img.width, 200);
   ASSERT_EQ(img.height, 150);
-  // Centre: the lit red sphere (ambient + diffuse keep red dominant, the others dark).
+  // Centre: the lit red sphere (ambient + diffuse keep red dominant, the others
+  // dark).
   const auto c = img.At(100, 75);
   EXPECT_GT(c[0], 150);
   EXPECT_LT(c[1], 60);
   EXPECT_LT(c[2], 60);
-  // The four inset corners are background, exactly white (cleared, never drawn on).
+  // The four inset corners are background, exactly white (cleared, never drawn
+  // on).
   for (auto [x, y] : {std::pair{5, 5}, {194, 5}, {5, 144}, {194, 144}}) {
     const auto p = img.At(x, y);
     EXPECT_EQ(p[0], 255);
@@ -38,11 +40,15 @@ TEST(OsMesaRendererTest, SphereInTheCentreOnWhite) {
   }
 }
 
-// A capsule along x at z = +0.2 must be in the upper half of the image (row 0 is the top).
+// A capsule along x at z = +0.2 must be in the upper half of the image (row 0
+// is the top).
 TEST(OsMesaRendererTest, RowsAreTopFirst) {
   Scene s = OneSphere();
   s.spheres.clear();
-  s.capsules.push_back({Eigen::Vector3d(-0.5, 0, 0.3), Eigen::Vector3d(0.5, 0, 0.3), 0.05, {0.1f, 0.2f, 0.8f}});
+  s.capsules.push_back({Eigen::Vector3d(-0.5, 0, 0.3),
+                        Eigen::Vector3d(0.5, 0, 0.3),
+                        0.05,
+                        {0.1f, 0.2f, 0.8f}});
   OsMesaRenderer renderer(200, 150);
   const Image img = renderer.Render(s);
   // The capsule's projection: y_img = 75 − 0.3/2 / tan(17.5°)·75 ≈ 39.
@@ -55,7 +61,8 @@ TEST(OsMesaRendererTest, RowsAreTopFirst) {
 TEST(OsMesaRendererTest, WritesPngAndGif) {
   OsMesaRenderer renderer(64, 48);
   const Image img = renderer.Render(OneSphere());
-  const std::string png = ::testing::TempDir() + "sphere.png", gif = ::testing::TempDir() + "sphere.gif";
+  const std::string png = ::testing::TempDir() + "sphere.png",
+                    gif = ::testing::TempDir() + "sphere.gif";
   WritePng(img, png);
   WriteGif({img, img}, 10, gif);
   EXPECT_GT(std::filesystem::file_size(png), 100u);

@@ -31,7 +31,8 @@ Rgba ReadPng(const std::string& path) {
   out.width = image.width;
   out.height = image.height;
   out.px.resize(PNG_IMAGE_SIZE(image));
-  EXPECT_TRUE(png_image_finish_read(&image, nullptr, out.px.data(), 0, nullptr));
+  EXPECT_TRUE(
+      png_image_finish_read(&image, nullptr, out.px.data(), 0, nullptr));
   return out;
 }
 
@@ -49,16 +50,18 @@ TEST(PlotTest, CurveWhereItMustBeOnAWhiteBackground) {
   const Rgba img = ReadPng(dir + "/probe.png");
   ASSERT_EQ(img.width, 400);
   ASSERT_EQ(img.height, 300);
-  // y = 0.5 lies half-way up a plot area from 10 % to 90 % of the height: row 150.
-  // The 2 px antialiased line covers it within ±2 rows; at least one pixel there
-  // must be the series colour #1f77b4 (31, 119, 180) to ±40 per channel.
+  // y = 0.5 lies half-way up a plot area from 10 % to 90 % of the height: row
+  // 150. The 2 px antialiased line covers it within ±2 rows; at least one pixel
+  // there must be the series colour #1f77b4 (31, 119, 180) to ±40 per channel.
   bool found = false;
   for (int y = 147; y <= 153; ++y) {
     const auto p = img.At(300, y);
-    found |= std::abs(p[0] - 31) < 40 && std::abs(p[1] - 119) < 40 && std::abs(p[2] - 180) < 40;
+    found |= std::abs(p[0] - 31) < 40 && std::abs(p[1] - 119) < 40 &&
+             std::abs(p[2] - 180) < 40;
   }
   EXPECT_TRUE(found);
-  // Inside the plot area but far from the curve (and off the grid lines): white.
+  // Inside the plot area but far from the curve (and off the grid lines):
+  // white.
   const auto empty = img.At(130, 60);
   EXPECT_EQ(empty[0], 255);
   EXPECT_EQ(empty[1], 255);

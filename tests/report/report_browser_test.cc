@@ -31,7 +31,8 @@ std::string Capture(const std::string& cmd) {
 }
 
 const char* kChromium =
-    "chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
+    "chromium --headless --no-sandbox --disable-gpu "
+    "--disable-background-networking "
     "--disable-component-update --disable-sync --no-first-run";
 
 TEST(ReportBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
@@ -40,31 +41,41 @@ TEST(ReportBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
   const fs::path dir = fs::temp_directory_path() / "mfstudy_browser_test";
   fs::remove_all(dir);
   fs::create_directories(dir);
-  nlohmann::json study = nlohmann::json::parse(Slurp(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json"));
+  nlohmann::json study = nlohmann::json::parse(
+      Slurp(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json"));
   study["cases"] = nlohmann::json::array({study["cases"][0]});
-  study["cases"][0]["robot"]["urdf"] = std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf";
+  study["cases"][0]["robot"]["urdf"] =
+      std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf";
   study["cases"][0]["duration_s"] = 1.0;
   study["cases"][0]["settle_s"] = 0.5;
   std::ofstream(dir / "s.json") << study.dump();
   const fs::path out = dir / "out";
-  ASSERT_EQ(std::system((std::string(MFSTUDY_BINARY) + " run " + (dir / "s.json").string() + " --out " +
-                         out.string() + " -q").c_str()),
-            0);
+  ASSERT_EQ(
+      std::system((std::string(MFSTUDY_BINARY) + " run " +
+                   (dir / "s.json").string() + " --out " + out.string() + " -q")
+                      .c_str()),
+      0);
   // The page itself, plus a script that records which images failed.
   std::string html = Slurp(out / "index.html");
   const std::string probe =
-      "<script>window.addEventListener('load',()=>{const i=[...document.images];"
-      "const bad=i.filter(x=>!(x.complete&&x.naturalWidth>0)).map(x=>x.getAttribute('src'));"
-      "document.body.setAttribute('data-check',bad.length?'BAD '+bad.join(' '):'IMAGES-OK '+i.length);});"
+      "<script>window.addEventListener('load',()=>{const "
+      "i=[...document.images];"
+      "const "
+      "bad=i.filter(x=>!(x.complete&&x.naturalWidth>0)).map(x=>x.getAttribute('"
+      "src'));"
+      "document.body.setAttribute('data-check',bad.length?'BAD '+bad.join(' "
+      "'):'IMAGES-OK '+i.length);});"
       "</script></body>";
   html.replace(html.rfind("</body>"), 7, probe);
   std::ofstream(out / "check.html") << html;
   const std::string profile = (dir / "profile").string();
-  const std::string dom = Capture(std::string(kChromium) + " --user-data-dir=" + profile +
-                                  " --virtual-time-budget=10000 --dump-dom file://" +
-                                  (out / "check.html").string() + " 2>/dev/null");
+  const std::string dom =
+      Capture(std::string(kChromium) + " --user-data-dir=" + profile +
+              " --virtual-time-budget=10000 --dump-dom file://" +
+              (out / "check.html").string() + " 2>/dev/null");
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-check=\"([^\"]*)\""))) << dom.substr(0, 500);
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-check=\"([^\"]*)\"")))
+      << dom.substr(0, 500);
   EXPECT_EQ(m[1].str().rfind("IMAGES-OK", 0), 0u) << m[1];
   const int images = std::stoi(m[1].str().substr(10));
   EXPECT_GE(images, 10);  // figures, frames and animations of one case
@@ -72,7 +83,8 @@ TEST(ReportBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
   const std::string page = Slurp(out / "index.html");
   const std::regex link("(?:href|src)=\"([^\"#][^\"]*)\"");
   int links = 0;
-  for (auto it = std::sregex_iterator(page.begin(), page.end(), link); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), link);
+       it != std::sregex_iterator(); ++it) {
     const std::string target = (*it)[1];
     EXPECT_EQ(target.find("://"), std::string::npos) << target;
     EXPECT_TRUE(fs::exists(out / target)) << target;
@@ -81,8 +93,10 @@ TEST(ReportBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
   EXPECT_GT(links, images);
   // And a screenshot, as a reader would see the page.
   const fs::path shot = dir / "index.png";
-  std::system((std::string(kChromium) + " --user-data-dir=" + profile + " --window-size=1400,1800 --screenshot=" +
-               shot.string() + " file://" + (out / "index.html").string() + " >/dev/null 2>&1").c_str());
+  std::system((std::string(kChromium) + " --user-data-dir=" + profile +
+               " --window-size=1400,1800 --screenshot=" + shot.string() +
+               " file://" + (out / "index.html").string() + " >/dev/null 2>&1")
+                  .c_str());
   ASSERT_TRUE(fs::exists(shot));
   EXPECT_GT(fs::file_size(shot), 10000u);
 }

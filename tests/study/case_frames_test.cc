@@ -12,15 +12,16 @@ namespace mfstudy::study {
 namespace {
 
 TEST(CaseFramesTest, LinkIsDrawnWhereItProjects) {
-  const StudyConfig study = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+  const StudyConfig study =
+      LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
   const RunConfig& cfg = study.runs.front();  // planar_fixed_point / rnn
   RunOutcome out;
   out.log.num_dofs = 4;
   TickRecord r;
   r.q = cfg.q0;
   r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(4);
-  const model::RobotModel robot =
-      model::RobotModel::LoadUrdf(cfg.robot.urdf_path, cfg.robot.tool_link, cfg.robot.task_space);
+  const model::RobotModel robot = model::RobotModel::LoadUrdf(
+      cfg.robot.urdf_path, cfg.robot.tool_link, cfg.robot.task_space);
   const model::ChainPose pose = model::CalcChainPose(robot, cfg.q0);
   r.p_W = pose.X_WT.translation();
   r.f_W.setZero();
@@ -33,9 +34,12 @@ TEST(CaseFramesTest, LinkIsDrawnWhereItProjects) {
   const Eigen::Vector3d mid = 0.5 * (pose.p_WJ[1] + pose.p_WJ[2]);
   const auto& cam = scene.camera;
   const double depth = cam.eye.z() - mid.z();
-  const double f = 300.0 / std::tan(cam.fov_deg * M_PI / 360.0);  // pixels per unit at depth 1
-  const int px = static_cast<int>(std::lround(400 + f * (mid.x() - cam.eye.x()) / depth));
-  const int py = static_cast<int>(std::lround(300 - f * (mid.y() - cam.eye.y()) / depth));
+  const double f = 300.0 / std::tan(cam.fov_deg * M_PI /
+                                    360.0);  // pixels per unit at depth 1
+  const int px =
+      static_cast<int>(std::lround(400 + f * (mid.x() - cam.eye.x()) / depth));
+  const int py =
+      static_cast<int>(std::lround(300 - f * (mid.y() - cam.eye.y()) / depth));
   const auto link = img.At(px, py);
   // Link orange (0.95, 0.55, 0.15) lit: red high, blue low.
   EXPECT_GT(link[0], 150) << px << "," << py;

@@ -13,7 +13,8 @@ namespace {
 namespace fs = std::filesystem;
 
 int RunCli(const std::string& args) {
-  const std::string cmd = std::string(MFSTUDY_BINARY) + " " + args + " >/dev/null 2>&1";
+  const std::string cmd =
+      std::string(MFSTUDY_BINARY) + " " + args + " >/dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -21,16 +22,22 @@ int RunCli(const std::string& args) {
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("mfstudy_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ =
+        fs::temp_directory_path() /
+        ("mfstudy_cli_" +
+         std::string(
+             ::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // A short copy of the paper study, with absolute paths to the robot.
-    std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+    std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) +
+                     "/data/studies/paper.json");
     study_ = nlohmann::json::parse(in);
-    study_["cases"] = nlohmann::json::array({study_["cases"][0]});  // planar_fixed_point
+    study_["cases"] =
+        nlohmann::json::array({study_["cases"][0]});  // planar_fixed_point
     for (auto& c : study_["cases"]) {
-      c["robot"]["urdf"] = std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf";
+      c["robot"]["urdf"] =
+          std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf";
       c["duration_s"] = 0.3;
       c["settle_s"] = 0.1;
     }
@@ -53,25 +60,30 @@ TEST_F(CliTest, HelpOnEverySubcommand) {
 
 TEST_F(CliTest, RunWritesResultsCsvAndFigure) {
   const fs::path out = dir_ / "out";
-  ASSERT_EQ(RunCli("run " + Write(study_, "s.json") + " --out " + out.string() + " -q"), 0);
+  ASSERT_EQ(RunCli("run " + Write(study_, "s.json") + " --out " + out.string() +
+                   " -q"),
+            0);
   EXPECT_TRUE(fs::exists(out / "results.json"));
   EXPECT_TRUE(fs::exists(out / "runs/planar_fixed_point/rnn.csv"));
   EXPECT_TRUE(fs::exists(out / "runs/planar_fixed_point/rnn_noopt.csv"));
-  EXPECT_GT(fs::file_size(out / "figures/planar_fixed_point_tau_norm.png"), 1000u);
+  EXPECT_GT(fs::file_size(out / "figures/planar_fixed_point_tau_norm.png"),
+            1000u);
   std::ifstream in(out / "results.json");
   const nlohmann::json r = nlohmann::json::parse(in);
   const auto& m = r["cases"]["planar_fixed_point"]["runs"]["rnn"]["metrics"];
   for (const char* key : {"steady_tau_norm_Nm", "mean_tau_norm_Nm", "J_tau_Nms",
-                          "max_position_error_m", "max_force_error_N", "first_contact_s",
-                          "violations", "wall_s"})
+                          "max_position_error_m", "max_force_error_N",
+                          "first_contact_s", "violations", "wall_s"})
     EXPECT_TRUE(m.contains(key)) << key;
   std::ifstream csv(out / "runs/planar_fixed_point/rnn.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(header.rfind("t,q1,q2,q3,q4,w1,w2,w3,w4,dq1,dq2,dq3,dq4,px,py,pz,fx,fy,fz,depth,"
-                         "tau1,tau2,tau3,tau4,motor1,motor2,motor3,motor4",
-                         0),
-            0u)
+  EXPECT_EQ(
+      header.rfind(
+          "t,q1,q2,q3,q4,w1,w2,w3,w4,dq1,dq2,dq3,dq4,px,py,pz,fx,fy,fz,depth,"
+          "tau1,tau2,tau3,tau4,motor1,motor2,motor3,motor4",
+          0),
+      0u)
       << header;
   // No temporary folder is left beside the output.
   for (const auto& e : fs::directory_iterator(dir_))
@@ -81,18 +93,21 @@ TEST_F(CliTest, RunWritesResultsCsvAndFigure) {
 // Every image and link of index.html is a relative path that exists.
 TEST_F(CliTest, ReportLinksResolve) {
   const fs::path out = dir_ / "out";
-  ASSERT_EQ(RunCli("run " + Write(study_, "s.json") + " --out " + out.string() + " -q"), 0);
+  ASSERT_EQ(RunCli("run " + Write(study_, "s.json") + " --out " + out.string() +
+                   " -q"),
+            0);
   std::ifstream in(out / "index.html");
   const std::string html(std::istreambuf_iterator<char>(in), {});
   ASSERT_NE(html.find("planar_fixed_point"), std::string::npos);
   int checked = 0;
   for (const std::string attr : {"src=\"", "href=\""}) {
-    for (size_t pos = html.find(attr); pos != std::string::npos; pos = html.find(attr, pos + 1)) {
+    for (size_t pos = html.find(attr); pos != std::string::npos;
+         pos = html.find(attr, pos + 1)) {
       const size_t start = pos + attr.size(), end = html.find('"', start);
       const std::string target = html.substr(start, end - start);
       if (target.rfind("#", 0) == 0) continue;  // in-page anchors
       EXPECT_EQ(target.find("://"), std::string::npos) << target;  // no network
-      EXPECT_NE(target.front(), '/') << target;                     // relative only
+      EXPECT_NE(target.front(), '/') << target;  // relative only
       EXPECT_TRUE(fs::exists(out / target)) << target;
       ++checked;
     }
@@ -102,27 +117,36 @@ TEST_F(CliTest, ReportLinksResolve) {
 
 TEST_F(CliTest, SameConfigGivesByteIdenticalRunLogs) {
   const std::string s = Write(study_, "s.json");
-  ASSERT_EQ(RunCli("run " + s + " --out " + (dir_ / "a").string() + " -q -j 1"), 0);
-  ASSERT_EQ(RunCli("run " + s + " --out " + (dir_ / "b").string() + " -q -j 2"), 0);
+  ASSERT_EQ(RunCli("run " + s + " --out " + (dir_ / "a").string() + " -q -j 1"),
+            0);
+  ASSERT_EQ(RunCli("run " + s + " --out " + (dir_ / "b").string() + " -q -j 2"),
+            0);
   auto slurp = [](const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
-  for (const char* f : {"runs/planar_fixed_point/rnn.csv", "runs/planar_fixed_point/rnn_noopt.csv",
+  for (const char* f : {"runs/planar_fixed_point/rnn.csv",
+                        "runs/planar_fixed_point/rnn_noopt.csv",
                         "figures/planar_fixed_point_tau_norm.png"})
     EXPECT_EQ(slurp(dir_ / "a" / f), slurp(dir_ / "b" / f)) << f;
 }
 
 TEST_F(CliTest, BadConfigExitsNonZeroAndKeepsThePreviousOutput) {
   const fs::path out = dir_ / "out";
-  ASSERT_EQ(RunCli("run " + Write(study_, "good.json") + " --out " + out.string() + " -q"), 0);
+  ASSERT_EQ(RunCli("run " + Write(study_, "good.json") + " --out " +
+                   out.string() + " -q"),
+            0);
   const auto stamp = fs::last_write_time(out / "results.json");
   nlohmann::json bad = study_;
   bad["cases"][0]["gains"]["eps"] = -1;
-  EXPECT_EQ(RunCli("run " + Write(bad, "bad.json") + " --out " + out.string() + " -q"), 2);
+  EXPECT_EQ(RunCli("run " + Write(bad, "bad.json") + " --out " + out.string() +
+                   " -q"),
+            2);
   EXPECT_EQ(fs::last_write_time(out / "results.json"), stamp);
   const fs::path fresh = dir_ / "fresh";
-  EXPECT_EQ(RunCli("run " + Write(bad, "bad.json") + " --out " + fresh.string() + " -q"), 2);
+  EXPECT_EQ(RunCli("run " + Write(bad, "bad.json") + " --out " +
+                   fresh.string() + " -q"),
+            2);
   EXPECT_FALSE(fs::exists(fresh));
 }
 
@@ -130,12 +154,16 @@ TEST_F(CliTest, BadConfigExitsNonZeroAndKeepsThePreviousOutput) {
 // output exactly as it was: everything is staged in a hidden sibling first.
 TEST_F(CliTest, KilledRunLeavesThePreviousOutputIntact) {
   const fs::path out = dir_ / "out";
-  ASSERT_EQ(RunCli("run " + Write(study_, "s.json") + " --out " + out.string() + " -q"), 0);
+  ASSERT_EQ(RunCli("run " + Write(study_, "s.json") + " --out " + out.string() +
+                   " -q"),
+            0);
   const auto stamp = fs::last_write_time(out / "results.json");
   nlohmann::json longer = study_;
-  longer["cases"][0]["duration_s"] = 60.0;  // ~10 s of work: killed long before the end
-  const std::string cmd = "timeout -s KILL 1 " + std::string(MFSTUDY_BINARY) + " run " +
-                          Write(longer, "long.json") + " --out " + out.string() + " -q >/dev/null 2>&1";
+  longer["cases"][0]["duration_s"] =
+      60.0;  // ~10 s of work: killed long before the end
+  const std::string cmd = "timeout -s KILL 1 " + std::string(MFSTUDY_BINARY) +
+                          " run " + Write(longer, "long.json") + " --out " +
+                          out.string() + " -q >/dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(rc));
   EXPECT_EQ(WEXITSTATUS(rc), 137);  // timeout's status for a killed child

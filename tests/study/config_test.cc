@@ -10,7 +10,8 @@
 namespace mfstudy::study {
 namespace {
 
-const std::string kStudyPath = std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json";
+const std::string kStudyPath =
+    std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json";
 
 nlohmann::json PaperStudy() {
   std::ifstream in(kStudyPath);
@@ -27,11 +28,13 @@ std::string ErrorOf(const nlohmann::json& j) {
   return "";
 }
 
-void ExpectError(const nlohmann::json& j, const std::vector<std::string>& parts) {
+void ExpectError(const nlohmann::json& j,
+                 const std::vector<std::string>& parts) {
   const std::string msg = ErrorOf(j);
   ASSERT_FALSE(msg.empty()) << "no error for " << j.dump();
   EXPECT_NE(msg.find("paper.json"), std::string::npos) << msg;  // the file
-  for (const std::string& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg;
+  for (const std::string& p : parts)
+    EXPECT_NE(msg.find(p), std::string::npos) << msg;
 }
 
 TEST(ConfigTest, PaperStudyIsValid) {
@@ -42,9 +45,11 @@ TEST(ConfigTest, PaperStudyIsValid) {
   EXPECT_EQ(rnn.run_name, "rnn");
   EXPECT_EQ(rnn.q0.size(), 4);
   EXPECT_DOUBLE_EQ(rnn.plant.contact.stiffness_N_per_m, 1000.0);
-  EXPECT_DOUBLE_EQ(rnn.controller.k_f_N_per_m, 1000.0);  // defaults to the plant's
+  EXPECT_DOUBLE_EQ(rnn.controller.k_f_N_per_m,
+                   1000.0);  // defaults to the plant's
   EXPECT_TRUE(rnn.controller.formulation.optimise);
-  EXPECT_FALSE(study.runs[1].controller.formulation.optimise);  // the run's override
+  EXPECT_FALSE(
+      study.runs[1].controller.formulation.optimise);  // the run's override
 }
 
 TEST(ConfigTest, UnknownKey) {
@@ -54,7 +59,8 @@ TEST(ConfigTest, UnknownKey) {
   j = PaperStudy();
   j["cases"][0]["runs"][0]["controler"] = nlohmann::json::object();
   ExpectError(j, {"controler", "unknown key"});
-  j["cases"][0]["runs"][0]["controler"] = nullptr;  // merge-patch would drop it silently
+  j["cases"][0]["runs"][0]["controler"] =
+      nullptr;  // merge-patch would drop it silently
   ExpectError(j, {"controler", "null is not a value"});
 }
 
@@ -99,7 +105,8 @@ TEST(ConfigTest, MissingFiles) {
     LoadStudy("/nonexistent/study.json");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/study.json"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/study.json"),
+              std::string::npos);
   }
 }
 

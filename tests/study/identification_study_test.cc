@@ -15,7 +15,8 @@ const RunConfig& CaseRun(const StudyConfig& study, const std::string& name) {
 }
 
 TEST(IdentificationStudyTest, ReidentifiedStiffnessRestoresTheForceLoop) {
-  const StudyConfig study = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/identification.json");
+  const StudyConfig study = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) +
+                                      "/data/studies/identification.json");
   const RunConfig& base = CaseRun(study, "identify_then_control");
   const nlohmann::json e = RunExperiment(base, base.experiment);
   const double rms_true = e["true_k"]["force_rms_error_N"];
@@ -23,14 +24,18 @@ TEST(IdentificationStudyTest, ReidentifiedStiffnessRestoresTheForceLoop) {
   ASSERT_EQ(e["factors"].size(), 4u);
   for (const auto& row : e["factors"]) {
     ASSERT_TRUE(row.contains("after")) << row.dump();
-    for (const char* phase : {"before", "after"}) {  // the RNN's invariants in every run
+    for (const char* phase :
+         {"before", "after"}) {  // the RNN's invariants in every run
       EXPECT_LE(row[phase]["g_max"].get<double>(), 1e-9) << phase;
       EXPECT_EQ(row[phase]["command_outside_bounds_ticks"], 0) << phase;
     }
     // Within 10 % of the run with the true k_f, for every factor.
-    EXPECT_NEAR(row["after"]["force_rms_error_N"].get<double>(), rms_true, 0.1 * rms_true) << row.dump();
+    EXPECT_NEAR(row["after"]["force_rms_error_N"].get<double>(), rms_true,
+                0.1 * rms_true)
+        << row.dump();
     // The log identifies k_f to better than 1 % whatever k̂ produced it.
-    EXPECT_NEAR(row["identified_k_N_per_m"].get<double>(), base.plant.contact.stiffness_N_per_m,
+    EXPECT_NEAR(row["identified_k_N_per_m"].get<double>(),
+                base.plant.contact.stiffness_N_per_m,
                 0.01 * base.plant.contact.stiffness_N_per_m);
   }
   // What the mismatch did: k̂ = 10 k_f makes the force loop ten times slower.
@@ -41,7 +46,8 @@ TEST(IdentificationStudyTest, ReidentifiedStiffnessRestoresTheForceLoop) {
 }
 
 TEST(IdentificationStudyTest, AccuracyExperimentReportsEveryPoint) {
-  const StudyConfig study = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/identification.json");
+  const StudyConfig study = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) +
+                                      "/data/studies/identification.json");
   const RunConfig& base = CaseRun(study, "identification_accuracy");
   nlohmann::json spec = base.experiment;
   spec["trials"] = 3;  // the shipped study runs 100 per point
@@ -56,7 +62,8 @@ TEST(IdentificationStudyTest, AccuracyExperimentReportsEveryPoint) {
 }
 
 TEST(IdentificationStudyTest, BadExperimentIsAConfigError) {
-  nlohmann::json spec = {{"type", "identify_then_control"}, {"factors", {0.1, -3}}};
+  nlohmann::json spec = {{"type", "identify_then_control"},
+                         {"factors", {0.1, -3}}};
   EXPECT_THROW(ValidateExperiment(spec, "x.json: cases[0]"), ConfigError);
   spec = {{"type", "guess"}};
   EXPECT_THROW(ValidateExperiment(spec, "x.json: cases[0]"), ConfigError);

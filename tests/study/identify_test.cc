@@ -21,14 +21,16 @@ double LawForce(const Truth& t, double depth, double rate) {
   const double d = depth - t.offset;
   if (d <= 0) return 0.0;
   if (t.law == LawModel::kLinear) return t.k * d;
-  if (t.law == LawModel::kKelvinVoigt) return std::max(0.0, t.k * d + t.c * rate);
+  if (t.law == LawModel::kKelvinVoigt)
+    return std::max(0.0, t.k * d + t.c * rate);
   return std::max(0.0, t.k * std::pow(d, t.n) + t.c * std::pow(d, t.n) * rate);
 }
 
 // 2 s of a 2 Hz pressing cycle: depth from 1 mm above the surface to 3 mm in,
 // multiplicative 1 % Gaussian force noise. Hunt–Crossley's four correlated
 // unknowns need 10 kHz sampling for 1 % estimates; the others 1 kHz.
-ContactLog Synthetic(const Truth& truth, std::uint32_t seed, int samples = 2000) {
+ContactLog Synthetic(const Truth& truth, std::uint32_t seed,
+                     int samples = 2000) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.01);
   ContactLog log;
@@ -49,14 +51,17 @@ const Truth kTruths[] = {{LawModel::kLinear, 2000.0, 0.001, 0.0, 1.0},
                          {LawModel::kKelvinVoigt, 2000.0, 0.001, 50.0, 1.0},
                          {LawModel::kHuntCrossley, 2e5, 0.001, 2e6, 1.5}};
 
-int Samples(const Truth& t) { return t.law == LawModel::kHuntCrossley ? 20000 : 2000; }
+int Samples(const Truth& t) {
+  return t.law == LawModel::kHuntCrossley ? 20000 : 2000;
+}
 
 class IdentifyLawTest : public ::testing::TestWithParam<Truth> {};
 
 TEST_P(IdentifyLawTest, EstimatesCoverageAndModelChoice) {
   const Truth truth = GetParam();
   int covered = 0, trials = 100;
-  std::map<std::string, double> truth_values = {{"k", truth.k}, {"offset", truth.offset}};
+  std::map<std::string, double> truth_values = {{"k", truth.k},
+                                                {"offset", truth.offset}};
   if (truth.law != LawModel::kLinear) truth_values["c"] = truth.c;
   if (truth.law == LawModel::kHuntCrossley) truth_values["n"] = truth.n;
   for (int trial = 0; trial < trials; ++trial) {
@@ -66,18 +71,21 @@ TEST_P(IdentifyLawTest, EstimatesCoverageAndModelChoice) {
     bool all_in = true;
     for (const auto& [name, value] : truth_values) {
       const auto [est, se] = fit.parameters.at(name);
-      EXPECT_NEAR(est, value, 0.01 * std::abs(value)) << name << " trial " << trial;
+      EXPECT_NEAR(est, value, 0.01 * std::abs(value))
+          << name << " trial " << trial;
       all_in &= std::abs(est - value) <= 2 * se;
     }
     covered += all_in;
   }
-  // ±2σ covers 95 % per parameter for a correct model; ≥ 90 % jointly is the bar.
+  // ±2σ covers 95 % per parameter for a correct model; ≥ 90 % jointly is the
+  // issue's bar.
   EXPECT_GE(covered, 90) << ToString(truth.law);
   for (int trial = 0; trial < 5; ++trial) {
     const ContactLog log = Synthetic(truth, 5000 + trial, Samples(truth));
     double best_bic = INFINITY;
     LawModel best = LawModel::kLinear;
-    for (LawModel law : {LawModel::kLinear, LawModel::kKelvinVoigt, LawModel::kHuntCrossley}) {
+    for (LawModel law :
+         {LawModel::kLinear, LawModel::kKelvinVoigt, LawModel::kHuntCrossley}) {
       const LawFit f = FitContactLaw(log, law, IdentifyOptions{});
       if (f.bic < best_bic) best_bic = f.bic, best = law;
     }
@@ -98,7 +106,8 @@ std::string Write(const std::string& name, const std::string& text) {
   return path;
 }
 
-void ExpectBadLog(const std::string& text, const std::string& part, const std::string& model = "auto") {
+void ExpectBadLog(const std::string& text, const std::string& part,
+                  const std::string& model = "auto") {
   const std::string path = Write("bad.csv", text);
   const std::string out = ::testing::TempDir() + "identify_out";
   std::filesystem::remove_all(out);
@@ -107,7 +116,8 @@ void ExpectBadLog(const std::string& text, const std::string& part, const std::s
     FAIL() << "expected an error containing " << part;
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("bad.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.csv"), std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(out));  // nothing written
 }
@@ -118,8 +128,10 @@ TEST(IdentifyTest, BadLogs) {
   ExpectBadLog("depth,force\n0.001,nan\n0.002,2\n", "not a finite number");
   ExpectBadLog("depth,force\n0.001,1\n0.002,-2\n", "force must be >= 0");
   ExpectBadLog("depth,force\n0.001,0\n0.002,0\n", "zero everywhere");
-  ExpectBadLog("depth,force\n0.001,1\n", "need more samples in contact than unknowns", "linear");
-  ExpectBadLog("depth,force\n0.001,1\n0.002,2\n0.003,3\n0.004,4\n", "needs a \"depth_rate\"", "kelvin-voigt");
+  ExpectBadLog("depth,force\n0.001,1\n",
+               "need more samples in contact than unknowns", "linear");
+  ExpectBadLog("depth,force\n0.001,1\n0.002,2\n0.003,3\n0.004,4\n",
+               "needs a \"depth_rate\"", "kelvin-voigt");
   ExpectBadLog("", "empty file");
 }
 
@@ -128,12 +140,13 @@ TEST(IdentifyTest, WritesJsonAndFigure) {
   std::string text = "t,depth,force,depth_rate\n";
   for (size_t i = 0; i < log.force_N.size(); ++i) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g\n", log.t_s[i], log.depth_m[i], log.force_N[i],
-                  log.depth_rate_m_per_s[i]);
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g\n", log.t_s[i],
+                  log.depth_m[i], log.force_N[i], log.depth_rate_m_per_s[i]);
     text += buf;
   }
   const std::string out = ::testing::TempDir() + "identify_ok";
-  const nlohmann::json j = RunIdentify(Write("kv.csv", text), "auto", out, true);
+  const nlohmann::json j =
+      RunIdentify(Write("kv.csv", text), "auto", out, true);
   EXPECT_EQ(j["model"], "kelvin-voigt");
   EXPECT_NEAR(j["parameters"]["k"]["value"].get<double>(), 2000.0, 20.0);
   EXPECT_TRUE(j["models"].contains("hunt-crossley"));

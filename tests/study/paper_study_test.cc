@@ -21,23 +21,28 @@ struct RunResult {
 class PaperStudyTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    StudyConfig study = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+    StudyConfig study =
+        LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
     std::vector<RunResult> results(study.runs.size());
     for (size_t i = 0; i < study.runs.size(); ++i) {
       results[i].config = study.runs[i];
-      results[i].config.controller.certify = false;  // certified in qp_certificate_test
+      results[i].config.controller.certify =
+          false;  // certified in qp_certificate_test
     }
     auto work = [&](size_t first) {
       for (size_t i = first; i < results.size(); i += 2) {
         results[i].outcome = ExecuteRun(results[i].config);
-        results[i].metrics = CalcRunMetrics(results[i].config, results[i].outcome);
-        results[i].events = CalcLimitEvents(results[i].config, results[i].outcome);
+        results[i].metrics =
+            CalcRunMetrics(results[i].config, results[i].outcome);
+        results[i].events =
+            CalcLimitEvents(results[i].config, results[i].outcome);
       }
     };
     std::thread other(work, 1);
     work(0);
     other.join();
-    for (RunResult& r : results) runs_[r.config.case_name + "/" + r.config.run_name] = std::move(r);
+    for (RunResult& r : results)
+      runs_[r.config.case_name + "/" + r.config.run_name] = std::move(r);
   }
   static const RunResult& Get(const std::string& key) { return runs_.at(key); }
   static double M(const std::string& key, const std::string& metric) {
@@ -45,7 +50,9 @@ class PaperStudyTest : public ::testing::Test {
   }
   static bool Exceeds(const std::string& key) {
     for (const auto& e : Get(key).events)
-      if (e["kind"] == "exceeded" && (e["bound"] == "q_min" || e["bound"] == "q_max")) return true;
+      if (e["kind"] == "exceeded" &&
+          (e["bound"] == "q_min" || e["bound"] == "q_max"))
+        return true;
     return false;
   }
   static inline std::map<std::string, RunResult> runs_;
@@ -87,15 +94,18 @@ TEST_F(PaperStudyTest, LineReductionWithErrorsAlike) {
 TEST_F(PaperStudyTest, ArcJmpiLeavesTheBoundsTheRnnKeeps) {
   bool joint3_below = false;
   for (const auto& e : Get("planar_arc/jmpi").events)
-    joint3_below |= e["joint"] == 3 && e["bound"] == "q_min" && e["kind"] == "exceeded" &&
+    joint3_below |= e["joint"] == 3 && e["bound"] == "q_min" &&
+                    e["kind"] == "exceeded" &&
                     e["t_start_s"].get<double>() > 10.0;
-  EXPECT_TRUE(joint3_below);  // paper: joint 3 below its lower bound for t > 10 s
+  EXPECT_TRUE(
+      joint3_below);  // paper: joint 3 below its lower bound for t > 10 s
   EXPECT_FALSE(Exceeds("planar_arc/rnn"));
   for (const char* run : {"planar_arc/rnn", "planar_arc/jmpi"}) {
     EXPECT_LT(M(run, "max_position_error_m"), 1e-3) << run;
     EXPECT_LT(M(run, "max_force_error_N"), 0.5) << run;
   }
-  // Issue C's arc case: the RNN's normal force within 0.1 N, position within 1 mm.
+  // Issue C's arc case: the RNN's normal force within 0.1 N, position within 1
+  // mm.
   EXPECT_LT(M("planar_arc/rnn", "max_normal_force_error_N"), 0.1);
   EXPECT_LT(M("planar_arc/rnn", "max_position_error_m"), 1e-3);
 }

@@ -14,11 +14,13 @@
 namespace mfstudy::study {
 namespace {
 
-// ‖Jᵀ F‖ of the planar 4R arm (links 0.1 m) at the configuration whose first two
-// joints are (a, b) and whose tool is at p, by closed-form 2R inverse
+// ‖Jᵀ F‖ of the planar 4R arm (links 0.1 m) at the configuration whose first
+// two joints are (a, b) and whose tool is at p, by closed-form 2R inverse
 // kinematics for the last two joints; +inf where p is out of reach or a joint
-// leaves [−2, 2]. For F = (0, F_y) each τ_i = F_y (p_x − x_i), x_i the joint abscissae.
-double TorqueNormOnManifold(double a, double b, double px, double py, double fy, int elbow) {
+// leaves [−2, 2]. For F = (0, F_y) each τ_i = F_y (p_x − x_i), x_i the joint
+// abscissae.
+double TorqueNormOnManifold(double a, double b, double px, double py, double fy,
+                            int elbow) {
   constexpr double kL = 0.1, kLim = 2.0;
   const double x3 = kL * std::cos(a) + kL * std::cos(a + b);
   const double y3 = kL * std::sin(a) + kL * std::sin(a + b);
@@ -26,9 +28,11 @@ double TorqueNormOnManifold(double a, double b, double px, double py, double fy,
   const double c4 = (d2 - 2 * kL * kL) / (2 * kL * kL);
   if (c4 < -1 || c4 > 1) return std::numeric_limits<double>::infinity();
   const double q4 = elbow * std::acos(c4);
-  const double phi3 = std::atan2(dy, dx) - std::atan2(kL * std::sin(q4), kL + kL * std::cos(q4));
+  const double phi3 = std::atan2(dy, dx) -
+                      std::atan2(kL * std::sin(q4), kL + kL * std::cos(q4));
   const double q3 = std::remainder(phi3 - (a + b), 2 * M_PI);
-  if (std::abs(a) > kLim || std::abs(b) > kLim || std::abs(q3) > kLim || std::abs(q4) > kLim)
+  if (std::abs(a) > kLim || std::abs(b) > kLim || std::abs(q3) > kLim ||
+      std::abs(q4) > kLim)
     return std::numeric_limits<double>::infinity();
   const double x2 = kL * std::cos(a), x4 = x3 + kL * std::cos(phi3);
   const double xs[4] = {0.0, x2, x3, x4};
@@ -56,7 +60,8 @@ double LowestTorqueNorm(double px, double py, double fy) {
       // 64 directions: the minimum lies on a joint-limit curve, along which
       // an axis-aligned search would stall.
       for (int k = 0; k < 64; ++k) {
-        const double da = h * std::cos(k * M_PI / 32), db = h * std::sin(k * M_PI / 32);
+        const double da = h * std::cos(k * M_PI / 32),
+                     db = h * std::sin(k * M_PI / 32);
         const double v = TorqueNormOnManifold(ba + da, bb + db, px, py, fy, be);
         if (v < best) best = v, ba += da, bb += db, improved = true;
       }
@@ -83,7 +88,8 @@ class PlanarFixedPointTest : public ::testing::Test {
   }
   static nlohmann::json Metrics(const std::string& run) {
     for (size_t i = 0; i < configs_.size(); ++i)
-      if (configs_[i].run_name == run) return CalcRunMetrics(configs_[i], outcomes_[i]);
+      if (configs_[i].run_name == run)
+        return CalcRunMetrics(configs_[i], outcomes_[i]);
     throw std::logic_error("no run " + run);
   }
   static inline std::vector<RunConfig> configs_;
@@ -115,7 +121,9 @@ TEST_F(PlanarFixedPointTest, SteadyTorqueReachesTheLowestAdmissible) {
   EXPECT_NEAR(steady, bound_here, 0.01 * bound_here);
   // No admissible configuration beats the bound; the run's ‖τ‖ is measured
   // with F a few 1e-8 N off F_d, hence the 1e-6 relative slack.
-  EXPECT_GE(steady, bound_here * (1 - 1e-6)) << std::setprecision(12) << steady << " vs " << bound_here << " (x_d: " << bound_xd << ")";
+  EXPECT_GE(steady, bound_here * (1 - 1e-6))
+      << std::setprecision(12) << steady << " vs " << bound_here
+      << " (x_d: " << bound_xd << ")";
 }
 
 TEST_F(PlanarFixedPointTest, OptimisationLowersTheSteadyTorque) {
@@ -143,9 +151,11 @@ TEST_F(PlanarFixedPointTest, CommandStaysInsideTheFeasibleSetEveryTick) {
       EXPECT_LE(r.g_max, 1e-9) << run << " t = " << r.t_s;
       EXPECT_EQ(r.solver_status, "converged") << run << " t = " << r.t_s;
     }
-    EXPECT_EQ(out.solver["command_outside_bounds_ticks"], 0) << run;  // ω ∈ Ω every tick
-    // The KKT stop (1e-10) over the Hessian's smallest eigenvalue ρ = 0.05 bounds
-    // the distance to CGAL's exact optimum by ~2e-9; 1e-8 leaves round-off room.
+    EXPECT_EQ(out.solver["command_outside_bounds_ticks"], 0)
+        << run;  // ω ∈ Ω every tick
+    // The KKT stop (1e-10) over the Hessian's smallest eigenvalue ρ = 0.05
+    // bounds the distance to CGAL's exact optimum by ~2e-9; 1e-8 leaves
+    // round-off room.
     EXPECT_LT(out.solver["rnn_gap_max"].get<double>(), 1e-8) << run;
     EXPECT_EQ(out.solver["exact_infeasible_ticks"], 0) << run;
   }

@@ -48,7 +48,8 @@ class RandomQpTest : public ::testing::TestWithParam<RobotCase> {};
 TEST_P(RandomQpTest, ConvergedRnnMatchesExactSolver) {
   const RobotCase rc = GetParam();
   const model::RobotModel robot = model::RobotModel::LoadUrdf(
-      std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/" + rc.urdf, "tool", rc.task);
+      std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/" + rc.urdf, "tool",
+      rc.task);
   const int n = robot.num_dofs(), m = robot.task_dim();
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
@@ -84,7 +85,8 @@ TEST_P(RandomQpTest, ConvergedRnnMatchesExactSolver) {
     control::TaskReference r;
     r.F_d = -(1.0 + 19.0 * u01(rng)) * nrm;
     r.Fdot_d = Eigen::VectorXd::Zero(m);
-    r.x_d = s.x + 0.02 * Eigen::VectorXd::NullaryExpr(m, [&] { return u(rng); });
+    r.x_d =
+        s.x + 0.02 * Eigen::VectorXd::NullaryExpr(m, [&] { return u(rng); });
     r.xdot_d = Eigen::VectorXd::Zero(m);
     s.H = model::CalcTorqueHessian(robot, q, r.F_d);
     s.F = (0.5 + u01(rng)) * r.F_d;
@@ -93,17 +95,20 @@ TEST_P(RandomQpTest, ConvergedRnnMatchesExactSolver) {
         control::MakeVelocityQp(s, r, control::Gains{}, bounds, 1000.0, form);
     const ExactQpSolution exact = SolveQpExactly(qp);
     const control::RnnResult rnn = control::SolveRnnEquilibrium(
-        qp, control::RnnState::Zero(n, qp.num_equalities()), control::RnnOptions{});
+        qp, control::RnnState::Zero(n, qp.num_equalities()),
+        control::RnnOptions{});
     if (exact.status == ExactQpSolution::Status::kOptimal) {
       ++optimal;
-      EXPECT_EQ(rnn.summary.status, control::SolveStatus::kConverged) << "trial " << trial;
+      EXPECT_EQ(rnn.summary.status, control::SolveStatus::kConverged)
+          << "trial " << trial;
       // KKT residual ≤ 1e-10 and a Hessian with smallest eigenvalue ρ = 0.05 on
       // the free set bound the distance to the optimum by ~1e-10/ρ = 2e-9.
       EXPECT_LT((rnn.state.omega - exact.omega).lpNorm<Eigen::Infinity>(), 1e-6)
           << "trial " << trial;
     } else {
       ++infeasible;
-      EXPECT_EQ(rnn.summary.status, control::SolveStatus::kInfeasible) << "trial " << trial << rnn.summary.message;
+      EXPECT_EQ(rnn.summary.status, control::SolveStatus::kInfeasible)
+          << "trial " << trial << rnn.summary.message;
     }
   }
   RecordProperty("optimal", optimal);
@@ -115,13 +120,18 @@ TEST_P(RandomQpTest, ConvergedRnnMatchesExactSolver) {
 
 INSTANTIATE_TEST_SUITE_P(
     Robots, RandomQpTest,
-    ::testing::Values(
-        RobotCase{"planar4.urdf", model::TaskSpace::kXY, control::Formulation::kConditioned},
-        RobotCase{"iiwa7.urdf", model::TaskSpace::kXYZ, control::Formulation::kConditioned},
-        RobotCase{"planar4.urdf", model::TaskSpace::kXY, control::Formulation::kLiteral}),
+    ::testing::Values(RobotCase{"planar4.urdf", model::TaskSpace::kXY,
+                                control::Formulation::kConditioned},
+                      RobotCase{"iiwa7.urdf", model::TaskSpace::kXYZ,
+                                control::Formulation::kConditioned},
+                      RobotCase{"planar4.urdf", model::TaskSpace::kXY,
+                                control::Formulation::kLiteral}),
     [](const auto& info) {
-      return std::string(info.param.task == model::TaskSpace::kXY ? "planar4" : "iiwa7") +
-             (info.param.rows == control::Formulation::kLiteral ? "_literal" : "_conditioned");
+      return std::string(info.param.task == model::TaskSpace::kXY ? "planar4"
+                                                                  : "iiwa7") +
+             (info.param.rows == control::Formulation::kLiteral
+                  ? "_literal"
+                  : "_conditioned");
     });
 
 }  // namespace

@@ -9,9 +9,11 @@ namespace mfstudy::study {
 namespace {
 
 RunConfig FixedPointRun(const std::string& mode) {
-  const StudyConfig study = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+  const StudyConfig study =
+      LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
   RunConfig cfg = study.runs.front();  // planar_fixed_point / rnn
-  cfg.controller.mode = mode == "continuous" ? RnnMode::kContinuous : RnnMode::kSampled;
+  cfg.controller.mode =
+      mode == "continuous" ? RnnMode::kContinuous : RnnMode::kSampled;
   cfg.controller.mode_name = mode;
   cfg.controller.certify = false;
   return cfg;
@@ -29,8 +31,10 @@ TEST(RnnModesTest, ContinuousModeIsIndependentOfTheSubstep) {
   ASSERT_EQ(ra.log.ticks.size(), rb.log.ticks.size());
   double dq = 0, dw = 0;
   for (size_t k = 0; k < ra.log.ticks.size(); ++k) {
-    dq = std::max(dq, (ra.log.ticks[k].q - rb.log.ticks[k].q).lpNorm<Eigen::Infinity>());
-    dw = std::max(dw, (ra.log.ticks[k].w - rb.log.ticks[k].w).lpNorm<Eigen::Infinity>());
+    dq = std::max(
+        dq, (ra.log.ticks[k].q - rb.log.ticks[k].q).lpNorm<Eigen::Infinity>());
+    dw = std::max(
+        dw, (ra.log.ticks[k].w - rb.log.ticks[k].w).lpNorm<Eigen::Infinity>());
   }
   RecordProperty("max_q_difference_rad", std::to_string(dq));
   RecordProperty("wall_s", std::to_string(ra.wall_s));

@@ -11,7 +11,8 @@ namespace mfstudy::study {
 namespace {
 
 RunConfig NoisyFixedPoint(std::uint64_t seed) {
-  const StudyConfig study = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+  const StudyConfig study =
+      LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
   RunConfig cfg = study.runs.front();
   cfg.controller.certify = false;
   cfg.duration_s = 2.0;
@@ -24,13 +25,16 @@ RunConfig NoisyFixedPoint(std::uint64_t seed) {
 }
 
 TEST(SensorsTest, SameSeedSameRunOtherSeedOtherRun) {
-  const RunOutcome a = ExecuteRun(NoisyFixedPoint(7)), b = ExecuteRun(NoisyFixedPoint(7));
+  const RunOutcome a = ExecuteRun(NoisyFixedPoint(7)),
+                   b = ExecuteRun(NoisyFixedPoint(7));
   const RunOutcome c = ExecuteRun(NoisyFixedPoint(8));
   ASSERT_EQ(a.log.ticks.size(), b.log.ticks.size());
   double same = 0, other = 0;
   for (size_t k = 0; k < a.log.ticks.size(); ++k) {
-    same = std::max(same, (a.log.ticks[k].w - b.log.ticks[k].w).lpNorm<Eigen::Infinity>());
-    other = std::max(other, (a.log.ticks[k].w - c.log.ticks[k].w).lpNorm<Eigen::Infinity>());
+    same = std::max(
+        same, (a.log.ticks[k].w - b.log.ticks[k].w).lpNorm<Eigen::Infinity>());
+    other = std::max(
+        other, (a.log.ticks[k].w - c.log.ticks[k].w).lpNorm<Eigen::Infinity>());
   }
   EXPECT_EQ(same, 0.0);
   EXPECT_GT(other, 0.0);
@@ -39,7 +43,8 @@ TEST(SensorsTest, SameSeedSameRunOtherSeedOtherRun) {
 TEST(SensorsTest, ForceReadingCarriesTheConfiguredNoise) {
   const RunOutcome out = ExecuteRun(NoisyFixedPoint(3));
   // In contact after 1.5 s the true normal force is 10 N to 1e-6 (the loop
-  // averages the noise out); the sensed one scatters with σ = 0.1 N, quantised to 0.01 N.
+  // averages the noise out); the sensed one scatters with σ = 0.1 N, quantised
+  // to 0.01 N.
   double sum = 0, sum2 = 0;
   int count = 0;
   for (const TickRecord& r : out.log.ticks) {
@@ -52,8 +57,8 @@ TEST(SensorsTest, ForceReadingCarriesTheConfiguredNoise) {
     EXPECT_NEAR(std::round(r.force_N / 0.01) * 0.01, r.force_N, 1e-9);
   }
   const double mean = sum / count, sd = std::sqrt(sum2 / count - mean * mean);
-  // 500 samples: σ̂ has a standard error of 0.1/√1000 ≈ 3 % of σ; ±30 % leaves room
-  // for the quantisation (±0.005 N) and the loop's response to the noise.
+  // 500 samples: σ̂ has a standard error of 0.1/√1000 ≈ 3 % of σ; ±30 % leaves
+  // room for the quantisation (±0.005 N) and the loop's response to the noise.
   EXPECT_NEAR(sd, 0.1, 0.03);
   EXPECT_LT(std::abs(mean), 0.05);
 }

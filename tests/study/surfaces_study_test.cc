@@ -9,7 +9,8 @@ namespace mfstudy::study {
 namespace {
 
 TEST(SurfacesStudyTest, MeshPathTracksForceAndPath) {
-  StudyConfig study = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/surfaces.json");
+  StudyConfig study = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) +
+                                "/data/studies/surfaces.json");
   ASSERT_EQ(study.runs.size(), 1u);
   RunConfig cfg = study.runs[0];
   EXPECT_EQ(cfg.case_name, "iiwa_mesh_path");
@@ -25,7 +26,8 @@ TEST(SurfacesStudyTest, MeshPathTracksForceAndPath) {
   EXPECT_EQ(out.solver["command_outside_bounds_ticks"], 0);
   EXPECT_LE(out.solver["g_max"].get<double>(), 1e-9);
   // The tool really slid: it covered most of the 0.31 m path.
-  EXPECT_GT((out.log.ticks.back().p_W - out.log.ticks.front().p_W).norm(), 0.05);
+  EXPECT_GT((out.log.ticks.back().p_W - out.log.ticks.front().p_W).norm(),
+            0.05);
 }
 
 }  // namespace

@@ -15,8 +15,10 @@ namespace mfstudy::surfaces {
 namespace {
 
 TEST(MeshSurfaceTest, TessellatedPlaneIsExact) {
-  const auto mesh = MakeMeshSurface(
-      MakeHeightFieldPlate({-1, -1}, {2, 2}, 10, 10, [](double, double) { return 0.25; }), "plate");
+  const auto mesh =
+      MakeMeshSurface(MakeHeightFieldPlate({-1, -1}, {2, 2}, 10, 10,
+                                           [](double, double) { return 0.25; }),
+                      "plate");
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-0.9, 0.9);
   for (int i = 0; i < 200; ++i) {
@@ -34,13 +36,15 @@ TEST(MeshSurfaceTest, SphereWithinSagittaBound) {
   const double R = 0.1;
   const int n_lat = 40, n_lon = 80;
   const double delta = M_PI / n_lat, sagitta = R * (1 - std::cos(delta));
-  const auto mesh = MakeMeshSurface(MakeUvSphere(Eigen::Vector3d(0.3, 0, 0.1), R, n_lat, n_lon), "sphere",
-                                    /*require_closed=*/true);
+  const auto mesh = MakeMeshSurface(
+      MakeUvSphere(Eigen::Vector3d(0.3, 0, 0.1), R, n_lat, n_lon), "sphere",
+      /*require_closed=*/true);
   std::mt19937 rng(2);
   std::normal_distribution<double> g(0, 1);
   std::uniform_real_distribution<double> r(0.5 * R, 1.5 * R);
   for (int i = 0; i < 500; ++i) {
-    const Eigen::Vector3d dir = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Eigen::Vector3d dir =
+        Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
     const double rho = r(rng);
     const Eigen::Vector3d q = Eigen::Vector3d(0.3, 0, 0.1) + rho * dir;
     const SurfaceProjection p = mesh->Project(q);
@@ -54,14 +58,19 @@ TEST(MeshSurfaceTest, CylinderWithinSagittaBound) {
   const double R = 0.2;
   const int n = 128;
   const double sagitta = R * (1 - std::cos(M_PI / n));
-  const auto mesh = MakeMeshSurface(MakeClosedCylinder({0.3, 0.3}, R, -1, 1, n), "cylinder", true);
-  const auto exact = MakeCylinderSurface({Eigen::Vector3d(0.3, 0.3, 0), Eigen::Vector3d::UnitZ(), R});
+  const auto mesh = MakeMeshSurface(MakeClosedCylinder({0.3, 0.3}, R, -1, 1, n),
+                                    "cylinder", true);
+  const auto exact = MakeCylinderSurface(
+      {Eigen::Vector3d(0.3, 0.3, 0), Eigen::Vector3d::UnitZ(), R});
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> ang(0, 2 * M_PI), rad(0.15, 0.25), z(-0.5, 0.5);
+  std::uniform_real_distribution<double> ang(0, 2 * M_PI), rad(0.15, 0.25),
+      z(-0.5, 0.5);
   for (int i = 0; i < 500; ++i) {
     const double a = ang(rng), rho = rad(rng);
-    const Eigen::Vector3d q(0.3 + rho * std::cos(a), 0.3 + rho * std::sin(a), z(rng));
-    EXPECT_NEAR(mesh->Project(q).signed_distance_m, exact->Project(q).signed_distance_m, sagitta);
+    const Eigen::Vector3d q(0.3 + rho * std::cos(a), 0.3 + rho * std::sin(a),
+                            z(rng));
+    EXPECT_NEAR(mesh->Project(q).signed_distance_m,
+                exact->Project(q).signed_distance_m, sagitta);
   }
 }
 
@@ -86,11 +95,17 @@ TEST(MeshSurfaceTest, Errors) {
   fin.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};
   fin.faces = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
   ExpectError([&] { MakeMeshSurface(fin, "fin.off"); }, "not a manifold");
-  ExpectError([] { MakeMeshSurface(MakeHeightFieldPlate({0, 0}, {1, 1}, 2, 2, [](double, double) { return 0.0; }),
-                                   "plate.off", true); },
-              "open");
+  ExpectError(
+      [] {
+        MakeMeshSurface(
+            MakeHeightFieldPlate({0, 0}, {1, 1}, 2, 2,
+                                 [](double, double) { return 0.0; }),
+            "plate.off", true);
+      },
+      "open");
   ExpectError([] { LoadMeshSurface("/nonexistent/mesh.off"); }, "cannot open");
-  const std::string quad = WriteTemp("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  const std::string quad = WriteTemp(
+      "quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
   ExpectError([&] { LoadMeshSurface(quad); }, "triangles");
   const std::string junk = WriteTemp("junk.off", "this is not a mesh\n");
   ExpectError([&] { LoadMeshSurface(junk); }, "not a readable");
@@ -101,7 +116,8 @@ TEST(MeshSurfaceTest, OffRoundTrip) {
   const std::string path = ::testing::TempDir() + "sphere.off";
   WriteMeshOff(m, path);
   const auto loaded = LoadMeshSurface(path, true);
-  EXPECT_LT(loaded->Project(Eigen::Vector3d::Zero()).signed_distance_m, 0);  // the centre is inside
+  EXPECT_LT(loaded->Project(Eigen::Vector3d::Zero()).signed_distance_m,
+            0);  // the centre is inside
   EXPECT_GT(loaded->Project(Eigen::Vector3d(0.2, 0, 0)).signed_distance_m, 0);
 }
 
