@@ -12,148 +12,15 @@
 
 #include "model/kinematics.h"
 #include "study/experiments.h"
+#include "study/json_reader.h"
 #include "study/paper_comparison.h"
 
 namespace mfstudy::study {
 namespace {
 
+using internal::Reader;
 using nlohmann::json;
 namespace fs = std::filesystem;
-
-// Reads one JSON object strictly: every key read is remembered, Finish()
-// rejects the rest. Messages carry file, key path, value and rule.
-class Reader {
- public:
-  Reader(const json& j, std::string file, std::string where)
-      : j_(j), file_(std::move(file)), where_(std::move(where)) {
-    if (!j_.is_object()) Fail("", "must be a JSON object");
-  }
-
-  [[noreturn]] void Fail(const std::string& key,
-                         const std::string& rule) const {
-    std::ostringstream msg;
-    msg << file_ << ": " << Path(key);
-    if (!key.empty() && j_.contains(key)) msg << " = " << j_.at(key).dump();
-    msg << ": " << rule;
-    throw ConfigError(msg.str());
-  }
-
-  std::string Path(const std::string& key) const {
-    return key.empty() ? where_ : (where_.empty() ? key : where_ + "." + key);
-  }
-  bool Has(const std::string& key) const { return j_.contains(key); }
-
-  const json& Get(const std::string& key) {
-    seen_.insert(key);
-    if (!j_.contains(key)) Fail(key, "required key is missing");
-    return j_.at(key);
-  }
-
-  double Number(const std::string& key,
-                std::optional<double> fallback = std::nullopt) {
-    if (!Has(key)) {
-      seen_.insert(key);
-      if (fallback) return *fallback;
-      Fail(key, "required key is missing");
-    }
-    const json& v = Get(key);
-    if (!v.is_number()) Fail(key, "must be a number");
-    const double x = v.get<double>();
-    if (!std::isfinite(x)) Fail(key, "must be finite");
-    return x;
-  }
-  double Positive(const std::string& key,
-                  std::optional<double> fallback = std::nullopt) {
-    const double x = Number(key, fallback);
-    if (!(x > 0)) Fail(key, "must be > 0");
-    return x;
-  }
-  double NonNegative(const std::string& key,
-                     std::optional<double> fallback = std::nullopt) {
-    const double x = Number(key, fallback);
-    if (!(x >= 0)) Fail(key, "must be >= 0");
-    return x;
-  }
-  int Integer(const std::string& key, int fallback, int min_value) {
-    if (!Has(key)) {
-      seen_.insert(key);
-      return fallback;
-    }
-    const json& v = Get(key);
-    if (!v.is_number_integer()) Fail(key, "must be an integer");
-    const long long x = v.get<long long>();
-    if (x < min_value || x > std::numeric_limits<int>::max())
-      Fail(key, "must be an integer >= " + std::to_string(min_value));
-    return static_cast<int>(x);
-  }
-  std::string String(const std::string& key,
-                     std::optional<std::string> fallback = std::nullopt,
-                     const std::vector<std::string>& allowed = {}) {
-    std::string s;
-    if (!Has(key)) {
-      seen_.insert(key);
-      if (!fallback) Fail(key, "required key is missing");
-      s = *fallback;
-    } else {
-      const json& v = Get(key);
-      if (!v.is_string()) Fail(key, "must be a string");
-      s = v.get<std::string>();
-    }
-    if (!allowed.empty() &&
-        std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed)
-        list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
-      Fail(key, "must be one of " + list);
-    }
-    return s;
-  }
-  Eigen::VectorXd Vector(
-      const std::string& key, int size,
-      std::optional<Eigen::VectorXd> fallback = std::nullopt) {
-    if (!Has(key)) {
-      seen_.insert(key);
-      if (fallback) return *fallback;
-      Fail(key, "required key is missing");
-    }
-    const json& v = Get(key);
-    if (!v.is_array() || static_cast<int>(v.size()) != size)
-      Fail(key, "must be an array of " + std::to_string(size) + " numbers");
-    Eigen::VectorXd out(size);
-    for (int i = 0; i < size; ++i) {
-      if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
-        Fail(key,
-             "must be an array of " + std::to_string(size) + " finite numbers");
-      out[i] = v[i].get<double>();
-    }
-    return out;
-  }
-  bool Bool(const std::string& key, bool fallback) {
-    if (!Has(key)) {
-      seen_.insert(key);
-      return fallback;
-    }
-    const json& v = Get(key);
-    if (!v.is_boolean()) Fail(key, "must be true or false");
-    return v.get<bool>();
-  }
-  Reader Object(const std::string& key) {
-    static const json kEmpty = json::object();
-    seen_.insert(key);
-    return Reader(Has(key) ? j_.at(key) : kEmpty, file_, Path(key));
-  }
-  void Finish() const {
-    for (const auto& item : j_.items()) {
-      if (!seen_.count(item.key())) Fail(item.key(), "unknown key");
-    }
-  }
-  const std::string& file() const { return file_; }
-
- private:
-  const json& j_;
-  std::string file_, where_;
-  std::set<std::string> seen_;
-};
 
 std::string ResolvePath(const std::string& study_path, const std::string& p) {
   const fs::path path(p);
@@ -401,7 +268,7 @@ RunConfig ReadRun(const json& merged, const std::string& file,
   if (r.Has("paper")) cfg.paper = r.Get("paper");
   if (r.Has("experiment")) {
     cfg.experiment = r.Get("experiment");
-    ValidateExperiment(cfg.experiment, r.file() + ": " + r.Path(""));
+    ValidateExperiment(cfg.experiment, r.file(), r.Path(""));
   }
   if (r.Has("frames_s")) {
     const json& f = r.Get("frames_s");
@@ -490,8 +357,8 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
     if (cases[ci].contains("paper")) {
       ValidatePaperSpec(
           cases[ci]["paper"],
-          std::vector<std::string>(run_names.begin(), run_names.end()),
-          path + ": " + cwhere + "(" + case_name + ")");
+          std::vector<std::string>(run_names.begin(), run_names.end()), path,
+          cwhere + "(" + case_name + ")");
     }
   }
   return study;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "study/json_reader.h"
+
 namespace mfstudy::study {
 namespace {
 
@@ -48,46 +50,42 @@ ContactLog MakeContactLog(const RunOutcome& out, const std::string& source) {
   return log;
 }
 
-void ValidateExperiment(const json& spec, const std::string& where) {
-  if (!spec.is_object() || !spec.contains("type") || !spec["type"].is_string())
-    throw ConfigError(where + ".experiment.type: required string");
-  const std::string type = spec["type"];
-  std::vector<std::string> keys = {"type", "model"};
+void ValidateExperiment(const json& spec, const std::string& file,
+                        const std::string& where) {
+  internal::Reader r(spec, file, where + ".experiment");
+  const std::string type =
+      r.String("type", std::nullopt,
+               {"identify_then_control", "identification_accuracy"});
+  r.String("model", "linear", {"linear", "kelvin-voigt", "hunt-crossley"});
   if (type == "identify_then_control") {
-    keys.push_back("factors");
-    if (!spec.contains("factors") || !spec["factors"].is_array() ||
-        spec["factors"].empty())
-      throw ConfigError(
-          where +
-          ".experiment.factors: required non-empty array of numbers > 0");
-    for (const json& f : spec["factors"])
-      if (!f.is_number() || !(f.get<double>() > 0))
-        throw ConfigError(where + ".experiment.factors = " +
-                          spec["factors"].dump() + ": entries must be > 0");
-  } else if (type == "identification_accuracy") {
-    keys.insert(keys.end(), {"noise_levels_N", "excitations", "trials",
-                             "force_amplitude", "force_omega_rad_per_s"});
-    if (!spec.contains("noise_levels_N") || !spec["noise_levels_N"].is_array())
-      throw ConfigError(
-          where + ".experiment.noise_levels_N: required array of numbers >= 0");
-    if (!spec.contains("trials") || !spec["trials"].is_number_integer() ||
-        spec["trials"].get<int>() < 2)
-      throw ConfigError(where + ".experiment.trials: required integer >= 2");
+    const json& f = r.Get("factors");
+    if (!f.is_array() || f.empty())
+      r.Fail("factors", "must be a non-empty array of numbers > 0");
+    for (const json& x : f)
+      if (!x.is_number() || !(x.get<double>() > 0))
+        r.Fail("factors", "entries must be numbers > 0");
   } else {
-    throw ConfigError(
-        where + ".experiment.type = " + spec["type"].dump() +
-        ": must be \"identify_then_control\" or \"identification_accuracy\"");
+    const json& levels = r.Get("noise_levels_N");
+    if (!levels.is_array() || levels.empty())
+      r.Fail("noise_levels_N", "must be a non-empty array");
+    for (const json& x : levels)
+      if (!x.is_number() || x.get<double>() < 0)
+        r.Fail("noise_levels_N", "entries must be numbers >= 0");
+    if (r.Has("excitations")) {
+      const json& ex = r.Get("excitations");
+      if (!ex.is_array() || ex.empty())
+        r.Fail("excitations", "must be a non-empty array");
+      for (const json& x : ex)
+        if (x != "constant" && x != "sinusoidal")
+          r.Fail("excitations",
+                 "entries must be \"constant\" or \"sinusoidal\"");
+    }
+    r.Integer("trials", 0, 2);
+    if (!r.Has("trials")) r.Fail("trials", "required key is missing");
+    r.NonNegative("force_amplitude", 0.3);
+    r.NonNegative("force_omega_rad_per_s", 2 * M_PI);
   }
-  for (const auto& item : spec.items())
-    if (std::find(keys.begin(), keys.end(), item.key()) == keys.end())
-      throw ConfigError(where + ".experiment." + item.key() + ": unknown key");
-  if (spec.contains("model") &&
-      (!spec["model"].is_string() ||
-       (spec["model"] != "linear" && spec["model"] != "kelvin-voigt" &&
-        spec["model"] != "hunt-crossley")))
-    throw ConfigError(where +
-                      ".experiment.model: must be \"linear\", \"kelvin-voigt\" "
-                      "or \"hunt-crossley\"");
+  r.Finish();
 }
 
 json RunExperiment(const RunConfig& base_in, const json& spec) {

@@ -23,7 +23,9 @@ ContactLog MakeContactLog(const RunOutcome& outcome, const std::string& source);
 /// @throws ConfigError for an unknown experiment or bad keys.
 nlohmann::json RunExperiment(const RunConfig& base, const nlohmann::json& spec);
 
-/// Checks an `experiment` block at load time. @throws ConfigError.
-void ValidateExperiment(const nlohmann::json& spec, const std::string& where);
+/// Checks an `experiment` block at load time; `where` is the key path of its
+/// case. @throws ConfigError naming the file, the key, the value and the rule.
+void ValidateExperiment(const nlohmann::json& spec, const std::string& file,
+                        const std::string& where);
 
 }  // namespace mfstudy::study

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <regex>
 
+#include "study/json_reader.h"
+
 namespace mfstudy::study {
 namespace {
 
@@ -150,46 +152,36 @@ json CalcLimitEvents(const RunConfig& cfg, const RunOutcome& out) {
 
 void ValidatePaperSpec(const json& spec,
                        const std::vector<std::string>& run_names,
-                       const std::string& where) {
+                       const std::string& file, const std::string& where) {
   if (!spec.is_array())
-    throw ConfigError(where + ".paper: must be an array of figures");
+    throw ConfigError(file + ": " + where +
+                      ".paper: must be an array of figures");
+  static const std::vector<std::string> bounds = {
+      "q_min", "q_max", "dq_min", "dq_max", "tau_min", "tau_max"};
   for (size_t i = 0; i < spec.size(); ++i) {
-    const std::string at = where + ".paper[" + std::to_string(i) + "]";
-    const json& f = spec[i];
-    for (const auto& item : f.items()) {
-      static const std::vector<std::string> keys = {"figure", "paper", "ours",
-                                                    "tolerance", "note"};
-      if (std::find(keys.begin(), keys.end(), item.key()) == keys.end())
-        throw ConfigError(at + "." + item.key() + ": unknown key");
-    }
-    if (!f.contains("figure") || !f["figure"].is_string())
-      throw ConfigError(at + ".figure: required string");
-    if (!f.contains("paper") ||
-        !(f["paper"].is_number() || f["paper"].is_boolean()))
-      throw ConfigError(at + ".paper: required number or boolean");
-    if (!f.contains("ours") || !f["ours"].is_string())
-      throw ConfigError(at + ".ours: required string");
+    internal::Reader r(spec[i], file,
+                       where + ".paper[" + std::to_string(i) + "]");
+    r.String("figure");
+    const json& paper = r.Get("paper");
+    if (!paper.is_number() && !paper.is_boolean())
+      r.Fail("paper", "must be a number or true/false");
+    const std::string ours = r.String("ours");
+    r.NonNegative("tolerance", 0.2);
+    r.String("note", "");
+    r.Finish();
     Expr e;
-    static const std::vector<std::string> bounds = {
-        "q_min", "q_max", "dq_min", "dq_max", "tau_min", "tau_max"};
-    if (ParseExpr(f["ours"], &e) && (e.fn == "exceeds" || e.fn == "reaches") &&
+    if (!ParseExpr(ours, &e))
+      r.Fail("ours", "not an expression (docs/studies.md, the paper block)");
+    if ((e.fn == "exceeds" || e.fn == "reaches") &&
         (std::find(bounds.begin(), bounds.end(), e.args[2]) == bounds.end() ||
-         e.args[1].find_first_not_of("0123456789") != std::string::npos ||
-         e.args[1].empty())) {
-      throw ConfigError(at + ".ours = " + f["ours"].dump() +
-                        ": expects (RUN, JOINT number, BOUND)");
+         e.args[1].empty() ||
+         e.args[1].find_first_not_of("0123456789") != std::string::npos)) {
+      r.Fail("ours", "expects (RUN, JOINT number, BOUND)");
     }
-    if (!ParseExpr(f["ours"], &e))
-      throw ConfigError(at + ".ours = " + f["ours"].dump() +
-                        ": not an expression (see docs/studies.md)");
     for (const std::string& run : RunsOf(e)) {
       if (std::find(run_names.begin(), run_names.end(), run) == run_names.end())
-        throw ConfigError(at + ".ours = " + f["ours"].dump() +
-                          ": no run named \"" + run + "\"");
+        r.Fail("ours", "no run named \"" + run + "\" in this case");
     }
-    if (f.contains("tolerance") &&
-        !(f["tolerance"].is_number() && f["tolerance"].get<double>() >= 0))
-      throw ConfigError(at + ".tolerance: must be a number >= 0");
   }
 }
 

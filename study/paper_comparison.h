@@ -32,10 +32,11 @@ nlohmann::json CalcLimitEvents(const RunConfig& config,
 nlohmann::json ComparePaper(const nlohmann::json& spec,
                             const nlohmann::json& case_runs);
 
-/// Checks a `paper` block's syntax and run names at load time.
-/// @throws ConfigError naming the file and the entry.
+/// Checks a `paper` block's syntax and run names at load time; `where` is the
+/// key path of its case. @throws ConfigError naming the file, the entry, the
+/// value and the rule.
 void ValidatePaperSpec(const nlohmann::json& spec,
                        const std::vector<std::string>& run_names,
-                       const std::string& where);
+                       const std::string& file, const std::string& where);
 
 }  // namespace mfstudy::study

@@ -128,6 +128,18 @@ TEST(ConfigTest, SettleMustPrecedeTheEnd) {
   ExpectError(j, {"settle_s", "must be < duration_s"});
 }
 
+TEST(ConfigTest, BadPaperBlock) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["paper"][0]["ours"] = "jmpi.J_tau_Nms";  // the case has no jmpi run
+  ExpectError(j, {"paper[0].ours", "no run named \"jmpi\""});
+  j = PaperStudy();
+  j["cases"][0]["paper"][0]["tolerence"] = 0.1;
+  ExpectError(j, {"paper[0].tolerence", "unknown key"});
+  j = PaperStudy();
+  j["cases"][0]["paper"][0]["ours"] = "exceeds(rnn, three, q_min)";
+  ExpectError(j, {"paper[0].ours", "JOINT number"});
+}
+
 TEST(ConfigTest, DuplicateRunName) {
   nlohmann::json j = PaperStudy();
   j["cases"][0]["runs"][1]["name"] = "rnn";

@@ -64,9 +64,19 @@ TEST(IdentificationStudyTest, AccuracyExperimentReportsEveryPoint) {
 TEST(IdentificationStudyTest, BadExperimentIsAConfigError) {
   nlohmann::json spec = {{"type", "identify_then_control"},
                          {"factors", {0.1, -3}}};
-  EXPECT_THROW(ValidateExperiment(spec, "x.json: cases[0]"), ConfigError);
+  try {
+    ValidateExperiment(spec, "x.json", "cases[0]");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("x.json: cases[0].experiment.factors"),
+              std::string::npos)
+        << e.what();
+  }
   spec = {{"type", "guess"}};
-  EXPECT_THROW(ValidateExperiment(spec, "x.json: cases[0]"), ConfigError);
+  EXPECT_THROW(ValidateExperiment(spec, "x.json", "cases[0]"), ConfigError);
+  spec = {{"type", "identify_then_control"}, {"factors", {2}}, {"factor", 3}};
+  EXPECT_THROW(ValidateExperiment(spec, "x.json", "cases[0]"),
+               ConfigError);  // unknown key
 }
 
 }  // namespace
