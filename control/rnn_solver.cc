@@ -323,18 +323,32 @@ bool RepairBounds(VelocityQp* qp) {
   return true;
 }
 
+namespace {
+
+// The common entry of every mode: finite data (else the kNonFinite result:
+// ω = 0, state reset), repaired bounds, a start state of the right sizes.
+bool PrepareSolve(const VelocityQp& qp_in, const RnnState& xi, VelocityQp* qp,
+                  RnnState* start, RnnResult* result) {
+  if (!AllFinite(qp_in)) {
+    result->state = RnnState::Zero(qp_in.num_dofs(), qp_in.num_equalities());
+    result->summary = {SolveStatus::kNonFinite, 0, 0.0, false,
+                       "non-finite QP data; omega = 0"};
+    return false;
+  }
+  *qp = qp_in;
+  result->summary.bounds_repaired = RepairBounds(qp);
+  *start = Sanitize(xi, *qp);
+  return true;
+}
+
+}  // namespace
+
 RnnResult StepRnnImplicit(const VelocityQp& qp_in, const RnnState& xi,
                           double mu, const RnnOptions& options) {
+  VelocityQp qp;
+  RnnState start;
   RnnResult result;
-  if (!AllFinite(qp_in)) {
-    result.state = RnnState::Zero(qp_in.num_dofs(), qp_in.num_equalities());
-    result.summary = {SolveStatus::kNonFinite, 0, 0.0, false,
-                      "non-finite QP data; omega = 0"};
-    return result;
-  }
-  VelocityQp qp = qp_in;
-  result.summary.bounds_repaired = RepairBounds(&qp);
-  const RnnState start = Sanitize(xi, qp);
+  if (!PrepareSolve(qp_in, xi, &qp, &start, &result)) return result;
   const bool ok = StepImplicitSplitting(
       qp, start, mu, options, 0, &result.state, &result.summary.iterations);
   result.state.omega = result.state.omega.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
@@ -346,17 +360,11 @@ RnnResult StepRnnImplicit(const VelocityQp& qp_in, const RnnState& xi,
 
 RnnResult SolveRnnEquilibrium(const VelocityQp& qp_in, const RnnState& xi,
                               const RnnOptions& options) {
+  VelocityQp qp;
+  RnnState warm;
   RnnResult result;
+  if (!PrepareSolve(qp_in, xi, &qp, &warm, &result)) return result;
   RnnSummary& sum = result.summary;
-  if (!AllFinite(qp_in)) {
-    result.state = RnnState::Zero(qp_in.num_dofs(), qp_in.num_equalities());
-    sum = {SolveStatus::kNonFinite, 0, 0.0, false,
-           "non-finite QP data; omega = 0"};
-    return result;
-  }
-  VelocityQp qp = qp_in;
-  sum.bounds_repaired = RepairBounds(&qp);
-  const RnnState warm = Sanitize(xi, qp);
   if (SolveEquilibrium(qp, warm, options, &result.state, &sum.iterations)) {
     sum.status = SolveStatus::kConverged;
   } else {
@@ -455,15 +463,15 @@ RnnFlow IntegrateRnnExactly(const VelocityQp& qp_in, const RnnState& xi,
                             double eps, double T, double max_substep_s) {
   RnnFlow flow;
   const int n = qp_in.num_dofs(), p = qp_in.num_equalities(), N = n + p + 2 * n;
-  if (!AllFinite(qp_in)) {
-    flow.state = RnnState::Zero(n, p);
+  VelocityQp qp;
+  RnnState x;
+  RnnResult prepared;
+  if (!PrepareSolve(qp_in, xi, &qp, &x, &prepared)) {
+    flow.state = prepared.state;
     flow.omega_mean = Eigen::VectorXd::Zero(n);
     flow.status = SolveStatus::kNonFinite;
     return flow;
   }
-  VelocityQp qp = qp_in;
-  RepairBounds(&qp);
-  RnnState x = Sanitize(xi, qp);
   Eigen::VectorXd integral = Eigen::VectorXd::Zero(n);
   auto advance = [&](const Eigen::MatrixXd& K, double h) {
     Eigen::VectorXd y(N + 1 + n);
