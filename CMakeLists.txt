@@ -13,7 +13,12 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-add_compile_options(-Wall -Wextra)
+add_compile_options(-Wall -Wextra -Wshadow)
+# CI builds with -Werror (scripts/test.sh): a new warning fails the build there.
+option(MFSTUDY_WERROR "Treat compiler warnings as errors" OFF)
+if(MFSTUDY_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 # Eigen before CGAL: CGALConfig prepends its own Find modules.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -31,9 +36,10 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(GLU REQUIRED IMPORTED_TARGET glu)
 
 # Debian's Simbody is built without NDEBUG and StateImpl.h changes layout under
-# it; every target whose sources include Simbody headers must undefine it.
-function(mfstudy_uses_simbody target)
-  target_compile_options(${target} PRIVATE -UNDEBUG)
+# it: every source file that includes Simbody headers must undefine it, and only
+# those (elsewhere Eigen's assertions stay off, as in every other target).
+function(mfstudy_uses_simbody)
+  set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS -UNDEBUG)
 endfunction()
 
 add_subdirectory(control)

@@ -3,4 +3,4 @@ target_include_directories(mfstudy_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_model
   PUBLIC Eigen3::Eigen mfstudy_surfaces
   PRIVATE SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model)
-mfstudy_uses_simbody(mfstudy_model)
+mfstudy_uses_simbody(plant.cc)

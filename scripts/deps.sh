@@ -9,7 +9,7 @@ packages=(
   libosmesa6-dev libglu1-mesa-dev libpng-dev
   nlohmann-json3-dev liburdfdom-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox fonts-dejavu-core libgif-dev chromium
+  gnuplot-nox fonts-dejavu-core libgif-dev chromium jq
 )
 
 missing=()

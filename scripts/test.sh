@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs, builds, and runs every test through ctest.
+# Installs, builds (warnings are errors), and runs every test through ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+MFSTUDY_WERROR=ON bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"

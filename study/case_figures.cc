@@ -148,9 +148,9 @@ std::vector<std::string> WriteCaseFigures(
       }
     } else if (cfg.surface.type == "plane") {
       // The plane's trace in the x-y plane, across the arm's reach.
-      const Eigen::Vector3d n = cfg.surface.plane.normal_W.normalized(),
+      const Eigen::Vector3d n_W = cfg.surface.plane.normal_W.normalized(),
                             c = cfg.surface.plane.point_W;
-      const Eigen::Vector3d t(-n.y(), n.x(), 0);
+      const Eigen::Vector3d t(-n_W.y(), n_W.x(), 0);
       for (double s : {-0.5, 0.5}) {
         surface.x.push_back(c.x() + s * t.x());
         surface.y.push_back(c.y() + s * t.y());

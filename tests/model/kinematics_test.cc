@@ -104,8 +104,8 @@ INSTANTIATE_TEST_SUITE_P(
     Robots, KinematicsTest,
     ::testing::Values(RobotCase{"planar4.urdf", TaskSpace::kXY},
                       RobotCase{"iiwa7.urdf", TaskSpace::kXYZ}),
-    [](const auto& info) {
-      return std::string(info.param.task == TaskSpace::kXY ? "planar4"
+    [](const auto& test_info) {
+      return std::string(test_info.param.task == TaskSpace::kXY ? "planar4"
                                                            : "iiwa7");
     });
 

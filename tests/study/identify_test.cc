@@ -94,8 +94,8 @@ TEST_P(IdentifyLawTest, EstimatesCoverageAndModelChoice) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Laws, IdentifyLawTest, ::testing::ValuesIn(kTruths),
-                         [](const auto& info) {
-                           std::string s = ToString(info.param.law);
+                         [](const auto& test_info) {
+                           std::string s = ToString(test_info.param.law);
                            std::replace(s.begin(), s.end(), '-', '_');
                            return s;
                          });

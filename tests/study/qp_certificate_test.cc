@@ -126,10 +126,10 @@ INSTANTIATE_TEST_SUITE_P(
                                 control::Formulation::kConditioned},
                       RobotCase{"planar4.urdf", model::TaskSpace::kXY,
                                 control::Formulation::kLiteral}),
-    [](const auto& info) {
-      return std::string(info.param.task == model::TaskSpace::kXY ? "planar4"
+    [](const auto& test_info) {
+      return std::string(test_info.param.task == model::TaskSpace::kXY ? "planar4"
                                                                   : "iiwa7") +
-             (info.param.rows == control::Formulation::kLiteral
+             (test_info.param.rows == control::Formulation::kLiteral
                   ? "_literal"
                   : "_conditioned");
     });
