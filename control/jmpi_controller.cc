@@ -2,10 +2,28 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
+#include <cmath>
+#include <stdexcept>
 
 namespace mfstudy::control {
 
+bool JmpiParams::IsValid(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (!(kappa >= 0) || !std::isfinite(kappa))
+    return fail("kappa: must be >= 0 and finite");
+  if (!(lambda_max >= 0) || !std::isfinite(lambda_max))
+    return fail("lambda_max: must be >= 0 and finite");
+  if (!(sigma_threshold > 0) || !std::isfinite(sigma_threshold))
+    return fail("sigma_threshold: must be > 0 and finite");
+  return true;
+}
+
 JmpiResult CalcJmpiCommand(const VelocityQp& qp, const JmpiParams& params) {
+  if (std::string error; !params.IsValid(&error))
+    throw std::invalid_argument("JmpiParams: " + error);
   JmpiResult out;
   const int n = qp.num_dofs(), p = qp.num_equalities();
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(qp.E);

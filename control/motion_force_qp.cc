@@ -44,7 +44,7 @@ Eigen::MatrixXd CalcMotionSelector(const Eigen::MatrixXd& S_t) {
          CalcForceSelector(S_t);
 }
 
-Eigen::MatrixXd CalcA(const Eigen::MatrixXd& S_t, double k_f) {
+Eigen::MatrixXd CalcForceMotionMatrix(const Eigen::MatrixXd& S_t, double k_f) {
   const Eigen::Index m = S_t.rows();
   Eigen::MatrixXd A(2 * m, m);
   A << k_f * CalcForceSelector(S_t), CalcMotionSelector(S_t);
@@ -58,12 +58,14 @@ Eigen::VectorXd CalcTaskError(const TaskState& s, const TaskReference& r) {
   return e;
 }
 
-Eigen::VectorXd CalcRr(const TaskState& s, const TaskReference& r, double k_f,
-                       double k) {
+Eigen::VectorXd CalcTaskReferenceRate(const TaskState& s,
+                                      const TaskReference& r, double k_f,
+                                      double k) {
   const Eigen::Index m = s.x.size();
   Eigen::VectorXd rdot_d = Eigen::VectorXd::Zero(2 * m);
   rdot_d.head(m) = r.Fdot_d;
-  return rdot_d + CalcA(s.S_t, k_f) * r.xdot_d - k * CalcTaskError(s, r);
+  return rdot_d + CalcForceMotionMatrix(s.S_t, k_f) * r.xdot_d -
+         k * CalcTaskError(s, r);
 }
 
 Eigen::VectorXd CalcObjectiveGradient(const TaskState& s,
@@ -108,8 +110,72 @@ double CalcOrientationError(const TaskState& s, const TaskReference& r) {
   return std::atan2(s.z_tool.cross(z_d).norm(), s.z_tool.dot(z_d));
 }
 
-double CalcTorqueObjective(const TaskState& s, const TaskReference& r) {
-  return 0.5 * (s.J.transpose() * r.F_d).squaredNorm();
+namespace {
+
+bool Invalid(std::string* error, const char* what) {
+  if (error) *error = what;
+  return false;
+}
+
+bool IsPositiveFinite(double x) { return x > 0 && std::isfinite(x); }
+
+}  // namespace
+
+bool Gains::IsValid(std::string* error) const {
+  if (!IsPositiveFinite(k)) return Invalid(error, "k: must be > 0 and finite");
+  if (!IsPositiveFinite(alpha))
+    return Invalid(error, "alpha: must be > 0 and finite");
+  if (!IsPositiveFinite(beta))
+    return Invalid(error, "beta: must be > 0 and finite");
+  if (!IsPositiveFinite(k_orientation))
+    return Invalid(error, "gain_per_s: must be > 0 and finite");
+  return true;
+}
+
+bool JointBounds::IsValid(std::string* error) const {
+  const struct {
+    const Eigen::VectorXd& lo;
+    const Eigen::VectorXd& hi;
+    const char* lo_name;
+    const char* hi_name;
+  } pairs[] = {{q_min, q_max, "q_min", "q_max"},
+               {dq_min, dq_max, "dq_min", "dq_max"},
+               {tau_min, tau_max, "tau_min", "tau_max"}};
+  for (const auto& p : pairs) {
+    if (p.lo.size() != p.hi.size()) {
+      if (error)
+        *error = std::string(p.hi_name) + ": size differs from " + p.lo_name;
+      return false;
+    }
+    for (Eigen::Index i = 0; i < p.lo.size(); ++i) {
+      if (!(p.lo[i] < p.hi[i])) {
+        if (error)
+          *error = std::string(p.hi_name) + ": entry " + std::to_string(i) +
+                   " must be > " + p.lo_name + "[" + std::to_string(i) +
+                   "] (min must be < max)";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+std::string_view ToString(Formulation kind) {
+  switch (kind) {
+    case Formulation::kLiteral:
+      return "literal";
+    case Formulation::kConditioned:
+      return "conditioned";
+  }
+  return "unknown";
+}
+
+bool QpFormulation::IsValid(std::string* error) const {
+  if (!(rho >= 0) || !std::isfinite(rho))
+    return Invalid(error, "rho: must be >= 0 and finite");
+  if (!IsPositiveFinite(row_scale))
+    return Invalid(error, "row_scale: must be > 0 and finite");
+  return true;
 }
 
 VelocityQp MakeVelocityQp(const TaskState& s, const TaskReference& r,
@@ -117,15 +183,17 @@ VelocityQp MakeVelocityQp(const TaskState& s, const TaskReference& r,
                           double k_f, const QpFormulation& form) {
   CheckSizes(s, r, bounds);
   Require(k_f > 0, "k_f must be > 0");
-  Require(form.rho >= 0, "rho must be >= 0");
-  Require(form.row_scale > 0, "row_scale must be > 0");
+  std::string invalid;
+  Require(bounds.IsValid(&invalid), invalid);
+  Require(gains.IsValid(&invalid), invalid);
+  Require(form.IsValid(&invalid), invalid);
   VelocityQp qp;
   const Eigen::Index n = s.q.size(), m = s.x.size();
   qp.c = form.optimise ? CalcObjectiveGradient(s, r) : Eigen::VectorXd::Zero(n);
   qp.rho = form.rho;
-  if (form.rows == Formulation::kLiteral) {
-    qp.E = CalcA(s.S_t, k_f) * s.J;
-    qp.b = CalcRr(s, r, k_f, gains.k);
+  if (form.kind == Formulation::kLiteral) {
+    qp.E = CalcForceMotionMatrix(s.S_t, k_f) * s.J;
+    qp.b = CalcTaskReferenceRate(s, r, k_f, gains.k);
   } else {
     // Rows of S_t: tangents first, normal last (see the header).
     const Eigen::VectorXd nrm = Normal(s.S_t);
@@ -144,7 +212,7 @@ VelocityQp MakeVelocityQp(const TaskState& s, const TaskReference& r,
     Eigen::VectorXd rhs;
     CalcOrientationRows(s, r, gains.k_orientation, &rows, &rhs);
     const double scale =
-        form.rows == Formulation::kLiteral ? 1.0 : form.row_scale;
+        form.kind == Formulation::kLiteral ? 1.0 : form.row_scale;
     Eigen::MatrixXd E(qp.E.rows() + 2, n);
     E << qp.E, scale * rows;
     Eigen::VectorXd b(qp.b.size() + 2);

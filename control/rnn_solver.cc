@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
@@ -281,6 +282,23 @@ RnnState RnnState::Zero(int n, int p) {
           Eigen::VectorXd::Zero(2 * n)};
 }
 
+bool RnnOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (!(kkt_tolerance > 0) || !std::isfinite(kkt_tolerance))
+    return fail("kkt_tolerance: must be > 0 and finite");
+  if (max_newton_iterations < 1)
+    return fail("max_newton_iterations: must be >= 1");
+  if (max_proximal_steps < 0) return fail("max_proximal_steps: must be >= 0");
+  if (!(proximal_mu > 0) || !std::isfinite(proximal_mu))
+    return fail("proximal_mu: must be > 0 and finite");
+  if (!(infeasible_penalty > 0) || !std::isfinite(infeasible_penalty))
+    return fail("infeasible_penalty: must be > 0 and finite");
+  return true;
+}
+
 std::string_view ToString(SolveStatus status) {
   switch (status) {
     case SolveStatus::kConverged:
@@ -325,14 +343,20 @@ bool RepairBounds(VelocityQp* qp) {
 
 namespace {
 
+void RequireValid(const RnnOptions& options) {
+  if (std::string error; !options.IsValid(&error))
+    throw std::invalid_argument("RnnOptions: " + error);
+}
+
 // The common entry of every mode: finite data (else the kNonFinite result:
 // ω = 0, state reset), repaired bounds, a start state of the right sizes.
 bool PrepareSolve(const VelocityQp& qp_in, const RnnState& xi, VelocityQp* qp,
                   RnnState* start, RnnResult* result) {
   if (!AllFinite(qp_in)) {
     result->state = RnnState::Zero(qp_in.num_dofs(), qp_in.num_equalities());
-    result->summary = {SolveStatus::kNonFinite, 0, 0.0, false,
-                       "non-finite QP data; omega = 0"};
+    result->summary = RnnSummary{};
+    result->summary.status = SolveStatus::kNonFinite;
+    result->summary.message = "non-finite QP data; omega = 0";
     return false;
   }
   *qp = qp_in;
@@ -345,6 +369,7 @@ bool PrepareSolve(const VelocityQp& qp_in, const RnnState& xi, VelocityQp* qp,
 
 RnnResult StepRnnImplicit(const VelocityQp& qp_in, const RnnState& xi,
                           double mu, const RnnOptions& options) {
+  RequireValid(options);
   VelocityQp qp;
   RnnState start;
   RnnResult result;
@@ -360,6 +385,7 @@ RnnResult StepRnnImplicit(const VelocityQp& qp_in, const RnnState& xi,
 
 RnnResult SolveRnnEquilibrium(const VelocityQp& qp_in, const RnnState& xi,
                               const RnnOptions& options) {
+  RequireValid(options);
   VelocityQp qp;
   RnnState warm;
   RnnResult result;
@@ -460,7 +486,8 @@ Eigen::MatrixXd MakeFlowGenerator(const VelocityQp& qp, const Region& r,
 }  // namespace
 
 RnnFlow IntegrateRnnExactly(const VelocityQp& qp_in, const RnnState& xi,
-                            double eps, double T, double max_substep_s) {
+                            double eps, double T, double max_substep_s,
+                            int max_pieces) {
   RnnFlow flow;
   const int n = qp_in.num_dofs(), p = qp_in.num_equalities(), N = n + p + 2 * n;
   VelocityQp qp;
@@ -479,7 +506,8 @@ RnnFlow IntegrateRnnExactly(const VelocityQp& qp_in, const RnnState& xi,
     return Eigen::VectorXd((K * h).exp() * y);
   };
   double t = 0.0;
-  while (t < T * (1 - 1e-12)) {
+  int pieces = 0;
+  while (t < T * (1 - 1e-12) && pieces++ < max_pieces) {
     const Region region = FindRegion(qp, x);
     const Eigen::MatrixXd K = MakeFlowGenerator(qp, region, eps);
     double h = std::min(max_substep_s, T - t);
@@ -505,6 +533,8 @@ RnnFlow IntegrateRnnExactly(const VelocityQp& qp_in, const RnnState& xi,
   x.omega = x.omega.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
   flow.state = x;
   flow.omega_mean = (integral / T).cwiseMax(qp.w_min).cwiseMin(qp.w_max);
+  flow.status = t < T * (1 - 1e-12) ? SolveStatus::kMaxIterations
+                                    : SolveStatus::kConverged;
   return flow;
 }
 

@@ -1,20 +1,19 @@
 #pragma once
 
+// clang-format off
 // The projection recurrent neural network (23) that solves the QP (20), with
-// the sign fix of (23c) (NOTES.md) and the damping ρω inside ∂L/∂ω:
+// the sign fix of (23c) (docs/controller.md) and the damping ρω inside ∂L/∂ω:
 //
 //   ε ω̇  = −ω + P_Ω(ω − ∂L/∂ω)                                    (23a)
 //   ε λ̇₁ = b − E ω                                                 (23b)
-//   ε λ̇₂ = −λ₂ + (λ₂ + g(ω))⁺                                      (23c) fixed
-//   sign ∂L/∂ω = c + ρω + Eᵀ(E ω − b) − Eᵀ λ₁ + Gᵀ λ₂
+//   ε λ̇₂ = −λ₂ + (λ₂ + g(ω))⁺                                      (23c) fixed sign
+//   ∂L/∂ω = c + ρω + Eᵀ(E ω − b) − Eᵀ λ₁ + Gᵀ λ₂
 //
 // Its equilibria are exactly the KKT points of (20): writing the natural map
-//   Φ(ξ) = [ω − P_Ω(ω − ∂L/∂ω) ; b − E ω ; λ₂ − (λ₂ + g(ω))⁺ ],  ξ = (ω, λ₁,
-//   λ₂),
+//   Φ(ξ) = [ω − P_Ω(ω − ∂L/∂ω) ; b − E ω ; λ₂ − (λ₂ + g(ω))⁺ ],  ξ = (ω, λ₁, λ₂),
 // the network reads ε ξ̇ = D Φ(ξ) with D = diag(−I, I, −I), and Φ(ξ) = 0 is KKT.
 //
-// Discretisation (docs/controller.md): one backward-Euler step of size Δt
-// solves
+// Discretisation (docs/controller.md): one backward-Euler step of size Δt solves
 //   μ (ξ⁺ − ξ) + D Φ(ξ⁺) = 0,  μ = ε/Δt,
 // by semismooth Newton (Φ is piecewise linear, so Newton ends in finitely many
 // steps once the active set is right). μ → 0 (Δt → ∞) is the equilibrium
@@ -22,6 +21,7 @@
 // previous tick's state. Backward Euler is unconditionally stable, so the
 // network's fast mode (rate ≈ k_f²|J|²/ε in the literal form) costs nothing.
 // The plain explicit Euler step of (23) is kept as the literal baseline.
+// clang-format on
 
 #include <Eigen/Core>
 #include <string>
@@ -41,30 +41,44 @@ struct RnnState {
 };
 
 enum class SolveStatus {
-  kConverged,      ///< KKT residual ≤ tolerance
-  kMaxIterations,  ///< iteration budget spent; best iterate returned
-  kInfeasible,  ///< E ω = b cannot hold inside Ω and g ≤ 0: least-squares ω
-                ///< returned
-  kNonFinite,  ///< NaN/Inf in the QP data: ω = 0 returned, state reset
+  /// KKT residual ≤ tolerance.
+  kConverged,
+  /// Iteration budget spent; best iterate returned.
+  kMaxIterations,
+  /// E ω = b cannot hold inside Ω and g ≤ 0: least-squares ω returned.
+  kInfeasible,
+  /// NaN/Inf in the QP data: ω = 0 returned, state reset.
+  kNonFinite,
 };
+/// How many SolveStatus values there are (for counters indexed by status).
+inline constexpr int kNumSolveStatus = 4;
 std::string_view ToString(SolveStatus status);
 
 struct RnnOptions {
-  double kkt_tolerance{1e-10};  ///< on ‖Φ‖∞
+  /// Tolerance on ‖Φ‖∞.
+  double kkt_tolerance{1e-10};
   int max_newton_iterations{30};
-  int max_proximal_steps{
-      400};  ///< implicit network steps when Newton on Φ = 0 stalls
-  double proximal_mu{1.0};  ///< first μ = ε/Δt of those steps, relative to ‖Q‖
-  double infeasible_penalty{
-      1e3};  ///< weight of ‖Eω − b‖² in the least-squares fallback
+  /// Implicit network steps when Newton on Φ = 0 stalls.
+  int max_proximal_steps{400};
+  /// First μ = ε/Δt of those steps, relative to ‖Q‖.
+  double proximal_mu{1.0};
+  /// Weight of ‖Eω − b‖² in the least-squares fallback.
+  double infeasible_penalty{1e3};
+
+  /// Ceres-style check, used by the study reader and by the solvers: false
+  /// with "key: rule" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 struct RnnSummary {
   SolveStatus status{SolveStatus::kMaxIterations};
-  int iterations{0};         ///< Newton iterations in all
-  double kkt_residual{0.0};  ///< ‖Φ‖∞ at the returned state
-  bool bounds_repaired{
-      false};  ///< ω_min > ω_max somewhere; set to the speed bound
+  /// Newton iterations in all.
+  int iterations{0};
+  /// ‖Φ‖∞ at the returned state.
+  double kkt_residual{0.0};
+  /// ω_min > ω_max somewhere; set to the speed bound.
+  bool bounds_repaired{false};
+  /// Why the solve did not converge (empty when it did).
   std::string message;
 };
 
@@ -94,11 +108,15 @@ RnnResult SolveRnnEquilibrium(const VelocityQp& qp, const RnnState& xi,
 
 /// Result of integrating the network over one control tick.
 struct RnnFlow {
-  RnnState state;  ///< ξ(T)
-  Eigen::VectorXd
-      omega_mean;  ///< (1/T)∫ω dt over the tick: what a held command must be
-  int region_changes{0};  ///< active-set switches located inside the tick
-  SolveStatus status{SolveStatus::kConverged};
+  /// ξ(T).
+  RnnState state;
+  /// (1/T)∫ω dt over the tick: what a held command must be.
+  Eigen::VectorXd omega_mean;
+  /// Active-set switches located inside the tick.
+  int region_changes{0};
+  /// kConverged once the flow reached T; kMaxIterations if it needed more than
+  /// max_pieces pieces (ξ and ∫ω up to where it stopped).
+  SolveStatus status{SolveStatus::kMaxIterations};
 };
 
 /// The `continuous` mode: integrates ε ξ̇ = DΦ(ξ) over [0, T] with the QP data
@@ -106,9 +124,10 @@ struct RnnFlow {
 /// exactly with a matrix exponential; switches are located by bisection to
 /// 1e-12 T. `max_substep_s` bounds how far the flow runs before the active set
 /// is checked again (a switch and its reversal inside one substep would be
-/// missed).
+/// missed); at most `max_pieces` affine pieces are integrated per call.
 RnnFlow IntegrateRnnExactly(const VelocityQp& qp, const RnnState& xi,
-                            double eps, double T, double max_substep_s);
+                            double eps, double T, double max_substep_s,
+                            int max_pieces = 100000);
 
 /// One explicit-Euler step of (23) with step Δt (the literal transcription).
 RnnState StepRnnExplicit(const VelocityQp& qp, const RnnState& xi, double eps,

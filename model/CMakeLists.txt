@@ -1,6 +1,10 @@
+# The contact laws: no dependency, shared by the plant and identification.
+add_library(mfstudy_contact_law contact_law.cc)
+target_include_directories(mfstudy_contact_law PUBLIC ${PROJECT_SOURCE_DIR})
+
 add_library(mfstudy_model robot_model.cc kinematics.cc plant.cc)
 target_include_directories(mfstudy_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_model
-  PUBLIC Eigen3::Eigen mfstudy_surfaces
+  PUBLIC Eigen3::Eigen mfstudy_surfaces mfstudy_contact_law
   PRIVATE SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model)
 mfstudy_uses_simbody(plant.cc)

@@ -20,11 +20,11 @@ struct ChainPose {
 ChainPose CalcChainPose(const RobotModel& model,
                         const Eigen::Ref<const Eigen::VectorXd>& q);
 
-// Eq. (1): f(θ), the tool position p_WT in the task components (m = task_dim).
+/// Eq. (1): f(θ), the tool position p_WT in the task components (m = task_dim).
 Eigen::VectorXd CalcToolPosition(const RobotModel& model,
                                  const Eigen::Ref<const Eigen::VectorXd>& q);
 
-// Eq. (2): J(θ) = ∂f/∂θ, m × n; column i is axis_i × (p_WT − p_WJi).
+/// Eq. (2): J(θ) = ∂f/∂θ, m × n; column i is axis_i × (p_WT − p_WJi).
 Eigen::MatrixXd CalcToolJacobian(const RobotModel& model,
                                  const Eigen::Ref<const Eigen::VectorXd>& q);
 
@@ -34,12 +34,11 @@ Eigen::MatrixXd CalcToolJacobian3(const ChainPose& pose);
 /// 3 × n angular-velocity Jacobian of the tool frame (column i = axis_i).
 Eigen::MatrixXd CalcToolAngularJacobian(const ChainPose& pose);
 
-// Eq. (12): H(θ, F) with H(k, i) = ∂(Jᵀ F)_k / ∂θ_i, n × n, F in task
-// components. Analytic for revolute chains: with d_k = p_WT − p_WJk and a_k the
-// axes,
-//   H(k, i) = F · (a_i × (a_k × d_k))   for i ≤ k (joint i moves joint k),
-//   H(k, i) = F · (a_k × (a_i × d_i))   for i > k (joint i moves only the
-//   tool).
+/// Eq. (12): H(θ, F) with H(k, i) = ∂(Jᵀ F)_k / ∂θ_i, n × n, F in task
+/// components. Analytic for revolute chains: with d_k = p_WT − p_WJk and a_k
+/// the axes,
+///   H(k, i) = F · (a_i × (a_k × d_k))   for i ≤ k (joint i moves joint k),
+///   H(k, i) = F · (a_k × (a_i × d_i))   for i > k (joint i moves only the tool).
 Eigen::MatrixXd CalcTorqueHessian(const RobotModel& model,
                                   const Eigen::Ref<const Eigen::VectorXd>& q,
                                   const Eigen::Ref<const Eigen::VectorXd>& F);

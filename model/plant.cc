@@ -5,6 +5,7 @@
 
 #include <Simbody.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -156,22 +157,34 @@ class VelocityServo : public Force::Custom::Implementation {
 
 }  // namespace
 
-double CalcNormalForce(const ContactParams& p, double depth, double rate) {
-  if (depth <= 0) return 0.0;
-  switch (p.law) {
-    case ContactLaw::kLinear:
-      return p.stiffness_N_per_m * depth;
-    case ContactLaw::kKelvinVoigt:
-      // A penalty contact pushes only: the damper may not pull the tool in.
-      return std::max(0.0,
-                      p.stiffness_N_per_m * depth + p.damping_Ns_per_m * rate);
-    case ContactLaw::kHuntCrossley: {
-      const double dn = std::pow(depth, p.exponent);
-      return std::max(
-          0.0, p.stiffness_N_per_m * dn + p.damping_Ns_per_m * dn * rate);
-    }
+std::string_view ToString(Tracking tracking) {
+  switch (tracking) {
+    case Tracking::kPrescribed:
+      return "prescribed";
+    case Tracking::kServo:
+      return "servo";
   }
-  return 0.0;
+  return "unknown";
+}
+
+bool PlantOptions::IsValid(int num_dofs, std::string* error) const {
+  auto fail = [&](const std::string& what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (!contact.IsValid(error)) return false;
+  if (!(servo_gain_per_s > 0) || !std::isfinite(servo_gain_per_s))
+    return fail("servo_gain_per_s: must be > 0 and finite");
+  if (motor_limit_Nm.size() != 0 && motor_limit_Nm.size() != num_dofs)
+    return fail("motor_limit_Nm: must have one entry per joint");
+  // A loop, not an Eigen comparison: SimTK's catch-all operators would take it.
+  for (Eigen::Index i = 0; i < motor_limit_Nm.size(); ++i)
+    if (!(motor_limit_Nm[i] > 0))
+      return fail("motor_limit_Nm: entries must be > 0");
+  if (!gravity_W.allFinite()) return fail("gravity_m_per_s2: must be finite");
+  if (!(integrator_accuracy > 0) || !(integrator_accuracy <= 1e-2))
+    return fail("integrator_accuracy: must be > 0 and <= 1e-2");
+  return true;
 }
 
 struct Plant::Impl {
@@ -206,19 +219,8 @@ Plant::Plant(const RobotModel& robot,
     : impl_(std::make_unique<Impl>(robot, options)) {
   const int n = robot.num_dofs();
   if (!surface) throw std::invalid_argument("Plant: no surface");
-  if (options.contact.stiffness_N_per_m < 0 ||
-      options.contact.damping_Ns_per_m < 0 || options.contact.exponent <= 0 ||
-      options.contact.friction_coefficient < 0 ||
-      options.contact.friction_regularization_m_per_s <= 0) {
-    throw std::invalid_argument(
-        "Plant: contact stiffness, damping and friction must be >= 0, the "
-        "exponent and v_eps > 0");
-  }
-  if (options.motor_limit_Nm.size() != 0 &&
-      options.motor_limit_Nm.size() != n) {
-    throw std::invalid_argument(
-        "Plant: motor_limit_Nm must have one entry per joint");
-  }
+  if (std::string error; !options.IsValid(n, &error))
+    throw std::invalid_argument("Plant: " + error);
   Impl& m = *impl_;
   const double g = options.gravity_W.norm();
   if (g > 0) {

@@ -3,7 +3,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
+#include <string>
+#include <string_view>
 
+#include "model/contact_law.h"
 #include "model/robot_model.h"
 #include "surfaces/surface.h"
 
@@ -11,41 +14,30 @@ namespace mfstudy::model {
 
 /// How the joints follow the commanded ω between control ticks.
 enum class Tracking {
-  kPrescribed,  ///< ideal: joint speeds prescribed (Motion::Steady), as the
-                ///< paper assumes
-  kServo,       ///< computed-torque velocity servo with motor torque limits
+  /// Ideal: joint speeds prescribed (Motion::Steady), as the paper assumes.
+  kPrescribed,
+  /// Computed-torque velocity servo with motor torque limits.
+  kServo,
 };
-
-/// Contact laws of the penalty contact on the tool point (δ > 0 in contact):
-///   kLinear       F_n = k δ                         (the paper)
-///   kKelvinVoigt  F_n = max(0, k δ + c δ̇)
-///   kHuntCrossley F_n = max(0, k δⁿ + c δⁿ δ̇)       (k in N/mⁿ)
-/// and optional Coulomb friction F_t = −μ F_n v_t / √(|v_t|² + v_ε²), v_t the
-/// tool's sliding velocity (regularised below v_ε so the integrator sees a
-/// smooth force).
-enum class ContactLaw { kLinear, kKelvinVoigt, kHuntCrossley };
-
-struct ContactParams {
-  ContactLaw law{ContactLaw::kKelvinVoigt};
-  double stiffness_N_per_m{1000.0};
-  double damping_Ns_per_m{0.0};
-  double exponent{1.5};                          ///< n of Hunt–Crossley
-  double friction_coefficient{0.0};              ///< μ
-  double friction_regularization_m_per_s{1e-3};  ///< v_ε
-};
-
-/// The normal force of the law at depth δ [m] and rate δ̇ [m/s] (0 for δ ≤ 0).
-double CalcNormalForce(const ContactParams& params, double depth_m,
-                       double depth_rate_m_per_s);
+/// "prescribed", "servo": the study key `plant.tracking`.
+std::string_view ToString(Tracking tracking);
 
 struct PlantOptions {
   Tracking tracking{Tracking::kPrescribed};
-  double servo_gain_per_s{100.0};  ///< K_v of τ = M K_v (ω − θ̇) + c(θ,θ̇) − g(θ)
-  Eigen::VectorXd
-      motor_limit_Nm;  ///< servo torque limits, size n (empty: none)
-  Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  ///< [m/s²]
+  /// K_v of τ = M K_v (ω − θ̇) + c(θ,θ̇) − g(θ) [1/s].
+  double servo_gain_per_s{100.0};
+  /// Servo torque limits [N m], size n (empty: none).
+  Eigen::VectorXd motor_limit_Nm;
+  /// Gravity [m/s²].
+  Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};
   ContactParams contact;
-  double integrator_accuracy{1e-6};  ///< RungeKuttaMerson relative accuracy
+  /// RungeKuttaMerson relative accuracy, in (0, 1e-2].
+  double integrator_accuracy{1e-6};
+
+  /// Ceres-style check, used by the study reader and by the Plant: false with
+  /// "key: rule" in *error (the study file's key under `plant`). `num_dofs`
+  /// sizes motor_limit_Nm (empty is allowed).
+  bool IsValid(int num_dofs, std::string* error) const;
 };
 
 /// What the sensors read at one instant.

@@ -8,6 +8,16 @@
 #include <stdexcept>
 
 namespace mfstudy::model {
+
+std::string_view ToString(TaskSpace task) {
+  switch (task) {
+    case TaskSpace::kXY:
+      return "xy";
+    case TaskSpace::kXYZ:
+      return "xyz";
+  }
+  return "unknown";
+}
 namespace {
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace mfstudy::model {
@@ -34,6 +35,8 @@ struct BodyInertia {
 
 /// Which Cartesian components the task uses: the planar arm works in x-y.
 enum class TaskSpace { kXY, kXYZ };
+/// "xy", "xyz": the study key `robot.task_space`.
+std::string_view ToString(TaskSpace task);
 
 /// Immutable description of a serial revolute chain from base to tool, read
 /// from URDF. Structure only: configurations are passed to the functions in

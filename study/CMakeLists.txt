@@ -1,9 +1,53 @@
-add_library(mfstudy_study case_figures.cc case_frames.cc config.cc experiments.cc identify.cc paper_comparison.cc publish.cc qp_certificate.cc run_log.cc
-  runner.cc study_driver.cc)
-target_include_directories(mfstudy_study PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mfstudy_study
-  PUBLIC mfstudy_control mfstudy_model mfstudy_surfaces mfstudy_report nlohmann_json::nlohmann_json
-  PRIVATE CLI11::CLI11 Threads::Threads CGAL::CGAL Ceres::ceres)
+# study/ in rooms, each a library; the arrows of docs/architecture.md:
+#   config  ← run ← experiments ← app
+#   certify ← run;  identify ← experiments, app;  run ← case_report ← app
 
-add_executable(mfstudy main.cc)
-target_link_libraries(mfstudy PRIVATE mfstudy_study)
+# The loader: study files, their blocks and the inputs they name.
+add_library(mfstudy_config
+  config/config.cc config/experiment_spec.cc config/paper_spec.cc
+  config/surface_config.cc)
+target_include_directories(mfstudy_config PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mfstudy_config
+  PUBLIC mfstudy_control mfstudy_model mfstudy_surfaces nlohmann_json::nlohmann_json)
+
+# The exact QP solver that certifies the controller (CGAL inside).
+add_library(mfstudy_certify certify/qp_certificate.cc)
+target_include_directories(mfstudy_certify PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mfstudy_certify PUBLIC mfstudy_control PRIVATE CGAL::CGAL)
+
+# Contact-law identification (Ceres inside).
+add_library(mfstudy_identify identify/identify.cc)
+target_include_directories(mfstudy_identify PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mfstudy_identify PUBLIC mfstudy_contact_law PRIVATE Ceres::ceres)
+
+# One run: the loop, its controllers, sensors, reference, log and metrics.
+add_library(mfstudy_run
+  run/jmpi_tick_controller.cc run/metrics.cc run/reference.cc
+  run/rnn_tick_controller.cc run/run_log.cc run/runner.cc run/sensors.cc
+  run/task_state.cc run/tick_controller.cc)
+target_include_directories(mfstudy_run PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mfstudy_run PUBLIC mfstudy_config PRIVATE mfstudy_certify)
+
+# Experiments over runs (identify-then-control, identification accuracy).
+add_library(mfstudy_experiments experiments/experiments.cc)
+target_include_directories(mfstudy_experiments PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mfstudy_experiments PUBLIC mfstudy_run mfstudy_identify)
+
+# A case's report: figures, 3-D frames, the paper comparison.
+add_library(mfstudy_case_report
+  case_report/case_figures.cc case_report/case_frames.cc
+  case_report/paper_comparison.cc)
+target_include_directories(mfstudy_case_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mfstudy_case_report PUBLIC mfstudy_run mfstudy_report)
+
+# The application: the study driver, publishing, the subcommands, main.
+add_library(mfstudy_app
+  app/cli.cc app/identify_command.cc app/publish.cc app/study_driver.cc)
+target_include_directories(mfstudy_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mfstudy_app
+  PUBLIC mfstudy_config
+  PRIVATE mfstudy_case_report mfstudy_experiments mfstudy_identify mfstudy_report
+          CLI11::CLI11 Threads::Threads)
+
+add_executable(mfstudy app/main.cc)
+target_link_libraries(mfstudy PRIVATE mfstudy_app)

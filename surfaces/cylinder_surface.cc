@@ -34,12 +34,32 @@ class CylinderSurface final : public Surface {
     return out;
   }
 
-  double FindCurvature(const Eigen::Vector3d&) const override {
-    return 0.5 / r_;
+  // The material's cross-section in the plane of motion (a disc below z = 0).
+  DisplayMesh MakeDisplayMesh(const Eigen::Vector3d&, bool) const override {
+    DisplayMesh m;
+    m.mesh.vertices.push_back(Eigen::Vector3d(c_.x(), c_.y(), -0.01));
+    for (int i = 0; i <= kSegments; ++i) {
+      const double a = 2 * M_PI * i / kSegments;
+      m.mesh.vertices.push_back(Eigen::Vector3d(
+          c_.x() + r_ * std::cos(a), c_.y() + r_ * std::sin(a), -0.01));
+    }
+    m.normals.assign(m.mesh.vertices.size(), Eigen::Vector3d::UnitZ());
+    for (int i = 1; i <= kSegments; ++i) m.mesh.faces.push_back({0, i, i + 1});
+    return m;
   }
-  std::string kind() const override { return "cylinder"; }
+
+  std::vector<Eigen::Vector3d> MakePlanarTrace() const override {
+    std::vector<Eigen::Vector3d> trace;
+    for (int i = 0; i <= kSegments; ++i) {
+      const double a = 2 * M_PI * i / kSegments;
+      trace.emplace_back(c_.x() + r_ * std::cos(a), c_.y() + r_ * std::sin(a),
+                         0.0);
+    }
+    return trace;
+  }
 
  private:
+  static constexpr int kSegments = 90;
   Eigen::Vector3d c_, a_;
   double r_;
 };

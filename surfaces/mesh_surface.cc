@@ -104,8 +104,25 @@ class MeshSurface final : public Surface {
     return out;
   }
 
-  double FindCurvature(const Eigen::Vector3d&) const override { return 0.0; }
-  std::string kind() const override { return "mesh"; }
+  // The whole mesh, with the vertex normals the queries interpolate.
+  DisplayMesh MakeDisplayMesh(const Eigen::Vector3d&, bool) const override {
+    DisplayMesh m;
+    for (Mesh::Vertex_index v : mesh_.vertices()) {
+      m.mesh.vertices.push_back(ToEigen(mesh_.point(v)));
+      m.normals.push_back(ToEigen(normals_[v]));
+    }
+    for (Mesh::Face_index f : mesh_.faces()) {
+      std::array<int, 3> tri;
+      int i = 0;
+      for (Mesh::Vertex_index v :
+           vertices_around_face(halfedge(f, mesh_), mesh_))
+        tri[i++] = static_cast<int>(v);
+      m.mesh.faces.push_back(tri);
+    }
+    return m;
+  }
+
+  std::vector<Eigen::Vector3d> MakePlanarTrace() const override { return {}; }
 
  private:
   Mesh mesh_;

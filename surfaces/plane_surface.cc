@@ -1,6 +1,7 @@
 // The plane, answered with CGAL's kernel (CGAL types stay in this file).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
 
@@ -27,6 +28,7 @@ class PlaneSurface final : public Surface {
     const Eigen::Vector3d u = n.normalized();
     plane_ = K::Plane_3(ToCgal(spec.point_W), K::Vector_3(u.x(), u.y(), u.z()));
     n_W_ = u;
+    point_W_ = spec.point_W;
   }
 
   SurfaceProjection Project(const Eigen::Vector3d& p_WQ) const override {
@@ -40,12 +42,39 @@ class PlaneSurface final : public Surface {
     return out;
   }
 
-  double FindCurvature(const Eigen::Vector3d&) const override { return 0.0; }
-  std::string kind() const override { return "plane"; }
+  DisplayMesh MakeDisplayMesh(const Eigen::Vector3d& p_W,
+                              bool planar) const override {
+    const Eigen::Vector3d c = point_W_;
+    if (planar) {
+      // The material below the line in the plane of motion: a strip 5 cm deep.
+      const Eigen::Vector3d t(-n_W_.y(), n_W_.x(), 0);
+      const Eigen::Vector3d corner =
+          c - 0.5 * t - 0.05 * n_W_ + Eigen::Vector3d(0, 0, -0.01);
+      return Quad(corner, 1.0 * t, 0.05 * n_W_);
+    }
+    const Eigen::Vector3d u = n_W_.unitOrthogonal(), v = n_W_.cross(u);
+    const Eigen::Vector3d foot = p_W - (p_W - c).dot(n_W_) * n_W_;
+    return Quad(foot - 0.4 * u - 0.4 * v, 0.8 * u, 0.8 * v);
+  }
+
+  std::vector<Eigen::Vector3d> MakePlanarTrace() const override {
+    const Eigen::Vector3d t(-n_W_.y(), n_W_.x(), 0);
+    return {point_W_ - 0.5 * t, point_W_ + 0.5 * t};
+  }
 
  private:
+  // A flat region as two triangles: corner c, edges u and v.
+  static DisplayMesh Quad(const Eigen::Vector3d& c, const Eigen::Vector3d& u,
+                          const Eigen::Vector3d& v) {
+    DisplayMesh m;
+    m.mesh.vertices = {c, c + u, c + u + v, c + v};
+    m.mesh.faces = {{0, 1, 2}, {0, 2, 3}};
+    m.normals.assign(4, u.cross(v).normalized());
+    return m;
+  }
+
   K::Plane_3 plane_;
-  Eigen::Vector3d n_W_;
+  Eigen::Vector3d n_W_, point_W_;
 };
 
 }  // namespace

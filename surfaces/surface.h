@@ -16,9 +16,14 @@ struct SurfaceProjection {
   double signed_distance_m{};
 };
 
+struct TriangleMesh;
+
+/// What figures and 3-D frames draw of a surface: triangles with a unit normal
+/// per vertex.
+struct DisplayMesh;
+
 /// An immutable rigid surface in the world frame W. Implementations: the
-/// plane (issue A); the arc/cylinder and triangle meshes plug in behind the
-/// same interface.
+/// plane, the cylinder (the paper's arc) and triangle meshes, one file each.
 class Surface {
  public:
   virtual ~Surface() = default;
@@ -26,10 +31,15 @@ class Surface {
   /// Closest point, outward normal and signed distance for the point p_WQ.
   virtual SurfaceProjection Project(const Eigen::Vector3d& p_WQ) const = 0;
 
-  /// Mean curvature at the closest point [1/m]; 0 for a plane.
-  virtual double FindCurvature(const Eigen::Vector3d& p_WQ) const = 0;
+  /// The part of the surface a 3-D frame shows around p_W (the tool at the
+  /// start); `planar`: the arm moves in the x-y plane, so the surface is shown
+  /// as its cross-section there.
+  virtual DisplayMesh MakeDisplayMesh(const Eigen::Vector3d& p_W,
+                                      bool planar) const = 0;
 
-  virtual std::string kind() const = 0;
+  /// The surface's trace in the x-y plane across a planar arm's reach, as a
+  /// polyline (empty where the surface has no simple trace).
+  virtual std::vector<Eigen::Vector3d> MakePlanarTrace() const = 0;
 
   /// Tool frame S_t at the closest point to p_WQ: rows are x_t, y_t, z_t in W,
   /// with z_t the outward normal and x_t the projection of `x_hint_W` (world x
@@ -68,6 +78,11 @@ std::unique_ptr<Surface> MakeCylinderSurface(const CylinderSpec& spec);
 struct TriangleMesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<int, 3>> faces;
+};
+
+struct DisplayMesh {
+  TriangleMesh mesh;
+  std::vector<Eigen::Vector3d> normals;
 };
 
 /// @param source names the mesh in error messages (e.g. its file).

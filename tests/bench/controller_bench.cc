@@ -11,7 +11,8 @@
 #include "control/motion_force_qp.h"
 #include "control/rnn_solver.h"
 #include "model/kinematics.h"
-#include "study/identify.h"
+#include "study/identify/identify.h"
+#include "study/run/task_state.h"
 #include "surfaces/mesh_generators.h"
 #include "surfaces/surface.h"
 
@@ -63,15 +64,10 @@ TickSetup MakeSetup(int n) {
 }
 
 control::VelocityQp AssembleQp(const TickSetup& s, const Eigen::VectorXd& q) {
-  const model::ChainPose pose = model::CalcChainPose(s.robot, q);
   const int m = s.robot.task_dim();
-  control::TaskState t;
-  t.q = q;
-  t.x = model::WorldToTask(s.robot, pose.X_WT.translation());
-  t.J = model::CalcToolJacobian3(pose).topRows(m);
-  t.H = model::CalcTorqueHessian(s.robot, pose, s.ref.F_d);
-  t.F = 0.9 * s.ref.F_d;
-  t.S_t = Eigen::MatrixXd::Identity(m, m);
+  const control::TaskState t = study::MakeTaskState(
+      s.robot, q, model::CalcChainPose(s.robot, q), s.ref.F_d, 0.9 * s.ref.F_d,
+      Eigen::MatrixXd::Identity(m, m), false);
   return control::MakeVelocityQp(t, s.ref, control::Gains{}, s.bounds, 1000.0,
                                  s.form);
 }
@@ -241,7 +237,7 @@ void BM_IdentifyHuntCrossley(benchmark::State& state) {
   }
   for (auto _ : state) {
     const study::LawFit fit = study::FitContactLaw(
-        log, study::LawModel::kHuntCrossley, study::IdentifyOptions{});
+        log, model::ContactLaw::kHuntCrossley, study::IdentifyOptions{});
     if (fit.status != study::LawFit::Status::kConverged)
       state.SkipWithError("no convergence");
     benchmark::DoNotOptimize(fit.rms_N);

@@ -58,10 +58,10 @@ TEST(MotionForceQpTest, SelectorsSplitForceAndMotion) {
   EXPECT_LT((P + Pbar - Eigen::Matrix2d::Identity()).norm(), 1e-15);
   EXPECT_LT((P * P - P).norm(), 1e-15);
   EXPECT_LT((P * Pbar).norm(), 1e-15);
-  const Eigen::MatrixXd A = CalcA(S, 1000.0);
+  const Eigen::MatrixXd A = CalcForceMotionMatrix(S, 1000.0);
   EXPECT_EQ(A.rows(), 4);
   Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
-  EXPECT_EQ(lu.rank(), 2);  // NOTES: A is 2m x m of rank m
+  EXPECT_EQ(lu.rank(), 2);  // (7): A is 2m x m of rank m
 }
 
 TEST(MotionForceQpTest, TaskErrorUsesMeasuredForce) {
@@ -73,7 +73,7 @@ TEST(MotionForceQpTest, TaskErrorUsesMeasuredForce) {
   EXPECT_DOUBLE_EQ(e[1], 3.0);           // F − F_d = −7 − (−10)
   EXPECT_DOUBLE_EQ(e[2], s.x[0] - 1.5);  // tangential position error
   EXPECT_DOUBLE_EQ(e[3], 0.0);  // the normal position is left to the force
-  const Eigen::VectorXd rr = CalcRr(s, r, 1000.0, 8.0);
+  const Eigen::VectorXd rr = CalcTaskReferenceRate(s, r, 1000.0, 8.0);
   EXPECT_DOUBLE_EQ(rr[1], -1.0 - 8.0 * 3.0);  // Ḟ_d − k(F − F_d); ẋ_d has no y
   EXPECT_DOUBLE_EQ(rr[2], 0.1 - 8.0 * (s.x[0] - 1.5));
 }
@@ -85,8 +85,9 @@ TEST(MotionForceQpTest, ConditionedRowsHaveTheLiteralSolutionSet) {
     const TaskState s = MakeState(Eigen::Vector3d(u(rng), u(rng), u(rng)),
                                   Eigen::Vector2d(0.0, -5.0 + u(rng)));
     const TaskReference r = MakeRef();
-    QpFormulation lit{Formulation::kLiteral, 0.0, true};
-    QpFormulation con{Formulation::kConditioned, 0.0, true};
+    const QpFormulation lit = QpFormulation::Literal();
+    QpFormulation con;  // conditioned, with its default row scale
+    con.rho = 0.0;
     const VelocityQp a =
         MakeVelocityQp(s, r, Gains{}, MakeBounds(), 1000.0, lit);
     const VelocityQp b =

@@ -19,8 +19,21 @@ TEST(CylinderSurfaceTest, DistanceNormalAndCurvature) {
   EXPECT_NEAR(inside.signed_distance_m, -0.05, 1e-15);
   EXPECT_NEAR(inside.n_W.dot(Eigen::Vector3d(std::cos(1.0), std::sin(1.0), 0)),
               1.0, 1e-15);
-  EXPECT_DOUBLE_EQ(cyl->FindCurvature(Eigen::Vector3d::Zero()),
-                   0.5 / 0.2);  // mean curvature 1/(2R)
+}
+
+// What figures and frames draw lies on the surface (the axis here is z, so
+// the planar trace is the circle itself).
+TEST(CylinderSurfaceTest, DisplayGeometryLiesOnTheSurface) {
+  const auto cyl = MakeCylinderSurface(
+      {Eigen::Vector3d(0.3, 0.3, 0), Eigen::Vector3d::UnitZ(), 0.2});
+  const std::vector<Eigen::Vector3d> trace = cyl->MakePlanarTrace();
+  ASSERT_GT(trace.size(), 10u);
+  for (const Eigen::Vector3d& p : trace)
+    EXPECT_NEAR(cyl->Project(p).signed_distance_m, 0.0, 1e-15);
+  const DisplayMesh d = cyl->MakeDisplayMesh(Eigen::Vector3d::Zero(), true);
+  ASSERT_EQ(d.normals.size(), d.mesh.vertices.size());
+  for (size_t i = 1; i < d.mesh.vertices.size(); ++i)  // 0 is the centre
+    EXPECT_NEAR(cyl->Project(d.mesh.vertices[i]).signed_distance_m, 0.0, 1e-15);
 }
 
 TEST(CylinderSurfaceTest, RejectsBadSpecs) {

@@ -25,8 +25,28 @@ TEST(PlaneSurfaceTest, ProjectionMatchesClosedForm) {
     EXPECT_LT((proj.p_WC - (q - d * normal)).norm(), 1e-14);
     EXPECT_LT((proj.n_W - normal).norm(), 1e-15);
   }
-  EXPECT_EQ(plane->FindCurvature(point), 0.0);
-  EXPECT_EQ(plane->kind(), "plane");
+}
+
+// The 3-D frames' patch lies in the plane around the tool's foot point; the
+// planar trace lies on the plane's line in x-y.
+TEST(PlaneSurfaceTest, DisplayGeometryLiesOnThePlane) {
+  const Eigen::Vector3d point(0.1, 0.2, 0.3), normal(0, 0.6, 0.8);
+  const auto plane = MakePlaneSurface({point, normal});
+  const Eigen::Vector3d p_W(0.5, 0.7, 0.9);
+  const DisplayMesh d = plane->MakeDisplayMesh(p_W, false);
+  ASSERT_EQ(d.mesh.vertices.size(), 4u);
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& v : d.mesh.vertices) {
+    EXPECT_NEAR(plane->Project(v).signed_distance_m, 0.0, 1e-14);
+    centre += v / 4;
+  }
+  EXPECT_LT((centre - plane->Project(p_W).p_WC).norm(), 1e-14);
+  for (const Eigen::Vector3d& n : d.normals)
+    EXPECT_NEAR(std::abs(n.dot(normal)), 1.0, 1e-14);
+  const auto line =
+      MakePlaneSurface({point, Eigen::Vector3d(0.6, 0.8, 0)});  // planar arm
+  for (const Eigen::Vector3d& v : line->MakePlanarTrace())
+    EXPECT_NEAR(line->Project(v).signed_distance_m, 0.0, 1e-14);
 }
 
 TEST(PlaneSurfaceTest, ToolFrameIsRightHandedWithNormalLast) {

@@ -1,0 +1,65 @@
+#include "model/contact_law.h"
+
+namespace mfstudy::model {
+
+std::string_view ToString(ContactLaw law) {
+  switch (law) {
+    case ContactLaw::kLinear:
+      return "linear";
+    case ContactLaw::kKelvinVoigt:
+      return "kelvin_voigt";
+    case ContactLaw::kHuntCrossley:
+      return "hunt_crossley";
+  }
+  return "unknown";
+}
+
+std::optional<ContactLaw> ParseContactLaw(std::string_view name) {
+  for (ContactLaw law : kContactLaws)
+    if (ToString(law) == name) return law;
+  return std::nullopt;
+}
+
+std::string ContactLawNameList() {
+  std::string list;
+  for (ContactLaw law : kContactLaws)
+    list += (list.empty() ? "" : ", ") + std::string(ToString(law));
+  return list;
+}
+
+bool IsDamped(ContactLaw law) {
+  switch (law) {
+    case ContactLaw::kLinear:
+      return false;
+    case ContactLaw::kKelvinVoigt:
+    case ContactLaw::kHuntCrossley:
+      return true;
+  }
+  return false;
+}
+
+bool ContactParams::IsValid(std::string* error) const {
+  auto fail = [&](const char* what) {
+    if (error) *error = what;
+    return false;
+  };
+  if (!(stiffness_N_per_m > 0) || !std::isfinite(stiffness_N_per_m))
+    return fail("stiffness_N_per_m: must be > 0 and finite");
+  if (!(damping_Ns_per_m >= 0) || !std::isfinite(damping_Ns_per_m))
+    return fail("damping_Ns_per_m: must be >= 0 and finite");
+  if (!(exponent > 0) || !std::isfinite(exponent))
+    return fail("exponent: must be > 0 and finite");
+  if (!(friction_coefficient >= 0) || !std::isfinite(friction_coefficient))
+    return fail("friction_coefficient: must be >= 0 and finite");
+  if (!(friction_regularization_m_per_s > 0) ||
+      !std::isfinite(friction_regularization_m_per_s))
+    return fail("friction_regularization_m_per_s: must be > 0 and finite");
+  return true;
+}
+
+double CalcNormalForce(const ContactParams& p, double depth, double rate) {
+  return CalcLawForce(p.law, p.stiffness_N_per_m, p.damping_Ns_per_m,
+                      p.exponent, depth, rate);
+}
+
+}  // namespace mfstudy::model

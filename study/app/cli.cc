@@ -1,0 +1,146 @@
+#include "study/app/cli.h"
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "model/contact_law.h"
+#include "study/app/identify_command.h"
+#include "study/app/study_driver.h"
+#include "study/config/config.h"
+#include "surfaces/mesh_generators.h"
+
+namespace mfstudy::study {
+namespace {
+
+struct RunArgs {
+  std::string study_path, out_dir;
+  int jobs{2};
+  bool quiet{false};
+};
+
+struct MakeMeshArgs {
+  std::string kind, out;
+  int cells{60};
+};
+
+struct IdentifyArgs {
+  std::string log_path, model{"auto"}, out_dir{"out/identify"};
+  bool quiet{false};
+};
+
+CLI::App* AddRun(CLI::App& app, RunArgs* a) {
+  CLI::App* run =
+      app.add_subcommand("run", "Run a study file and publish its results");
+  run->add_option("study", a->study_path, "Study file (JSON)")->required();
+  run->add_option("--out", a->out_dir,
+                  "Output folder (default: out/<study name>)");
+  run->add_option("--jobs,-j", a->jobs, "Runs simulated in parallel")
+      ->check(CLI::Range(1, 64));
+  run->add_flag("--quiet,-q", a->quiet, "No progress on stderr");
+  return run;
+}
+
+CLI::App* AddMakeMesh(CLI::App& app, MakeMeshArgs* a) {
+  CLI::App* make_mesh =
+      app.add_subcommand("make-mesh", "Generate a workpiece mesh (OFF)");
+  make_mesh->add_option("kind", a->kind, "Mesh to make")
+      ->required()
+      ->check(CLI::IsMember({"bumpy-plate"}));
+  make_mesh->add_option("--cells", a->cells, "Cells per side")
+      ->check(CLI::Range(2, 2000));
+  make_mesh->add_option("--out", a->out, "Output OFF file")->required();
+  return make_mesh;
+}
+
+CLI::App* AddIdentify(CLI::App& app, IdentifyArgs* a) {
+  CLI::App* identify = app.add_subcommand(
+      "identify",
+      "Fit the contact law (stiffness, offset, damping, exponent) to a logged "
+      "contact");
+  identify
+      ->add_option("log", a->log_path,
+                   "CSV with columns depth [m], force [N], optional depth_rate "
+                   "[m/s], t [s]")
+      ->required();
+  identify
+      ->add_option("--model", a->model,
+                   "Contact law (" + model::ContactLawNameList() +
+                       "), or auto (lowest BIC)")
+      ->check([](const std::string& s) {
+        if (s == "auto" || model::ParseContactLaw(s)) return std::string();
+        return "must be auto or one of " + model::ContactLawNameList();
+      });
+  identify->add_option("--out", a->out_dir,
+                       "Output folder (identify.json, identify_fit.png)");
+  identify->add_flag("--quiet,-q", a->quiet, "No progress on stderr");
+  return identify;
+}
+
+int DoRun(const RunArgs& a) {
+  const StudyConfig study = LoadStudy(a.study_path);
+  StudyOptions options;
+  options.out_dir = a.out_dir.empty() ? "out/" + study.name : a.out_dir;
+  options.jobs = a.jobs;
+  options.quiet = a.quiet;
+  const nlohmann::json results = RunStudy(study, options);
+  int failed = 0;
+  for (const auto& c : results["cases"].items())
+    for (const auto& r : c.value()["runs"].items())
+      failed += r.value()["status"] == "failed";
+  if (!a.quiet) {
+    std::cerr << "mfstudy: wrote " << options.out_dir << "/results.json ("
+              << study.runs.size() << " runs, " << failed << " failed)\n";
+  }
+  return 0;
+}
+
+int DoIdentify(const IdentifyArgs& a) {
+  IdentifyCommandOptions options;
+  options.log_path = a.log_path;
+  if (a.model != "auto") options.law = model::ParseContactLaw(a.model);
+  options.out_dir = a.out_dir;
+  options.quiet = a.quiet;
+  RunIdentify(options);
+  return 0;
+}
+
+int DoMakeMesh(const MakeMeshArgs& a) {
+  surfaces::WriteMeshOff(surfaces::MakeBumpyPlate(a.cells), a.out);
+  return 0;
+}
+
+}  // namespace
+
+int ExitCodeFor(const std::exception& error) {
+  return dynamic_cast<const std::invalid_argument*>(&error) ? 2 : 1;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "mfstudy: studies of the projection-RNN motion-force controller"};
+  app.require_subcommand(1);
+  RunArgs run_args;
+  MakeMeshArgs mesh_args;
+  IdentifyArgs identify_args;
+  CLI::App* run = AddRun(app, &run_args);
+  CLI::App* make_mesh = AddMakeMesh(app, &mesh_args);
+  CLI::App* identify = AddIdentify(app, &identify_args);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (identify->parsed()) return DoIdentify(identify_args);
+    if (make_mesh->parsed()) return DoMakeMesh(mesh_args);
+    if (run->parsed()) return DoRun(run_args);
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "mfstudy: error: " << e.what() << "\n";
+    return ExitCodeFor(e);
+  }
+}
+
+}  // namespace mfstudy::study

@@ -1,0 +1,98 @@
+#include "study/app/identify_command.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <vector>
+
+#include "report/plot.h"
+#include "study/app/publish.h"
+#include "study/identify/identify.h"
+
+namespace mfstudy::study {
+namespace {
+
+namespace fs = std::filesystem;
+using model::ContactLaw;
+
+// The data and the fitted curve against depth, at most 5000 points of each.
+report::LinePlot MakeFitPlot(const ContactLog& log, const LawFit& fit,
+                             const std::string& log_path) {
+  const std::string law(model::ToString(fit.law));
+  report::LinePlot plot;
+  plot.title =
+      "identify: " + law + " fit of " + fs::path(log_path).filename().string();
+  plot.x_label = "depth [m]";
+  plot.y_label = "normal force [N]";
+  report::Series data{"log", {}, {}}, fitted{"fit (" + law + ")", {}, {}};
+  const size_t N = log.force_N.size(), stride = std::max<size_t>(1, N / 5000);
+  for (size_t i = 0; i < N; i += stride) {
+    data.x.push_back(log.depth_m[i]);
+    data.y.push_back(log.force_N[i]);
+    fitted.x.push_back(log.depth_m[i]);
+    fitted.y.push_back(CalcFittedForce(
+        fit, log.depth_m[i],
+        log.depth_rate_m_per_s.empty() ? 0.0 : log.depth_rate_m_per_s[i]));
+  }
+  plot.series = {data, fitted};
+  plot.points = {true, false};
+  return plot;
+}
+
+}  // namespace
+
+nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
+  const ContactLog log = LoadContactLog(options.log_path);
+  std::vector<ContactLaw> laws(model::kContactLaws.begin(),
+                               model::kContactLaws.end());
+  if (options.law) laws = {*options.law};
+  if (!options.law && log.depth_rate_m_per_s.empty())
+    laws = {ContactLaw::kLinear};
+  std::vector<LawFit> fits;
+  for (ContactLaw law : laws) {
+    if (!options.quiet)
+      std::cerr << "mfstudy identify: fitting " << model::ToString(law)
+                << " to " << log.force_N.size() << " samples\n";
+    fits.push_back(FitContactLaw(log, law, IdentifyOptions{}));
+    if (!options.quiet) std::cerr << "  " << fits.back().message << "\n";
+  }
+  const LawFit& best = *std::min_element(
+      fits.begin(), fits.end(),
+      [](const LawFit& a, const LawFit& b) { return a.bic < b.bic; });
+  nlohmann::json out;
+  out["source"] = options.log_path;
+  out["model"] = model::ToString(best.law);
+  out["status"] = best.status == LawFit::Status::kConverged ? "converged"
+                                                            : "no_convergence";
+  for (const auto& [name, vs] : best.parameters)
+    out["parameters"][name] = {{"value", vs.first}, {"stderr", vs.second}};
+  out["rms_N"] = best.rms_N;
+  out["samples"] = best.samples;
+  if (!options.law) {
+    for (const LawFit& f : fits)
+      out["models"][std::string(model::ToString(f.law))] = {
+          {"aic", f.aic}, {"bic", f.bic}, {"rms_N", f.rms_N}};
+  }
+  const fs::path target = fs::absolute(options.out_dir).lexically_normal();
+  const fs::path tmp = MakeStagingDirectory(target);
+  try {
+    report::WriteLinePlot(MakeFitPlot(log, best, options.log_path),
+                          tmp.string(), "identify_fit");
+    std::ofstream(tmp / "identify.json") << out.dump(2) << "\n";
+    PublishDirectory(tmp, target);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  if (!options.quiet) {
+    std::cerr << "mfstudy identify: " << model::ToString(best.law)
+              << ", k = " << best.parameters.at("k").first << " ± "
+              << best.parameters.at("k").second << ", rms " << best.rms_N
+              << " N; wrote " << (target / "identify.json").string() << "\n";
+  }
+  return out;
+}
+
+}  // namespace mfstudy::study

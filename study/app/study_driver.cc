@@ -1,0 +1,211 @@
+#include "study/app/study_driver.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "report/html_report.h"
+#include "study/app/publish.h"
+#include "study/case_report/case_figures.h"
+#include "study/case_report/case_frames.h"
+#include "study/case_report/paper_comparison.h"
+#include "study/experiments/experiments.h"
+#include "study/run/metrics.h"
+#include "study/run/runner.h"
+
+namespace mfstudy::study {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void WriteJson(const json& j, const fs::path& path) {
+  std::ofstream out(path);
+  out << j.dump(2) << '\n';
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+// Progress lines on stderr, one writer at a time.
+class Progress {
+ public:
+  explicit Progress(bool quiet) : quiet_(quiet) {}
+
+  void Started(const RunConfig& cfg) {
+    Print(cfg, "started (" + Format(cfg.duration_s) + " s simulated)");
+  }
+
+  // Simulated time and an ETA from this run's own pace.
+  ProgressFn ForRun(const RunConfig& cfg) {
+    if (quiet_) return {};
+    const Clock::time_point run_start = Clock::now();
+    return [this, &cfg, run_start](double t, double duration) {
+      const double wall = SecondsSince(run_start);
+      if (t <= 0 || wall < 2.0) return;  // short runs print only start and end
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::fprintf(stderr, "mfstudy: %s/%s t = %.1f of %.1f s, ETA %.0f s\n",
+                   cfg.case_name.c_str(), cfg.run_name.c_str(), t, duration,
+                   wall * (duration - t) / t);
+    };
+  }
+
+  void Finished(const RunConfig& cfg, const RunOutcome& out) {
+    std::string line = std::string(ToString(out.status)) + " in " +
+                       Format(out.wall_s) + " s wall";
+    if (!out.message.empty()) line += ": " + out.message;
+    for (const std::string& reason : out.reasons) line += "\n  " + reason;
+    Print(cfg, line);
+  }
+
+  void Note(const std::string& text) {
+    if (quiet_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::cerr << "mfstudy: " << text << "\n";
+  }
+
+ private:
+  static std::string Format(double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+  }
+  void Print(const RunConfig& cfg, const std::string& text) {
+    Note(cfg.case_name + "/" + cfg.run_name + " " + text);
+  }
+  bool quiet_;
+  std::mutex mutex_;
+};
+
+// Every run on a pool of `jobs` threads, in file order of the results.
+std::vector<RunOutcome> SimulateAll(const StudyConfig& study, int jobs,
+                                    Progress* progress) {
+  const size_t num_runs = study.runs.size();
+  std::vector<RunOutcome> outcomes(num_runs);
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i = next++; i < num_runs; i = next++) {
+      const RunConfig& cfg = study.runs[i];
+      progress->Started(cfg);
+      outcomes[i] = SimulateRun(cfg, progress->ForRun(cfg));
+      progress->Finished(cfg, outcomes[i]);
+    }
+  };
+  const int threads =
+      std::max(1, std::min<int>(jobs, static_cast<int>(num_runs)));
+  std::vector<std::thread> pool;
+  for (int j = 1; j < threads; ++j) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  return outcomes;
+}
+
+// The runs of each case, in file order.
+struct CaseRuns {
+  std::vector<const RunConfig*> configs;
+  std::vector<const RunOutcome*> outcomes;
+};
+
+struct Cases {
+  std::vector<std::string> order;
+  std::map<std::string, CaseRuns> runs;
+};
+
+// Writes each run's CSV and resolved config and its entry of results.json.
+Cases WriteRuns(const StudyConfig& study,
+                const std::vector<RunOutcome>& outcomes, const fs::path& tmp,
+                json* results) {
+  Cases cases;
+  for (size_t i = 0; i < study.runs.size(); ++i) {
+    const RunConfig& cfg = study.runs[i];
+    const RunOutcome& out = outcomes[i];
+    const fs::path run_dir = tmp / "runs" / cfg.case_name;
+    const fs::path cfg_dir = tmp / "config" / cfg.case_name;
+    fs::create_directories(run_dir);
+    fs::create_directories(cfg_dir);
+    WriteRunCsv(out.log, (run_dir / (cfg.run_name + ".csv")).string());
+    WriteJson(cfg.resolved, cfg_dir / (cfg.run_name + ".json"));
+    json& r = (*results)["cases"][cfg.case_name]["runs"][cfg.run_name];
+    r["status"] = ToString(out.status);
+    r["message"] = out.message;
+    r["metrics"] = CalcRunMetrics(cfg, out);
+    r["solver"] = out.solver;
+    r["limit_events"] = CalcLimitEvents(cfg, out);
+    r["csv"] = "runs/" + cfg.case_name + "/" + cfg.run_name + ".csv";
+    r["config"] = "config/" + cfg.case_name + "/" + cfg.run_name + ".json";
+    if (!cases.runs.count(cfg.case_name)) cases.order.push_back(cfg.case_name);
+    cases.runs[cfg.case_name].configs.push_back(&cfg);
+    cases.runs[cfg.case_name].outcomes.push_back(&out);
+  }
+  return cases;
+}
+
+// Each case's experiment, on its first run's config.
+void RunExperiments(const Cases& cases, Progress* progress, json* results) {
+  for (const std::string& name : cases.order) {
+    const RunConfig& first = *cases.runs.at(name).configs.front();
+    if (!first.experiment) continue;
+    progress->Note(name + ": experiment \"" +
+                   std::string(ToString(first.experiment->type)) + "\"");
+    (*results)["cases"][name]["experiment"] =
+        RunExperiment(first, *first.experiment);
+  }
+}
+
+// Figures, frames and the paper comparison of each case.
+void WriteCaseReports(const Cases& cases, const fs::path& tmp, json* results) {
+  fs::create_directories(tmp / "frames");
+  for (const std::string& name : cases.order) {
+    const CaseRuns& runs = cases.runs.at(name);
+    json& c = (*results)["cases"][name];
+    c["figures"] =
+        WriteCaseFigures(name, runs.configs, runs.outcomes, tmp / "figures");
+    c["frames"] =
+        WriteCaseFrames(name, runs.configs, runs.outcomes, tmp / "frames");
+    const PaperSpec& paper = runs.configs.front()->paper;
+    if (!paper.empty()) c.update(ComparePaper(paper, c["runs"]));
+  }
+}
+
+}  // namespace
+
+json RunStudy(const StudyConfig& study, const StudyOptions& options) {
+  const Clock::time_point start = Clock::now();
+  const fs::path target = fs::absolute(options.out_dir).lexically_normal();
+  const fs::path tmp = MakeStagingDirectory(target);
+  fs::create_directories(tmp / "figures");
+  Progress progress(options.quiet);
+  try {
+    const std::vector<RunOutcome> outcomes =
+        SimulateAll(study, options.jobs, &progress);
+    json results;
+    results["study"] = study.name;
+    results["source"] = study.source_path;
+    const Cases cases = WriteRuns(study, outcomes, tmp, &results);
+    RunExperiments(cases, &progress, &results);
+    const Clock::time_point report_start = Clock::now();
+    WriteCaseReports(cases, tmp, &results);
+    results["report_wall_s"] = SecondsSince(report_start);
+    results["study_wall_s"] = SecondsSince(start);
+    WriteJson(results, tmp / "results.json");
+    report::WriteIndexHtml(results, (tmp / "index.html").string());
+    PublishDirectory(tmp, target);
+    return results;
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace mfstudy::study

@@ -1,0 +1,25 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "study/config/config.h"
+
+namespace mfstudy::study {
+
+struct StudyOptions {
+  /// Replaced atomically when the study completes.
+  std::string out_dir;
+  /// Runs simulated in parallel.
+  int jobs{1};
+  /// No progress on stderr.
+  bool quiet{false};
+};
+
+/// Runs every run of the study and publishes out_dir/{results.json, runs/,
+/// config/, figures/, frames/, index.html}. Everything is written into a
+/// temporary sibling folder first and renamed into place, so an interrupted
+/// study never leaves a half-written out_dir. Returns results.json's content.
+nlohmann::json RunStudy(const StudyConfig& study, const StudyOptions& options);
+
+}  // namespace mfstudy::study

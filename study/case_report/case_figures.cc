@@ -1,0 +1,173 @@
+#include "study/case_report/case_figures.h"
+
+#include <cmath>
+
+#include "model/kinematics.h"
+#include "report/plot.h"
+#include "study/config/surface_config.h"
+
+namespace mfstudy::study {
+namespace {
+
+namespace fs = std::filesystem;
+
+// At most ~4000 points per curve: enough for a 900 px figure.
+size_t Stride(const RunOutcome& out) {
+  return std::max<size_t>(1, out.log.ticks.size() / 4000);
+}
+
+report::Series TimeSeries(
+    const std::string& label, const RunOutcome& out,
+    const std::function<double(const TickRecord&)>& value) {
+  report::Series s;
+  s.label = label;
+  for (size_t k = 0; k < out.log.ticks.size(); k += Stride(out)) {
+    s.x.push_back(out.log.ticks[k].t_s);
+    s.y.push_back(value(out.log.ticks[k]));
+  }
+  return s;
+}
+
+report::Series Constant(const std::string& label, double t0, double t1,
+                        double y) {
+  return {label, {t0, t1}, {y, y}};
+}
+
+std::string Write(report::LinePlot plot, const fs::path& dir,
+                  const std::string& stem) {
+  report::WriteLinePlot(plot, dir.string(), stem);
+  return "figures/" + stem + ".png";
+}
+
+// The runs of a case share one figure per quantity against time.
+struct CaseRuns {
+  const std::string& name;
+  const std::vector<const RunConfig*>& cfgs;
+  const std::vector<const RunOutcome*>& outs;
+
+  std::vector<report::Series> Each(
+      const std::function<double(const TickRecord&)>& value) const {
+    std::vector<report::Series> series;
+    for (size_t i = 0; i < cfgs.size(); ++i)
+      series.push_back(TimeSeries(cfgs[i]->run_name, *outs[i], value));
+    return series;
+  }
+};
+
+std::string WriteTauNormFigure(const CaseRuns& c, const fs::path& dir) {
+  report::LinePlot p;
+  p.title = c.name + ": norm of the contact joint torque";
+  p.x_label = "t [s]";
+  p.y_label = "||{/Symbol t}|| = ||J^T F|| [N m]";
+  p.series = c.Each([](const TickRecord& r) { return r.tau_norm_Nm; });
+  return Write(p, dir, c.name + "_tau_norm");
+}
+
+std::string WriteForceFigure(const CaseRuns& c, const fs::path& dir) {
+  report::LinePlot p;
+  p.title = c.name + ": normal contact force";
+  p.x_label = "t [s]";
+  p.y_label = "normal force [N]";
+  p.series = c.Each([](const TickRecord& r) { return r.force_N; });
+  p.series.push_back(TimeSeries("F_d", *c.outs[0], [](const TickRecord& r) {
+    return r.force_desired_N;
+  }));
+  return Write(p, dir, c.name + "_force");
+}
+
+std::string WritePositionErrorFigure(const CaseRuns& c, const fs::path& dir) {
+  report::LinePlot p;
+  p.title = c.name + ": position error along the surface";
+  p.x_label = "t [s]";
+  p.y_label = "position error [m]";
+  p.log_y = true;
+  p.series = c.Each(
+      [](const TickRecord& r) { return std::max(r.position_error_m, 1e-12); });
+  return Write(p, dir, c.name + "_position_error");
+}
+
+// Joint angles or speeds of one run, with the extreme limits as dashed lines.
+std::string WriteJointFigure(const std::string& name, const RunConfig& cfg,
+                             const RunOutcome& out, bool speeds,
+                             const fs::path& dir) {
+  const int n = out.log.num_dofs;
+  const double t0 = out.log.ticks.front().t_s, t1 = out.log.ticks.back().t_s;
+  report::LinePlot p;
+  p.title = name + " / " + cfg.run_name +
+            (speeds ? ": joint speeds" : ": joint angles");
+  p.x_label = "t [s]";
+  p.y_label = speeds ? "d{/Symbol q}/dt [rad/s]" : "{/Symbol q} [rad]";
+  for (int j = 0; j < n; ++j) {
+    p.series.push_back(TimeSeries(
+        "joint " + std::to_string(j + 1), out,
+        [=](const TickRecord& r) { return speeds ? r.dq[j] : r.q[j]; }));
+  }
+  const Eigen::VectorXd& lo = speeds ? cfg.bounds.dq_min : cfg.bounds.q_min;
+  const Eigen::VectorXd& hi = speeds ? cfg.bounds.dq_max : cfg.bounds.q_max;
+  p.series.push_back(Constant("lower limit", t0, t1, lo.minCoeff()));
+  p.series.push_back(Constant("upper limit", t0, t1, hi.maxCoeff()));
+  p.dashed_tail = 2;
+  return Write(
+      p, dir,
+      name + "_" + cfg.run_name + (speeds ? "_joint_speeds" : "_joints"));
+}
+
+// Fig. 4(a) style, planar arms: the tool path, the arm at six instants and
+// the surface's trace.
+std::string WritePathFigure(const std::string& name, const RunConfig& cfg,
+                            const RunOutcome& out, const fs::path& dir) {
+  const model::RobotModel& robot = cfg.robot_model();
+  report::LinePlot p;
+  p.title = name + " / " + cfg.run_name + ": tool path and arm poses";
+  p.x_label = "x [m]";
+  p.y_label = "y [m]";
+  p.equal_axes = true;
+  p.series.push_back(TimeSeries("tool path", out,
+                                [](const TickRecord& r) { return r.p_W.y(); }));
+  p.series.back().x.clear();
+  for (size_t k = 0; k < out.log.ticks.size(); k += Stride(out))
+    p.series.back().x.push_back(out.log.ticks[k].p_W.x());
+  for (int s = 0; s < 6; ++s) {
+    const TickRecord& r = out.log.ticks[(out.log.ticks.size() - 1) * s / 5];
+    const model::ChainPose pose = model::CalcChainPose(robot, r.q);
+    report::Series arm;
+    char label[32];
+    std::snprintf(label, sizeof label, "arm at %.1f s", r.t_s);
+    arm.label = label;
+    for (const Eigen::Vector3d& pj : pose.p_WJ) {
+      arm.x.push_back(pj.x());
+      arm.y.push_back(pj.y());
+    }
+    arm.x.push_back(pose.X_WT.translation().x());
+    arm.y.push_back(pose.X_WT.translation().y());
+    p.series.push_back(std::move(arm));
+  }
+  report::Series surface{"surface", {}, {}};
+  for (const Eigen::Vector3d& v : MakeSurface(cfg.surface)->MakePlanarTrace()) {
+    surface.x.push_back(v.x());
+    surface.y.push_back(v.y());
+  }
+  p.series.push_back(std::move(surface));
+  return Write(p, dir, name + "_" + cfg.run_name + "_path");
+}
+
+}  // namespace
+
+std::vector<std::string> WriteCaseFigures(
+    const std::string& name, const std::vector<const RunConfig*>& cfgs,
+    const std::vector<const RunOutcome*>& outs, const fs::path& dir) {
+  const CaseRuns runs{name, cfgs, outs};
+  std::vector<std::string> paths = {WriteTauNormFigure(runs, dir),
+                                    WriteForceFigure(runs, dir),
+                                    WritePositionErrorFigure(runs, dir)};
+  for (size_t i = 0; i < cfgs.size(); ++i) {
+    if (outs[i]->log.ticks.empty()) continue;
+    for (bool speeds : {false, true})
+      paths.push_back(WriteJointFigure(name, *cfgs[i], *outs[i], speeds, dir));
+    if (cfgs[i]->robot.task_space == model::TaskSpace::kXY)
+      paths.push_back(WritePathFigure(name, *cfgs[i], *outs[i], dir));
+  }
+  return paths;
+}
+
+}  // namespace mfstudy::study

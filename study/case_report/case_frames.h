@@ -1,0 +1,32 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "model/robot_model.h"
+#include "report/osmesa_renderer.h"
+#include "study/config/config.h"
+#include "study/run/runner.h"
+
+namespace mfstudy::study {
+
+/// The arm on its surface at one tick: links and joints, the surface, the
+/// tool path so far and the force the tool applies (Figs. 8 and 10 style).
+report::Scene MakeRunScene(const RunConfig& config, const RunOutcome& outcome,
+                           size_t tick);
+
+/// The same with the surface's triangles already built.
+report::Scene MakeRunScene(const RunConfig& config,
+                           const report::Scene::Mesh& surface,
+                           const RunOutcome& outcome, size_t tick);
+
+/// 3-D frames of each run of a case at the case's `frames_s` (or six instants
+/// spread over the run), frames/<case>_<run>_<i>.png, and an animated GIF per
+/// run, frames/<case>_<run>.gif. Returns paths relative to the output folder.
+std::vector<std::string> WriteCaseFrames(
+    const std::string& case_name, const std::vector<const RunConfig*>& configs,
+    const std::vector<const RunOutcome*>& outcomes,
+    const std::filesystem::path& frames_dir);
+
+}  // namespace mfstudy::study

@@ -1,0 +1,485 @@
+#include "study/config/config.h"
+
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "model/kinematics.h"
+#include "study/config/json_reader.h"
+
+namespace mfstudy::study {
+namespace {
+
+using internal::Reader;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr std::array<ReferenceType, 4> kReferenceTypes = {
+    ReferenceType::kFixedPoint, ReferenceType::kTrajectory, ReferenceType::kArc,
+    ReferenceType::kSurfacePath};
+constexpr std::array<Variant, 3> kVariants = {Variant::kRnn, Variant::kRnnNoOpt,
+                                              Variant::kJmpi};
+constexpr std::array<RnnMode, 3> kRnnModes = {
+    RnnMode::kConverged, RnnMode::kSampled, RnnMode::kContinuous};
+constexpr std::array<control::Formulation, 2> kFormulations = {
+    control::Formulation::kConditioned, control::Formulation::kLiteral};
+constexpr std::array<model::Tracking, 2> kTrackings = {
+    model::Tracking::kPrescribed, model::Tracking::kServo};
+constexpr std::array<model::TaskSpace, 2> kTaskSpaces = {
+    model::TaskSpace::kXY, model::TaskSpace::kXYZ};
+
+std::string ResolvePath(const std::string& study_path, const std::string& p) {
+  const fs::path path(p);
+  if (path.is_absolute()) return path.string();
+  return (fs::path(study_path).parent_path() / path)
+      .lexically_normal()
+      .string();
+}
+
+// What a study reads once and its runs share: robot models by (URDF, tool,
+// task space), meshes by file.
+struct StudyInputs {
+  std::map<std::string, std::shared_ptr<const model::RobotModel>> robots;
+  std::map<std::string, std::shared_ptr<const surfaces::TriangleMesh>> meshes;
+};
+
+void ReadRobot(Reader r, StudyInputs* inputs, RobotConfig* cfg) {
+  cfg->urdf_path = ResolvePath(r.file(), r.String("urdf"));
+  cfg->tool_link = r.String("tool_link");
+  cfg->task_space = r.Enum("task_space", cfg->task_space, kTaskSpaces);
+  r.Finish();
+  const std::string key = cfg->urdf_path + '\n' + cfg->tool_link + '\n' +
+                          std::string(model::ToString(cfg->task_space));
+  if (auto it = inputs->robots.find(key); it != inputs->robots.end()) {
+    cfg->model = it->second;
+    return;
+  }
+  if (!fs::exists(cfg->urdf_path))
+    r.Fail("urdf", "file not found: " + cfg->urdf_path);
+  try {
+    cfg->model =
+        std::make_shared<const model::RobotModel>(model::RobotModel::LoadUrdf(
+            cfg->urdf_path, cfg->tool_link, cfg->task_space));
+  } catch (const std::invalid_argument& e) {
+    r.Fail("urdf", e.what());
+  }
+  inputs->robots[key] = cfg->model;
+}
+
+// Each surface type's keys (docs/surfaces.md).
+void ReadSurface(Reader r, StudyInputs* inputs, SurfaceConfig* cfg) {
+  constexpr std::array<SurfaceType, 3> kSurfaceTypes = {
+      SurfaceType::kPlane, SurfaceType::kCylinder, SurfaceType::kMesh};
+  cfg->type = r.Enum<SurfaceType>("type", std::nullopt, kSurfaceTypes);
+  switch (cfg->type) {
+    case SurfaceType::kMesh: {
+      cfg->mesh_path = ResolvePath(r.file(), r.String("path"));
+      cfg->require_closed = r.Bool("require_closed", cfg->require_closed);
+      if (!fs::exists(cfg->mesh_path))
+        r.Fail("path", "file not found: " + cfg->mesh_path);
+      std::shared_ptr<const surfaces::TriangleMesh>& mesh =
+          inputs->meshes[cfg->mesh_path];
+      try {
+        if (!mesh)
+          mesh = std::make_shared<const surfaces::TriangleMesh>(
+              surfaces::LoadTriangleMesh(cfg->mesh_path));
+        cfg->mesh = mesh;
+        MakeSurface(*cfg);  // the mesh's rules, checked before anything runs
+      } catch (const std::invalid_argument& e) {
+        mesh.reset();
+        r.Fail("path", e.what());
+      }
+      break;
+    }
+    case SurfaceType::kPlane:
+      cfg->plane.point_W = r.Vector("point", 3, Eigen::Vector3d::Zero());
+      cfg->plane.normal_W = r.Vector("normal", 3);
+      if (cfg->plane.normal_W.norm() < 1e-12)
+        r.Fail("normal", "must be a non-zero vector");
+      break;
+    case SurfaceType::kCylinder:
+      cfg->cylinder.center_W = r.Vector("center", 3);
+      cfg->cylinder.axis_W = r.Vector("axis", 3, cfg->cylinder.axis_W);
+      if (cfg->cylinder.axis_W.norm() < 1e-12)
+        r.Fail("axis", "must be a non-zero vector");
+      cfg->cylinder.radius_m = r.Positive("radius_m");
+      break;
+  }
+  r.Finish();
+}
+
+std::vector<Eigen::VectorXd> ReadWaypoints(Reader* r, int m) {
+  const json& pts = r->Get("waypoints");
+  if (!pts.is_array() || pts.size() < 2)
+    r->Fail("waypoints", "must be an array of >= 2 points");
+  std::vector<Eigen::VectorXd> out;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (!pts[i].is_array() || static_cast<int>(pts[i].size()) != m)
+      r->Fail("waypoints", "point " + std::to_string(i) + " must have " +
+                               std::to_string(m) + " numbers");
+    Eigen::VectorXd p(m);
+    for (int k = 0; k < m; ++k) {
+      if (!pts[i][k].is_number())
+        r->Fail("waypoints", "entries must be numbers");
+      p[k] = pts[i][k].get<double>();
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
+  cfg->type = r.Enum<ReferenceType>("type", std::nullopt, kReferenceTypes);
+  switch (cfg->type) {
+    case ReferenceType::kSurfacePath:
+      cfg->waypoints = ReadWaypoints(&r, m);
+      cfg->speed_m_per_s = r.Positive("speed_m_per_s");
+      cfg->start_s = r.NonNegative("start_s", cfg->start_s);
+      cfg->force_N = r.NonNegative("force_N");
+      break;
+    case ReferenceType::kFixedPoint:
+      cfg->x_d = r.Vector("x_d", m);
+      cfg->F_d = r.Vector("F_d", m);
+      cfg->force_amplitude =
+          r.NonNegative("force_amplitude", cfg->force_amplitude);
+      cfg->force_omega_rad_per_s =
+          r.NonNegative("force_omega_rad_per_s", cfg->force_omega_rad_per_s);
+      break;
+    case ReferenceType::kTrajectory:
+      cfg->center = r.Vector("center", m);
+      cfg->cos_amplitude =
+          r.Vector("cos_amplitude", m, Eigen::VectorXd::Zero(m));
+      cfg->sin_amplitude =
+          r.Vector("sin_amplitude", m, Eigen::VectorXd::Zero(m));
+      cfg->omega_rad_per_s = r.Number("omega_rad_per_s");
+      cfg->F_d = r.Vector("F_d", m);
+      break;
+    case ReferenceType::kArc:
+      cfg->center = r.Vector("center", m);
+      cfg->radius_m = r.Positive("radius_m");
+      cfg->phi_start_rad = r.Number("phi_start_rad");
+      cfg->phi_end_rad = r.Number("phi_end_rad");
+      cfg->move_s = r.Positive("move_s");
+      cfg->force_N = r.NonNegative("force_N");
+      break;
+  }
+  r.Finish();
+}
+
+void ReadOrientation(Reader r, bool present, const Eigen::Vector3d& z0,
+                     OrientationConfig* o, control::Gains* gains) {
+  o->enabled = present;
+  o->z_d = r.Vector("axis", 3, z0);
+  if (o->z_d.norm() < 1e-12) r.Fail("axis", "must be a non-zero vector");
+  o->z_d.normalize();
+  gains->k_orientation = r.Positive("gain_per_s", gains->k_orientation);
+  r.Finish();
+}
+
+void ReadGains(Reader r, control::Gains* gains, double* eps_s) {
+  gains->k = r.Number("k", gains->k);
+  gains->alpha = r.Number("alpha", gains->alpha);
+  gains->beta = r.Number("beta", gains->beta);
+  std::string error;
+  r.Require(gains->IsValid(&error), error);
+  *eps_s = r.Positive("eps", *eps_s);
+  r.Finish();
+}
+
+void ReadLimits(Reader r, const model::RobotModel& robot,
+                control::JointBounds* b) {
+  const int n = robot.num_dofs();
+  Eigen::VectorXd q_min(n), q_max(n), dq(n), tau(n);
+  for (int i = 0; i < n; ++i) {
+    const model::JointLimits& l = robot.joints()[i].limits;
+    q_min[i] = l.q_min_rad;
+    q_max[i] = l.q_max_rad;
+    dq[i] = l.dq_max_rad_per_s;
+    tau[i] = l.tau_max_Nm;
+  }
+  b->q_min = r.Vector("q_min", n, q_min);
+  b->q_max = r.Vector("q_max", n, q_max);
+  b->dq_max = r.Vector("dq_max", n, dq);
+  b->dq_min = r.Vector("dq_min", n, Eigen::VectorXd(-b->dq_max));
+  b->tau_max = r.Vector("tau_max", n, tau);
+  b->tau_min = r.Vector("tau_min", n, Eigen::VectorXd(-b->tau_max));
+  r.Finish();
+  std::string error;
+  r.Require(b->IsValid(&error), error);
+}
+
+void ReadPlant(Reader r, int n, model::PlantOptions* p) {
+  p->tracking = r.Enum("tracking", p->tracking, kTrackings);
+  p->contact.law = r.Enum("contact_law", p->contact.law, model::kContactLaws);
+  p->contact.stiffness_N_per_m = r.Number("stiffness_N_per_m");
+  p->contact.damping_Ns_per_m =
+      r.Number("damping_Ns_per_m", p->contact.damping_Ns_per_m);
+  p->contact.exponent = r.Number("exponent", p->contact.exponent);
+  p->contact.friction_coefficient =
+      r.Number("friction_coefficient", p->contact.friction_coefficient);
+  p->contact.friction_regularization_m_per_s =
+      r.Number("friction_regularization_m_per_s",
+               p->contact.friction_regularization_m_per_s);
+  p->gravity_W = r.Vector("gravity_m_per_s2", 3, p->gravity_W);
+  p->servo_gain_per_s = r.Number("servo_gain_per_s", p->servo_gain_per_s);
+  // A study's servo is limited unless it says otherwise, far above any arm.
+  p->motor_limit_Nm =
+      r.Vector("motor_limit_Nm", n, Eigen::VectorXd::Constant(n, 1e6));
+  p->integrator_accuracy =
+      r.Number("integrator_accuracy", p->integrator_accuracy);
+  std::string error;
+  r.Require(p->IsValid(n, &error), error);
+  r.Finish();
+}
+
+void ReadJmpi(Reader r, control::JmpiParams* p) {
+  p->kappa = r.Number("kappa", p->kappa);
+  p->lambda_max = r.Number("lambda_max", p->lambda_max);
+  p->sigma_threshold = r.Number("sigma_threshold", p->sigma_threshold);
+  std::string error;
+  r.Require(p->IsValid(&error), error);
+  r.Finish();
+}
+
+void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
+  std::string error;
+  c->variant = r.Enum("variant", c->variant, kVariants);
+  const control::Formulation kind =
+      r.Enum("formulation", c->formulation.kind, kFormulations);
+  const control::QpFormulation defaults =
+      kind == control::Formulation::kLiteral ? control::QpFormulation::Literal()
+                                             : control::QpFormulation{};
+  c->formulation.kind = kind;
+  c->formulation.optimise = c->variant != Variant::kRnnNoOpt;
+  c->formulation.rho = r.Number("rho", defaults.rho);
+  c->formulation.row_scale = r.Number("row_scale", defaults.row_scale);
+  r.Require(c->formulation.IsValid(&error), error);
+  // JMPI pseudo-inverts the rows: it gets the m independent ones.
+  if (c->variant == Variant::kJmpi)
+    c->formulation.kind = control::Formulation::kConditioned;
+  c->mode = r.Enum("mode", c->mode, kRnnModes);
+  c->updates_per_tick = r.Integer("updates_per_tick", c->updates_per_tick, 1);
+  c->max_substep_s = r.NonNegative("max_substep_s", c->max_substep_s);
+  ReadJmpi(r.Object("jmpi"), &c->jmpi);
+  c->certify = r.Bool("certify", c->certify);
+  c->rnn.kkt_tolerance = r.Number("kkt_tolerance", c->rnn.kkt_tolerance);
+  c->rnn.max_newton_iterations =
+      r.Integer("max_newton_iterations", c->rnn.max_newton_iterations);
+  r.Require(c->rnn.IsValid(&error), error);
+  c->k_f_N_per_m = r.Positive("k_f_N_per_m", plant_k_f);
+  r.Finish();
+}
+
+void ReadSensors(Reader r, SensorConfig* s) {
+  s->force_noise_N = r.NonNegative("force_noise_N", s->force_noise_N);
+  s->force_bias_N = r.Number("force_bias_N", s->force_bias_N);
+  s->force_quantization_N =
+      r.NonNegative("force_quantization_N", s->force_quantization_N);
+  s->encoder_noise_rad =
+      r.NonNegative("encoder_noise_rad", s->encoder_noise_rad);
+  s->encoder_bias_rad = r.Number("encoder_bias_rad", s->encoder_bias_rad);
+  s->encoder_quantization_rad =
+      r.NonNegative("encoder_quantization_rad", s->encoder_quantization_rad);
+  r.Finish();
+}
+
+std::vector<double> ReadFrameTimes(Reader* r, double duration_s) {
+  std::vector<double> times;
+  if (!r->Has("frames_s")) return times;
+  const json& f = r->Get("frames_s");
+  if (!f.is_array()) r->Fail("frames_s", "must be an array of times [s]");
+  for (const json& t : f) {
+    if (!t.is_number() || t.get<double>() < 0 || t.get<double>() > duration_s)
+      r->Fail("frames_s", "times must be numbers in [0, duration_s]");
+    times.push_back(t.get<double>());
+  }
+  return times;
+}
+
+// One run's merged block. The case's `paper` and `experiment` were read with
+// the case; here they are only marked as known keys.
+RunConfig ReadRun(const json& merged, const std::string& file,
+                  const std::string& where, StudyInputs* inputs) {
+  RunConfig cfg;
+  Reader r(merged, file, where);
+  r.String("name");
+  ReadRobot(r.Object("robot"), inputs, &cfg.robot);
+  const model::RobotModel& robot = cfg.robot_model();
+  const int n = robot.num_dofs(), m = robot.task_dim();
+  ReadSurface(r.Object("surface"), inputs, &cfg.surface);
+  ReadReference(r.Object("reference"), m, &cfg.reference);
+  cfg.q0 = r.Vector("q0", n);
+  ReadOrientation(r.Object("orientation"), r.Has("orientation"),
+                  model::CalcChainPose(robot, cfg.q0).X_WT.linear().col(2),
+                  &cfg.orientation, &cfg.gains);
+  ReadGains(r.Object("gains"), &cfg.gains, &cfg.controller.eps_s);
+  ReadLimits(r.Object("limits"), robot, &cfg.bounds);
+  ReadPlant(r.Object("plant"), n, &cfg.plant);
+  ReadSensors(r.Object("sensors"), &cfg.sensors);
+  ReadController(r.Object("controller"), cfg.plant.contact.stiffness_N_per_m,
+                 &cfg.controller);
+  cfg.control_rate_hz = r.Positive("control_rate_hz", cfg.control_rate_hz);
+  cfg.duration_s = r.Positive("duration_s");
+  cfg.settle_s = r.NonNegative("settle_s", cfg.settle_s);
+  if (cfg.settle_s >= cfg.duration_s)
+    r.Fail("settle_s", "must be < duration_s");
+  cfg.seed = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
+  if (r.Has("paper")) r.Get("paper");
+  if (r.Has("experiment")) r.Get("experiment");
+  cfg.frame_times_s = ReadFrameTimes(&r, cfg.duration_s);
+  if (cfg.duration_s * cfg.control_rate_hz > 1e8) {
+    r.Fail("duration_s", "duration_s * control_rate_hz must be <= 1e8 ticks");
+  }
+  r.Finish();
+  cfg.resolved = merged;
+  return cfg;
+}
+
+void RejectNulls(const json& j, const Reader& r, const std::string& path) {
+  for (const auto& item : j.items()) {
+    const std::string key = path.empty() ? item.key() : path + "." + item.key();
+    if (item.value().is_null())
+      r.Fail(key, "null is not a value; leave the key out instead");
+    if (item.value().is_object()) RejectNulls(item.value(), r, key);
+  }
+}
+
+// The run names of a case, checked: non-empty, no '/', unique.
+std::vector<std::string> ReadRunNames(const json& runs, const std::string& file,
+                                      const std::string& cwhere) {
+  std::vector<std::string> names;
+  std::set<std::string> seen;
+  for (size_t ri = 0; ri < runs.size(); ++ri) {
+    Reader rr(runs[ri], file, cwhere + ".runs[" + std::to_string(ri) + "]");
+    const std::string run_name = rr.String("name");
+    if (run_name.empty() || run_name.find_first_of("/\\") != std::string::npos)
+      rr.Fail("name", "must be a non-empty name without '/'");
+    if (!seen.insert(run_name).second) rr.Fail("name", "duplicate run name");
+    for (const char* key : {"paper", "experiment"})
+      if (rr.Has(key)) rr.Fail(key, "belongs to the case, not to a run");
+    names.push_back(run_name);
+  }
+  return names;
+}
+
+void ReadCase(const json& c, size_t ci, const std::string& path,
+              std::set<std::string>* case_names, StudyInputs* inputs,
+              StudyConfig* study) {
+  const std::string cwhere = "cases[" + std::to_string(ci) + "]";
+  Reader cr(c, path, cwhere);
+  const std::string case_name = cr.String("name");
+  if (!case_names->insert(case_name).second)
+    cr.Fail("name", "duplicate case name");
+  const json& runs = cr.Get("runs");
+  if (!runs.is_array() || runs.empty())
+    cr.Fail("runs", "must be a non-empty array");
+  const std::vector<std::string> run_names = ReadRunNames(runs, path, cwhere);
+  const std::string where = cwhere + "(" + case_name + ")";
+  const PaperSpec paper =
+      c.contains("paper") ? ReadPaperSpec(c["paper"], run_names, path, where)
+                          : PaperSpec{};
+  std::optional<ExperimentSpec> experiment;
+  if (c.contains("experiment"))
+    experiment = ReadExperimentSpec(c["experiment"], path, where);
+  json base = c;
+  base.erase("runs");
+  for (size_t ri = 0; ri < runs.size(); ++ri) {
+    Reader rr(runs[ri], path, cwhere + ".runs[" + std::to_string(ri) + "]");
+    json patch = runs[ri];
+    patch.erase("name");
+    // Merge-patch semantics would silently drop a null key (a typo included).
+    RejectNulls(patch, rr, "");
+    json merged = base;
+    merged.merge_patch(patch);
+    RunConfig cfg =
+        ReadRun(merged, path, where + ".runs[" + run_names[ri] + "]", inputs);
+    cfg.case_name = case_name;
+    cfg.run_name = run_names[ri];
+    cfg.paper = paper;
+    cfg.experiment = experiment;
+    cfg.resolved["run"] = run_names[ri];
+    study->runs.push_back(std::move(cfg));
+  }
+}
+
+}  // namespace
+
+std::string_view ToString(ReferenceType type) {
+  switch (type) {
+    case ReferenceType::kFixedPoint:
+      return "fixed_point";
+    case ReferenceType::kTrajectory:
+      return "trajectory";
+    case ReferenceType::kArc:
+      return "arc";
+    case ReferenceType::kSurfacePath:
+      return "surface_path";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(Variant variant) {
+  switch (variant) {
+    case Variant::kRnn:
+      return "rnn";
+    case Variant::kRnnNoOpt:
+      return "rnn_noopt";
+    case Variant::kJmpi:
+      return "jmpi";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(RnnMode mode) {
+  switch (mode) {
+    case RnnMode::kConverged:
+      return "converged";
+    case RnnMode::kSampled:
+      return "sampled";
+    case RnnMode::kContinuous:
+      return "continuous";
+  }
+  return "unknown";
+}
+
+StudyConfig ParseStudy(const std::string& text, const std::string& path) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw ConfigError(path + ": not valid JSON: " + e.what());
+  }
+  StudyConfig study;
+  study.source_path = path;
+  Reader top(root, path, "");
+  study.name = top.String("study");
+  if (study.name.empty() ||
+      study.name.find_first_of("/\\") != std::string::npos ||
+      study.name[0] == '.') {
+    top.Fail("study", "must be a non-empty name without '/' or a leading '.'");
+  }
+  top.String("description", "");
+  const json& cases = top.Get("cases");
+  if (!cases.is_array() || cases.empty())
+    top.Fail("cases", "must be a non-empty array");
+  top.Finish();
+  std::set<std::string> case_names;
+  StudyInputs inputs;
+  for (size_t ci = 0; ci < cases.size(); ++ci)
+    ReadCase(cases[ci], ci, path, &case_names, &inputs, &study);
+  return study;
+}
+
+StudyConfig LoadStudy(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open study file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseStudy(ss.str(), path);
+}
+
+}  // namespace mfstudy::study

@@ -1,0 +1,166 @@
+#pragma once
+
+// The study file, read and checked as a whole before anything runs: one
+// RunConfig per run, every default filled in, every input file parsed once.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "control/jmpi_controller.h"
+#include "control/motion_force_qp.h"
+#include "control/rnn_solver.h"
+#include "model/plant.h"
+#include "model/robot_model.h"
+#include "study/config/experiment_spec.h"
+#include "study/config/paper_spec.h"
+#include "study/config/surface_config.h"
+
+namespace mfstudy::study {
+
+/// A study file that breaks a rule. what() names the file, the key, the
+/// offending value and the rule.
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct RobotConfig {
+  /// Resolved against the study file's folder.
+  std::string urdf_path;
+  std::string tool_link;
+  model::TaskSpace task_space{model::TaskSpace::kXYZ};
+  /// The URDF's kinematic model, parsed once per study and shared by its runs.
+  std::shared_ptr<const model::RobotModel> model;
+};
+
+enum class ReferenceType { kFixedPoint, kTrajectory, kArc, kSurfacePath };
+std::string_view ToString(ReferenceType type);
+
+// clang-format off
+/// x_d(t), F_d(t), in task components (m):
+///  `fixed_point`:  x_d and F_d constant;
+///  `trajectory`:   x_d = center + cos_amplitude·cos(ωt) + sin_amplitude·sin(ωt), F_d constant;
+///  `arc`:          x_d on the circle (center, radius) of the first two components at the
+///                  angle φ(t) = φ₀ + (φ₁ − φ₀)(1 − cos(π t/move_s))/2 (held after move_s),
+///                  F_d = −force_N·(cos φ, sin φ): pressing towards the centre;
+///  `surface_path`: the polyline through `waypoints`, walked at speed_m_per_s from start_s on,
+///                  projected onto the surface (closest point); F_d = −force_N·n along the
+///                  surface normal there, and the tool axis held against the normal when the
+///                  orientation task is on.
+// clang-format on
+struct ReferenceConfig {
+  ReferenceType type{ReferenceType::kFixedPoint};
+  Eigen::VectorXd x_d, F_d;
+  Eigen::VectorXd center, cos_amplitude, sin_amplitude;
+  double omega_rad_per_s{0.0};
+  double radius_m{0.0}, phi_start_rad{0.0}, phi_end_rad{0.0}, move_s{1.0};
+  double force_N{0.0};
+  std::vector<Eigen::VectorXd> waypoints;
+  double speed_m_per_s{0.0}, start_s{0.0};
+  /// fixed_point and trajectory: F_d(t) = F_d (1 + force_amplitude sin(ω_F t)).
+  double force_amplitude{0.0}, force_omega_rad_per_s{0.0};
+};
+
+/// Holding the tool axis (our extension; docs/controller.md). Its gain is
+/// Gains::k_orientation (the study key `orientation.gain_per_s`).
+struct OrientationConfig {
+  bool enabled{false};
+  /// Desired tool axis (unit); defaults to the tool axis at q0.
+  Eigen::Vector3d z_d{Eigen::Vector3d::UnitZ()};
+};
+
+/// The controllers a run can use (study key `controller.variant`).
+enum class Variant { kRnn, kRnnNoOpt, kJmpi };
+std::string_view ToString(Variant variant);
+
+/// How the RNN runs each control tick (docs/controller.md).
+enum class RnnMode {
+  /// To its equilibrium (KKT tolerance), warm-started from the last tick.
+  kConverged,
+  /// A fixed number of implicit network updates per tick.
+  kSampled,
+  /// The network's ODE integrated exactly over each tick.
+  kContinuous,
+};
+std::string_view ToString(RnnMode mode);
+
+struct ControllerConfig {
+  Variant variant{Variant::kRnn};
+  /// JMPI always gets the conditioned rows (it pseudo-inverts them).
+  control::QpFormulation formulation;
+  RnnMode mode{RnnMode::kConverged};
+  /// Sampled mode: implicit network updates per tick, ≥ 1.
+  int updates_per_tick{1};
+  /// Continuous mode: active-set check interval [s] (0: one tick).
+  double max_substep_s{0.0};
+  control::RnnOptions rnn;
+  control::JmpiParams jmpi;
+  /// Solve every tick's QP exactly with CGAL as a certificate.
+  bool certify{true};
+  /// ε of (23) [s].
+  double eps_s{0.005};
+  /// The controller's k̂_f [N/m] (defaults to the plant's).
+  double k_f_N_per_m{};
+};
+
+/// Imperfect sensors (seeded from the run's `seed`): what the controller sees,
+/// per channel value = quantise(true + bias + N(0, noise²)); quantum 0: none.
+struct SensorConfig {
+  /// Per axis of the force sensor [N].
+  double force_noise_N{0}, force_bias_N{0}, force_quantization_N{0};
+  /// Per joint [rad].
+  double encoder_noise_rad{0}, encoder_bias_rad{0}, encoder_quantization_rad{0};
+};
+
+/// One run: a case with one run's overrides applied, fully validated.
+struct RunConfig {
+  std::string case_name, run_name;
+  RobotConfig robot;
+  SurfaceConfig surface;
+  ReferenceConfig reference;
+  OrientationConfig orientation;
+  Eigen::VectorXd q0;
+  control::Gains gains;
+  control::JointBounds bounds;
+  ControllerConfig controller;
+  model::PlantOptions plant;
+  SensorConfig sensors;
+  double control_rate_hz{1000.0};
+  double duration_s{};
+  double settle_s{};
+  std::uint64_t seed{0};
+  /// The case's `paper` figures.
+  PaperSpec paper;
+  /// The case's `experiment` (none: nullopt).
+  std::optional<ExperimentSpec> experiment;
+  /// Instants of the 3-D frames [s] (empty: six spread over the run).
+  std::vector<double> frame_times_s;
+  /// The merged, defaulted config, as written to the report.
+  nlohmann::json resolved;
+
+  const model::RobotModel& robot_model() const { return *robot.model; }
+};
+
+struct StudyConfig {
+  std::string name;
+  std::string source_path;
+  /// In file order: case by case, run by run.
+  std::vector<RunConfig> runs;
+};
+
+/// Reads and validates a whole study before anything runs.
+/// @throws ConfigError (file, key, value, rule) on any bad input.
+StudyConfig LoadStudy(const std::string& path);
+
+/// Same, from text; `path` names the source in messages and anchors relative
+/// paths.
+StudyConfig ParseStudy(const std::string& text, const std::string& path);
+
+}  // namespace mfstudy::study

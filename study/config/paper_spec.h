@@ -1,0 +1,50 @@
+#pragma once
+
+// A case's `paper` block, parsed once when the study is read.
+//
+// clang-format off
+// Each entry names a figure, the paper's value and an expression for ours:
+//   "RUN.METRIC"                  a metric of results.json (e.g. "rnn.J_tau_Nms")
+//   "reduction(A, B)"             (A − B)/A of two such metrics
+//   "exceeds(RUN, JOINT, BOUND)"  whether joint JOINT (1-based) went beyond BOUND
+//                                 (q_min, q_max, dq_min, dq_max, tau_min, tau_max)
+//   "reaches(RUN, JOINT, BOUND)"  whether it reached (within 1e-6) or went beyond BOUND
+//   "keeps_bounds(RUN)"           whether RUN had no limit violation at all
+// clang-format on
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mfstudy::study {
+
+struct PaperExpression {
+  enum class Kind { kMetric, kReduction, kExceeds, kReaches, kKeepsBounds };
+  Kind kind{Kind::kMetric};
+  /// kMetric, kReduction: "RUN.METRIC" paths; the others: RUN[, JOINT, BOUND].
+  std::vector<std::string> args;
+  /// The runs the expression reads.
+  std::vector<std::string> Runs() const;
+};
+
+struct PaperEntry {
+  std::string figure;
+  /// The paper's value: a number or true/false.
+  nlohmann::json paper;
+  PaperExpression ours;
+  /// Numbers are reproduced when |ours − paper| ≤ tolerance·|paper|.
+  double tolerance{0.2};
+  std::optional<std::string> note;
+};
+
+using PaperSpec = std::vector<PaperEntry>;
+
+/// Parses and checks a `paper` block (syntax, run names, joint numbers,
+/// bounds); `where` is the key path of its case.
+/// @throws ConfigError naming the file, the entry, the value and the rule.
+PaperSpec ReadPaperSpec(const nlohmann::json& spec,
+                        const std::vector<std::string>& run_names,
+                        const std::string& file, const std::string& where);
+
+}  // namespace mfstudy::study

@@ -1,0 +1,56 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "model/contact_law.h"
+
+namespace mfstudy::study {
+
+/// A contact log: normal force magnitude against depth, optionally with the
+/// depth rate and time.
+struct ContactLog {
+  std::vector<double> depth_m, force_N, depth_rate_m_per_s, t_s;
+  std::string source;
+};
+
+/// Reads a CSV with a header; uses the columns `depth`, `force` and, if
+/// present, `depth_rate` and `t` (other columns are ignored, so run logs of
+/// `mfstudy run` qualify). @throws std::invalid_argument naming the file, the
+/// column or row, and the rule: missing columns, non-numbers or NaN, negative
+/// force, no contact sample, all-zero force (a bad input: exit code 2).
+ContactLog LoadContactLog(const std::string& path);
+
+/// Options of a fit (Ceres Solver::Options in spirit: inputs only).
+struct IdentifyOptions {
+  int max_iterations{100};
+  bool verbose{false};  ///< Ceres progress on stderr
+};
+
+/// Result of fitting one law (outputs only).
+struct LawFit {
+  enum class Status { kNotSolved, kConverged, kNoConvergence };
+  model::ContactLaw law{model::ContactLaw::kLinear};
+  Status status{Status::kNotSolved};
+  std::string message{"FitContactLaw was not called"};
+  /// name → (value, standard error): k, offset, and c, n where the law has them.
+  std::map<std::string, std::pair<double, double>> parameters;
+  double rms_N{}, aic{}, bic{};
+  int samples{}, unknowns{};
+};
+
+/// Fits F = law(δ, δ̇), δ = depth − offset, F = 0 for δ ≤ 0, with Ceres
+/// (automatic derivatives, Huber loss scaled from the data, k > 0 through
+/// log k, n ∈ [0.5, 3]), standard errors from ceres::Covariance.
+/// @throws std::invalid_argument when the log cannot determine the law
+///         (fewer samples than unknowns, no depth rate for a damped law).
+LawFit FitContactLaw(const ContactLog& log, model::ContactLaw law,
+                     const IdentifyOptions& options);
+
+/// The fitted law's force at depth δ [m] and rate δ̇ [m/s] (0 where the log
+/// has no rate), with the fit's parameter values.
+double CalcFittedForce(const LawFit& fit, double depth_m,
+                       double depth_rate_m_per_s);
+
+}  // namespace mfstudy::study

@@ -1,3 +1,0 @@
-#include "study/study_driver.h"
-
-int main(int argc, char** argv) { return mfstudy::study::Main(argc, argv); }

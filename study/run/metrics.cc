@@ -1,0 +1,160 @@
+#include "study/run/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mfstudy::study {
+namespace {
+
+// A limit is violated when a value is beyond it by more than this (round-off).
+constexpr double kViolationTolerance = 1e-9;
+// "Steady" is the last 10 % of the run.
+constexpr double kSteadyFraction = 0.9;
+
+}  // namespace
+
+nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
+  const std::vector<TickRecord>& ticks = out.log.ticks;
+  nlohmann::json m;
+  long v_pos = 0, v_vel = 0, v_tau = 0;
+  double j_tau = 0.0, sum_tau = 0.0, max_pos = 0.0, max_force = 0.0,
+         max_orient = 0.0, max_normal_force = 0.0;
+  double first_contact = -1.0;
+  const double t_end = ticks.empty() ? 0.0 : ticks.back().t_s;
+  double steady_sum = 0.0;
+  long steady_count = 0;
+  // Chattering: total variation of the command, over the run and after
+  // settle_s, and how often a joint's command reverses direction after
+  // settle_s.
+  double tv = 0.0, tv_settled = 0.0;
+  long reversals = 0;
+  for (size_t k = 0; k < ticks.size(); ++k) {
+    const TickRecord& r = ticks[k];
+    const control::JointBounds& b = cfg.bounds;
+    v_pos += ((r.q.array() < b.q_min.array() - kViolationTolerance) ||
+              (r.q.array() > b.q_max.array() + kViolationTolerance))
+                 .any();
+    v_vel += ((r.dq.array() < b.dq_min.array() - kViolationTolerance) ||
+              (r.dq.array() > b.dq_max.array() + kViolationTolerance))
+                 .any();
+    v_tau += ((r.tau.array() < b.tau_min.array() - kViolationTolerance) ||
+              (r.tau.array() > b.tau_max.array() + kViolationTolerance))
+                 .any();
+    sum_tau += r.tau_norm_Nm;
+    if (k > 0) {
+      const TickRecord& prev = ticks[k - 1];
+      j_tau += 0.5 * (r.tau_norm_Nm + prev.tau_norm_Nm) * (r.t_s - prev.t_s);
+      const double step = (r.w - prev.w).lpNorm<1>();
+      tv += step;
+      if (r.t_s > cfg.settle_s) {
+        tv_settled += step;
+        if (k > 1) {
+          const Eigen::ArrayXd d1 = (r.w - prev.w).array(),
+                               d0 = (prev.w - ticks[k - 2].w).array();
+          // A reversal counts only above round-off (1e-9 rad/s per tick).
+          reversals +=
+              ((d1 * d0 < 0) && (d1.abs() > 1e-9) && (d0.abs() > 1e-9)).count();
+        }
+      }
+    }
+    if (r.t_s >= cfg.settle_s) {
+      max_pos = std::max(max_pos, r.position_error_m);
+      max_force = std::max(max_force, r.force_error_N);
+      max_normal_force = std::max(max_normal_force, r.normal_force_error_N);
+      max_orient = std::max(max_orient, r.orientation_error_rad);
+    }
+    if (first_contact < 0 && r.depth_m > 0) first_contact = r.t_s;
+    if (r.t_s >= kSteadyFraction * cfg.duration_s) {
+      steady_sum += r.tau_norm_Nm;
+      ++steady_count;
+    }
+  }
+  const double settled_s = std::max(1e-12, t_end - cfg.settle_s);
+  m["steady_tau_norm_Nm"] = steady_count ? steady_sum / steady_count : 0.0;
+  m["mean_tau_norm_Nm"] = ticks.empty() ? 0.0 : sum_tau / ticks.size();
+  m["J_tau_Nms"] = j_tau;
+  m["max_position_error_m"] = max_pos;
+  m["max_force_error_N"] = max_force;
+  m["max_normal_force_error_N"] = max_normal_force;
+  if (cfg.orientation.enabled) m["max_orientation_error_rad"] = max_orient;
+  m["first_contact_s"] =
+      first_contact >= 0 ? nlohmann::json(first_contact) : nlohmann::json();
+  m["violations"] = {{"joint_position", v_pos},
+                     {"joint_velocity", v_vel},
+                     {"joint_torque", v_tau}};
+  m["chattering"] = {
+      {"total_variation_rad_per_s2", t_end > 0 ? tv / t_end : 0.0},
+      {"settled_total_variation_rad_per_s2", tv_settled / settled_s},
+      {"settled_reversals_per_s", reversals / settled_s}};
+  if (out.solver.contains("rnn_gap_max"))
+    m["rnn_gap_max"] = out.solver["rnn_gap_max"];
+  m["kkt_residual_max"] = out.solver.value("kkt_residual_max", 0.0);
+  m["simulated_s"] = t_end;
+  m["wall_s"] = out.wall_s;
+  return m;
+}
+
+nlohmann::json CalcLimitEvents(const RunConfig& cfg, const RunOutcome& out) {
+  nlohmann::json events = nlohmann::json::array();
+  const auto& ticks = out.log.ticks;
+  if (ticks.empty()) return events;
+  const int n = out.log.num_dofs;
+  const control::JointBounds& b = cfg.bounds;
+  struct Channel {
+    const char* lo_name;
+    const char* hi_name;
+    const Eigen::VectorXd* lo;
+    const Eigen::VectorXd* hi;
+    int which;  // 0 q, 1 dq, 2 tau
+  };
+  const Channel channels[] = {
+      {"q_min", "q_max", &b.q_min, &b.q_max, 0},
+      {"dq_min", "dq_max", &b.dq_min, &b.dq_max, 1},
+      {"tau_min", "tau_max", &b.tau_min, &b.tau_max, 2}};
+  auto value = [&](const TickRecord& r, int which, int i) {
+    return which == 0 ? r.q[i] : which == 1 ? r.dq[i] : r.tau[i];
+  };
+  for (const Channel& ch : channels) {
+    for (int i = 0; i < n; ++i) {
+      for (int side = 0; side < 2; ++side) {
+        const double bound = side == 0 ? (*ch.lo)[i] : (*ch.hi)[i];
+        const double sign =
+            side == 0 ? -1.0 : 1.0;  // beyond = sign·(v − bound) > 0
+        // 0: inside, 1: at the bound (within 1e-6), 2: beyond it by more than
+        // 1e-9.
+        auto state = [&](double v) {
+          const double over = sign * (v - bound);
+          return over > 1e-9 ? 2 : (over > -1e-6 ? 1 : 0);
+        };
+        int current = 0;
+        double t0 = 0, extreme = 0;
+        for (size_t k = 0; k <= ticks.size(); ++k) {
+          const int s =
+              k < ticks.size() ? state(value(ticks[k], ch.which, i)) : 0;
+          if (s != current) {
+            if (current != 0 && events.size() < 200) {
+              events.push_back({{"joint", i + 1},
+                                {"bound", side == 0 ? ch.lo_name : ch.hi_name},
+                                {"kind", current == 2 ? "exceeded" : "reached"},
+                                {"t_start_s", t0},
+                                {"t_end_s", ticks[k - 1].t_s},
+                                {"extreme", extreme}});
+            }
+            current = s;
+            if (k < ticks.size()) {
+              t0 = ticks[k].t_s;
+              extreme = value(ticks[k], ch.which, i);
+            }
+          }
+          if (k < ticks.size() && current != 0) {
+            const double v = value(ticks[k], ch.which, i);
+            extreme = sign > 0 ? std::max(extreme, v) : std::min(extreme, v);
+          }
+        }
+      }
+    }
+  }
+  return events;
+}
+
+}  // namespace mfstudy::study

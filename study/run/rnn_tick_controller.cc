@@ -1,0 +1,104 @@
+#include <stdexcept>
+
+#include "control/rnn_solver.h"
+#include "study/run/tick_controller.h"
+
+namespace mfstudy::study {
+namespace {
+
+// The network's state, carried over; sized by the first tick's QP (the
+// solvers resize a state that does not fit).
+class RnnTickController : public TickController {
+ public:
+  RnnTickController(const ControllerConfig& c, int num_dofs)
+      : config_(c), state_(control::RnnState::Zero(num_dofs, 0)) {}
+  bool certifiable() const override { return true; }
+  std::string name() const override {
+    return "rnn_" + std::string(ToString(config_.mode));
+  }
+
+ protected:
+  TickControl Finish(const control::RnnResult& r) {
+    state_ = r.state;
+    TickControl out;
+    out.omega = r.state.omega;
+    out.status = r.summary.status;
+    out.message = r.summary.message;
+    out.kkt_residual = r.summary.kkt_residual;
+    out.iterations = r.summary.iterations;
+    out.bounds_repaired = r.summary.bounds_repaired;
+    return out;
+  }
+  const ControllerConfig config_;
+  control::RnnState state_;
+};
+
+// `converged`: the network's equilibrium, warm-started from the last tick.
+class ConvergedRnn final : public RnnTickController {
+ public:
+  using RnnTickController::RnnTickController;
+  TickControl Step(const control::VelocityQp& qp, double) override {
+    return Finish(control::SolveRnnEquilibrium(qp, state_, config_.rnn));
+  }
+};
+
+// `sampled`: implicit network updates of Δt = tick/updates (μ = ε/Δt), the
+// state carried over; the command is the network's ω after the last update.
+class SampledRnn final : public RnnTickController {
+ public:
+  using RnnTickController::RnnTickController;
+  TickControl Step(const control::VelocityQp& qp, double tick_s) override {
+    control::RnnResult r;
+    r.state = state_;
+    const double mu = config_.eps_s / (tick_s / config_.updates_per_tick);
+    for (int u = 0; u < config_.updates_per_tick; ++u) {
+      const control::RnnResult step =
+          control::StepRnnImplicit(qp, r.state, mu, config_.rnn);
+      r.state = step.state;
+      r.summary.iterations += step.summary.iterations;
+      r.summary.bounds_repaired |= step.summary.bounds_repaired;
+      r.summary.status = step.summary.status;
+      r.summary.message = step.summary.message;
+      if (step.summary.status != control::SolveStatus::kConverged) break;
+    }
+    r.summary.kkt_residual = control::CalcKktResidual(qp, r.state);
+    return Finish(r);
+  }
+};
+
+// `continuous`: the network's ODE integrated exactly over the tick; the held
+// command is the tick's mean ω, which moves the joints by ∫ω dt.
+class ContinuousRnn final : public RnnTickController {
+ public:
+  using RnnTickController::RnnTickController;
+  TickControl Step(const control::VelocityQp& qp, double tick_s) override {
+    const double substep =
+        config_.max_substep_s > 0 ? config_.max_substep_s : tick_s;
+    const control::RnnFlow flow = control::IntegrateRnnExactly(
+        qp, state_, config_.eps_s, tick_s, substep);
+    state_ = flow.state;
+    TickControl out;
+    out.omega = flow.omega_mean;
+    out.status = flow.status;
+    out.iterations = flow.region_changes;
+    out.kkt_residual = control::CalcKktResidual(qp, flow.state);
+    return out;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<TickController> MakeRnnTickController(const ControllerConfig& c,
+                                                      int num_dofs) {
+  switch (c.mode) {
+    case RnnMode::kConverged:
+      return std::make_unique<ConvergedRnn>(c, num_dofs);
+    case RnnMode::kSampled:
+      return std::make_unique<SampledRnn>(c, num_dofs);
+    case RnnMode::kContinuous:
+      return std::make_unique<ContinuousRnn>(c, num_dofs);
+  }
+  throw std::invalid_argument("unknown RNN mode");
+}
+
+}  // namespace mfstudy::study

@@ -1,0 +1,68 @@
+#include "study/run/run_log.h"
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+namespace mfstudy::study {
+namespace {
+
+// %.17g round-trips every double, and is the same on every run.
+void Put(std::string* line, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, ",%.17g", v);
+  line->append(buf);
+}
+
+}  // namespace
+
+void WriteRunCsv(const RunLog& log, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  const int n = log.num_dofs;
+  std::string header = "t";
+  for (const char* group : {"q", "w", "dq"})
+    for (int i = 1; i <= n; ++i)
+      header += "," + std::string(group) + std::to_string(i);
+  header += ",px,py,pz,fx,fy,fz,depth";
+  for (const char* group : {"tau", "motor"})
+    for (int i = 1; i <= n; ++i)
+      header += "," + std::string(group) + std::to_string(i);
+  header +=
+      ",force,force_desired,depth_rate,position_error,force_error,tau_norm,"
+      "solver_status,kkt_residual,"
+      "iterations,rnn_gap,"
+      "g_max,damping,orientation_error,normal_force_error";
+  out << header << '\n';
+  std::string line;
+  for (const TickRecord& r : log.ticks) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", r.t_s);
+    line = buf;
+    for (const Eigen::VectorXd* v : {&r.q, &r.w, &r.dq})
+      for (int i = 0; i < n; ++i) Put(&line, (*v)[i]);
+    for (int i = 0; i < 3; ++i) Put(&line, r.p_W[i]);
+    for (int i = 0; i < 3; ++i) Put(&line, r.f_W[i]);
+    Put(&line, r.depth_m);
+    for (const Eigen::VectorXd* v : {&r.tau, &r.motor})
+      for (int i = 0; i < n; ++i) Put(&line, (*v)[i]);
+    Put(&line, r.force_N);
+    Put(&line, r.force_desired_N);
+    Put(&line, r.depth_rate_m_per_s);
+    Put(&line, r.position_error_m);
+    Put(&line, r.force_error_N);
+    Put(&line, r.tau_norm_Nm);
+    line += "," + std::string(control::ToString(r.solver_status));
+    Put(&line, r.kkt_residual);
+    line += "," + std::to_string(r.iterations);
+    Put(&line, r.rnn_gap);
+    Put(&line, r.g_max);
+    Put(&line, r.damping);
+    Put(&line, r.orientation_error_rad);
+    Put(&line, r.normal_force_error_N);
+    out << line << '\n';
+  }
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace mfstudy::study

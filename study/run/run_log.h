@@ -1,0 +1,57 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "control/rnn_solver.h"
+
+namespace mfstudy::study {
+
+/// Everything logged at one control tick (one CSV row).
+struct TickRecord {
+  double t_s{};
+  /// Joint angles [rad], commanded ω [rad/s], plant speeds [rad/s].
+  Eigen::VectorXd q, w, dq;
+  /// Tool point [m], contact force on the tool [N].
+  Eigen::Vector3d p_W, f_W;
+  double depth_m{};
+  /// Normal force magnitude nᵀ f as the force sensor reads it (identify's
+  /// `force`).
+  double force_N{};
+  /// −nᵀ F_d, the desired normal force.
+  double force_desired_N{};
+  double depth_rate_m_per_s{};
+  /// Contact torque Jᵀ F [N m], motor torques [N m].
+  Eigen::VectorXd tau, motor;
+  /// ‖S_tᵀ Σ̄_f S_t (f(θ) − x_d)‖.
+  double position_error_m{};
+  /// ‖F − F_d‖.
+  double force_error_N{};
+  /// |nᵀF − nᵀF_d|, n the normal at the tool.
+  double normal_force_error_N{};
+  /// ‖Jᵀ F‖.
+  double tau_norm_Nm{};
+  /// Angle of the tool axis from z_d (0 without the task).
+  double orientation_error_rad{};
+  control::SolveStatus solver_status{control::SolveStatus::kMaxIterations};
+  double kkt_residual{};
+  int iterations{};
+  /// ‖ω − ω_exact‖∞ against CGAL's exact optimum (NaN if not certified).
+  double rnn_gap{};
+  /// max g(ω) of (18) at the command.
+  double g_max{};
+  /// JMPI's λ² (0 for the RNN).
+  double damping{};
+};
+
+struct RunLog {
+  int num_dofs{};
+  std::vector<TickRecord> ticks;
+};
+
+/// Writes one header row and one row per tick; columns are documented in
+/// docs/outputs.md.
+void WriteRunCsv(const RunLog& log, const std::string& path);
+
+}  // namespace mfstudy::study

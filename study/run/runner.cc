@@ -1,0 +1,238 @@
+#include "study/run/runner.h"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+
+#include "control/motion_force_qp.h"
+#include "control/rnn_solver.h"
+#include "model/kinematics.h"
+#include "model/plant.h"
+#include "study/certify/qp_certificate.h"
+#include "study/run/reference.h"
+#include "study/run/sensors.h"
+#include "study/run/task_state.h"
+#include "study/run/tick_controller.h"
+
+namespace mfstudy::study {
+namespace {
+
+// Progress is reported every this many ticks.
+constexpr long kProgressEveryTicks = 2000;
+
+// The solver's statistics over a run, counted per status.
+struct SolverStats {
+  std::array<long, control::kNumSolveStatus> counts{};
+  double kkt_max = 0.0, gap_max = 0.0;
+  double g_max = -std::numeric_limits<double>::infinity();
+  long iterations = 0, repaired = 0, outside = 0;
+  long exact_infeasible = 0, exact_unsolved = 0;
+
+  long count(control::SolveStatus s) const {
+    return counts[static_cast<int>(s)];
+  }
+
+  void AddSolve(const TickControl& ctl) {
+    ++counts[static_cast<int>(ctl.status)];
+    repaired += ctl.bounds_repaired;
+    iterations += ctl.iterations;
+    if (ctl.status != control::SolveStatus::kNonFinite)
+      kkt_max = std::max(kkt_max, ctl.kkt_residual);
+  }
+
+  nlohmann::json ToJson(const TickController& controller, bool certify,
+                        size_t ticks) const {
+    nlohmann::json status_counts = nlohmann::json::object();
+    for (int i = 0; i < control::kNumSolveStatus; ++i)
+      if (counts[i] > 0)
+        status_counts[std::string(control::ToString(
+            static_cast<control::SolveStatus>(i)))] = counts[i];
+    nlohmann::json j = {{"ticks", ticks},
+                        {"status_counts", status_counts},
+                        {"kkt_residual_max", kkt_max},
+                        {"bounds_repaired_ticks", repaired},
+                        {"command_outside_bounds_ticks", outside},
+                        {"newton_iterations_mean",
+                         ticks == 0 ? 0.0 : double(iterations) / ticks},
+                        {"solver", controller.name()}};
+    if (controller.certifiable()) {
+      j["g_max"] = g_max;
+      if (certify) {
+        j["rnn_gap_max"] = gap_max;
+        j["exact_infeasible_ticks"] = exact_infeasible;
+        if (exact_unsolved > 0) j["exact_unsolved_ticks"] = exact_unsolved;
+      }
+    }
+    return j;
+  }
+};
+
+// Certifies the command against the exact optimum of the (repaired) QP.
+void Certify(const TickControl& ctl, control::VelocityQp* qp, TickRecord* rec,
+             SolverStats* stats) {
+  control::RepairBounds(qp);
+  const ExactQpSolution exact = SolveQpExactly(*qp);
+  switch (exact.status) {
+    case ExactQpSolution::Status::kOptimal:
+      rec->rnn_gap = (ctl.omega - exact.omega).lpNorm<Eigen::Infinity>();
+      stats->gap_max = std::max(stats->gap_max, rec->rnn_gap);
+      break;
+    case ExactQpSolution::Status::kInfeasible:
+      ++stats->exact_infeasible;
+      break;
+    case ExactQpSolution::Status::kNotSolved:
+    case ExactQpSolution::Status::kUnbounded:
+      ++stats->exact_unsolved;
+      break;
+  }
+}
+
+// One CSV row: the plant's truth, not the sensed values, and the errors
+// against the reference.
+TickRecord MakeTickRecord(const model::RobotModel& robot,
+                          const model::PlantSample& s,
+                          const SensedState& sensed,
+                          const model::ChainPose& sensed_pose,
+                          const control::TaskState& task,
+                          const control::TaskReference& ref,
+                          const TickControl& ctl, bool orientation, double t) {
+  TickRecord rec;
+  rec.t_s = t;
+  rec.q = s.q;
+  rec.w = ctl.omega;
+  rec.dq = s.dq;
+  rec.p_W = s.p_WT;
+  rec.f_W = s.f_W;
+  rec.depth_m = std::max(0.0, s.depth_m);
+  rec.force_N = sensed.f_W.dot(s.n_W);  // the force sensor's normal reading
+  rec.depth_rate_m_per_s = s.depth_m > 0 ? s.depth_rate_m_per_s : 0.0;
+  const model::ChainPose true_pose =
+      sensed.exact ? sensed_pose : model::CalcChainPose(robot, s.q);
+  const Eigen::MatrixXd J_true =
+      model::CalcToolJacobian3(true_pose).topRows(robot.task_dim());
+  const Eigen::VectorXd x_true =
+      model::WorldToTask(robot, true_pose.X_WT.translation());
+  const Eigen::VectorXd F_true = -model::WorldToTask(robot, s.f_W);
+  rec.tau = J_true.transpose() * F_true;
+  rec.motor = s.motor_Nm;
+  rec.position_error_m =
+      (control::CalcMotionSelector(task.S_t) * (x_true - ref.x_d)).norm();
+  rec.force_error_N = (F_true - ref.F_d).norm();
+  const Eigen::VectorXd n_task = task.S_t.row(task.S_t.rows() - 1).transpose();
+  rec.normal_force_error_N = std::abs(n_task.dot(F_true - ref.F_d));
+  rec.force_desired_N = -n_task.dot(ref.F_d);
+  rec.tau_norm_Nm = rec.tau.norm();
+  rec.orientation_error_rad =
+      orientation ? control::CalcOrientationError(task, ref) : 0.0;
+  rec.solver_status = ctl.status;
+  rec.kkt_residual = ctl.kkt_residual;
+  rec.iterations = ctl.iterations;
+  rec.damping = ctl.damping;
+  return rec;
+}
+
+std::string At(double t) { return "t = " + std::to_string(t) + " s: "; }
+
+// Why a run that went to its end is not ok.
+std::vector<std::string> FindReasons(const SolverStats& stats) {
+  std::vector<std::string> reasons;
+  for (int i = 0; i < control::kNumSolveStatus; ++i) {
+    const auto s = static_cast<control::SolveStatus>(i);
+    if (s != control::SolveStatus::kConverged && stats.counts[i] > 0)
+      reasons.push_back(std::to_string(stats.counts[i]) + " ticks " +
+                        std::string(control::ToString(s)));
+  }
+  return reasons;
+}
+
+}  // namespace
+
+std::string_view ToString(RunStatus status) {
+  switch (status) {
+    case RunStatus::kOk:
+      return "ok";
+    case RunStatus::kDegraded:
+      return "degraded";
+    case RunStatus::kFailed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+RunOutcome SimulateRun(const RunConfig& cfg, const ProgressFn& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  RunOutcome out;
+  out.message.clear();
+  const model::RobotModel& robot = cfg.robot_model();
+  const std::shared_ptr<const surfaces::Surface> surface =
+      MakeSurface(cfg.surface);
+  const model::Plant plant(robot, surface, cfg.plant);
+  model::PlantRun sim(plant, cfg.q0);
+  const std::unique_ptr<TickController> controller =
+      MakeTickController(cfg.controller, robot.num_dofs());
+  const bool certify = cfg.controller.certify && controller->certifiable();
+  const double dt = 1.0 / cfg.control_rate_hz;
+  const long num_ticks = std::lround(cfg.duration_s * cfg.control_rate_hz);
+  out.log.num_dofs = robot.num_dofs();
+  out.log.ticks.reserve(num_ticks + 1);
+  SolverStats stats;
+  bool failed = false;
+  std::mt19937_64 rng(cfg.seed);  // every draw of the run comes from its seed
+  for (long k = 0; k <= num_ticks; ++k) {
+    const double t = k * dt;
+    const model::PlantSample s = sim.Sample();
+    const SensedState sensed = Sense(s, cfg.sensors, &rng);
+    const model::ChainPose pose = model::CalcChainPose(robot, sensed.q);
+    const control::TaskReference ref =
+        CalcReference(cfg.reference, cfg.orientation, robot, *surface, t);
+    const control::TaskState task = MakeTaskState(
+        robot, sensed.q, pose, ref.F_d,
+        -model::WorldToTask(robot, sensed.f_W),  // the tool's force, as sensed
+        CalcTaskToolFrame(robot, *surface, pose.X_WT.translation()),
+        cfg.orientation.enabled);
+    control::VelocityQp qp = control::MakeVelocityQp(
+        task, ref, cfg.gains, cfg.bounds, cfg.controller.k_f_N_per_m,
+        cfg.controller.formulation);
+    const TickControl ctl = controller->Step(qp, dt);
+    stats.AddSolve(ctl);
+    TickRecord rec = MakeTickRecord(robot, s, sensed, pose, task, ref, ctl,
+                                    cfg.orientation.enabled, t);
+    rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
+    if (certify) Certify(ctl, &qp, &rec, &stats);
+    rec.g_max = (qp.G * ctl.omega - qp.h).maxCoeff();
+    if (controller->certifiable())
+      stats.g_max = std::max(stats.g_max, rec.g_max);
+    stats.outside += ((ctl.omega.array() < qp.w_min.array()) ||
+                      (ctl.omega.array() > qp.w_max.array()))
+                         .any();
+    out.log.ticks.push_back(std::move(rec));
+    if (ctl.status != control::SolveStatus::kConverged && out.message.empty())
+      out.message = At(t) + std::string(control::ToString(ctl.status)) + " " +
+                    ctl.message;
+    if (k == num_ticks) break;
+    try {
+      sim.SetCommand(ctl.omega);
+      sim.AdvanceTo((k + 1) * dt);
+    } catch (const std::exception& e) {
+      failed = true;
+      out.message = At(t) + e.what();
+      out.reasons = {"the simulation stopped: " + out.message};
+      break;
+    }
+    if (progress && k % kProgressEveryTicks == 0) progress(t, cfg.duration_s);
+  }
+  if (!failed) {
+    out.reasons = FindReasons(stats);
+    out.status = out.reasons.empty() ? RunStatus::kOk : RunStatus::kDegraded;
+  }
+  out.solver = stats.ToJson(*controller, certify, out.log.ticks.size());
+  out.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  return out;
+}
+
+}  // namespace mfstudy::study

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "study/config/config.h"
+#include "study/run/run_log.h"
+#include "study/run/run_status.h"
+
+namespace mfstudy::study {
+
+/// How one run went. The default is a run that was never simulated.
+struct RunOutcome {
+  RunStatus status{RunStatus::kFailed};
+  /// The first tick that did not converge, or why the run failed (empty: ok).
+  std::string message{"not simulated"};
+  /// Why the run is not ok, one line each (empty: ok).
+  std::vector<std::string> reasons;
+  RunLog log;
+  /// Tick counts per solver status, KKT residual max, iterations, certificate.
+  nlohmann::json solver;
+  double wall_s{};
+};
+
+/// Progress callback: (simulated time, duration) in seconds.
+using ProgressFn = std::function<void(double, double)>;
+
+/// Simulates one run: the Simbody plant and the run's controller at the
+/// control rate, every tick logged.
+RunOutcome SimulateRun(const RunConfig& config,
+                       const ProgressFn& progress = {});
+
+}  // namespace mfstudy::study

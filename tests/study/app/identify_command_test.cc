@@ -1,0 +1,83 @@
+// Tests for study/app/identify_command.h: `mfstudy identify` on logs it must
+// refuse (nothing written) and on a good one (identify.json and the figure).
+#include "study/app/identify_command.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "tests/test_utilities.h"
+
+namespace mfstudy::study {
+namespace {
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+void ExpectBadLog(const std::string& text, const std::string& part,
+                  std::optional<model::ContactLaw> law = std::nullopt) {
+  IdentifyCommandOptions options;
+  options.log_path = Write("bad.csv", text);
+  options.law = law;
+  options.out_dir = ::testing::TempDir() + "identify_out";
+  options.quiet = true;
+  std::filesystem::remove_all(options.out_dir);
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      [&] { RunIdentify(options); }, {part, "bad.csv"}));
+  EXPECT_FALSE(std::filesystem::exists(options.out_dir));  // nothing written
+}
+
+TEST(IdentifyCommandTest, BadLogs) {
+  ExpectBadLog("t,force\n0,1\n", "missing column \"depth\"");
+  ExpectBadLog("depth,f\n0.001,1\n", "missing column \"force\"");
+  ExpectBadLog("depth,force\n0.001,nan\n0.002,2\n", "not a finite number");
+  ExpectBadLog("depth,force\n0.001,1\n0.002,-2\n", "force must be >= 0");
+  ExpectBadLog("depth,force\n0.001,0\n0.002,0\n", "zero everywhere");
+  ExpectBadLog("depth,force\n0.001,1\n",
+               "need more samples in contact than unknowns",
+               model::ContactLaw::kLinear);
+  ExpectBadLog("depth,force\n0.001,1\n0.002,2\n0.003,3\n0.004,4\n",
+               "needs a \"depth_rate\"", model::ContactLaw::kKelvinVoigt);
+  ExpectBadLog("", "empty file");
+}
+
+// A Kelvin–Voigt press (k = 2000 N/m, c = 50 N s/m, offset 1 mm) with 1 %
+// seeded force noise, 2 s of a 2 Hz cycle: `auto` must pick that law and k.
+TEST(IdentifyCommandTest, WritesJsonAndFigure) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::string text = "t,depth,force,depth_rate\n";
+  for (int i = 0; i < 2000; ++i) {
+    const double t = 1e-3 * i, w = 2 * M_PI * 2.0;
+    const double depth = 0.001 - 0.001 + 0.002 * (1 + std::sin(w * t));
+    const double rate = 0.002 * w * std::cos(w * t);
+    const double d = depth - 0.001;
+    const double force =
+        (d > 0 ? std::max(0.0, 2000.0 * d + 50.0 * rate) : 0.0) *
+        (1 + noise(rng));
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g\n", t, depth, force,
+                  rate);
+    text += buf;
+  }
+  IdentifyCommandOptions options;
+  options.log_path = Write("kv.csv", text);
+  options.out_dir = ::testing::TempDir() + "identify_ok";
+  options.quiet = true;
+  const nlohmann::json j = RunIdentify(options);
+  EXPECT_EQ(j["model"], "kelvin_voigt");
+  EXPECT_NEAR(j["parameters"]["k"]["value"].get<double>(), 2000.0, 20.0);
+  EXPECT_TRUE(j["models"].contains("hunt_crossley"));
+  EXPECT_TRUE(std::filesystem::exists(options.out_dir + "/identify.json"));
+  EXPECT_GT(std::filesystem::file_size(options.out_dir + "/identify_fit.png"),
+            1000u);
+}
+
+}  // namespace
+}  // namespace mfstudy::study

@@ -1,0 +1,54 @@
+// Tests for study/case_report/case_frames.h: the arm's colour where its link must be in
+// a rendered frame of the planar arm, the background elsewhere.
+#include "study/case_report/case_frames.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "model/kinematics.h"
+#include "tests/test_utilities.h"
+
+namespace mfstudy::study {
+namespace {
+
+TEST(CaseFramesTest, LinkIsDrawnWhereItProjects) {
+  const StudyConfig study =
+      LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+  const RunConfig& cfg = testing::FindRun(study, "planar_fixed_point", "rnn");
+  RunOutcome out;
+  out.log.num_dofs = 4;
+  TickRecord r;
+  r.q = cfg.q0;
+  r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(4);
+  const model::ChainPose pose = model::CalcChainPose(cfg.robot_model(), cfg.q0);
+  r.p_W = pose.X_WT.translation();
+  r.f_W.setZero();
+  out.log.ticks.push_back(r);
+  const report::Scene scene = MakeRunScene(cfg, out, 0);
+  report::OsMesaRenderer renderer(800, 600);
+  const report::Image img = renderer.Render(scene);
+  // Pinhole projection of the midpoint of link 2 (joint 2 to joint 3), seen
+  // from the planar camera looking down −z with y up.
+  const Eigen::Vector3d mid = 0.5 * (pose.p_WJ[1] + pose.p_WJ[2]);
+  const auto& cam = scene.camera;
+  const double depth = cam.eye.z() - mid.z();
+  const double f = 300.0 / std::tan(cam.fov_deg * M_PI /
+                                    360.0);  // pixels per unit at depth 1
+  const int px =
+      static_cast<int>(std::lround(400 + f * (mid.x() - cam.eye.x()) / depth));
+  const int py =
+      static_cast<int>(std::lround(300 - f * (mid.y() - cam.eye.y()) / depth));
+  const auto link = img.At(px, py);
+  // Link orange (0.95, 0.55, 0.15) lit: red high, blue low.
+  EXPECT_GT(link[0], 150) << px << "," << py;
+  EXPECT_LT(link[2], 90) << px << "," << py;
+  EXPECT_GT(link[0] - link[2], 100);
+  const auto corner = img.At(10, 10);
+  EXPECT_EQ(corner[0], 255);
+  EXPECT_EQ(corner[1], 255);
+  EXPECT_EQ(corner[2], 255);
+}
+
+}  // namespace
+}  // namespace mfstudy::study

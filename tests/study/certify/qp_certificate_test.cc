@@ -1,0 +1,159 @@
+// Tests for study/certify/qp_certificate.h, and the converged RNN against CGAL's exact
+// QP solver on hand-solvable and on seeded random instances of (20).
+#include "study/certify/qp_certificate.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <random>
+
+#include "control/rnn_solver.h"
+#include "model/kinematics.h"
+#include "study/run/task_state.h"
+
+namespace mfstudy::study {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The instance of rnn_solver_test: ω* = (0.5, 0.5) with ω₂ ≤ 0.5 active.
+TEST(QpCertificateTest, HandSolvableInstance) {
+  control::VelocityQp qp;
+  qp.c = Eigen::Vector2d(1.0, 0.0);
+  qp.E = Eigen::RowVector2d(1.0, 1.0);
+  qp.b = Eigen::VectorXd::Constant(1, 1.0);
+  qp.rho = 1.0;
+  qp.w_min = Eigen::Vector2d(-kInf, -kInf);
+  qp.w_max = Eigen::Vector2d(kInf, 0.5);
+  qp.G = Eigen::MatrixXd::Zero(4, 2);
+  qp.h = Eigen::VectorXd::Ones(4);
+  const ExactQpSolution s = SolveQpExactly(qp);
+  ASSERT_EQ(s.status, ExactQpSolution::Status::kOptimal);
+  EXPECT_DOUBLE_EQ(s.omega[0], 0.5);  // exact arithmetic, rounded once
+  EXPECT_DOUBLE_EQ(s.omega[1], 0.5);
+  qp.b[0] = 10.0;
+  qp.w_min = Eigen::Vector2d(-1, -1);
+  qp.w_max = Eigen::Vector2d(1, 1);
+  EXPECT_EQ(SolveQpExactly(qp).status, ExactQpSolution::Status::kInfeasible);
+}
+
+struct RobotCase {
+  const char* urdf;
+  model::TaskSpace task;
+  control::Formulation kind;
+  double gap_bound;
+  int max_unflagged;
+};
+
+class RandomQpTest : public ::testing::TestWithParam<RobotCase> {};
+
+// ≥ 1000 seeded instances per robot: θ inside the limits, random F_d along a
+// random normal, x_d within 2 cm of the tool, measured F within ±50 % of F_d.
+TEST_P(RandomQpTest, ConvergedRnnMatchesExactSolver) {
+  const RobotCase rc = GetParam();
+  const model::RobotModel robot = model::RobotModel::LoadUrdf(
+      std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/" + rc.urdf, "tool",
+      rc.task);
+  const int n = robot.num_dofs(), m = robot.task_dim();
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+  control::JointBounds bounds;
+  bounds.q_min = Eigen::VectorXd::Constant(n, -2.0);
+  bounds.q_max = Eigen::VectorXd::Constant(n, 2.0);
+  bounds.dq_min = Eigen::VectorXd::Constant(n, -2.0);
+  bounds.dq_max = Eigen::VectorXd::Constant(n, 2.0);
+  bounds.tau_min = Eigen::VectorXd::Constant(n, -10.0);
+  bounds.tau_max = Eigen::VectorXd::Constant(n, 10.0);
+  control::QpFormulation form;  // the study's default rows, damping, scale
+  form.kind = rc.kind;
+  form.rho = 0.05;
+  int optimal = 0, infeasible = 0, unflagged = 0;
+  double gap_max = 0.0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    Eigen::VectorXd q(n);
+    for (int i = 0; i < n; ++i) q[i] = 1.95 * u(rng);
+    const model::ChainPose pose = model::CalcChainPose(robot, q);
+    Eigen::VectorXd nrm(m);
+    for (int k = 0; k < m; ++k) nrm[k] = u(rng);
+    nrm.normalize();
+    Eigen::MatrixXd S(m, m);
+    if (m == 2) {
+      S << nrm[1], -nrm[0], nrm[0], nrm[1];
+    } else {
+      Eigen::Vector3d t = Eigen::Vector3d(nrm).unitOrthogonal();
+      S.row(0) = t.transpose();
+      S.row(1) = Eigen::Vector3d(nrm).cross(t).transpose();
+      S.row(2) = nrm.transpose();
+    }
+    control::TaskReference r;
+    r.F_d = -(1.0 + 19.0 * u01(rng)) * nrm;
+    r.Fdot_d = Eigen::VectorXd::Zero(m);
+    const Eigen::VectorXd x =
+        model::WorldToTask(robot, pose.X_WT.translation());
+    r.x_d = x + 0.02 * Eigen::VectorXd::NullaryExpr(m, [&] { return u(rng); });
+    r.xdot_d = Eigen::VectorXd::Zero(m);
+    const Eigen::VectorXd F = (0.5 + u01(rng)) * r.F_d;
+    const control::TaskState s =
+        MakeTaskState(robot, q, pose, r.F_d, F, S, false);
+    const control::VelocityQp qp =
+        control::MakeVelocityQp(s, r, control::Gains{}, bounds, 1000.0, form);
+    const ExactQpSolution exact = SolveQpExactly(qp);
+    const control::RnnResult rnn = control::SolveRnnEquilibrium(
+        qp, control::RnnState::Zero(n, qp.num_equalities()),
+        control::RnnOptions{});
+    if (exact.status == ExactQpSolution::Status::kOptimal) {
+      ++optimal;
+      EXPECT_EQ(rnn.summary.status, control::SolveStatus::kConverged)
+          << "trial " << trial;
+      gap_max = std::max(
+          gap_max, (rnn.state.omega - exact.omega).lpNorm<Eigen::Infinity>());
+    } else {
+      ASSERT_EQ(exact.status, ExactQpSolution::Status::kInfeasible)
+          << exact.message;
+      ++infeasible;
+      // Never a false claim of an optimum; infeasible where it can tell.
+      EXPECT_NE(rnn.summary.status, control::SolveStatus::kConverged)
+          << "trial " << trial;
+      unflagged += rnn.summary.status != control::SolveStatus::kInfeasible;
+    }
+  }
+  RecordProperty("optimal", optimal);
+  RecordProperty("infeasible", infeasible);
+  char gap_text[32];
+  std::snprintf(gap_text, sizeof gap_text, "%.3g", gap_max);
+  RecordProperty("gap_max", gap_text);
+  RecordProperty("unflagged", unflagged);
+  // Some instances are infeasible (x_d too far for the escape-velocity bounds
+  // near a limit). Most must be optimal.
+  EXPECT_GT(optimal, 800);
+  // The KKT tolerance 1e-10 and the Hessian's smallest eigenvalue ρ = 0.05 on
+  // the free set bound the distance to the optimum by about 1e-10/ρ = 2e-9;
+  // measured (gtest --gtest_output=xml records gap_max): 2.0e-9 for the
+  // conditioned rows, 7.0e-9 for the literal ones, whose force rows scaled by
+  // k_f make the residual a weaker bound. Each case's bound is 10x its
+  // measured gap.
+  EXPECT_LT(gap_max, rc.gap_bound);
+  // Infeasible instances the RNN reports as max_iterations instead, its
+  // relaxation not converging: 1 of the iiwa's 122 (trial 814), none else.
+  EXPECT_LE(unflagged, rc.max_unflagged);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Robots, RandomQpTest,
+    ::testing::Values(RobotCase{"planar4.urdf", model::TaskSpace::kXY,
+                                control::Formulation::kConditioned, 2e-8, 0},
+                      RobotCase{"iiwa7.urdf", model::TaskSpace::kXYZ,
+                                control::Formulation::kConditioned, 2e-8, 1},
+                      RobotCase{"planar4.urdf", model::TaskSpace::kXY,
+                                control::Formulation::kLiteral, 7e-8, 0}),
+    [](const auto& test_info) {
+      return std::string(test_info.param.task == model::TaskSpace::kXY
+                             ? "planar4"
+                             : "iiwa7") +
+             (test_info.param.kind == control::Formulation::kLiteral
+                  ? "_literal"
+                  : "_conditioned");
+    });
+
+}  // namespace
+}  // namespace mfstudy::study

@@ -1,0 +1,132 @@
+// Tests for data/studies/paper.json as a whole (issue D): every case's
+// comparison the paper makes, and the controller invariants in every run.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <thread>
+
+#include "study/config/config.h"
+#include "study/run/metrics.h"
+#include "study/run/runner.h"
+
+namespace mfstudy::study {
+namespace {
+
+struct RunResult {
+  RunConfig config;
+  RunOutcome outcome;
+  nlohmann::json metrics, events;
+};
+
+class PaperStudyTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    StudyConfig study =
+        LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+    std::vector<RunResult> results(study.runs.size());
+    for (size_t i = 0; i < study.runs.size(); ++i) {
+      results[i].config = study.runs[i];
+      results[i].config.controller.certify =
+          false;  // certified in qp_certificate_test
+    }
+    auto work = [&](size_t first) {
+      for (size_t i = first; i < results.size(); i += 2) {
+        results[i].outcome = SimulateRun(results[i].config);
+        results[i].metrics =
+            CalcRunMetrics(results[i].config, results[i].outcome);
+        results[i].events =
+            CalcLimitEvents(results[i].config, results[i].outcome);
+      }
+    };
+    std::thread other(work, 1);
+    work(0);
+    other.join();
+    for (RunResult& r : results)
+      runs_[r.config.case_name + "/" + r.config.run_name] = std::move(r);
+  }
+  static const RunResult& Get(const std::string& key) { return runs_.at(key); }
+  static double M(const std::string& key, const std::string& metric) {
+    return Get(key).metrics.at(metric).get<double>();
+  }
+  static bool Exceeds(const std::string& key) {
+    for (const auto& e : Get(key).events)
+      if (e["kind"] == "exceeded" &&
+          (e["bound"] == "q_min" || e["bound"] == "q_max"))
+        return true;
+    return false;
+  }
+  static inline std::map<std::string, RunResult> runs_;
+};
+
+TEST_F(PaperStudyTest, EveryRnnRunKeepsItsCommandFeasible) {
+  for (const auto& [key, r] : runs_) {
+    if (r.config.controller.variant == Variant::kJmpi) continue;
+    EXPECT_NE(r.outcome.status, RunStatus::kFailed)
+        << key << ": " << r.outcome.message;
+    EXPECT_EQ(r.outcome.solver["command_outside_bounds_ticks"], 0) << key;
+    EXPECT_LE(r.outcome.solver["g_max"].get<double>(), 1e-9) << key;
+    EXPECT_EQ(r.metrics["violations"]["joint_position"], 0) << key;
+    EXPECT_EQ(r.metrics["violations"]["joint_velocity"], 0) << key;
+    EXPECT_EQ(r.metrics["violations"]["joint_torque"], 0) << key;
+  }
+}
+
+TEST_F(PaperStudyTest, FixedPointReduction) {
+  const double opt = M("planar_fixed_point/rnn", "steady_tau_norm_Nm");
+  const double no = M("planar_fixed_point/rnn_noopt", "steady_tau_norm_Nm");
+  EXPECT_GE((no - opt) / no, 0.12);  // paper 16 %
+}
+
+TEST_F(PaperStudyTest, LineReductionWithErrorsAlike) {
+  // planar_line_fd10 matches the paper's contact timing (first contact 0.58 s).
+  const double opt = M("planar_line_fd10/rnn", "J_tau_Nms");
+  const double no = M("planar_line_fd10/rnn_noopt", "J_tau_Nms");
+  EXPECT_GE((no - opt) / no, 0.12);  // paper 16.2 %
+  for (const char* c : {"planar_line", "planar_line_fd10"}) {
+    for (const char* run : {"rnn", "rnn_noopt"}) {
+      const std::string key = std::string(c) + "/" + run;
+      EXPECT_LT(M(key, "max_position_error_m"), 1e-4) << key;
+      EXPECT_LT(M(key, "max_force_error_N"), 0.01) << key;
+    }
+  }
+  EXPECT_NEAR(M("planar_line_fd10/rnn", "first_contact_s"), 0.5, 0.1);
+}
+
+TEST_F(PaperStudyTest, ArcJmpiLeavesTheBoundsTheRnnKeeps) {
+  bool joint3_below = false;
+  for (const auto& e : Get("planar_arc/jmpi").events)
+    joint3_below |= e["joint"] == 3 && e["bound"] == "q_min" &&
+                    e["kind"] == "exceeded" &&
+                    e["t_start_s"].get<double>() > 10.0;
+  EXPECT_TRUE(
+      joint3_below);  // paper: joint 3 below its lower bound for t > 10 s
+  EXPECT_FALSE(Exceeds("planar_arc/rnn"));
+  for (const char* run : {"planar_arc/rnn", "planar_arc/jmpi"}) {
+    EXPECT_LT(M(run, "max_position_error_m"), 1e-3) << run;
+    EXPECT_LT(M(run, "max_force_error_N"), 0.5) << run;
+  }
+  // Issue C's arc case: the RNN's normal force within 0.1 N, position within 1
+  // mm.
+  EXPECT_LT(M("planar_arc/rnn", "max_normal_force_error_N"), 0.1);
+  EXPECT_LT(M("planar_arc/rnn", "max_position_error_m"), 1e-3);
+}
+
+TEST_F(PaperStudyTest, IiwaSetPoint) {
+  const double opt = M("iiwa_set_point/rnn", "mean_tau_norm_Nm");
+  const double no = M("iiwa_set_point/rnn_noopt", "mean_tau_norm_Nm");
+  EXPECT_GE((no - opt) / no, 0.08);  // paper 12.5 %
+  EXPECT_LT(M("iiwa_set_point/rnn", "max_position_error_m"), 1e-3);
+  EXPECT_LT(M("iiwa_set_point/rnn", "max_orientation_error_rad"), 2e-3);
+  EXPECT_LT(M("iiwa_set_point/rnn", "max_force_error_N"), 1.0);
+}
+
+TEST_F(PaperStudyTest, IiwaCircle) {
+  const double opt = M("iiwa_circle/rnn", "J_tau_Nms");
+  const double no = M("iiwa_circle/rnn_noopt", "J_tau_Nms");
+  EXPECT_GE((no - opt) / no, 0.08);  // paper 10.8 %
+  EXPECT_TRUE(Exceeds("iiwa_circle/jmpi"));
+  EXPECT_FALSE(Exceeds("iiwa_circle/rnn"));
+}
+
+}  // namespace
+}  // namespace mfstudy::study

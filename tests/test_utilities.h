@@ -1,0 +1,53 @@
+#pragma once
+
+// Helpers shared by the test suites.
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mfstudy::testing {
+
+/// Whether `f` throws an E whose what() contains every one of `parts`; the
+/// failure message says what was thrown instead.
+template <typename E>
+::testing::AssertionResult ThrowsContaining(
+    const std::function<void()>& f, const std::vector<std::string>& parts) {
+  try {
+    f();
+  } catch (const E& e) {
+    const std::string what = e.what();
+    for (const std::string& p : parts)
+      if (what.find(p) == std::string::npos)
+        return ::testing::AssertionFailure()
+               << "the message \"" << what << "\" lacks \"" << p << "\"";
+    return ::testing::AssertionSuccess();
+  } catch (const std::exception& e) {
+    return ::testing::AssertionFailure()
+           << "threw another type of exception: " << e.what();
+  }
+  return ::testing::AssertionFailure() << "threw nothing";
+}
+
+/// The run `run_name` of case `case_name` of a loaded study (a StudyConfig),
+/// found by name, not by its place in the file.
+template <typename Study>
+const auto& FindRun(const Study& study, const std::string& case_name,
+                    const std::string& run_name) {
+  for (const auto& r : study.runs)
+    if (r.case_name == case_name && r.run_name == run_name) return r;
+  throw std::logic_error("no run " + case_name + "/" + run_name);
+}
+
+/// The first run of case `case_name`.
+template <typename Study>
+const auto& FindCase(const Study& study, const std::string& case_name) {
+  for (const auto& r : study.runs)
+    if (r.case_name == case_name) return r;
+  throw std::logic_error("no case " + case_name);
+}
+
+}  // namespace mfstudy::testing
