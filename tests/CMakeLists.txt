@@ -32,6 +32,12 @@ endfunction()
 add_mfstudy_test(jmpi_controller_test control/jmpi_controller_test.cc mfstudy_control)
 add_mfstudy_test(motion_force_qp_test control/motion_force_qp_test.cc mfstudy_control)
 add_mfstudy_test(rnn_solver_test control/rnn_solver_test.cc mfstudy_control)
+# A test of the tests: every mutant of the QP assembly must fail motion_force_qp_test.
+get_target_property(mfstudy_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+add_test(NAME qp_assembly_mutation_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/control/qp_assembly_mutation_test.sh
+          ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR} ${mfstudy_eigen_include})
+set_tests_properties(qp_assembly_mutation_test PROPERTIES LABELS control)
 
 add_mfstudy_test(kinematics_test model/kinematics_test.cc mfstudy_model)
 add_mfstudy_test(plant_test model/plant_test.cc mfstudy_model)

@@ -156,6 +156,51 @@ TEST(MotionForceQpTest, ObjectiveGradientIsTheGradientOfG2) {
   }
 }
 
+// Every term of the assembled QP against its formula, with gains, damping and
+// row scale all distinct, so that a term taken from the wrong place shows
+// (tests/control/qp_assembly_mutation_test.sh checks that each would).
+TEST(MotionForceQpTest, AssembledQpUsesEveryTerm) {
+  TaskState s =
+      MakeState(Eigen::Vector3d(1.9, -0.5, -1.95), Eigen::Vector2d(0.0, -7.0));
+  s.H = Eigen::MatrixXd::Random(3, 3);
+  s.J_w = Eigen::MatrixXd::Random(3, 3);
+  s.z_tool = Eigen::Vector3d(0.1, 0.2, 1.0).normalized();
+  TaskReference r = MakeRef();
+  r.z_d = Eigen::Vector3d::UnitZ();
+  Gains gains;
+  gains.k = 3.0;
+  gains.alpha = 5.0;
+  gains.beta = 7.0;
+  gains.k_orientation = 11.0;
+  QpFormulation form;
+  form.rho = 0.07;
+  form.row_scale = 2.0;
+  const JointBounds b = MakeBounds();
+  const VelocityQp qp = MakeVelocityQp(s, r, gains, b, 1000.0, form);
+  EXPECT_EQ(qp.rho, 0.07);
+  EXPECT_LT((qp.c - s.H.transpose() * s.J.transpose() * r.F_d).norm(), 1e-12);
+  const Eigen::VectorXd lo = (5.0 * (b.q_min - s.q)).cwiseMax(b.dq_min),
+                        hi = (5.0 * (b.q_max - s.q)).cwiseMin(b.dq_max);
+  EXPECT_LT((qp.w_min - lo).norm(), 1e-15);
+  EXPECT_LT((qp.w_max - hi).norm(), 1e-15);
+  const Eigen::VectorXd w = Eigen::VectorXd::Random(3);
+  const Eigen::VectorXd tau = s.J.transpose() * s.F;
+  const Eigen::VectorXd JtFdot = s.J.transpose() * r.Fdot_d;
+  Eigen::VectorXd g(6);  // (18) with β = 7
+  g << 7.0 * (b.tau_min - tau) - JtFdot - s.H * w,
+      s.H * w - 7.0 * (b.tau_max - tau) + JtFdot;
+  EXPECT_LT((qp.G * w - qp.h - g).norm(), 1e-12);
+  // The orientation rows come last, scaled like the task rows.
+  Eigen::MatrixXd rows;
+  Eigen::VectorXd rhs;
+  CalcOrientationRows(s, r, 11.0, &rows, &rhs);
+  ASSERT_EQ(qp.E.rows(), 4);
+  EXPECT_LT((qp.E.bottomRows(2) - 2.0 * rows).norm(), 1e-15);
+  EXPECT_LT((qp.b.tail(2) - 2.0 * rhs).norm(), 1e-15);
+  form.optimise = false;
+  EXPECT_EQ(MakeVelocityQp(s, r, gains, b, 1000.0, form).c.norm(), 0.0);
+}
+
 TEST(MotionForceQpTest, RejectsSizeMismatch) {
   TaskState s = MakeState(Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero());
   s.H = Eigen::MatrixXd::Zero(2, 2);
