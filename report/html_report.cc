@@ -53,25 +53,22 @@ std::string Machine() {
   return std::string(u.sysname) + " " + u.release + " " + u.machine;
 }
 
-}  // namespace
+constexpr const char* kStyle =
+    "body{font-family:'DejaVu Sans',sans-serif;margin:2em;max-width:1400px;"
+    "color:#222}\n"
+    "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;"
+    "padding:3px 8px;text-align:right}th{background:#f3f3f3}"
+    "td:first-child{text-align:left}\n"
+    ".reproduced{color:#1a7f37;font-weight:bold}.deviates{color:#b35900;"
+    "font-weight:bold}\n"
+    ".figs img{width:440px;margin:4px;border:1px solid #ddd}\n";
 
-void WriteIndexHtml(const json& results, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
+void WriteHead(const json& results, std::ostream& out) {
   const std::string study = results.value("study", "study");
-  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta "
-         "charset=\"utf-8\">\n<title>mfstudy: "
-      << Escape(study) << "</title>\n<style>\n"
-      << "body{font-family:'DejaVu "
-         "Sans',sans-serif;margin:2em;max-width:1400px;color:#222}\n"
-      << "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid "
-         "#ccc;padding:3px 8px;"
-         "text-align:right}th{background:#f3f3f3}td:first-child{text-align:"
-         "left}\n"
-      << ".reproduced{color:#1a7f37;font-weight:bold}.deviates{color:#b35900;"
-         "font-weight:bold}\n"
-      << ".figs img{width:440px;margin:4px;border:1px solid #ddd}\n"
-      << "</style></head><body>\n<h1>mfstudy: " << Escape(study) << "</h1>\n"
+  out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+      << "<title>mfstudy: " << Escape(study) << "</title>\n<style>\n"
+      << kStyle << "</style></head><body>\n<h1>mfstudy: " << Escape(study)
+      << "</h1>\n"
       << "<p>Source: <code>" << Format(results.value("source", json()))
       << "</code>. Study wall time: "
       << Format(results.value("study_wall_s", json()))
@@ -83,126 +80,141 @@ void WriteIndexHtml(const json& results, const std::string& path) {
     out << "<li><a href=\"#" << Escape(c.key()) << "\">" << Escape(c.key())
         << "</a></li>";
   out << "</ul>\n";
-  for (const auto& c : results.at("cases").items()) {
-    const json& cs = c.value();
-    out << "<h2 id=\"" << Escape(c.key()) << "\">" << Escape(c.key())
-        << "</h2>\n";
-    if (cs.contains("verdict")) {
-      out << "<table><tr><th>figure</th><th>paper</th><th>ours</"
-             "th><th>deviation</th><th>verdict</th><th>note</th></tr>\n";
-      for (const auto& f : cs["verdict"].items()) {
-        const std::string v = f.value();
-        const json& dev = cs["deviation"][f.key()];
-        std::string d = Format(dev);
-        if (dev.is_number()) {
-          char buf[32];
-          std::snprintf(buf, sizeof buf, "%+.1f %%", 100 * dev.get<double>());
-          d = buf;
-        }
-        out << "<tr><td>" << Escape(f.key()) << "</td><td>"
-            << Format(cs["paper"][f.key()]) << "</td><td>"
-            << Format(cs["ours"][f.key()]) << "</td><td>" << d
-            << "</td><td class=\"" << v << "\">" << v
-            << "</td><td style=\"text-align:left\">"
-            << Format(cs["notes"].value(f.key(), json())) << "</td></tr>\n";
-      }
-      out << "</table>\n";
+}
+
+void WritePaperTable(const json& cs, std::ostream& out) {
+  out << "<table><tr><th>figure</th><th>paper</th><th>ours</th>"
+         "<th>deviation</th><th>verdict</th><th>note</th></tr>\n";
+  for (const auto& f : cs["verdict"].items()) {
+    const std::string v = f.value();
+    const json& dev = cs["deviation"][f.key()];
+    std::string d = Format(dev);
+    if (dev.is_number()) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%+.1f %%", 100 * dev.get<double>());
+      d = buf;
     }
-    out << "<table><tr><th>run</th><th>status</th><th>steady ‖τ‖ [N "
-           "m]</th><th>mean ‖τ‖ [N m]</th>"
-           "<th>J<sub>τ</sub> [N m s]</th><th>max position error "
-           "[m]</th><th>max force error [N]</th>"
-           "<th>first contact [s]</th><th>violations q / q̇ / τ "
-           "[ticks]</th><th>RNN–exact gap [rad/s]</th>"
-           "<th>KKT residual</th><th>settled TV of ω [rad/s²]</th><th>solver "
-           "ticks</th><th>wall [s]</th>"
-           "<th>files</th></tr>\n";
-    for (const auto& r : cs.at("runs").items()) {
-      const json& run = r.value();
-      const json& m = run.at("metrics");
-      const json& v = m.at("violations");
-      std::string counts;
-      for (const auto& s : run.at("solver").at("status_counts").items())
-        counts +=
-            (counts.empty() ? "" : ", ") + s.key() + " " + Format(s.value());
-      out << "<tr><td>" << Escape(r.key()) << "</td><td>"
-          << Format(run["status"]) << "</td><td>"
-          << Format(m["steady_tau_norm_Nm"]) << "</td><td>"
-          << Format(m["mean_tau_norm_Nm"]) << "</td><td>"
-          << Format(m["J_tau_Nms"]) << "</td><td>"
-          << Format(m["max_position_error_m"]) << "</td><td>"
-          << Format(m["max_force_error_N"]) << "</td><td>"
-          << Format(m["first_contact_s"]) << "</td><td>"
-          << Format(v["joint_position"]) << " / " << Format(v["joint_velocity"])
-          << " / " << Format(v["joint_torque"]) << "</td><td>"
-          << Format(m.value("rnn_gap_max", json())) << "</td><td>"
-          << Format(m["kkt_residual_max"]) << "</td><td>"
-          << Format(m["chattering"]["settled_total_variation_rad_per_s2"])
-          << "</td><td>" << Escape(counts) << "</td><td>" << Format(m["wall_s"])
-          << "</td><td><a href=\"" << Escape(run["csv"]) << "\">csv</a> "
-          << "<a href=\"" << Escape(run["config"])
-          << "\">config</a></td></tr>\n";
-    }
-    out << "</table>\n<div class=\"figs\">\n";
-    for (const json& f : cs.value("figures", json::array())) {
-      const std::string src = f;
-      out << "<a href=\"" << Escape(src) << "\"><img src=\"" << Escape(src)
-          << "\" alt=\"" << Escape(src) << "\"></a>\n";
-    }
-    out << "</div>\n";
-    if (cs.contains("experiment")) {
-      const json& e = cs["experiment"];
-      out << "<h3>Experiment: " << Format(e["type"]) << " ("
-          << Format(e["model"])
-          << " law, true k = " << Format(e["k_true_N_per_m"])
-          << " N/m)</h3>\n<table>";
-      if (e.contains("factors")) {
-        out << "<tr><th>k̂/k</th><th>identified k [N/m]</th><th>± "
-               "[N/m]</th><th>force RMS before [N]</th>"
-               "<th>settling before [s]</th><th>force RMS after "
-               "[N]</th><th>settling after [s]</th></tr>\n";
-        out << "<tr><td>true k</td><td></td><td></td><td>"
-            << Format(e["true_k"]["force_rms_error_N"]) << "</td><td>"
-            << Format(e["true_k"]["settling_s"])
-            << "</td><td></td><td></td></tr>\n";
-        for (const json& r : e["factors"]) {
-          out << "<tr><td>" << Format(r["factor"]) << "</td><td>"
-              << Format(r.value("identified_k_N_per_m", json())) << "</td><td>"
-              << Format(r.value("identified_k_stderr_N_per_m", json()))
-              << "</td><td>" << Format(r["before"]["force_rms_error_N"])
-              << "</td><td>" << Format(r["before"]["settling_s"]) << "</td><td>"
-              << Format(r.contains("after") ? r["after"]["force_rms_error_N"]
-                                            : json())
-              << "</td><td>"
-              << Format(r.contains("after") ? r["after"]["settling_s"] : json())
-              << "</td></tr>\n";
-        }
-      } else {
-        out << "<tr><th>force noise "
-               "[N]</th><th>excitation</th><th>trials</th><th>bias of k̂</th>"
-               "<th>spread of k̂</th><th>±2σ "
-               "coverage</th><th>failed</th></tr>\n";
-        for (const json& p : e.value("points", json::array())) {
-          out << "<tr><td>" << Format(p["force_noise_N"]) << "</td><td>"
-              << Format(p["excitation"]) << "</td><td>" << Format(p["trials"])
-              << "</td><td>" << Format(p["bias_rel"]) << "</td><td>"
-              << Format(p["spread_rel"]) << "</td><td>"
-              << Format(p["coverage_2sigma"]) << "</td><td>"
-              << Format(p["failed"]) << "</td></tr>\n";
-        }
-      }
-      out << "</table>\n";
-    }
-    if (cs.contains("frames")) {
-      out << "<h3>3-D frames and animations</h3>\n<div class=\"figs\">\n";
-      for (const json& f : cs["frames"]) {
-        const std::string src = f;
-        out << "<a href=\"" << Escape(src) << "\"><img src=\"" << Escape(src)
-            << "\" alt=\"" << Escape(src) << "\"></a>\n";
-      }
-      out << "</div>\n";
-    }
+    out << "<tr><td>" << Escape(f.key()) << "</td><td>"
+        << Format(cs["paper"][f.key()]) << "</td><td>"
+        << Format(cs["ours"][f.key()]) << "</td><td>" << d
+        << "</td><td class=\"" << v << "\">" << v
+        << "</td><td style=\"text-align:left\">"
+        << Format(cs["notes"].value(f.key(), json())) << "</td></tr>\n";
   }
+  out << "</table>\n";
+}
+
+void WriteRunsTable(const json& cs, std::ostream& out) {
+  out << "<table><tr><th>run</th><th>status</th><th>steady ‖τ‖ [N m]</th>"
+         "<th>mean ‖τ‖ [N m]</th><th>J<sub>τ</sub> [N m s]</th>"
+         "<th>max position error [m]</th><th>max force error [N]</th>"
+         "<th>first contact [s]</th><th>violations q / q̇ / τ [ticks]</th>"
+         "<th>RNN–exact gap [rad/s]</th><th>KKT residual</th>"
+         "<th>settled TV of ω [rad/s²]</th><th>solver ticks</th>"
+         "<th>wall [s]</th><th>files</th></tr>\n";
+  for (const auto& r : cs.at("runs").items()) {
+    const json& run = r.value();
+    const json& m = run.at("metrics");
+    const json& v = m.at("violations");
+    std::string counts;
+    for (const auto& s : run.at("solver").at("status_counts").items())
+      counts +=
+          (counts.empty() ? "" : ", ") + s.key() + " " + Format(s.value());
+    out << "<tr><td>" << Escape(r.key()) << "</td><td>" << Format(run["status"])
+        << "</td><td>" << Format(m["steady_tau_norm_Nm"]) << "</td><td>"
+        << Format(m["mean_tau_norm_Nm"]) << "</td><td>"
+        << Format(m["J_tau_Nms"]) << "</td><td>"
+        << Format(m["max_position_error_m"]) << "</td><td>"
+        << Format(m["max_force_error_N"]) << "</td><td>"
+        << Format(m["first_contact_s"]) << "</td><td>"
+        << Format(v["joint_position"]) << " / " << Format(v["joint_velocity"])
+        << " / " << Format(v["joint_torque"]) << "</td><td>"
+        << Format(m.value("rnn_gap_max", json())) << "</td><td>"
+        << Format(m["kkt_residual_max"]) << "</td><td>"
+        << Format(m["chattering"]["settled_total_variation_rad_per_s2"])
+        << "</td><td>" << Escape(counts) << "</td><td>" << Format(m["wall_s"])
+        << "</td><td><a href=\"" << Escape(run["csv"]) << "\">csv</a> "
+        << "<a href=\"" << Escape(run["config"]) << "\">config</a></td></tr>\n";
+  }
+  out << "</table>\n";
+}
+
+// Images that open full size on click.
+void WriteGallery(const json& images, std::ostream& out) {
+  out << "<div class=\"figs\">\n";
+  for (const json& f : images) {
+    const std::string src = f;
+    out << "<a href=\"" << Escape(src) << "\"><img src=\"" << Escape(src)
+        << "\" alt=\"" << Escape(src) << "\"></a>\n";
+  }
+  out << "</div>\n";
+}
+
+void WriteIdentifyThenControl(const json& e, std::ostream& out) {
+  out << "<tr><th>k̂/k</th><th>identified k [N/m]</th><th>± [N/m]</th>"
+         "<th>force RMS before [N]</th><th>settling before [s]</th>"
+         "<th>force RMS after [N]</th><th>settling after [s]</th></tr>\n";
+  out << "<tr><td>true k</td><td></td><td></td><td>"
+      << Format(e["true_k"]["force_rms_error_N"]) << "</td><td>"
+      << Format(e["true_k"]["settling_s"]) << "</td><td></td><td></td></tr>\n";
+  for (const json& r : e["factors"]) {
+    const json after = r.value("after", json());
+    out << "<tr><td>" << Format(r["factor"]) << "</td><td>"
+        << Format(r.value("identified_k_N_per_m", json())) << "</td><td>"
+        << Format(r.value("identified_k_stderr_N_per_m", json())) << "</td><td>"
+        << Format(r["before"]["force_rms_error_N"]) << "</td><td>"
+        << Format(r["before"]["settling_s"]) << "</td><td>"
+        << Format(after.is_null() ? json() : after["force_rms_error_N"])
+        << "</td><td>" << Format(after.is_null() ? json() : after["settling_s"])
+        << "</td></tr>\n";
+  }
+}
+
+void WriteIdentificationAccuracy(const json& e, std::ostream& out) {
+  out << "<tr><th>force noise [N]</th><th>excitation</th><th>trials</th>"
+         "<th>bias of k̂</th><th>spread of k̂</th><th>±2σ coverage</th>"
+         "<th>failed</th></tr>\n";
+  for (const json& p : e.value("points", json::array())) {
+    out << "<tr><td>" << Format(p["force_noise_N"]) << "</td><td>"
+        << Format(p["excitation"]) << "</td><td>" << Format(p["trials"])
+        << "</td><td>" << Format(p["bias_rel"]) << "</td><td>"
+        << Format(p["spread_rel"]) << "</td><td>"
+        << Format(p["coverage_2sigma"]) << "</td><td>" << Format(p["failed"])
+        << "</td></tr>\n";
+  }
+}
+
+void WriteExperiment(const json& e, std::ostream& out) {
+  out << "<h3>Experiment: " << Format(e["type"]) << " (" << Format(e["model"])
+      << " law, true k = " << Format(e["k_true_N_per_m"])
+      << " N/m)</h3>\n<table>";
+  if (e.contains("factors"))
+    WriteIdentifyThenControl(e, out);
+  else
+    WriteIdentificationAccuracy(e, out);
+  out << "</table>\n";
+}
+
+void WriteCase(const std::string& name, const json& cs, std::ostream& out) {
+  out << "<h2 id=\"" << Escape(name) << "\">" << Escape(name) << "</h2>\n";
+  if (cs.contains("verdict")) WritePaperTable(cs, out);
+  WriteRunsTable(cs, out);
+  WriteGallery(cs.value("figures", json::array()), out);
+  if (cs.contains("experiment")) WriteExperiment(cs["experiment"], out);
+  if (cs.contains("frames")) {
+    out << "<h3>3-D frames and animations</h3>\n";
+    WriteGallery(cs["frames"], out);
+  }
+}
+
+}  // namespace
+
+void WriteIndexHtml(const json& results, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  WriteHead(results, out);
+  for (const auto& c : results.at("cases").items())
+    WriteCase(c.key(), c.value(), out);
   out << "<h2>Machine</h2><p>" << Escape(Machine()) << "; "
       << MFSTUDY_LIBRARY_VERSIONS << ".</p>\n</body></html>\n";
   if (!out) throw std::runtime_error(path + ": write failed");

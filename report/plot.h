@@ -15,13 +15,13 @@ struct Series {
 /// (`gnuplot NAME.gp` in that folder).
 struct LinePlot {
   std::string title;  ///< plain text
-  std::string x_label,
-      y_label;  ///< gnuplot enhanced text with units, e.g. "t [s]"
+  /// gnuplot enhanced text with units, e.g. "t [s]".
+  std::string x_label, y_label;
   std::vector<Series> series;
-  std::vector<bool>
-      points;  ///< per series: dots instead of a line (default: lines)
-  int dashed_tail{
-      0};  ///< the last N series drawn as thin black dashes (limit lines)
+  /// Per series: dots instead of a line (default: lines).
+  std::vector<bool> points;
+  /// The last N series drawn as thin black dashes (limit lines).
+  int dashed_tail{0};
   bool log_y{false};
   bool equal_axes{false};  ///< 1 m is as long on both axes (paths)
   /// Fixed axes [x0, x1] × [y0, y1] and a plot area from 10 % to 90 % of the

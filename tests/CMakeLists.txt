@@ -39,6 +39,7 @@ add_test(NAME qp_assembly_mutation_test
           ${CMAKE_CXX_COMPILER} ${PROJECT_SOURCE_DIR} ${mfstudy_eigen_include})
 set_tests_properties(qp_assembly_mutation_test PROPERTIES LABELS control)
 
+add_mfstudy_test(contact_law_test model/contact_law_test.cc mfstudy_contact_law)
 add_mfstudy_test(kinematics_test model/kinematics_test.cc mfstudy_model)
 add_mfstudy_test(plant_test model/plant_test.cc mfstudy_model)
 

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "model/plant.h"
+#include "tests/test_utilities.h"
 
 namespace mfstudy::model {
 namespace {
@@ -106,7 +107,7 @@ INSTANTIATE_TEST_SUITE_P(
                       RobotCase{"iiwa7.urdf", TaskSpace::kXYZ}),
     [](const auto& test_info) {
       return std::string(test_info.param.task == TaskSpace::kXY ? "planar4"
-                                                           : "iiwa7");
+                                                                : "iiwa7");
     });
 
 TEST(KinematicsTest, PlanarArmMatchesClosedForm) {
@@ -136,15 +137,13 @@ TEST(KinematicsTest, IiwaToolTipAtPaperInitialPose) {
 }
 
 TEST(RobotModelTest, RejectsUnknownToolLink) {
-  try {
-    RobotModel::LoadUrdf(
-        std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf", "nope",
-        TaskSpace::kXY);
-    FAIL() << "expected an exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("planar4.urdf"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("\"nope\""), std::string::npos);
-  }
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      [] {
+        RobotModel::LoadUrdf(
+            std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf",
+            "nope", TaskSpace::kXY);
+      },
+      {"planar4.urdf", "\"nope\""}));
 }
 
 TEST(RobotModelTest, RejectsMissingFile) {

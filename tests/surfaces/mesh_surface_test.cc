@@ -10,6 +10,7 @@
 
 #include "surfaces/mesh_generators.h"
 #include "surfaces/surface.h"
+#include "tests/test_utilities.h"
 
 namespace mfstudy::surfaces {
 namespace {
@@ -81,12 +82,7 @@ std::string WriteTemp(const std::string& name, const std::string& text) {
 }
 
 void ExpectError(const std::function<void()>& f, const std::string& part) {
-  try {
-    f();
-    FAIL() << "expected an error containing " << part;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(f, {part}));
 }
 
 TEST(MeshSurfaceTest, Errors) {

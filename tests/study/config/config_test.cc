@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/test_utilities.h"
+
 namespace mfstudy::study {
 namespace {
 
@@ -18,23 +20,12 @@ nlohmann::json PaperStudy() {
   return nlohmann::json::parse(in);
 }
 
-// Parses `j` as if it were data/studies/paper.json and returns the error text.
-std::string ErrorOf(const nlohmann::json& j) {
-  try {
-    ParseStudy(j.dump(), kStudyPath);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-void ExpectError(const nlohmann::json& j,
-                 const std::vector<std::string>& parts) {
-  const std::string msg = ErrorOf(j);
-  ASSERT_FALSE(msg.empty()) << "no error for " << j.dump();
-  EXPECT_NE(msg.find("paper.json"), std::string::npos) << msg;  // the file
-  for (const std::string& p : parts)
-    EXPECT_NE(msg.find(p), std::string::npos) << msg;
+// Parses `j` as if it were data/studies/paper.json: the error must name the
+// file and contain every part.
+void ExpectError(const nlohmann::json& j, std::vector<std::string> parts) {
+  parts.push_back("paper.json");
+  EXPECT_TRUE(testing::ThrowsContaining<ConfigError>(
+      [&] { ParseStudy(j.dump(), kStudyPath); }, parts));
 }
 
 TEST(ConfigTest, PaperStudyIsValid) {
@@ -101,25 +92,17 @@ TEST(ConfigTest, MissingFiles) {
   nlohmann::json j = PaperStudy();
   j["cases"][0]["robot"]["urdf"] = "../robots/nope.urdf";
   ExpectError(j, {"robot.urdf", "file not found"});
-  try {
-    LoadStudy("/nonexistent/study.json");
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/study.json"),
-              std::string::npos);
-  }
+  EXPECT_TRUE(testing::ThrowsContaining<ConfigError>(
+      [] { LoadStudy("/nonexistent/study.json"); },
+      {"/nonexistent/study.json", "cannot open"}));
 }
 
 TEST(ConfigTest, MissingRequiredKeyAndBadJson) {
   nlohmann::json j = PaperStudy();
   j["cases"][0].erase("duration_s");
   ExpectError(j, {"duration_s", "required key is missing"});
-  try {
-    ParseStudy("{ \"study\": ", kStudyPath);
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos);
-  }
+  EXPECT_TRUE(testing::ThrowsContaining<ConfigError>(
+      [] { ParseStudy("{ \"study\": ", kStudyPath); }, {"not valid JSON"}));
 }
 
 TEST(ConfigTest, SettleMustPrecedeTheEnd) {
@@ -145,6 +128,57 @@ TEST(ConfigTest, DuplicateRunName) {
   nlohmann::json j = PaperStudy();
   j["cases"][0]["runs"][1]["name"] = "rnn";
   ExpectError(j, {"runs[1].name", "duplicate run name"});
+}
+
+// Names are the enums' own (one spelling each); blocks that belong to the
+// case are refused in a run; rules of a parameter type reach the reader.
+TEST(ConfigTest, OneSpellingAndOneSourceOfEachRule) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["plant"]["contact_law"] = "kelvin-voigt";
+  ExpectError(j, {"plant.contact_law", "\"kelvin_voigt\""});
+  j = PaperStudy();
+  j["cases"][0]["surface"]["type"] = "sphere";
+  ExpectError(j, {"surface.type", "\"plane\", \"cylinder\", \"mesh\""});
+  j = PaperStudy();
+  j["cases"][0]["runs"][0]["paper"] = nlohmann::json::array();
+  ExpectError(j, {"runs[0].paper", "belongs to the case"});
+  j = PaperStudy();
+  j["cases"][0]["controller"]["jmpi"]["sigma_threshold"] = 0;
+  ExpectError(j, {"controller.jmpi.sigma_threshold", "must be > 0"});
+  j = PaperStudy();
+  j["cases"][0]["controller"]["max_newton_iterations"] = 0;
+  ExpectError(j, {"controller.max_newton_iterations", "must be >= 1"});
+  j = PaperStudy();
+  j["cases"][0]["plant"]["integrator_accuracy"] = 0.1;
+  ExpectError(j, {"plant.integrator_accuracy", "<= 1e-2"});
+}
+
+// The defaults a run gets are the parameter types' own member defaults.
+TEST(ConfigTest, DefaultsAreTheTypesDefaults) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0].erase("gains");
+  j["cases"][0]["controller"].erase("jmpi");
+  j["cases"][0]["controller"].erase("rho");
+  const StudyConfig study = ParseStudy(j.dump(), kStudyPath);
+  const RunConfig& run = study.runs[0];
+  const control::Gains gains;
+  EXPECT_EQ(run.gains.k, gains.k);
+  EXPECT_EQ(run.gains.alpha, gains.alpha);
+  EXPECT_EQ(run.gains.beta, gains.beta);
+  EXPECT_EQ(run.controller.jmpi.kappa, control::JmpiParams{}.kappa);
+  EXPECT_EQ(run.controller.formulation.rho, control::QpFormulation{}.rho);
+  EXPECT_EQ(run.controller.eps_s, ControllerConfig{}.eps_s);
+  j["cases"][0]["controller"]["formulation"] = "literal";
+  EXPECT_EQ(ParseStudy(j.dump(), kStudyPath).runs[0].controller.formulation.rho,
+            control::QpFormulation::Literal().rho);
+}
+
+// Each input is read once per study and shared by its runs.
+TEST(ConfigTest, RobotParsedOncePerStudy) {
+  const StudyConfig study = LoadStudy(kStudyPath);
+  const RunConfig& a = testing::FindRun(study, "planar_fixed_point", "rnn");
+  const RunConfig& b = testing::FindRun(study, "planar_line", "rnn_noopt");
+  EXPECT_EQ(a.robot.model.get(), b.robot.model.get());
 }
 
 }  // namespace
