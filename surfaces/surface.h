@@ -70,6 +70,16 @@ struct CylinderSpec {
 /// @throws std::invalid_argument on a zero axis or a radius ≤ 0.
 std::unique_ptr<Surface> MakeCylinderSurface(const CylinderSpec& spec);
 
+/// A sphere: the material is inside, the outward normal points away from the
+/// centre.
+struct SphereSpec {
+  Eigen::Vector3d center_W{Eigen::Vector3d::Zero()};
+  double radius_m{0.1};
+};
+
+/// @throws std::invalid_argument on a centre not finite or a radius ≤ 0.
+std::unique_ptr<Surface> MakeSphereSurface(const SphereSpec& spec);
+
 /// A triangle mesh: vertices [m] and faces (vertex indices, counter-clockwise
 /// seen from outside). An AABB tree is built once; a query returns the closest
 /// point, the vertex normals interpolated there (unit, outward) and the signed

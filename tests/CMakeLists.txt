@@ -46,6 +46,7 @@ add_mfstudy_test(plant_test model/plant_test.cc mfstudy_model)
 add_mfstudy_test(cylinder_surface_test surfaces/cylinder_surface_test.cc mfstudy_surfaces)
 add_mfstudy_test(mesh_surface_test surfaces/mesh_surface_test.cc mfstudy_surfaces)
 add_mfstudy_test(plane_surface_test surfaces/plane_surface_test.cc mfstudy_surfaces)
+add_mfstudy_test(sphere_surface_test surfaces/sphere_surface_test.cc mfstudy_surfaces)
 
 add_mfstudy_test(osmesa_renderer_test report/osmesa_renderer_test.cc mfstudy_report)
 add_mfstudy_test(plot_test report/plot_test.cc mfstudy_report PNG::PNG)

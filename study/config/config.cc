@@ -32,23 +32,15 @@ constexpr std::array<model::Tracking, 2> kTrackings = {
 constexpr std::array<model::TaskSpace, 2> kTaskSpaces = {
     model::TaskSpace::kXY, model::TaskSpace::kXYZ};
 
-std::string ResolvePath(const std::string& study_path, const std::string& p) {
-  const fs::path path(p);
-  if (path.is_absolute()) return path.string();
-  return (fs::path(study_path).parent_path() / path)
-      .lexically_normal()
-      .string();
-}
-
 // What a study reads once and its runs share: robot models by (URDF, tool,
 // task space), meshes by file.
 struct StudyInputs {
   std::map<std::string, std::shared_ptr<const model::RobotModel>> robots;
-  std::map<std::string, std::shared_ptr<const surfaces::TriangleMesh>> meshes;
+  MeshCache meshes;
 };
 
 void ReadRobot(Reader r, StudyInputs* inputs, RobotConfig* cfg) {
-  cfg->urdf_path = ResolvePath(r.file(), r.String("urdf"));
+  cfg->urdf_path = r.FilePath("urdf");
   cfg->tool_link = r.String("tool_link");
   cfg->task_space = r.Enum("task_space", cfg->task_space, kTaskSpaces);
   r.Finish();
@@ -68,48 +60,6 @@ void ReadRobot(Reader r, StudyInputs* inputs, RobotConfig* cfg) {
     r.Fail("urdf", e.what());
   }
   inputs->robots[key] = cfg->model;
-}
-
-// Each surface type's keys (docs/surfaces.md).
-void ReadSurface(Reader r, StudyInputs* inputs, SurfaceConfig* cfg) {
-  constexpr std::array<SurfaceType, 3> kSurfaceTypes = {
-      SurfaceType::kPlane, SurfaceType::kCylinder, SurfaceType::kMesh};
-  cfg->type = r.Enum<SurfaceType>("type", std::nullopt, kSurfaceTypes);
-  switch (cfg->type) {
-    case SurfaceType::kMesh: {
-      cfg->mesh_path = ResolvePath(r.file(), r.String("path"));
-      cfg->require_closed = r.Bool("require_closed", cfg->require_closed);
-      if (!fs::exists(cfg->mesh_path))
-        r.Fail("path", "file not found: " + cfg->mesh_path);
-      std::shared_ptr<const surfaces::TriangleMesh>& mesh =
-          inputs->meshes[cfg->mesh_path];
-      try {
-        if (!mesh)
-          mesh = std::make_shared<const surfaces::TriangleMesh>(
-              surfaces::LoadTriangleMesh(cfg->mesh_path));
-        cfg->mesh = mesh;
-        MakeSurface(*cfg);  // the mesh's rules, checked before anything runs
-      } catch (const std::invalid_argument& e) {
-        mesh.reset();
-        r.Fail("path", e.what());
-      }
-      break;
-    }
-    case SurfaceType::kPlane:
-      cfg->plane.point_W = r.Vector("point", 3, Eigen::Vector3d::Zero());
-      cfg->plane.normal_W = r.Vector("normal", 3);
-      if (cfg->plane.normal_W.norm() < 1e-12)
-        r.Fail("normal", "must be a non-zero vector");
-      break;
-    case SurfaceType::kCylinder:
-      cfg->cylinder.center_W = r.Vector("center", 3);
-      cfg->cylinder.axis_W = r.Vector("axis", 3, cfg->cylinder.axis_W);
-      if (cfg->cylinder.axis_W.norm() < 1e-12)
-        r.Fail("axis", "must be a non-zero vector");
-      cfg->cylinder.radius_m = r.Positive("radius_m");
-      break;
-  }
-  r.Finish();
 }
 
 std::vector<Eigen::VectorXd> ReadWaypoints(Reader* r, int m) {
@@ -310,7 +260,7 @@ RunConfig ReadRun(const json& merged, const std::string& file,
   ReadRobot(r.Object("robot"), inputs, &cfg.robot);
   const model::RobotModel& robot = cfg.robot_model();
   const int n = robot.num_dofs(), m = robot.task_dim();
-  ReadSurface(r.Object("surface"), inputs, &cfg.surface);
+  ReadSurfaceConfig(r.Object("surface"), &inputs->meshes, &cfg.surface);
   ReadReference(r.Object("reference"), m, &cfg.reference);
   cfg.q0 = r.Vector("q0", n);
   ReadOrientation(r.Object("orientation"), r.Has("orientation"),

@@ -18,18 +18,12 @@
 #include "control/rnn_solver.h"
 #include "model/plant.h"
 #include "model/robot_model.h"
+#include "study/config/config_error.h"
 #include "study/config/experiment_spec.h"
 #include "study/config/paper_spec.h"
 #include "study/config/surface_config.h"
 
 namespace mfstudy::study {
-
-/// A study file that breaks a rule. what() names the file, the key, the
-/// offending value and the rule.
-class ConfigError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 struct RobotConfig {
   /// Resolved against the study file's folder.

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -17,7 +18,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "study/config/config.h"  // ConfigError
+#include "study/config/config_error.h"
 
 namespace mfstudy::study::internal {
 
@@ -178,6 +179,15 @@ class Reader {
     }
   }
   const std::string& file() const { return file_; }
+  /// A file named by the study: absolute, or resolved against the folder of
+  /// the study file.
+  std::string FilePath(const std::string& key) {
+    const std::filesystem::path p(String(key));
+    if (p.is_absolute()) return p.string();
+    return (std::filesystem::path(file_).parent_path() / p)
+        .lexically_normal()
+        .string();
+  }
 
  private:
   const json& j_;

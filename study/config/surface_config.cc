@@ -1,6 +1,12 @@
 #include "study/config/surface_config.h"
 
+#include <filesystem>
+
+#include "study/config/json_reader.h"
+
 namespace mfstudy::study {
+
+namespace fs = std::filesystem;
 
 std::string_view ToString(SurfaceType type) {
   switch (type) {
@@ -8,10 +14,57 @@ std::string_view ToString(SurfaceType type) {
       return "plane";
     case SurfaceType::kCylinder:
       return "cylinder";
+    case SurfaceType::kSphere:
+      return "sphere";
     case SurfaceType::kMesh:
       return "mesh";
   }
   return "unknown";
+}
+
+// Each surface type's keys (docs/surfaces.md).
+void ReadSurfaceConfig(internal::Reader r, MeshCache* meshes,
+                       SurfaceConfig* cfg) {
+  cfg->type = r.Enum<SurfaceType>("type", std::nullopt, kSurfaceTypes);
+  switch (cfg->type) {
+    case SurfaceType::kMesh: {
+      cfg->mesh_path = r.FilePath("path");
+      cfg->require_closed = r.Bool("require_closed", cfg->require_closed);
+      if (!fs::exists(cfg->mesh_path))
+        r.Fail("path", "file not found: " + cfg->mesh_path);
+      std::shared_ptr<const surfaces::TriangleMesh>& mesh =
+          (*meshes)[cfg->mesh_path];
+      try {
+        if (!mesh)
+          mesh = std::make_shared<const surfaces::TriangleMesh>(
+              surfaces::LoadTriangleMesh(cfg->mesh_path));
+        cfg->mesh = mesh;
+        MakeSurface(*cfg);  // the mesh's rules, checked before anything runs
+      } catch (const std::invalid_argument& e) {
+        mesh.reset();
+        r.Fail("path", e.what());
+      }
+      break;
+    }
+    case SurfaceType::kPlane:
+      cfg->plane.point_W = r.Vector("point", 3, Eigen::Vector3d::Zero());
+      cfg->plane.normal_W = r.Vector("normal", 3);
+      if (cfg->plane.normal_W.norm() < 1e-12)
+        r.Fail("normal", "must be a non-zero vector");
+      break;
+    case SurfaceType::kCylinder:
+      cfg->cylinder.center_W = r.Vector("center", 3);
+      cfg->cylinder.axis_W = r.Vector("axis", 3, cfg->cylinder.axis_W);
+      if (cfg->cylinder.axis_W.norm() < 1e-12)
+        r.Fail("axis", "must be a non-zero vector");
+      cfg->cylinder.radius_m = r.Positive("radius_m");
+      break;
+    case SurfaceType::kSphere:
+      cfg->sphere.center_W = r.Vector("center", 3);
+      cfg->sphere.radius_m = r.Positive("radius_m");
+      break;
+  }
+  r.Finish();
 }
 
 std::shared_ptr<const surfaces::Surface> MakeSurface(const SurfaceConfig& cfg) {
@@ -20,6 +73,8 @@ std::shared_ptr<const surfaces::Surface> MakeSurface(const SurfaceConfig& cfg) {
       return surfaces::MakePlaneSurface(cfg.plane);
     case SurfaceType::kCylinder:
       return surfaces::MakeCylinderSurface(cfg.cylinder);
+    case SurfaceType::kSphere:
+      return surfaces::MakeSphereSurface(cfg.sphere);
     case SurfaceType::kMesh:
       if (!cfg.mesh)
         throw std::invalid_argument(cfg.mesh_path + ": mesh not loaded");

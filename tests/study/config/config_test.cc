@@ -137,8 +137,9 @@ TEST(ConfigTest, OneSpellingAndOneSourceOfEachRule) {
   j["cases"][0]["plant"]["contact_law"] = "kelvin-voigt";
   ExpectError(j, {"plant.contact_law", "\"kelvin_voigt\""});
   j = PaperStudy();
-  j["cases"][0]["surface"]["type"] = "sphere";
-  ExpectError(j, {"surface.type", "\"plane\", \"cylinder\", \"mesh\""});
+  j["cases"][0]["surface"]["type"] = "torus";
+  ExpectError(
+      j, {"surface.type", "\"plane\", \"cylinder\", \"sphere\", \"mesh\""});
   j = PaperStudy();
   j["cases"][0]["runs"][0]["paper"] = nlohmann::json::array();
   ExpectError(j, {"runs[0].paper", "belongs to the case"});
@@ -151,6 +152,22 @@ TEST(ConfigTest, OneSpellingAndOneSourceOfEachRule) {
   j = PaperStudy();
   j["cases"][0]["plant"]["integrator_accuracy"] = 0.1;
   ExpectError(j, {"plant.integrator_accuracy", "<= 1e-2"});
+}
+
+// The sphere, added as docs/architecture.md's worked example, reads its keys.
+TEST(ConfigTest, SphereSurface) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["surface"] = {
+      {"type", "sphere"}, {"center", {0.3, -0.2, 0}}, {"radius_m", 0.2}};
+  const StudyConfig study = ParseStudy(j.dump(), kStudyPath);
+  const SurfaceConfig& s = study.runs[0].surface;
+  EXPECT_EQ(s.type, SurfaceType::kSphere);
+  EXPECT_EQ(s.sphere.radius_m, 0.2);
+  EXPECT_NEAR(
+      MakeSurface(s)->Project(Eigen::Vector3d(0.3, 0.1, 0)).signed_distance_m,
+      0.1, 1e-15);
+  j["cases"][0]["surface"]["radius_m"] = -1;
+  ExpectError(j, {"surface.radius_m", "must be > 0"});
 }
 
 // The defaults a run gets are the parameter types' own member defaults.
