@@ -11,52 +11,54 @@ constexpr double kViolationTolerance = 1e-9;
 // "Steady" is the last 10 % of the run.
 constexpr double kSteadyFraction = 0.9;
 
-}  // namespace
-
-nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
-  const std::vector<TickRecord>& ticks = out.log.ticks;
-  nlohmann::json m;
+// Ticks where any joint left a limit by more than kViolationTolerance.
+nlohmann::json CountViolations(const control::JointBounds& b,
+                               const std::vector<TickRecord>& ticks) {
+  auto outside = [](const Eigen::VectorXd& v, const Eigen::VectorXd& lo,
+                    const Eigen::VectorXd& hi) {
+    return ((v.array() < lo.array() - kViolationTolerance) ||
+            (v.array() > hi.array() + kViolationTolerance))
+        .any();
+  };
   long v_pos = 0, v_vel = 0, v_tau = 0;
-  double j_tau = 0.0, sum_tau = 0.0, max_pos = 0.0, max_force = 0.0,
-         max_orient = 0.0, max_normal_force = 0.0;
-  double first_contact = -1.0;
-  const double t_end = ticks.empty() ? 0.0 : ticks.back().t_s;
-  double steady_sum = 0.0;
+  for (const TickRecord& r : ticks) {
+    v_pos += outside(r.q, b.q_min, b.q_max);
+    v_vel += outside(r.dq, b.dq_min, b.dq_max);
+    v_tau += outside(r.tau, b.tau_min, b.tau_max);
+  }
+  return {{"joint_position", v_pos},
+          {"joint_velocity", v_vel},
+          {"joint_torque", v_tau}};
+}
+
+// ‖τ‖ over the run: its mean over the last 10 %, its mean, its integral.
+void AddTorqueMetrics(const RunConfig& cfg,
+                      const std::vector<TickRecord>& ticks, nlohmann::json* m) {
+  double j_tau = 0.0, sum_tau = 0.0, steady_sum = 0.0;
   long steady_count = 0;
-  // Chattering: total variation of the command, over the run and after
-  // settle_s, and how often a joint's command reverses direction after
-  // settle_s.
-  double tv = 0.0, tv_settled = 0.0;
-  long reversals = 0;
   for (size_t k = 0; k < ticks.size(); ++k) {
     const TickRecord& r = ticks[k];
-    const control::JointBounds& b = cfg.bounds;
-    v_pos += ((r.q.array() < b.q_min.array() - kViolationTolerance) ||
-              (r.q.array() > b.q_max.array() + kViolationTolerance))
-                 .any();
-    v_vel += ((r.dq.array() < b.dq_min.array() - kViolationTolerance) ||
-              (r.dq.array() > b.dq_max.array() + kViolationTolerance))
-                 .any();
-    v_tau += ((r.tau.array() < b.tau_min.array() - kViolationTolerance) ||
-              (r.tau.array() > b.tau_max.array() + kViolationTolerance))
-                 .any();
     sum_tau += r.tau_norm_Nm;
     if (k > 0) {
       const TickRecord& prev = ticks[k - 1];
       j_tau += 0.5 * (r.tau_norm_Nm + prev.tau_norm_Nm) * (r.t_s - prev.t_s);
-      const double step = (r.w - prev.w).lpNorm<1>();
-      tv += step;
-      if (r.t_s > cfg.settle_s) {
-        tv_settled += step;
-        if (k > 1) {
-          const Eigen::ArrayXd d1 = (r.w - prev.w).array(),
-                               d0 = (prev.w - ticks[k - 2].w).array();
-          // A reversal counts only above round-off (1e-9 rad/s per tick).
-          reversals +=
-              ((d1 * d0 < 0) && (d1.abs() > 1e-9) && (d0.abs() > 1e-9)).count();
-        }
-      }
     }
+    if (r.t_s >= kSteadyFraction * cfg.duration_s) {
+      steady_sum += r.tau_norm_Nm;
+      ++steady_count;
+    }
+  }
+  (*m)["steady_tau_norm_Nm"] = steady_count ? steady_sum / steady_count : 0.0;
+  (*m)["mean_tau_norm_Nm"] = ticks.empty() ? 0.0 : sum_tau / ticks.size();
+  (*m)["J_tau_Nms"] = j_tau;
+}
+
+// The errors' maxima for t ≥ settle_s, and the first tick in contact.
+void AddErrorMetrics(const RunConfig& cfg, const std::vector<TickRecord>& ticks,
+                     nlohmann::json* m) {
+  double max_pos = 0.0, max_force = 0.0, max_orient = 0.0,
+         max_normal_force = 0.0, first_contact = -1.0;
+  for (const TickRecord& r : ticks) {
     if (r.t_s >= cfg.settle_s) {
       max_pos = std::max(max_pos, r.position_error_m);
       max_force = std::max(max_force, r.force_error_N);
@@ -64,32 +66,58 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
       max_orient = std::max(max_orient, r.orientation_error_rad);
     }
     if (first_contact < 0 && r.depth_m > 0) first_contact = r.t_s;
-    if (r.t_s >= kSteadyFraction * cfg.duration_s) {
-      steady_sum += r.tau_norm_Nm;
-      ++steady_count;
+  }
+  (*m)["max_position_error_m"] = max_pos;
+  (*m)["max_force_error_N"] = max_force;
+  (*m)["max_normal_force_error_N"] = max_normal_force;
+  if (cfg.orientation.enabled) (*m)["max_orientation_error_rad"] = max_orient;
+  (*m)["first_contact_s"] =
+      first_contact >= 0 ? nlohmann::json(first_contact) : nlohmann::json();
+}
+
+// Chattering: total variation of the command, over the run and after
+// settle_s, and how often a joint's command reverses direction after
+// settle_s.
+nlohmann::json CalcChattering(const RunConfig& cfg,
+                              const std::vector<TickRecord>& ticks) {
+  const double t_end = ticks.empty() ? 0.0 : ticks.back().t_s;
+  double tv = 0.0, tv_settled = 0.0;
+  long reversals = 0;
+  for (size_t k = 1; k < ticks.size(); ++k) {
+    const TickRecord& r = ticks[k];
+    const TickRecord& prev = ticks[k - 1];
+    const double step = (r.w - prev.w).lpNorm<1>();
+    tv += step;
+    if (r.t_s > cfg.settle_s) {
+      tv_settled += step;
+      if (k > 1) {
+        const Eigen::ArrayXd d1 = (r.w - prev.w).array(),
+                             d0 = (prev.w - ticks[k - 2].w).array();
+        // A reversal counts only above round-off (1e-9 rad/s per tick).
+        reversals +=
+            ((d1 * d0 < 0) && (d1.abs() > 1e-9) && (d0.abs() > 1e-9)).count();
+      }
     }
   }
   const double settled_s = std::max(1e-12, t_end - cfg.settle_s);
-  m["steady_tau_norm_Nm"] = steady_count ? steady_sum / steady_count : 0.0;
-  m["mean_tau_norm_Nm"] = ticks.empty() ? 0.0 : sum_tau / ticks.size();
-  m["J_tau_Nms"] = j_tau;
-  m["max_position_error_m"] = max_pos;
-  m["max_force_error_N"] = max_force;
-  m["max_normal_force_error_N"] = max_normal_force;
-  if (cfg.orientation.enabled) m["max_orientation_error_rad"] = max_orient;
-  m["first_contact_s"] =
-      first_contact >= 0 ? nlohmann::json(first_contact) : nlohmann::json();
-  m["violations"] = {{"joint_position", v_pos},
-                     {"joint_velocity", v_vel},
-                     {"joint_torque", v_tau}};
-  m["chattering"] = {
-      {"total_variation_rad_per_s2", t_end > 0 ? tv / t_end : 0.0},
-      {"settled_total_variation_rad_per_s2", tv_settled / settled_s},
-      {"settled_reversals_per_s", reversals / settled_s}};
+  return {{"total_variation_rad_per_s2", t_end > 0 ? tv / t_end : 0.0},
+          {"settled_total_variation_rad_per_s2", tv_settled / settled_s},
+          {"settled_reversals_per_s", reversals / settled_s}};
+}
+
+}  // namespace
+
+nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
+  const std::vector<TickRecord>& ticks = out.log.ticks;
+  nlohmann::json m;
+  AddTorqueMetrics(cfg, ticks, &m);
+  AddErrorMetrics(cfg, ticks, &m);
+  m["violations"] = CountViolations(cfg.bounds, ticks);
+  m["chattering"] = CalcChattering(cfg, ticks);
   if (out.solver.contains("rnn_gap_max"))
     m["rnn_gap_max"] = out.solver["rnn_gap_max"];
   m["kkt_residual_max"] = out.solver.value("kkt_residual_max", 0.0);
-  m["simulated_s"] = t_end;
+  m["simulated_s"] = ticks.empty() ? 0.0 : ticks.back().t_s;
   m["wall_s"] = out.wall_s;
   return m;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <random>
 
 #include "control/motion_force_qp.h"
@@ -162,73 +163,115 @@ std::string_view ToString(RunStatus status) {
   return "unknown";
 }
 
+namespace {
+
+// A run in progress: the structure of the run (config, robot, surface, plant)
+// and its state (the plant's State, the controller's neurons, the sensor
+// noise, the statistics).
+class RunLoop {
+ public:
+  explicit RunLoop(const RunConfig& cfg)
+      : cfg_(cfg),
+        robot_(cfg.robot_model()),
+        surface_(MakeSurface(cfg.surface)),
+        plant_(robot_, surface_, cfg.plant),
+        sim_(plant_, cfg.q0),
+        controller_(MakeTickController(cfg.controller, robot_.num_dofs())),
+        certify_(cfg.controller.certify && controller_->certifiable()),
+        rng_(cfg.seed) {}  // every draw of the run comes from its seed
+
+  // One control tick at time t, logged: sense, reference, task state, QP,
+  // solve, record, certify.
+  TickControl Tick(double t, RunLog* log) {
+    const model::PlantSample s = sim_.Sample();
+    const SensedState sensed = Sense(s, cfg_.sensors, &rng_);
+    const model::ChainPose pose = model::CalcChainPose(robot_, sensed.q);
+    const control::TaskReference ref =
+        CalcReference(cfg_.reference, cfg_.orientation, robot_, *surface_, t);
+    const control::TaskState task = MakeTaskState(
+        robot_, sensed.q, pose, ref.F_d,
+        -model::WorldToTask(robot_, sensed.f_W),  // the tool's force, as sensed
+        CalcTaskToolFrame(robot_, *surface_, pose.X_WT.translation()),
+        cfg_.orientation.enabled);
+    control::VelocityQp qp = control::MakeVelocityQp(
+        task, ref, cfg_.gains, cfg_.bounds, cfg_.controller.k_f_N_per_m,
+        cfg_.controller.formulation);
+    const TickControl ctl = controller_->Step(qp, 1.0 / cfg_.control_rate_hz);
+    stats_.AddSolve(ctl);
+    TickRecord rec = MakeTickRecord(robot_, s, sensed, pose, task, ref, ctl,
+                                    cfg_.orientation.enabled, t);
+    rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
+    if (certify_) Certify(ctl, &qp, &rec, &stats_);
+    rec.g_max = (qp.G * ctl.omega - qp.h).maxCoeff();
+    if (controller_->certifiable())
+      stats_.g_max = std::max(stats_.g_max, rec.g_max);
+    stats_.outside += ((ctl.omega.array() < qp.w_min.array()) ||
+                       (ctl.omega.array() > qp.w_max.array()))
+                          .any();
+    log->ticks.push_back(std::move(rec));
+    return ctl;
+  }
+
+  // Holds the command until t_next; the plant's error if it cannot go on.
+  std::optional<std::string> Advance(const TickControl& ctl, double t_next) {
+    try {
+      sim_.SetCommand(ctl.omega);
+      sim_.AdvanceTo(t_next);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::nullopt;
+  }
+
+  const SolverStats& stats() const { return stats_; }
+  nlohmann::json SolverJson(size_t ticks) const {
+    return stats_.ToJson(*controller_, certify_, ticks);
+  }
+
+ private:
+  const RunConfig& cfg_;
+  const model::RobotModel& robot_;
+  const std::shared_ptr<const surfaces::Surface> surface_;
+  const model::Plant plant_;
+  model::PlantRun sim_;
+  const std::unique_ptr<TickController> controller_;
+  const bool certify_;
+  std::mt19937_64 rng_;
+  SolverStats stats_;
+};
+
+}  // namespace
+
 RunOutcome SimulateRun(const RunConfig& cfg, const ProgressFn& progress) {
   const auto start = std::chrono::steady_clock::now();
   RunOutcome out;
   out.message.clear();
-  const model::RobotModel& robot = cfg.robot_model();
-  const std::shared_ptr<const surfaces::Surface> surface =
-      MakeSurface(cfg.surface);
-  const model::Plant plant(robot, surface, cfg.plant);
-  model::PlantRun sim(plant, cfg.q0);
-  const std::unique_ptr<TickController> controller =
-      MakeTickController(cfg.controller, robot.num_dofs());
-  const bool certify = cfg.controller.certify && controller->certifiable();
+  RunLoop loop(cfg);
   const double dt = 1.0 / cfg.control_rate_hz;
   const long num_ticks = std::lround(cfg.duration_s * cfg.control_rate_hz);
-  out.log.num_dofs = robot.num_dofs();
+  out.log.num_dofs = cfg.robot_model().num_dofs();
   out.log.ticks.reserve(num_ticks + 1);
-  SolverStats stats;
   bool failed = false;
-  std::mt19937_64 rng(cfg.seed);  // every draw of the run comes from its seed
   for (long k = 0; k <= num_ticks; ++k) {
     const double t = k * dt;
-    const model::PlantSample s = sim.Sample();
-    const SensedState sensed = Sense(s, cfg.sensors, &rng);
-    const model::ChainPose pose = model::CalcChainPose(robot, sensed.q);
-    const control::TaskReference ref =
-        CalcReference(cfg.reference, cfg.orientation, robot, *surface, t);
-    const control::TaskState task = MakeTaskState(
-        robot, sensed.q, pose, ref.F_d,
-        -model::WorldToTask(robot, sensed.f_W),  // the tool's force, as sensed
-        CalcTaskToolFrame(robot, *surface, pose.X_WT.translation()),
-        cfg.orientation.enabled);
-    control::VelocityQp qp = control::MakeVelocityQp(
-        task, ref, cfg.gains, cfg.bounds, cfg.controller.k_f_N_per_m,
-        cfg.controller.formulation);
-    const TickControl ctl = controller->Step(qp, dt);
-    stats.AddSolve(ctl);
-    TickRecord rec = MakeTickRecord(robot, s, sensed, pose, task, ref, ctl,
-                                    cfg.orientation.enabled, t);
-    rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
-    if (certify) Certify(ctl, &qp, &rec, &stats);
-    rec.g_max = (qp.G * ctl.omega - qp.h).maxCoeff();
-    if (controller->certifiable())
-      stats.g_max = std::max(stats.g_max, rec.g_max);
-    stats.outside += ((ctl.omega.array() < qp.w_min.array()) ||
-                      (ctl.omega.array() > qp.w_max.array()))
-                         .any();
-    out.log.ticks.push_back(std::move(rec));
+    const TickControl ctl = loop.Tick(t, &out.log);
     if (ctl.status != control::SolveStatus::kConverged && out.message.empty())
       out.message = At(t) + std::string(control::ToString(ctl.status)) + " " +
                     ctl.message;
     if (k == num_ticks) break;
-    try {
-      sim.SetCommand(ctl.omega);
-      sim.AdvanceTo((k + 1) * dt);
-    } catch (const std::exception& e) {
+    if (const auto error = loop.Advance(ctl, (k + 1) * dt)) {
       failed = true;
-      out.message = At(t) + e.what();
+      out.message = At(t) + *error;
       out.reasons = {"the simulation stopped: " + out.message};
       break;
     }
     if (progress && k % kProgressEveryTicks == 0) progress(t, cfg.duration_s);
   }
   if (!failed) {
-    out.reasons = FindReasons(stats);
+    out.reasons = FindReasons(loop.stats());
     out.status = out.reasons.empty() ? RunStatus::kOk : RunStatus::kDegraded;
   }
-  out.solver = stats.ToJson(*controller, certify, out.log.ticks.size());
+  out.solver = loop.SolverJson(out.log.ticks.size());
   out.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
