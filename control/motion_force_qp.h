@@ -60,8 +60,8 @@ struct TaskState {
   Eigen::VectorXd F;    ///< measured force of tool on environment, m [N]
   Eigen::MatrixXd S_t;  ///< m × m tool frame, last row the outward normal
   /// Optional orientation task (our extension, not in the paper): the tool
-  /// axis z_tool (unit, world) and its angular Jacobian J_w (3 × n); empty J_w:
-  /// none.
+  /// axis z_tool (unit, world) and its angular Jacobian J_w (3 × n).
+  /// An empty J_w: no orientation task.
   Eigen::MatrixXd J_w;
   Eigen::Vector3d z_tool{Eigen::Vector3d::UnitZ()};
 };

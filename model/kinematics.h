@@ -15,8 +15,8 @@ struct ChainPose {
   Eigen::Isometry3d X_WT{Eigen::Isometry3d::Identity()};  ///< tool frame
 };
 
-/// @param q joint angles [rad], size model.num_dofs(). @throws
-/// std::invalid_argument on size.
+/// @param q joint angles [rad], size model.num_dofs().
+/// @throws std::invalid_argument on size.
 ChainPose CalcChainPose(const RobotModel& model,
                         const Eigen::Ref<const Eigen::VectorXd>& q);
 

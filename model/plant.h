@@ -68,8 +68,8 @@ class Plant {
   const RobotModel& robot() const;
   const PlantOptions& options() const;
 
-  /// Simbody's own station Jacobian of the tool point (3 × n), for
-  /// cross-checks.
+  /// Simbody's own station Jacobian of the tool point (3 × n), to check
+  /// ours against.
   Eigen::MatrixXd CalcSimbodyStationJacobian(const Eigen::VectorXd& q) const;
   /// Simbody's own tool point location in W.
   Eigen::Vector3d CalcSimbodyToolPosition(const Eigen::VectorXd& q) const;
@@ -93,8 +93,8 @@ class PlantRun {
   PlantSample Sample() const;
   /// Joint velocity command ω [rad/s], held until the next call.
   void SetCommand(const Eigen::VectorXd& omega);
-  /// Integrates to time t_s. @throws std::runtime_error if the integrator
-  /// fails.
+  /// Integrates to time t_s.
+  /// @throws std::runtime_error if the integrator fails.
   void AdvanceTo(double t_s);
 
  private:

@@ -153,8 +153,8 @@ struct StudyConfig {
 /// @throws ConfigError (file, key, value, rule) on any bad input.
 StudyConfig LoadStudy(const std::string& path);
 
-/// Same, from text; `path` names the source in messages and anchors relative
-/// paths.
+/// Same, from text; `path` names the source in messages, and relative paths
+/// resolve against its folder.
 StudyConfig ParseStudy(const std::string& text, const std::string& path);
 
 }  // namespace mfstudy::study

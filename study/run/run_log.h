@@ -50,8 +50,7 @@ struct RunLog {
   std::vector<TickRecord> ticks;
 };
 
-/// Writes one header row and one row per tick; columns are documented in
-/// docs/outputs.md.
+/// Writes one header row and one row per tick (the columns: docs/outputs.md).
 void WriteRunCsv(const RunLog& log, const std::string& path);
 
 }  // namespace mfstudy::study

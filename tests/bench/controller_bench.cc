@@ -82,7 +82,7 @@ void WarmUp(TickSetup* s) {
   s->q += 1e-3 * s->warm.omega;
 }
 
-constexpr double kTolerance = 1e-6;  // the KKT target for the benchmark
+constexpr double kTolerance = 1e-6;  // the KKT target of the benchmarks
 
 void BM_Converged(benchmark::State& state, int n) {
   TickSetup s = MakeSetup(n);

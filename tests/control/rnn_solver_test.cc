@@ -12,8 +12,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // min ½‖ω‖² + ω₁ + ½‖Eω − b‖²  s.t.  ω₁ + ω₂ = 1 (and optional bounds).
-// KKT by hand: ω = Eᵀλ − c, so ω = (λ − 1, λ) and 2λ − 1 = 1: ω* = (0, 1), λ₁*
-// = 1.
+// KKT by hand: ω = Eᵀλ − c, so ω = (λ − 1, λ) and 2λ − 1 = 1:
+// ω* = (0, 1), λ₁* = 1.
 VelocityQp EqualityOnly() {
   VelocityQp qp;
   qp.c = Eigen::Vector2d(1.0, 0.0);

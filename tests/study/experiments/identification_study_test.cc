@@ -1,4 +1,4 @@
-// Tests for data/studies/identification.json (issue E): identify-then-control
+// Tests for data/studies/identification.json: identify-then-control
 // for every mismatch factor, and the accuracy experiment's bookkeeping.
 #include <gtest/gtest.h>
 

@@ -78,7 +78,7 @@ TEST_P(IdentifyLawTest, EstimatesCoverageAndModelChoice) {
     covered += all_in;
   }
   // ±2σ covers 95 % per parameter for a correct model; ≥ 90 % jointly is the
-  // issue's bar.
+  // bar we set.
   EXPECT_GE(covered, 90) << model::ToString(truth.law);
   for (int trial = 0; trial < 5; ++trial) {
     const ContactLog log = Synthetic(truth, 5000 + trial, Samples(truth));

@@ -1,4 +1,4 @@
-// Tests for data/studies/paper.json as a whole (issue D): every case's
+// Tests for data/studies/paper.json as a whole: every case's
 // comparison the paper makes, and the controller invariants in every run.
 #include <gtest/gtest.h>
 
@@ -105,8 +105,8 @@ TEST_F(PaperStudyTest, ArcJmpiLeavesTheBoundsTheRnnKeeps) {
     EXPECT_LT(M(run, "max_position_error_m"), 1e-3) << run;
     EXPECT_LT(M(run, "max_force_error_N"), 0.5) << run;
   }
-  // Issue C's arc case: the RNN's normal force within 0.1 N, position within 1
-  // mm.
+  // The arc case: the RNN's normal force within 0.1 N, position within
+  // 1 mm.
   EXPECT_LT(M("planar_arc/rnn", "max_normal_force_error_N"), 0.1);
   EXPECT_LT(M("planar_arc/rnn", "max_position_error_m"), 1e-3);
 }

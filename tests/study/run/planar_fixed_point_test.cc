@@ -111,7 +111,7 @@ TEST_F(PlanarFixedPointTest, TracksPositionAndForceAfterThreeSeconds) {
 
 TEST_F(PlanarFixedPointTest, SteadyTorqueReachesTheLowestAdmissible) {
   const double steady = Metrics("rnn")["steady_tau_norm_Nm"];
-  // The bound at x_d = [0.3, 0] (the statement) and at the contact
+  // The bound at x_d = [0.3, 0] (the case's target) and at the contact
   // point the run really settles at, 10 mm deep (F/k_f): both within 1 %.
   const double bound_xd = LowestTorqueNorm(0.3, 0.0, -10.0);
   const double y_end = Outcome("rnn").log.ticks.back().p_W.y();

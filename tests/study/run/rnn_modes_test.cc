@@ -22,7 +22,7 @@ RunConfig FixedPointRun(const std::string& mode) {
 
 // The network's flow is integrated exactly between active-set switches, so
 // halving the substep may only move switch times (located to 1e-12 T): the
-// logged trajectory must agree far below the 1e-6 the issue asks for.
+// logged trajectory must agree far below 1e-6 rad.
 TEST(RnnModesTest, ContinuousModeIsIndependentOfTheSubstep) {
   RunConfig a = FixedPointRun("continuous");
   a.controller.max_substep_s = 1.0 / a.control_rate_hz;

@@ -1,4 +1,4 @@
-// Tests for data/studies/surfaces.json (issue C): the iiwa presses 5 N along
+// Tests for data/studies/surfaces.json: the iiwa presses 5 N along
 // a path on the bumpy mesh plate, the tool frame following the local normal.
 #include <gtest/gtest.h>
 
