@@ -1,5 +1,9 @@
 #include "report/plot.h"
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -27,10 +31,42 @@ std::string Plain(const std::string& s) {
   return out;
 }
 
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
+// A file of the plot's folder as gnuplot must see it: "./" first, so that a
+// name can never read as gnuplot's "<command" or "|command" pipes.
+std::string Local(const std::string& file) { return Quote("./" + file); }
+
+// Runs `gnuplot SCRIPT` in `dir` with no shell in between; returns its exit
+// status and what it printed.
+int RunGnuplot(const std::string& dir, const std::string& script,
+               std::string* messages) {
+  int out[2];
+  if (pipe(out) != 0) throw std::runtime_error("cannot create a pipe");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
+  posix_spawn_file_actions_adddup2(&actions, out[1], 1);
+  posix_spawn_file_actions_adddup2(&actions, out[1], 2);
+  posix_spawn_file_actions_addclose(&actions, out[0]);
+  const std::string arg = "./" + script;
+  char* const argv[] = {const_cast<char*>("gnuplot"),
+                        const_cast<char*>(arg.c_str()), nullptr};
+  pid_t pid = 0;
+  const int spawned =
+      posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  close(out[1]);
+  if (spawned != 0) {
+    close(out[0]);
+    *messages = "cannot start gnuplot";
+    return -1;
+  }
+  char buf[256];
+  ssize_t n;
+  while ((n = read(out[0], buf, sizeof buf)) > 0) messages->append(buf, n);
+  close(out[0]);
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) return -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace
@@ -58,7 +94,7 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir,
     std::ofstream gp(base / (stem + ".gp"));
     gp << "set terminal pngcairo size " << plot.width_px << ","
        << plot.height_px << " enhanced font 'DejaVu Sans,12' linewidth 1.5\n"
-       << "set output " << Quote(stem + ".png") << "\n"
+       << "set output " << Local(stem + ".png") << "\n"
        << "set title " << Quote(Plain(plot.title)) << "\n"
        << "set xlabel " << Quote(plot.x_label) << "\n"
        << "set ylabel " << Quote(plot.y_label) << "\n"
@@ -90,7 +126,7 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir,
       std::string style = "lines ls " + std::to_string(i % 8 + 1);
       if (dots) style = "points pt 7 ps 0.4 lc rgb '#7f7f7f'";
       if (limit) style = "lines lc rgb '#000000' lw 1 dt 2";
-      gp << (i ? ", \\\n    " : " ") << Quote(stem + ".dat") << " index " << i
+      gp << (i ? ", \\\n    " : " ") << Local(stem + ".dat") << " index " << i
          << " using 1:2 with " << style << " title "
          << Quote(Plain(plot.series[i].label));
     }
@@ -99,14 +135,8 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir,
       throw std::runtime_error((base / (stem + ".gp")).string() +
                                ": cannot write");
   }
-  const std::string cmd = "cd " + ShellQuote(base.string()) + " && gnuplot " +
-                          ShellQuote(stem + ".gp") + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) throw std::runtime_error("cannot start gnuplot");
   std::string messages;
-  char buf[256];
-  while (fgets(buf, sizeof buf, pipe)) messages += buf;
-  const int rc = pclose(pipe);
+  const int rc = RunGnuplot(base.string(), stem + ".gp", &messages);
   if (rc != 0 || !fs::exists(base / (stem + ".png"))) {
     throw std::runtime_error("gnuplot failed on " +
                              (base / (stem + ".gp")).string() +

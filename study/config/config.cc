@@ -305,9 +305,7 @@ std::vector<std::string> ReadRunNames(const json& runs, const std::string& file,
   std::set<std::string> seen;
   for (size_t ri = 0; ri < runs.size(); ++ri) {
     Reader rr(runs[ri], file, cwhere + ".runs[" + std::to_string(ri) + "]");
-    const std::string run_name = rr.String("name");
-    if (run_name.empty() || run_name.find_first_of("/\\") != std::string::npos)
-      rr.Fail("name", "must be a non-empty name without '/'");
+    const std::string run_name = rr.Name("name");
     if (!seen.insert(run_name).second) rr.Fail("name", "duplicate run name");
     for (const char* key : {"paper", "experiment"})
       if (rr.Has(key)) rr.Fail(key, "belongs to the case, not to a run");
@@ -321,7 +319,7 @@ void ReadCase(const json& c, size_t ci, const std::string& path,
               StudyConfig* study) {
   const std::string cwhere = "cases[" + std::to_string(ci) + "]";
   Reader cr(c, path, cwhere);
-  const std::string case_name = cr.String("name");
+  const std::string case_name = cr.Name("name");
   if (!case_names->insert(case_name).second)
     cr.Fail("name", "duplicate case name");
   const json& runs = cr.Get("runs");
@@ -353,6 +351,19 @@ void ReadCase(const json& c, size_t ci, const std::string& path,
     cfg.experiment = experiment;
     cfg.resolved["run"] = run_names[ri];
     study->runs.push_back(std::move(cfg));
+  }
+}
+
+// Figures and frames are named <case>_<run>_…: two runs may not share that.
+void CheckFileStems(const StudyConfig& study) {
+  std::map<std::string, const RunConfig*> stems;
+  for (const RunConfig& r : study.runs) {
+    const auto [it, fresh] = stems.emplace(r.case_name + "_" + r.run_name, &r);
+    if (!fresh)
+      throw ConfigError(
+          study.source_path + ": cases " + it->second->case_name + "/runs " +
+          it->second->run_name + " and " + r.case_name + "/runs " + r.run_name +
+          " give the same file names (" + it->first + "_…): rename one");
   }
 }
 
@@ -406,12 +417,7 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
   StudyConfig study;
   study.source_path = path;
   Reader top(root, path, "");
-  study.name = top.String("study");
-  if (study.name.empty() ||
-      study.name.find_first_of("/\\") != std::string::npos ||
-      study.name[0] == '.') {
-    top.Fail("study", "must be a non-empty name without '/' or a leading '.'");
-  }
+  study.name = top.Name("study");
   top.String("description", "");
   const json& cases = top.Get("cases");
   if (!cases.is_array() || cases.empty())
@@ -421,6 +427,7 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
   StudyInputs inputs;
   for (size_t ci = 0; ci < cases.size(); ++ci)
     ReadCase(cases[ci], ci, path, &case_names, &inputs, &study);
+  CheckFileStems(study);
   return study;
 }
 

@@ -24,6 +24,21 @@ namespace mfstudy::study::internal {
 
 using json = nlohmann::json;
 
+inline constexpr const char* kNameRule =
+    "must be a name of 1 to 64 characters from A-Z, a-z, 0-9, '_' and '-', "
+    "starting with a letter or a digit";
+
+/// Whether `s` follows kNameRule.
+inline bool IsIdentifier(const std::string& s) {
+  auto alnum = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+           (c >= '0' && c <= '9');
+  };
+  if (s.empty() || s.size() > 64 || !alnum(s[0])) return false;
+  return std::all_of(s.begin(), s.end(),
+                     [&](char c) { return alnum(c) || c == '_' || c == '-'; });
+}
+
 // Reads one JSON object strictly: every key read is remembered, Finish()
 // rejects the rest. Messages carry file, key path, value and rule.
 class Reader {
@@ -109,6 +124,13 @@ class Reader {
     for (E v : values)
       if (ToString(v) == s) return v;
     Fail(key, "unknown value");
+  }
+  /// A study, case or run name: it becomes part of file names and nothing
+  /// else, so it is an identifier (kNameRule).
+  std::string Name(const std::string& key) {
+    const std::string s = String(key);
+    if (!IsIdentifier(s)) Fail(key, kNameRule);
+    return s;
   }
   /// Turns a Ceres-style IsValid's "key: rule" into this block's error.
   void Require(bool ok, const std::string& error) const {

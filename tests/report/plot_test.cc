@@ -70,5 +70,25 @@ TEST(PlotTest, CurveWhereItMustBeOnAWhiteBackground) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/probe.dat"));
 }
 
+// gnuplot reads a file name starting with '<' or '|' as a command: whatever
+// the stem, the plot's files are files and nothing is run.
+TEST(PlotTest, StemIsNeverACommand) {
+  namespace fs = std::filesystem;
+  const std::string dir = ::testing::TempDir() + "plot_stem";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  LinePlot plot;
+  plot.series = {{"s", {0, 1}, {0, 1}}};
+  for (const std::string stem :
+       {"<touch pwned_lt;echo ", "|touch pwned_bar;x"}) {
+    WriteLinePlot(plot, dir, stem);
+    EXPECT_TRUE(fs::exists(fs::path(dir) / (stem + ".png"))) << stem;
+  }
+  for (const char* f : {"pwned_lt", "pwned_bar"}) {
+    EXPECT_FALSE(fs::exists(fs::path(dir) / f));
+    EXPECT_FALSE(fs::exists(f));
+  }
+}
+
 }  // namespace
 }  // namespace mfstudy::report

@@ -198,5 +198,39 @@ TEST(ConfigTest, RobotParsedOncePerStudy) {
   EXPECT_EQ(a.robot.model.get(), b.robot.model.get());
 }
 
+// Names become file names and nothing else: identifiers only, and no two
+// runs may share the stem of their figures and frames.
+TEST(ConfigTest, NamesAreIdentifiers) {
+  const std::string bad[] = {"<cd ..;touch X;echo ",
+                             "../../x",
+                             "..",
+                             ".",
+                             "",
+                             "a/b",
+                             std::string(65, 'a'),
+                             std::string("a\0b", 3),
+                             "-lead",
+                             "sp ace"};
+  for (const std::string& name : bad) {
+    nlohmann::json j = PaperStudy();
+    j["cases"][0]["name"] = name;
+    ExpectError(j, {"cases[0].name", "must be a name of 1 to 64 characters"});
+    j = PaperStudy();
+    j["cases"][0]["runs"][1]["name"] = name;
+    ExpectError(j, {"runs[1].name", "must be a name"});
+    j = PaperStudy();
+    j["study"] = name;
+    ExpectError(j, {"study", "must be a name"});
+  }
+  nlohmann::json j = PaperStudy();
+  j["cases"][0].erase("paper");  // its figures name the runs renamed here
+  j["cases"][1].erase("paper");
+  j["cases"][0]["name"] = "a_b";
+  j["cases"][0]["runs"][0]["name"] = "c";
+  j["cases"][1]["name"] = "a";
+  j["cases"][1]["runs"][0]["name"] = "b_c";
+  ExpectError(j, {"a_b/runs c", "a/runs b_c", "same file names"});
+}
+
 }  // namespace
 }  // namespace mfstudy::study
