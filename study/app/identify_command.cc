@@ -43,6 +43,8 @@ report::LinePlot MakeFitPlot(const ContactLog& log, const LawFit& fit,
 }  // namespace
 
 nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
+  const fs::path target = ResolveOutputPath(options.out_dir);
+  CheckOutputTarget(target);
   const ContactLog log = LoadContactLog(options.log_path);
   std::vector<ContactLaw> laws(model::kContactLaws.begin(),
                                model::kContactLaws.end());
@@ -74,7 +76,6 @@ nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
       out["models"][std::string(model::ToString(f.law))] = {
           {"aic", f.aic}, {"bic", f.bic}, {"rms_N", f.rms_N}};
   }
-  const fs::path target = fs::absolute(options.out_dir).lexically_normal();
   const fs::path tmp = MakeStagingDirectory(target);
   try {
     report::WriteLinePlot(MakeFitPlot(log, best, options.log_path),

@@ -1,31 +1,68 @@
 #include "study/app/publish.h"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <stdio.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <fstream>
+#include <stdexcept>
 #include <string>
+#include <system_error>
 
 namespace mfstudy::study {
+namespace {
 
 namespace fs = std::filesystem;
 
-fs::path MakeStagingDirectory(const fs::path& target) {
-  fs::create_directories(target.parent_path());
-  // Staging folders of killed runs are removed when their process is gone
-  // (best effort: a reused pid keeps one for a later run to remove).
-  const std::string prefix = "." + target.filename().string() + ".tmp.";
+// Removes hidden siblings `.<name>.<kind>.<pid>` of `target` whose process is
+// gone (a killed run's staging folder, an older version's `.old` folder).
+void RemoveStaleSiblings(const fs::path& target, const std::string& kind) {
+  const std::string prefix =
+      "." + target.filename().string() + "." + kind + ".";
   for (const auto& entry : fs::directory_iterator(target.parent_path())) {
     const std::string name = entry.path().filename().string();
     if (name.rfind(prefix, 0) != 0) continue;
     const std::string pid = name.substr(prefix.size());
-    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos)
+    if (pid.empty() || pid.size() > 9 ||
+        pid.find_first_not_of("0123456789") != std::string::npos)
       continue;
+    // Best effort: a reused pid keeps its folder for a later run to remove.
     if (kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH) {
       std::error_code ec;
       fs::remove_all(entry.path(), ec);
     }
   }
+}
+
+}  // namespace
+
+fs::path ResolveOutputPath(const fs::path& out) {
+  fs::path p = fs::absolute(out).lexically_normal();
+  while (p.filename().empty() && p != p.root_path()) p = p.parent_path();
+  return p;
+}
+
+void CheckOutputTarget(const fs::path& target) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(target, ec);
+  if (!fs::exists(st)) return;
+  if (!fs::is_directory(st))
+    throw std::invalid_argument(
+        target.string() +
+        ": --out names something that is not a folder; it is left as it is");
+  if (fs::exists(target / kOutputMarker) || fs::is_empty(target)) return;
+  throw std::invalid_argument(
+      target.string() +
+      ": --out names a folder that is not an mfstudy output (no " +
+      kOutputMarker + "); it is left as it is: name another folder");
+}
+
+fs::path MakeStagingDirectory(const fs::path& target) {
+  fs::create_directories(target.parent_path());
+  RemoveStaleSiblings(target, "tmp");
+  RemoveStaleSiblings(target, "old");
   const fs::path tmp =
       target.parent_path() /
       ("." + target.filename().string() + ".tmp." + std::to_string(getpid()));
@@ -35,16 +72,28 @@ fs::path MakeStagingDirectory(const fs::path& target) {
 }
 
 void PublishDirectory(const fs::path& staged, const fs::path& target) {
-  if (fs::exists(target)) {
-    const fs::path old =
-        target.parent_path() /
-        ("." + target.filename().string() + ".old." + std::to_string(getpid()));
-    fs::rename(target, old);
-    fs::rename(staged, target);
-    fs::remove_all(old);
-  } else {
-    fs::rename(staged, target);
+  CheckOutputTarget(target);
+  {
+    std::ofstream marker(staged / kOutputMarker);
+    marker << "mfstudy output\n";
+    if (!marker.flush())
+      throw std::runtime_error((staged / kOutputMarker).string() +
+                               ": cannot write");
   }
+  if (!fs::exists(target)) {
+    fs::rename(staged, target);
+    return;
+  }
+  // One atomic step: the new output takes the old one's place, the old one
+  // lands at the staging path, which is removed next (or, if this process is
+  // killed first, by the next run as a stale staging folder).
+  if (renameat2(AT_FDCWD, staged.c_str(), AT_FDCWD, target.c_str(),
+                RENAME_EXCHANGE) != 0) {
+    throw std::system_error(
+        errno, std::generic_category(),
+        "cannot put " + staged.string() + " in place of " + target.string());
+  }
+  fs::remove_all(staged);
 }
 
 }  // namespace mfstudy::study

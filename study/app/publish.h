@@ -4,12 +4,28 @@
 
 namespace mfstudy::study {
 
-/// A fresh hidden sibling of `target` (".<name>.tmp.<pid>") to assemble output
-/// in.
+/// The file that marks a folder as an mfstudy output: `--out` replaces such a
+/// folder (or an empty one, or nothing) and refuses anything else.
+inline constexpr const char* kOutputMarker = ".mfstudy-output";
+
+/// `--out` as given, made absolute, with "." and trailing slashes resolved
+/// ("out/" and "out" name the same folder).
+std::filesystem::path ResolveOutputPath(const std::filesystem::path& out);
+
+/// Checks, before any work, that `target` may be published to: absent, an
+/// empty folder, or an earlier mfstudy output (it has kOutputMarker).
+/// @throws std::invalid_argument naming the folder otherwise (exit code 2):
+///         nothing of the user's is ever replaced.
+void CheckOutputTarget(const std::filesystem::path& target);
+
+/// A fresh hidden sibling of `target` (".<name>.tmp.<pid>") to assemble the
+/// output in; staging folders of dead processes are removed first.
 std::filesystem::path MakeStagingDirectory(const std::filesystem::path& target);
 
-/// Moves `staged` onto `target`; a previous `target` is removed only once the
-/// new one is in place, so readers see either the old output or the new one.
+/// Marks `staged` as an mfstudy output and puts it in place of `target` in one
+/// atomic step (renameat2 RENAME_EXCHANGE where `target` exists), then removes
+/// the previous output: a reader sees either the old output or the new one.
+/// Checks the target again first (CheckOutputTarget).
 void PublishDirectory(const std::filesystem::path& staged,
                       const std::filesystem::path& target);
 

@@ -181,7 +181,8 @@ void WriteCaseReports(const Cases& cases, const fs::path& tmp, json* results) {
 
 json RunStudy(const StudyConfig& study, const StudyOptions& options) {
   const Clock::time_point start = Clock::now();
-  const fs::path target = fs::absolute(options.out_dir).lexically_normal();
+  const fs::path target = ResolveOutputPath(options.out_dir);
+  CheckOutputTarget(target);  // before hours of simulation, not after
   const fs::path tmp = MakeStagingDirectory(target);
   fs::create_directories(tmp / "figures");
   Progress progress(options.quiet);

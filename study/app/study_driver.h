@@ -18,8 +18,11 @@ struct StudyOptions {
 
 /// Runs every run of the study and publishes out_dir/{results.json, runs/,
 /// config/, figures/, frames/, index.html}. Everything is written into a
-/// temporary sibling folder first and renamed into place, so an interrupted
-/// study never leaves a half-written out_dir. Returns results.json's content.
+/// temporary sibling folder first and put in place atomically, so an
+/// interrupted study never leaves a half-written out_dir. Returns
+/// results.json's content.
+/// @throws std::invalid_argument before anything runs if out_dir exists and
+///         is neither empty nor an earlier mfstudy output (publish.h).
 nlohmann::json RunStudy(const StudyConfig& study, const StudyOptions& options);
 
 }  // namespace mfstudy::study

@@ -172,4 +172,52 @@ TEST_F(CliTest, KilledRunLeavesThePreviousOutputIntact) {
   EXPECT_TRUE(fs::exists(out / "runs/planar_fixed_point/rnn.csv"));
 }
 
+// --out replaces only an earlier mfstudy output (or an empty folder), and
+// says so before simulating anything; run and identify alike.
+TEST_F(CliTest, OutRefusesToReplaceWhatIsNotAnOutput) {
+  const std::string study = Write(study_, "s.json");
+  const fs::path file = dir_ / "notes.txt";
+  std::ofstream(file) << "my notes\n";
+  EXPECT_EQ(RunCli("run " + study + " --out " + file.string() + " -q"), 2);
+  const fs::path thesis = dir_ / "thesis";
+  fs::create_directories(thesis);
+  std::ofstream(thesis / "thesis.tex") << "\\documentclass{book}\n";
+  EXPECT_EQ(RunCli("run " + study + " --out " + thesis.string() + " -q"), 2);
+  std::ofstream(dir_ / "log.csv") << "depth,force\n0.001,1\n0.002,2\n0.003,3\n";
+  EXPECT_EQ(RunCli("identify " + (dir_ / "log.csv").string() +
+                   " --model linear --out " + thesis.string() + " -q"),
+            2);
+  std::ifstream notes(file);
+  std::string line;
+  std::getline(notes, line);
+  EXPECT_EQ(line, "my notes");
+  EXPECT_TRUE(fs::exists(thesis / "thesis.tex"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(thesis), {}), 1);
+}
+
+// A trailing slash and "." name the folder itself; an earlier output is
+// replaced in one step, leaving no hidden sibling behind, and the leftovers of
+// dead processes are removed.
+TEST_F(CliTest, OutWithSlashOrDotAndRepeatedPublishing) {
+  const std::string study = Write(study_, "s.json");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli("run " + study + " --out " + out.string() + "/ -q"), 0);
+  EXPECT_TRUE(fs::exists(out / "results.json"));
+  for (const char* stale : {".out.tmp.999999999", ".out.old.999999999"})
+    fs::create_directories(dir_ / stale / "runs");
+  ASSERT_EQ(RunCli("run " + study + " --out " + out.string() + " -q"), 0);
+  EXPECT_TRUE(fs::exists(out / "results.json"));
+  for (const auto& entry : fs::directory_iterator(dir_))
+    EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
+  const fs::path here = dir_ / "here";
+  fs::create_directories(here);
+  const std::string cmd = "cd " + here.string() + " && " +
+                          std::string(MFSTUDY_BINARY) + " run " + study +
+                          " --out . -q >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 0);
+  EXPECT_TRUE(fs::exists(here / "results.json"));
+}
+
 }  // namespace

@@ -70,6 +70,7 @@ TEST(IdentifyCommandTest, WritesJsonAndFigure) {
   options.log_path = Write("kv.csv", text);
   options.out_dir = ::testing::TempDir() + "identify_ok";
   options.quiet = true;
+  std::filesystem::remove_all(options.out_dir);
   const nlohmann::json j = RunIdentify(options);
   EXPECT_EQ(j["model"], "kelvin_voigt");
   EXPECT_NEAR(j["parameters"]["k"]["value"].get<double>(), 2000.0, 20.0);
