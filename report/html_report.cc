@@ -217,7 +217,8 @@ void WriteIndexHtml(const json& results, const std::string& path) {
     WriteCase(c.key(), c.value(), out);
   out << "<h2>Machine</h2><p>" << Escape(Machine()) << "; "
       << MFSTUDY_LIBRARY_VERSIONS << ".</p>\n</body></html>\n";
-  if (!out) throw std::runtime_error(path + ": write failed");
+  out.close();  // the last buffer is written here: check after it
+  if (!out) throw std::runtime_error(path + ": write failed (disk full?)");
 }
 
 }  // namespace mfstudy::report

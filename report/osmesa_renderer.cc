@@ -196,7 +196,8 @@ void WritePng(const Image& image, const std::string& path) {
                       &image.rgb[3 * static_cast<size_t>(y) * image.width]));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  std::fclose(fp);
+  if (std::fclose(fp) != 0)  // the last buffer is written here
+    throw std::runtime_error(path + ": write failed (disk full?)");
 }
 
 void WriteGif(const std::vector<Image>& frames, int delay_cs,

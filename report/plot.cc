@@ -35,6 +35,17 @@ std::string Plain(const std::string& s) {
 // name can never read as gnuplot's "<command" or "|command" pipes.
 std::string Local(const std::string& file) { return Quote("./" + file); }
 
+// Whether a PNG file ends with its IEND chunk: gnuplot exits 0 on a PNG that
+// a full disk cut short.
+bool IsCompletePng(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in || in.tellg() < 12) return false;
+  in.seekg(-8, std::ios::end);
+  char tag[4];
+  in.read(tag, 4);
+  return in && std::string(tag, 4) == "IEND";
+}
+
 // Runs `gnuplot SCRIPT` in `dir` with no shell in between; returns its exit
 // status and what it printed.
 int RunGnuplot(const std::string& dir, const std::string& script,
@@ -89,6 +100,10 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir,
       }
       dat << "\n\n";  // gnuplot's index separator
     }
+    dat.close();
+    if (!dat)
+      throw std::runtime_error((base / (stem + ".dat")).string() +
+                               ": write failed (disk full?)");
   }
   {
     std::ofstream gp(base / (stem + ".gp"));
@@ -131,16 +146,17 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir,
          << Quote(Plain(plot.series[i].label));
     }
     gp << "\n";
+    gp.close();
     if (!gp)
       throw std::runtime_error((base / (stem + ".gp")).string() +
                                ": cannot write");
   }
   std::string messages;
   const int rc = RunGnuplot(base.string(), stem + ".gp", &messages);
-  if (rc != 0 || !fs::exists(base / (stem + ".png"))) {
+  if (rc != 0 || !IsCompletePng(base / (stem + ".png"))) {
     throw std::runtime_error("gnuplot failed on " +
                              (base / (stem + ".gp")).string() +
-                             " (is gnuplot-nox installed?): " + messages);
+                             " (is gnuplot-nox installed? is the disk full?): " + messages);
   }
 }
 

@@ -13,6 +13,9 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
@@ -182,14 +185,21 @@ std::vector<Eigen::Vector3d> CalcVertexNormals(const TriangleMesh& in) {
 }
 
 void WriteMeshOff(const TriangleMesh& mesh, const std::string& path) {
-  std::ofstream out(path);
+  // Written beside the target and renamed over it once complete: a failed
+  // write leaves no truncated mesh (and an earlier file as it was).
+  const std::string tmp = path + ".tmp." + std::to_string(getpid());
+  std::ofstream out(tmp);
   out.precision(17);
   out << "OFF\n" << mesh.vertices.size() << " " << mesh.faces.size() << " 0\n";
   for (const Eigen::Vector3d& v : mesh.vertices)
     out << v.x() << " " << v.y() << " " << v.z() << "\n";
   for (const auto& f : mesh.faces)
     out << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  out.close();
+  if (!out || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot write (disk full?)");
+  }
 }
 
 }  // namespace mfstudy::surfaces

@@ -80,7 +80,12 @@ nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
   try {
     report::WriteLinePlot(MakeFitPlot(log, best, options.log_path),
                           tmp.string(), "identify_fit");
-    std::ofstream(tmp / "identify.json") << out.dump(2) << "\n";
+    std::ofstream json_file(tmp / "identify.json");
+    json_file << out.dump(2) << "\n";
+    json_file.close();
+    if (!json_file)
+      throw std::runtime_error((tmp / "identify.json").string() +
+                               ": write failed (disk full?)");
     PublishDirectory(tmp, target);
   } catch (...) {
     std::error_code ec;

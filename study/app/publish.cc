@@ -76,7 +76,8 @@ void PublishDirectory(const fs::path& staged, const fs::path& target) {
   {
     std::ofstream marker(staged / kOutputMarker);
     marker << "mfstudy output\n";
-    if (!marker.flush())
+    marker.close();
+    if (!marker)
       throw std::runtime_error((staged / kOutputMarker).string() +
                                ": cannot write");
   }

@@ -34,7 +34,8 @@ double SecondsSince(Clock::time_point start) {
 void WriteJson(const json& j, const fs::path& path) {
   std::ofstream out(path);
   out << j.dump(2) << '\n';
-  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  out.close();  // the last buffer is written here: check after it
+  if (!out) throw std::runtime_error(path.string() + ": cannot write (disk full?)");
 }
 
 // Progress lines on stderr, one writer at a time.

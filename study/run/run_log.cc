@@ -62,7 +62,8 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
     Put(&line, r.normal_force_error_N);
     out << line << '\n';
   }
-  if (!out) throw std::runtime_error(path + ": write failed");
+  out.close();  // the last buffer is written here: check after it
+  if (!out) throw std::runtime_error(path + ": write failed (disk full?)");
 }
 
 }  // namespace mfstudy::study

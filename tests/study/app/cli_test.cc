@@ -220,4 +220,48 @@ TEST_F(CliTest, OutWithSlashOrDotAndRepeatedPublishing) {
   EXPECT_TRUE(fs::exists(here / "results.json"));
 }
 
+// The exit code of the CLI with `args`, every file it (or gnuplot) writes
+// limited to `limit_kb` kilobytes: writes past it fail as on a full disk.
+int RunCliOnAFullDisk(const std::string& args, int limit_kb) {
+  const std::string cmd = "bash -c 'trap \"\" XFSZ; ulimit -f " +
+                          std::to_string(limit_kb) + "; exec " +
+                          std::string(MFSTUDY_BINARY) + " " + args +
+                          "' >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// A write that fails is exit code 1 with nothing published: the previous
+// output stays, no staging folder is left, no truncated file is kept.
+TEST_F(CliTest, FullDiskIsAnErrorAndPublishesNothing) {
+  const std::string study = Write(study_, "s.json");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli("run " + study + " --out " + out.string() + " -q"), 0);
+  const auto stamp = fs::last_write_time(out / "results.json");
+  EXPECT_EQ(
+      RunCliOnAFullDisk("run " + study + " --out " + out.string() + " -q", 64),
+      1);
+  EXPECT_EQ(fs::last_write_time(out / "results.json"), stamp);
+  // identify: a small identify.json, a figure cut short.
+  std::string log = "t,depth,force,depth_rate\n";
+  for (int i = 0; i < 2000; ++i)
+    log += std::to_string(1e-3 * i) + "," + std::to_string(1e-6 * i) + "," +
+           std::to_string(2e-3 * i) + ",0.001\n";
+  std::ofstream(dir_ / "log.csv") << log;
+  const fs::path id_out = dir_ / "id";
+  EXPECT_EQ(
+      RunCliOnAFullDisk("identify " + (dir_ / "log.csv").string() +
+                            " --model linear --out " + id_out.string() + " -q",
+                        8),
+      1);
+  EXPECT_FALSE(fs::exists(id_out));
+  const fs::path mesh = dir_ / "plate.off";
+  EXPECT_EQ(RunCliOnAFullDisk(
+                "make-mesh bumpy-plate --cells 200 --out " + mesh.string(), 64),
+            1);
+  EXPECT_FALSE(fs::exists(mesh));
+  for (const auto& entry : fs::directory_iterator(dir_))
+    EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
+}
+
 }  // namespace
