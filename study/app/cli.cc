@@ -93,7 +93,7 @@ int DoRun(const RunArgs& a) {
     std::cerr << "mfstudy: wrote " << options.out_dir << "/results.json ("
               << study.runs.size() << " runs, " << failed << " failed)\n";
   }
-  return 0;
+  return failed > 0 ? 1 : 0;  // the others are published all the same
 }
 
 int DoIdentify(const IdentifyArgs& a) {

@@ -6,7 +6,7 @@ namespace mfstudy::study {
 
 /// The exit codes of every subcommand (docs/outputs.md):
 ///   0  everything asked for was done;
-///   1  a run, the simulation or the file system failed;
+///   1  a run failed (the others are published), or the file system did;
 ///   2  bad input: a study file, a log, a mesh or the command line.
 /// Bad input is std::invalid_argument (ConfigError for study files).
 int ExitCodeFor(const std::exception& error);

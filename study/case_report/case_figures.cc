@@ -49,8 +49,15 @@ struct CaseRuns {
       const std::function<double(const TickRecord&)>& value) const {
     std::vector<report::Series> series;
     for (size_t i = 0; i < cfgs.size(); ++i)
-      series.push_back(TimeSeries(cfgs[i]->run_name, *outs[i], value));
+      if (!outs[i]->log.ticks.empty())
+        series.push_back(TimeSeries(cfgs[i]->run_name, *outs[i], value));
     return series;
+  }
+  // The first run with a log (a failed run may have none), or null.
+  const RunOutcome* FirstLogged() const {
+    for (const RunOutcome* o : outs)
+      if (!o->log.ticks.empty()) return o;
+    return nullptr;
   }
 };
 
@@ -69,9 +76,9 @@ std::string WriteForceFigure(const CaseRuns& c, const fs::path& dir) {
   p.x_label = "t [s]";
   p.y_label = "normal force [N]";
   p.series = c.Each([](const TickRecord& r) { return r.force_N; });
-  p.series.push_back(TimeSeries("F_d", *c.outs[0], [](const TickRecord& r) {
-    return r.force_desired_N;
-  }));
+  p.series.push_back(
+      TimeSeries("F_d", *c.FirstLogged(),
+                 [](const TickRecord& r) { return r.force_desired_N; }));
   return Write(p, dir, c.name + "_force");
 }
 
@@ -157,6 +164,7 @@ std::vector<std::string> WriteCaseFigures(
     const std::string& name, const std::vector<const RunConfig*>& cfgs,
     const std::vector<const RunOutcome*>& outs, const fs::path& dir) {
   const CaseRuns runs{name, cfgs, outs};
+  if (!runs.FirstLogged()) return {};  // no run of the case has a log
   std::vector<std::string> paths = {WriteTauNormFigure(runs, dir),
                                     WriteForceFigure(runs, dir),
                                     WritePositionErrorFigure(runs, dir)};

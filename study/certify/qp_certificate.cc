@@ -20,6 +20,15 @@ ExactQpSolution SolveQpExactly(const control::VelocityQp& qp) {
   const Eigen::MatrixXd Q =
       qp.rho * Eigen::MatrixXd::Identity(n, n) + qp.E.transpose() * qp.E;
   const Eigen::VectorXd lin = qp.c - qp.E.transpose() * qp.b;
+  // Exact arithmetic takes finite numbers only (GMP traps on inf and NaN);
+  // infinite bounds and inequality limits are absent, not data.
+  if (!Q.allFinite() || !lin.allFinite() || !qp.G.allFinite() ||
+      qp.h.hasNaN() || qp.w_min.hasNaN() || qp.w_max.hasNaN() ||
+      !qp.b.allFinite()) {
+    ExactQpSolution out;
+    out.message = "non-finite QP data: not solved";
+    return out;
+  }
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j <= i; ++j) program.set_d(i, j, Q(i, j));
     program.set_c(i, lin[i]);

@@ -19,7 +19,9 @@ struct ExactQpSolution {
   Eigen::VectorXd omega;
 };
 
-/// Solves the QP exactly. Infinite bounds are treated as absent.
+/// Solves the QP exactly. Infinite bounds are treated as absent; non-finite
+/// data (or data whose products overflow) are kNotSolved, never handed to the
+/// exact arithmetic.
 ExactQpSolution SolveQpExactly(const control::VelocityQp& qp);
 
 }  // namespace mfstudy::study

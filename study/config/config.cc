@@ -409,8 +409,18 @@ std::string_view ToString(RnnMode mode) {
 
 StudyConfig ParseStudy(const std::string& text, const std::string& path) {
   json root;
+  // Nesting is bounded while parsing: deeper documents are no study, and
+  // every later step (merging, checking, freeing) recurses into it.
+  constexpr int kMaxDepth = 64;
+  const json::parser_callback_t bounded = [&](int depth, json::parse_event_t,
+                                              json&) {
+    if (depth > kMaxDepth)
+      throw ConfigError(path + ": JSON nested deeper than " +
+                        std::to_string(kMaxDepth) + " levels");
+    return true;
+  };
   try {
-    root = json::parse(text);
+    root = json::parse(text, bounded);
   } catch (const json::parse_error& e) {
     throw ConfigError(path + ": not valid JSON: " + e.what());
   }

@@ -15,6 +15,11 @@ namespace {
 
 using model::ContactLaw;
 
+// Magnitudes no contact log has: rejected so that the fit (and Ceres'
+// covariance) never sees them.
+constexpr double kMaxDepth_m = 1.0, kMaxForce_N = 1e7,
+                 kMaxDepthRate_m_per_s = 1e3;
+
 [[noreturn]] void Fail(const std::string& where, const std::string& rule) {
   throw std::invalid_argument(where + ": " + rule);
 }
@@ -307,13 +312,23 @@ ContactLog LoadContactLog(const std::string& path) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::vector<std::string> cells = SplitCsv(line);
     log.depth_m.push_back(number(cells, c_depth, "depth"));
+    if (std::abs(log.depth_m.back()) > kMaxDepth_m)
+      Fail(path + ": row " + std::to_string(row),
+           "depth beyond ±1 m is not a contact depth");
     const double f = number(cells, c_force, "force");
+    if (std::abs(f) > kMaxForce_N)
+      Fail(path + ": row " + std::to_string(row),
+           "force beyond ±1e7 N is not a contact force");
     if (f < 0)
       Fail(path + ": row " + std::to_string(row),
            "force must be >= 0 (the normal force magnitude)");
     log.force_N.push_back(f);
-    if (c_rate >= 0)
+    if (c_rate >= 0) {
       log.depth_rate_m_per_s.push_back(number(cells, c_rate, "depth_rate"));
+      if (std::abs(log.depth_rate_m_per_s.back()) > kMaxDepthRate_m_per_s)
+        Fail(path + ": row " + std::to_string(row),
+             "depth_rate beyond ±1e3 m/s is not a contact's");
+    }
     if (c_t >= 0) log.t_s.push_back(number(cells, c_t, "t"));
   }
   if (log.force_N.empty()) Fail(path, "no samples");
@@ -342,6 +357,8 @@ LawFit FitContactLaw(const ContactLog& log, ContactLaw law,
   fit.samples = static_cast<int>(log.force_N.size());
   fit.unknowns = NumUnknowns(law);
   const std::string name(model::ToString(law));
+  if (log.force_N.empty() || log.depth_m.size() != log.force_N.size())
+    Fail(log.source, "no samples (or depth and force of different lengths)");
   if (model::IsDamped(law) &&
       log.depth_rate_m_per_s.size() != log.force_N.size())
     Fail(log.source,

@@ -240,16 +240,39 @@ class RunLoop {
   SolverStats stats_;
 };
 
-}  // namespace
+// The log's memory, estimated before it is reserved: a run that would not fit
+// fails with the reason instead of exhausting the machine.
+constexpr double kMaxLogBytes = 4e9;
 
-RunOutcome SimulateRun(const RunConfig& cfg, const ProgressFn& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  RunOutcome out;
-  out.message.clear();
+void CheckLogSize(const RunConfig& cfg, long num_ticks) {
+  const double n = cfg.robot_model().num_dofs();
+  // Five joint vectors per tick, each with its heap block.
+  const double bytes =
+      (num_ticks + 1.0) * (sizeof(TickRecord) + 5 * (8 * n + 16));
+  if (bytes > kMaxLogBytes)
+    throw std::runtime_error(
+        "duration_s * control_rate_hz = " + std::to_string(num_ticks) +
+        " ticks: the log would take " + std::to_string(bytes / 1e9) +
+        " GB, more than the " + std::to_string(kMaxLogBytes / 1e9) +
+        " GB a run may hold");
+}
+
+// A run that threw (it could not start, or a component failed): failed, with
+// the reason and empty statistics.
+void FailAtStart(const std::string& why, RunOutcome* out) {
+  out->status = RunStatus::kFailed;
+  out->message = "the run failed: " + why;
+  out->reasons = {out->message};
+  out->log.ticks.clear();
+  out->solver = {{"ticks", 0}, {"status_counts", nlohmann::json::object()}};
+}
+
+RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
+                    RunOutcome out) {
   RunLoop loop(cfg);
   const double dt = 1.0 / cfg.control_rate_hz;
   const long num_ticks = std::lround(cfg.duration_s * cfg.control_rate_hz);
-  out.log.num_dofs = cfg.robot_model().num_dofs();
+  CheckLogSize(cfg, num_ticks);
   out.log.ticks.reserve(num_ticks + 1);
   bool failed = false;
   for (long k = 0; k <= num_ticks; ++k) {
@@ -272,6 +295,21 @@ RunOutcome SimulateRun(const RunConfig& cfg, const ProgressFn& progress) {
     out.status = out.reasons.empty() ? RunStatus::kOk : RunStatus::kDegraded;
   }
   out.solver = loop.SolverJson(out.log.ticks.size());
+  return out;
+}
+
+}  // namespace
+
+RunOutcome SimulateRun(const RunConfig& cfg, const ProgressFn& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  RunOutcome out;
+  out.message.clear();
+  out.log.num_dofs = cfg.robot_model().num_dofs();
+  try {
+    out = Simulate(cfg, progress, std::move(out));
+  } catch (const std::exception& e) {
+    FailAtStart(e.what(), &out);
+  }
   out.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();

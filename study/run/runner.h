@@ -28,7 +28,9 @@ struct RunOutcome {
 using ProgressFn = std::function<void(double, double)>;
 
 /// Simulates one run: the Simbody plant and the run's controller at the
-/// control rate, every tick logged.
+/// control rate, every tick logged. Never throws: a run that cannot start
+/// (the plant refuses the model, the log would not fit in memory) or stops
+/// is `failed` with the reason, so it fails that run only.
 RunOutcome SimulateRun(const RunConfig& config,
                        const ProgressFn& progress = {});
 

@@ -45,6 +45,8 @@ TEST(IdentifyCommandTest, BadLogs) {
   ExpectBadLog("depth,force\n0.001,1\n0.002,2\n0.003,3\n0.004,4\n",
                "needs a \"depth_rate\"", model::ContactLaw::kKelvinVoigt);
   ExpectBadLog("", "empty file");
+  ExpectBadLog("depth,force\n1e300,1\n0.002,2\n", "not a contact depth");
+  ExpectBadLog("depth,force\n0.001,1e300\n0.002,2\n", "not a contact force");
 }
 
 // A Kelvin–Voigt press (k = 2000 N/m, c = 50 N s/m, offset 1 mm) with 1 %

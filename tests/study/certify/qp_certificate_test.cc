@@ -37,6 +37,29 @@ TEST(QpCertificateTest, HandSolvableInstance) {
   EXPECT_EQ(SolveQpExactly(qp).status, ExactQpSolution::Status::kInfeasible);
 }
 
+// Non-finite data, or finite data whose products overflow, are not solved:
+// exact arithmetic traps on them.
+TEST(QpCertificateTest, NonFiniteDataIsNotSolved) {
+  control::VelocityQp qp;
+  qp.c = Eigen::Vector2d(1.0, 0.0);
+  qp.E = Eigen::RowVector2d(1.0, 1.0);
+  qp.b = Eigen::VectorXd::Constant(1, 1.0);
+  qp.rho = 1.0;
+  qp.w_min = Eigen::Vector2d(-1, -1);
+  qp.w_max = Eigen::Vector2d(1, 1);
+  qp.G = Eigen::MatrixXd::Zero(4, 2);
+  qp.h = Eigen::VectorXd::Ones(4);
+  for (int variant = 0; variant < 3; ++variant) {
+    control::VelocityQp bad = qp;
+    if (variant == 0) bad.c[0] = std::nan("");
+    if (variant == 1) bad.b[0] = kInf;
+    if (variant == 2) bad.E *= 1e200;  // EᵀE overflows
+    const ExactQpSolution s = SolveQpExactly(bad);
+    EXPECT_EQ(s.status, ExactQpSolution::Status::kNotSolved) << variant;
+    EXPECT_NE(s.message.find("non-finite"), std::string::npos) << s.message;
+  }
+}
+
 struct RobotCase {
   const char* urdf;
   model::TaskSpace task;

@@ -232,5 +232,15 @@ TEST(ConfigTest, NamesAreIdentifiers) {
   ExpectError(j, {"a_b/runs c", "a/runs b_c", "same file names"});
 }
 
+// Deep nesting is refused while parsing (no recursion runs away on it).
+TEST(ConfigTest, NestingIsBounded) {
+  std::string deep = "{\"study\": \"x\", \"cases\": ";
+  for (int i = 0; i < 100000; ++i) deep += "[";
+  for (int i = 0; i < 100000; ++i) deep += "]";
+  deep += "}";
+  EXPECT_TRUE(testing::ThrowsContaining<ConfigError>(
+      [&] { ParseStudy(deep, kStudyPath); }, {"nested deeper than 64"}));
+}
+
 }  // namespace
 }  // namespace mfstudy::study

@@ -1,0 +1,50 @@
+// Tests for runs that go wrong (study/run/runner.h): each fails that run only,
+// with the reason, and nothing crashes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "study/config/config.h"
+#include "study/run/runner.h"
+#include "tests/test_utilities.h"
+
+namespace mfstudy::study {
+namespace {
+
+RunConfig FixedPoint() {
+  const StudyConfig study =
+      LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+  RunConfig cfg = testing::FindRun(study, "planar_fixed_point", "rnn");
+  cfg.duration_s = 0.05;
+  cfg.settle_s = 0.01;
+  return cfg;
+}
+
+// Gains of 1e308 overflow the QP; with certification on, the exact solver
+// must never see the overflowed data (GMP traps on it).
+TEST(HostileRunsTest, OverflowingQpIsACountedStatusNotACrash) {
+  RunConfig cfg = FixedPoint();
+  ASSERT_TRUE(cfg.controller.certify);
+  cfg.gains.k = 1e308;
+  const RunOutcome out = SimulateRun(cfg);
+  EXPECT_NE(out.status, RunStatus::kOk);
+  EXPECT_GT(out.solver.value("exact_unsolved_ticks", 0L) +
+                out.solver.value("exact_infeasible_ticks", 0L),
+            0)
+      << out.solver.dump();
+}
+
+// A log that would not fit in memory fails before it is reserved, naming
+// the keys that size it.
+TEST(HostileRunsTest, ALogTooLargeFailsTheRunBeforeAllocating) {
+  RunConfig cfg = FixedPoint();
+  cfg.duration_s = 3e4;  // 3e7 ticks at 1 kHz: about 15 GB of log
+  const RunOutcome out = SimulateRun(cfg);
+  EXPECT_EQ(out.status, RunStatus::kFailed);
+  EXPECT_NE(out.message.find("duration_s * control_rate_hz"), std::string::npos)
+      << out.message;
+  EXPECT_TRUE(out.log.ticks.empty());
+}
+
+}  // namespace
+}  // namespace mfstudy::study
