@@ -281,6 +281,9 @@ RunConfig ReadRun(const json& merged, const std::string& file,
   if (r.Has("paper")) r.Get("paper");
   if (r.Has("experiment")) r.Get("experiment");
   cfg.frame_times_s = ReadFrameTimes(&r, cfg.duration_s);
+  if (cfg.duration_s * cfg.control_rate_hz < 1) {
+    r.Fail("duration_s", "duration_s * control_rate_hz must be >= 1 tick");
+  }
   if (cfg.duration_s * cfg.control_rate_hz > 1e8) {
     r.Fail("duration_s", "duration_s * control_rate_hz must be <= 1e8 ticks");
   }
@@ -411,17 +414,34 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
   json root;
   // Nesting is bounded while parsing: deeper documents are no study, and
   // every later step (merging, checking, freeing) recurses into it.
+  // A key given twice in one object is an error, not "the last one wins".
   constexpr int kMaxDepth = 64;
-  const json::parser_callback_t bounded = [&](int depth, json::parse_event_t,
-                                              json&) {
-    if (depth > kMaxDepth)
-      throw ConfigError(path + ": JSON nested deeper than " +
-                        std::to_string(kMaxDepth) + " levels");
-    return true;
-  };
+  std::vector<std::set<std::string>> keys;
+  const json::parser_callback_t checked =
+      [&](int depth, json::parse_event_t event, json& parsed) {
+        if (depth > kMaxDepth)
+          throw ConfigError(path + ": JSON nested deeper than " +
+                            std::to_string(kMaxDepth) + " levels");
+        switch (event) {
+          case json::parse_event_t::object_start:
+            keys.emplace_back();
+            break;
+          case json::parse_event_t::object_end:
+            keys.pop_back();
+            break;
+          case json::parse_event_t::key:
+            if (!keys.back().insert(parsed.get<std::string>()).second)
+              throw ConfigError(path + ": key \"" + parsed.get<std::string>() +
+                                "\" is given twice in one object");
+            break;
+          default:
+            break;
+        }
+        return true;
+      };
   try {
-    root = json::parse(text, bounded);
-  } catch (const json::parse_error& e) {
+    root = json::parse(text, checked);
+  } catch (const json::exception& e) {  // syntax, and numbers like 1e400
     throw ConfigError(path + ": not valid JSON: " + e.what());
   }
   StudyConfig study;

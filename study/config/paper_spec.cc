@@ -56,11 +56,28 @@ bool ParseExpression(const std::string& s, PaperExpression* e) {
   return false;
 }
 
+// The scalar metrics of a run (study/run/metrics.cc writes them; a test
+// keeps the two lists equal).
+const std::vector<std::string> kScalarMetrics = {"steady_tau_norm_Nm",
+                                                 "mean_tau_norm_Nm",
+                                                 "J_tau_Nms",
+                                                 "max_position_error_m",
+                                                 "max_force_error_N",
+                                                 "max_normal_force_error_N",
+                                                 "max_orientation_error_rad",
+                                                 "first_contact_s",
+                                                 "rnn_gap_max",
+                                                 "kkt_residual_max",
+                                                 "simulated_s",
+                                                 "wall_s"};
+
 bool IsJointBoundCall(Kind kind) {
   return kind == Kind::kExceeds || kind == Kind::kReaches;
 }
 
 }  // namespace
+
+const std::vector<std::string>& ScalarMetricNames() { return kScalarMetrics; }
 
 std::vector<std::string> PaperExpression::Runs() const {
   std::vector<std::string> runs;
@@ -112,6 +129,15 @@ PaperSpec ReadPaperSpec(const json& spec,
     for (const std::string& run : e.Runs()) {
       if (std::find(run_names.begin(), run_names.end(), run) == run_names.end())
         r.Fail("ours", "no run named \"" + run + "\" in this case");
+    }
+    if (e.kind == Kind::kMetric || e.kind == Kind::kReduction) {
+      for (const std::string& a : e.args) {
+        const std::string metric = a.substr(a.find('.') + 1);
+        if (std::find(kScalarMetrics.begin(), kScalarMetrics.end(), metric) ==
+            kScalarMetrics.end())
+          r.Fail("ours", "no metric named \"" + metric +
+                             "\" (docs/outputs.md lists them)");
+      }
     }
     out.push_back(std::move(entry));
   }

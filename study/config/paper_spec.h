@@ -40,6 +40,9 @@ struct PaperEntry {
 
 using PaperSpec = std::vector<PaperEntry>;
 
+/// The scalar metrics of results.json that "RUN.METRIC" may name.
+const std::vector<std::string>& ScalarMetricNames();
+
 /// Parses and checks a `paper` block (syntax, run names, joint numbers,
 /// bounds); `where` is the key path of its case.
 /// @throws ConfigError naming the file, the entry, the value and the rule.

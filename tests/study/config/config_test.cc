@@ -242,5 +242,25 @@ TEST(ConfigTest, NestingIsBounded) {
       [&] { ParseStudy(deep, kStudyPath); }, {"nested deeper than 64"}));
 }
 
+// Smaller traps: a key given twice, a number beyond double, a run of no
+// tick, a paper figure of a metric that does not exist.
+TEST(ConfigTest, DuplicateKeysHugeNumbersEmptyRunsUnknownMetrics) {
+  std::string text = PaperStudy().dump();
+  text.insert(text.find("\"settle_s\""), "\"settle_s\": 1, ");
+  EXPECT_TRUE(testing::ThrowsContaining<ConfigError>(
+      [&] { ParseStudy(text, kStudyPath); },
+      {"paper.json", "\"settle_s\" is given twice"}));
+  text = PaperStudy().dump();
+  text.replace(text.find("\"duration_s\":5"), 14, "\"duration_s\":1e400");
+  EXPECT_TRUE(testing::ThrowsContaining<ConfigError>(
+      [&] { ParseStudy(text, kStudyPath); }, {"paper.json", "not valid JSON"}));
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["control_rate_hz"] = 1e-3;
+  ExpectError(j, {"duration_s", ">= 1 tick"});
+  j = PaperStudy();
+  j["cases"][0]["paper"][0]["ours"] = "rnn.steady_tau";
+  ExpectError(j, {"paper[0].ours", "no metric named \"steady_tau\""});
+}
+
 }  // namespace
 }  // namespace mfstudy::study

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "study/config/config.h"
+#include "study/run/metrics.h"
 #include "study/run/runner.h"
 #include "tests/test_utilities.h"
 
@@ -44,6 +46,19 @@ TEST(HostileRunsTest, ALogTooLargeFailsTheRunBeforeAllocating) {
   EXPECT_NE(out.message.find("duration_s * control_rate_hz"), std::string::npos)
       << out.message;
   EXPECT_TRUE(out.log.ticks.empty());
+}
+
+// The metrics a paper block may name are the scalar metrics a run has.
+TEST(HostileRunsTest, PaperMetricNamesAreTheRunsScalarMetrics) {
+  RunConfig cfg = FixedPoint();
+  cfg.orientation.enabled = true;  // its metric exists only with the task
+  const nlohmann::json m = CalcRunMetrics(cfg, SimulateRun(cfg));
+  std::set<std::string> scalars;
+  for (const auto& item : m.items())
+    if (item.value().is_number() || item.value().is_null())
+      scalars.insert(item.key());
+  const std::vector<std::string>& names = ScalarMetricNames();
+  EXPECT_EQ(scalars, std::set<std::string>(names.begin(), names.end()));
 }
 
 }  // namespace
