@@ -6,5 +6,6 @@ add_library(mfstudy_model robot_model.cc kinematics.cc plant.cc)
 target_include_directories(mfstudy_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_model
   PUBLIC Eigen3::Eigen mfstudy_surfaces mfstudy_contact_law
-  PRIVATE SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model)
+  PRIVATE SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model
+          console_bridge::console_bridge)
 mfstudy_uses_simbody(plant.cc)

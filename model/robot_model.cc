@@ -1,10 +1,13 @@
 #include "model/robot_model.h"
 
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <mutex>
 #include <stdexcept>
 
 namespace mfstudy::model {
@@ -66,13 +69,80 @@ BodyInertia Merge(const BodyInertia& a, const BodyInertia& b) {
   throw std::invalid_argument(path + ": " + what);
 }
 
+// urdfdom reports what it cannot parse (a mass of "nan", say) through
+// console_bridge and goes on: those reports are errors here. console_bridge's
+// handler is global, so parses take turns.
+class ParseErrors : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level,
+           const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
+      errors += (errors.empty() ? "" : "; ") + text;
+  }
+  std::string errors;
+};
+
+urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& path) {
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
+  ParseErrors errors;
+  console_bridge::useOutputHandler(&errors);
+  urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(path);
+  console_bridge::restorePreviousOutputHandler();
+  if (!errors.errors.empty()) Fail(path, "urdfdom: " + errors.errors);
+  return urdf;
+}
+
+// Physical mass properties: a finite mass ≥ 0 and a finite inertia whose
+// principal moments are ≥ 0 and obey the triangle inequality (each at most
+// the sum of the other two), within round-off.
+void CheckInertial(const std::string& path, const urdf::Link& link) {
+  if (!link.inertial) return;
+  const urdf::Inertial& in = *link.inertial;
+  const std::string where = "link \"" + link.name + "\": ";
+  if (!std::isfinite(in.mass) || in.mass < 0)
+    Fail(path, where + "mass = " + std::to_string(in.mass) +
+                   ": must be finite and >= 0");
+  Eigen::Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  if (!I.allFinite()) Fail(path, where + "inertia: must be finite");
+  const Eigen::Vector3d moments =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+  const double tol = 1e-9 * std::max(1.0, moments.cwiseAbs().maxCoeff());
+  if (moments.minCoeff() < -tol)
+    Fail(path, where + "inertia: principal moments must be >= 0");
+  if (moments[0] + moments[1] < moments[2] - tol)
+    Fail(path, where +
+                   "inertia: principal moments must obey the triangle "
+                   "inequality (each at most the sum of the other two)");
+}
+
+// Every link's mass properties are checked; a link with mass off the chain
+// from the root to the tool would be left out of the dynamics: refused.
+void CheckLinks(const std::string& path, const urdf::ModelInterface& urdf,
+                const std::vector<urdf::LinkConstSharedPtr>& chain) {
+  std::vector<urdf::LinkSharedPtr> links;
+  urdf.getLinks(links);
+  for (const urdf::LinkSharedPtr& l : links) {
+    CheckInertial(path, *l);
+    const bool on_chain =
+        std::any_of(chain.begin(), chain.end(),
+                    [&](const urdf::LinkConstSharedPtr& c) { return c == l; });
+    if (!on_chain && l->inertial && l->inertial->mass > 0)
+      Fail(path, "link \"" + l->name + "\" (mass " +
+                     std::to_string(l->inertial->mass) +
+                     " kg) is not on the chain from the root to the tool: "
+                     "its mass would be left out of the dynamics");
+  }
+}
+
 }  // namespace
 
 RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
                                 const std::string& tool_link, TaskSpace task) {
   if (!std::ifstream(urdf_path).good())
     Fail(urdf_path, "cannot open URDF file");
-  const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDFFile(urdf_path);
+  const urdf::ModelInterfaceSharedPtr urdf = ParseUrdf(urdf_path);
   if (!urdf)
     Fail(urdf_path, "not a valid URDF document (urdfdom could not parse it)");
   urdf::LinkConstSharedPtr tip = urdf->getLink(tool_link);
@@ -84,6 +154,7 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
   for (urdf::LinkConstSharedPtr l = tip; l; l = l->getParent())
     path.push_back(l);
   std::reverse(path.begin(), path.end());
+  CheckLinks(urdf_path, *urdf, path);
 
   RobotModel model;
   model.name_ = urdf->getName();
@@ -117,6 +188,14 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
     }
     j.limits = {uj.limits->lower, uj.limits->upper, uj.limits->velocity,
                 uj.limits->effort};
+    if (!std::isfinite(j.limits.q_min_rad) ||
+        !std::isfinite(j.limits.q_max_rad) ||
+        !(j.limits.dq_max_rad_per_s > 0) ||
+        !std::isfinite(j.limits.dq_max_rad_per_s) ||
+        !(j.limits.tau_max_Nm > 0) || !std::isfinite(j.limits.tau_max_Nm)) {
+      Fail(urdf_path, "joint \"" + uj.name +
+                          "\": limits must be finite, velocity and effort > 0");
+    }
     if (!(j.limits.q_min_rad < j.limits.q_max_rad)) {
       Fail(urdf_path, "joint \"" + uj.name + "\": limit lower must be < upper");
     }

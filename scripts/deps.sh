@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config ccache
   libsimbody-dev libeigen3-dev libceres-dev libcgal-dev
   libosmesa6-dev libglu1-mesa-dev libpng-dev
-  nlohmann-json3-dev liburdfdom-dev libcli11-dev
+  nlohmann-json3-dev liburdfdom-dev libconsole-bridge-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox fonts-dejavu-core libgif-dev chromium jq
 )

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
 
 #include "model/plant.h"
@@ -150,6 +151,45 @@ TEST(RobotModelTest, RejectsMissingFile) {
   EXPECT_THROW(
       RobotModel::LoadUrdf("/nonexistent.urdf", "tool", TaskSpace::kXY),
       std::invalid_argument);
+}
+
+// A URDF's physics is checked when it is read: each bad link is refused by
+// name, and mass off the tool's chain (out of the dynamics) too.
+TEST(RobotModelTest, RejectsUnphysicalLinks) {
+  std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) +
+                   "/data/robots/planar4.urdf");
+  const std::string urdf((std::istreambuf_iterator<char>(in)), {});
+  const std::string mass = "<mass value=\"0.2\"/>";
+  ASSERT_NE(urdf.find(mass), std::string::npos);
+  auto load = [&](const std::string& from, const std::string& to) {
+    std::string text = urdf;
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+    const std::string path = ::testing::TempDir() + "bad.urdf";
+    std::ofstream(path) << text;
+    return [path] { RobotModel::LoadUrdf(path, "tool", TaskSpace::kXY); };
+  };
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      load(mass, "<mass value=\"nan\"/>"), {"bad.urdf", "urdfdom", "mass"}));
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      load(mass, "<mass value=\"-1\"/>"), {"link \"", "mass"}));
+  const size_t ixx = urdf.find("ixx=\"");
+  ASSERT_NE(ixx, std::string::npos);
+  const std::string ixx_attr =
+      urdf.substr(ixx, urdf.find('"', ixx + 5) - ixx + 1);
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      load(ixx_attr, "ixx=\"-1\""), {"inertia", "principal moments"}));
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      load(ixx_attr, "ixx=\"100\""), {"inertia", "triangle inequality"}));
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      load("</robot>",
+           "<link name=\"side\"><inertial><mass value=\"50\"/>"
+           "<inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" "
+           "iyz=\"0\"/></inertial></link><joint name=\"to_side\" "
+           "type=\"fixed\"><parent link=\"link1\"/><child link=\"side\"/>"
+           "</joint></robot>"),
+      {"link \"side\"", "not on the chain"}));
 }
 
 }  // namespace

@@ -264,20 +264,13 @@ TEST_F(CliTest, FullDiskIsAnErrorAndPublishesNothing) {
     EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
 }
 
-// A run that fails (here Simbody refuses a negative mass) fails alone: the
+// A run that fails (here its log would not fit in memory) fails alone: the
 // study is published with the others, exit code 1, whatever --jobs.
 TEST_F(CliTest, AFailingRunFailsAloneWithAnyJobs) {
-  std::ifstream urdf_in(std::string(MFSTUDY_SOURCE_DIR) +
-                        "/data/robots/planar4.urdf");
-  std::string urdf((std::istreambuf_iterator<char>(urdf_in)), {});
-  const std::string good_mass = "<mass value=\"0.2\"/>";
-  ASSERT_NE(urdf.find(good_mass), std::string::npos);
-  urdf.replace(urdf.find(good_mass), good_mass.size(), "<mass value=\"-1\"/>");
-  std::ofstream(dir_ / "negative.urdf") << urdf;
   nlohmann::json two = study_;
   two["cases"].push_back(study_["cases"][0]);
-  two["cases"][1]["name"] = "bad_mass";
-  two["cases"][1]["robot"]["urdf"] = (dir_ / "negative.urdf").string();
+  two["cases"][1]["name"] = "too_long";
+  two["cases"][1]["duration_s"] = 3e4;  // 3e7 ticks
   two["cases"][1].erase("paper");
   const std::string study = Write(two, "two.json");
   for (const char* jobs : {"1", "2"}) {
@@ -291,10 +284,10 @@ TEST_F(CliTest, AFailingRunFailsAloneWithAnyJobs) {
     const nlohmann::json r = nlohmann::json::parse(in);
     const nlohmann::json& runs = r["cases"];
     EXPECT_EQ(runs["planar_fixed_point"]["runs"]["rnn"]["status"], "ok");
-    EXPECT_EQ(runs["bad_mass"]["runs"]["rnn"]["status"], "failed");
+    EXPECT_EQ(runs["too_long"]["runs"]["rnn"]["status"], "failed");
     EXPECT_NE(
-        runs["bad_mass"]["runs"]["rnn"]["message"].get<std::string>().find(
-            "Inertia"),
+        runs["too_long"]["runs"]["rnn"]["message"].get<std::string>().find(
+            "duration_s * control_rate_hz"),
         std::string::npos);
   }
 }
