@@ -12,10 +12,10 @@ bool JmpiParams::IsValid(std::string* error) const {
     if (error) *error = what;
     return false;
   };
-  if (!(kappa >= 0) || !std::isfinite(kappa))
-    return fail("kappa: must be >= 0 and finite");
-  if (!(lambda_max >= 0) || !std::isfinite(lambda_max))
-    return fail("lambda_max: must be >= 0 and finite");
+  if (!(kappa >= 0) || !(kappa <= 1e9))
+    return fail("kappa: must be >= 0 and <= 1e9");
+  if (!(lambda_max >= 0) || !(lambda_max <= 1e3))
+    return fail("lambda_max: must be >= 0 and <= 1e3");
   if (!(sigma_threshold > 0) || !std::isfinite(sigma_threshold))
     return fail("sigma_threshold: must be > 0 and finite");
   return true;

@@ -117,18 +117,20 @@ bool Invalid(std::string* error, const char* what) {
   return false;
 }
 
-bool IsPositiveFinite(double x) { return x > 0 && std::isfinite(x); }
+// Gains, damping and scales beyond 1e6 overflow the QP's rows (squared in
+// EᵀE); no controller needs them.
+bool IsPositiveFinite(double x) { return x > 0 && x <= 1e6; }
 
 }  // namespace
 
 bool Gains::IsValid(std::string* error) const {
-  if (!IsPositiveFinite(k)) return Invalid(error, "k: must be > 0 and finite");
+  if (!IsPositiveFinite(k)) return Invalid(error, "k: must be > 0 and <= 1e6");
   if (!IsPositiveFinite(alpha))
-    return Invalid(error, "alpha: must be > 0 and finite");
+    return Invalid(error, "alpha: must be > 0 and <= 1e6");
   if (!IsPositiveFinite(beta))
-    return Invalid(error, "beta: must be > 0 and finite");
+    return Invalid(error, "beta: must be > 0 and <= 1e6");
   if (!IsPositiveFinite(k_orientation))
-    return Invalid(error, "gain_per_s: must be > 0 and finite");
+    return Invalid(error, "k_orientation: must be > 0 and <= 1e6");
   return true;
 }
 
@@ -171,10 +173,10 @@ std::string_view ToString(Formulation kind) {
 }
 
 bool QpFormulation::IsValid(std::string* error) const {
-  if (!(rho >= 0) || !std::isfinite(rho))
-    return Invalid(error, "rho: must be >= 0 and finite");
+  if (!(rho >= 0) || !(rho <= 1e6))
+    return Invalid(error, "rho: must be >= 0 and <= 1e6");
   if (!IsPositiveFinite(row_scale))
-    return Invalid(error, "row_scale: must be > 0 and finite");
+    return Invalid(error, "row_scale: must be > 0 and <= 1e6");
   return true;
 }
 

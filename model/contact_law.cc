@@ -43,10 +43,11 @@ bool ContactParams::IsValid(std::string* error) const {
     if (error) *error = what;
     return false;
   };
-  if (!(stiffness_N_per_m > 0) || !std::isfinite(stiffness_N_per_m))
-    return fail("stiffness_N_per_m: must be > 0 and finite");
-  if (!(damping_Ns_per_m >= 0) || !std::isfinite(damping_Ns_per_m))
-    return fail("damping_Ns_per_m: must be >= 0 and finite");
+  // Upper bounds far above any material, low enough that forces stay finite.
+  if (!(stiffness_N_per_m > 0) || !(stiffness_N_per_m <= 1e12))
+    return fail("stiffness_N_per_m: must be > 0 and <= 1e12");
+  if (!(damping_Ns_per_m >= 0) || !(damping_Ns_per_m <= 1e9))
+    return fail("damping_Ns_per_m: must be >= 0 and <= 1e9");
   if (!(exponent > 0) || !std::isfinite(exponent))
     return fail("exponent: must be > 0 and finite");
   if (!(friction_coefficient >= 0) || !std::isfinite(friction_coefficient))

@@ -173,19 +173,27 @@ bool PlantOptions::IsValid(int num_dofs, std::string* error) const {
     return false;
   };
   if (!contact.IsValid(error)) return false;
-  if (!(servo_gain_per_s > 0) || !std::isfinite(servo_gain_per_s))
-    return fail("servo_gain_per_s: must be > 0 and finite");
+  // Beyond 1e5/s the servo's pole is stiffer than the explicit integrator can
+  // follow within its step budget.
+  if (!(servo_gain_per_s > 0) || !(servo_gain_per_s <= 1e5))
+    return fail("servo_gain_per_s: must be > 0 and <= 1e5");
   if (motor_limit_Nm.size() != 0 && motor_limit_Nm.size() != num_dofs)
     return fail("motor_limit_Nm: must have one entry per joint");
   // A loop, not an Eigen comparison: SimTK's catch-all operators would take it.
   for (Eigen::Index i = 0; i < motor_limit_Nm.size(); ++i)
     if (!(motor_limit_Nm[i] > 0))
       return fail("motor_limit_Nm: entries must be > 0");
-  if (!gravity_W.allFinite()) return fail("gravity_m_per_s2: must be finite");
+  if (!(gravity_W.norm() <= 1e3))
+    return fail("gravity_m_per_s2: must be at most 1e3 m/s² in norm");
   if (!(integrator_accuracy > 0) || !(integrator_accuracy <= 1e-2))
     return fail("integrator_accuracy: must be > 0 and <= 1e-2");
   return true;
 }
+
+// The integrator's budget per control tick: a plant that needs more steps
+// (a stiff servo or contact) fails the run with the reason instead of hanging.
+constexpr int kStepsPerCall = 1000;
+constexpr int kCallsPerAdvance = 10;
 
 struct Plant::Impl {
   RobotModel robot;
@@ -300,6 +308,7 @@ struct PlantRun::Impl {
       p.system.prescribe(s);
     }
     integ.setAccuracy(p.options.integrator_accuracy);
+    integ.setInternalStepLimit(kStepsPerCall);
     integ.initialize(s);
   }
 };
@@ -361,7 +370,17 @@ void PlantRun::SetCommand(const Eigen::VectorXd& omega) {
 
 void PlantRun::AdvanceTo(double t_s) {
   try {
-    while (impl_->integ.getTime() < t_s - 1e-12) impl_->integ.stepTo(t_s, t_s);
+    // Each call returns at t_s, at an event, or after kStepsPerCall steps.
+    for (int call = 0; impl_->integ.getTime() < t_s - 1e-12; ++call) {
+      if (call == kCallsPerAdvance)
+        throw std::runtime_error(
+            "more than " + std::to_string(kCallsPerAdvance * kStepsPerCall) +
+            " integrator steps for one control tick (stopped at t = " +
+            std::to_string(impl_->integ.getTime()) +
+            " s): the plant is too stiff for the integrator (servo gain, "
+            "contact stiffness or accuracy)");
+      impl_->integ.stepTo(t_s, t_s);
+    }
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("Simbody integrator failed: ") +
                              e.what());

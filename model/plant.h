@@ -94,7 +94,8 @@ class PlantRun {
   /// Joint velocity command ω [rad/s], held until the next call.
   void SetCommand(const Eigen::VectorXd& omega);
   /// Integrates to time t_s.
-  /// @throws std::runtime_error if the integrator fails.
+  /// @throws std::runtime_error if the integrator fails or needs more than
+  ///         10⁴ steps for it (the plant is too stiff).
   void AdvanceTo(double t_s);
 
  private:

@@ -86,9 +86,11 @@ int DoRun(const RunArgs& a) {
   options.quiet = a.quiet;
   const nlohmann::json results = RunStudy(study, options);
   int failed = 0;
-  for (const auto& c : results["cases"].items())
+  for (const auto& c : results["cases"].items()) {
+    failed += c.value().contains("report_error");
     for (const auto& r : c.value()["runs"].items())
       failed += r.value()["status"] == "failed";
+  }
   if (!a.quiet) {
     std::cerr << "mfstudy: wrote " << options.out_dir << "/results.json ("
               << study.runs.size() << " runs, " << failed << " failed)\n";

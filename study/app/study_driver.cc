@@ -35,7 +35,8 @@ void WriteJson(const json& j, const fs::path& path) {
   std::ofstream out(path);
   out << j.dump(2) << '\n';
   out.close();  // the last buffer is written here: check after it
-  if (!out) throw std::runtime_error(path.string() + ": cannot write (disk full?)");
+  if (!out)
+    throw std::runtime_error(path.string() + ": cannot write (disk full?)");
 }
 
 // Progress lines on stderr, one writer at a time.
@@ -169,10 +170,16 @@ void WriteCaseReports(const Cases& cases, const fs::path& tmp, json* results) {
   for (const std::string& name : cases.order) {
     const CaseRuns& runs = cases.runs.at(name);
     json& c = (*results)["cases"][name];
-    c["figures"] =
-        WriteCaseFigures(name, runs.configs, runs.outcomes, tmp / "figures");
-    c["frames"] =
-        WriteCaseFrames(name, runs.configs, runs.outcomes, tmp / "frames");
+    // A case whose figures cannot be drawn keeps its runs; the error is kept
+    // with it and the study's exit code says so.
+    try {
+      c["figures"] =
+          WriteCaseFigures(name, runs.configs, runs.outcomes, tmp / "figures");
+      c["frames"] =
+          WriteCaseFrames(name, runs.configs, runs.outcomes, tmp / "frames");
+    } catch (const std::runtime_error& e) {
+      c["report_error"] = e.what();
+    }
     const PaperSpec& paper = runs.configs.front()->paper;
     if (!paper.empty()) c.update(ComparePaper(paper, c["runs"]));
   }

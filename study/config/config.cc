@@ -1,6 +1,7 @@
 #include "study/config/config.h"
 
 #include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -82,6 +83,39 @@ std::vector<Eigen::VectorXd> ReadWaypoints(Reader* r, int m) {
   return out;
 }
 
+// Magnitudes no study of an arm has (positions beyond 1 km, forces beyond
+// 1 MN, ...): refused, so that no run computes with them.
+void CheckReferenceMagnitudes(const Reader& r, const ReferenceConfig& c) {
+  auto at_most = [&](const char* key, double value, double limit,
+                     const char* unit) {
+    if (!(std::abs(value) <= limit)) {
+      char text[64];
+      std::snprintf(text, sizeof text, "must be at most %g %s in magnitude",
+                    limit, unit);
+      r.Fail(key, text);
+    }
+  };
+  auto vector_at_most = [&](const char* key, const Eigen::VectorXd& v,
+                            double limit, const char* unit) {
+    if (v.size() > 0) at_most(key, v.cwiseAbs().maxCoeff(), limit, unit);
+  };
+  vector_at_most("x_d", c.x_d, 1e3, "m");
+  vector_at_most("center", c.center, 1e3, "m");
+  vector_at_most("cos_amplitude", c.cos_amplitude, 1e3, "m");
+  vector_at_most("sin_amplitude", c.sin_amplitude, 1e3, "m");
+  for (const Eigen::VectorXd& p : c.waypoints)
+    vector_at_most("waypoints", p, 1e3, "m");
+  vector_at_most("F_d", c.F_d, 1e6, "N");
+  at_most("force_N", c.force_N, 1e6, "N");
+  at_most("radius_m", c.radius_m, 1e3, "m");
+  at_most("speed_m_per_s", c.speed_m_per_s, 1e3, "m/s");
+  at_most("omega_rad_per_s", c.omega_rad_per_s, 1e4, "rad/s");
+  at_most("force_omega_rad_per_s", c.force_omega_rad_per_s, 1e4, "rad/s");
+  at_most("force_amplitude", c.force_amplitude, 1e3, "");
+  if (c.type == ReferenceType::kArc && !(c.move_s >= 1e-3))
+    r.Fail("move_s", "must be >= 1e-3 s");
+}
+
 void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
   cfg->type = r.Enum<ReferenceType>("type", std::nullopt, kReferenceTypes);
   switch (cfg->type) {
@@ -117,6 +151,7 @@ void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
       cfg->force_N = r.NonNegative("force_N");
       break;
   }
+  CheckReferenceMagnitudes(r, *cfg);
   r.Finish();
 }
 
@@ -234,6 +269,19 @@ void ReadSensors(Reader r, SensorConfig* s) {
   s->encoder_bias_rad = r.Number("encoder_bias_rad", s->encoder_bias_rad);
   s->encoder_quantization_rad =
       r.NonNegative("encoder_quantization_rad", s->encoder_quantization_rad);
+  // A quantum is 0 (none) or a resolution a sensor can have: value/quantum
+  // must not overflow.
+  for (const auto& [key, q] :
+       {std::pair<const char*, double>{"force_quantization_N",
+                                       s->force_quantization_N},
+        {"encoder_quantization_rad", s->encoder_quantization_rad}})
+    if (q != 0 && q < 1e-12) r.Fail(key, "must be 0 or >= 1e-12");
+  for (const auto& [key, v] :
+       {std::pair<const char*, double>{"force_noise_N", s->force_noise_N},
+        {"force_bias_N", s->force_bias_N},
+        {"encoder_noise_rad", s->encoder_noise_rad},
+        {"encoder_bias_rad", s->encoder_bias_rad}})
+    if (!(std::abs(v) <= 1e3)) r.Fail(key, "must be at most 1e3 in magnitude");
   r.Finish();
 }
 
@@ -273,6 +321,13 @@ RunConfig ReadRun(const json& merged, const std::string& file,
   ReadController(r.Object("controller"), cfg.plant.contact.stiffness_N_per_m,
                  &cfg.controller);
   cfg.control_rate_hz = r.Positive("control_rate_hz", cfg.control_rate_hz);
+  // The continuous mode checks its active set every max_substep_s: below a
+  // thousandth of a tick it would take a thousand pieces per tick.
+  const double substep = cfg.controller.max_substep_s;
+  if (substep > 0 && substep < 1e-3 / cfg.control_rate_hz)
+    r.Object("controller")
+        .Fail("max_substep_s",
+              "must be 0 (one tick) or >= 1e-3 / control_rate_hz");
   cfg.duration_s = r.Positive("duration_s");
   cfg.settle_s = r.NonNegative("settle_s", cfg.settle_s);
   if (cfg.settle_s >= cfg.duration_s)

@@ -137,6 +137,18 @@ TickRecord MakeTickRecord(const model::RobotModel& robot,
 
 std::string At(double t) { return "t = " + std::to_string(t) + " s: "; }
 
+// Every logged value is finite (rnn_gap is NaN by design where not certified).
+bool IsFinite(const TickRecord& r) {
+  return r.q.allFinite() && r.w.allFinite() && r.dq.allFinite() &&
+         r.tau.allFinite() && r.motor.allFinite() && r.p_W.allFinite() &&
+         r.f_W.allFinite() &&
+         std::isfinite(r.depth_m + r.force_N + r.force_desired_N +
+                       r.depth_rate_m_per_s + r.position_error_m +
+                       r.force_error_N + r.normal_force_error_N +
+                       r.tau_norm_Nm + r.orientation_error_rad +
+                       r.kkt_residual + r.g_max + r.damping);
+}
+
 // Why a run that went to its end is not ok.
 std::vector<std::string> FindReasons(const SolverStats& stats) {
   std::vector<std::string> reasons;
@@ -208,9 +220,13 @@ class RunLoop {
     stats_.outside += ((ctl.omega.array() < qp.w_min.array()) ||
                        (ctl.omega.array() > qp.w_max.array()))
                           .any();
-    log->ticks.push_back(std::move(rec));
+    finite_ = IsFinite(rec);
+    if (finite_) log->ticks.push_back(std::move(rec));
     return ctl;
   }
+
+  // Whether the last tick's record was finite (it was logged only then).
+  bool finite() const { return finite_; }
 
   // Holds the command until t_next; the plant's error if it cannot go on.
   std::optional<std::string> Advance(const TickControl& ctl, double t_next) {
@@ -238,6 +254,7 @@ class RunLoop {
   const bool certify_;
   std::mt19937_64 rng_;
   SolverStats stats_;
+  bool finite_{true};
 };
 
 // The log's memory, estimated before it is reserved: a run that would not fit
@@ -278,6 +295,14 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
   for (long k = 0; k <= num_ticks; ++k) {
     const double t = k * dt;
     const TickControl ctl = loop.Tick(t, &out.log);
+    if (!loop.finite()) {
+      failed = true;
+      out.message = At(t) +
+                    "non-finite values in the plant's state or the "
+                    "log; the run stops there";
+      out.reasons = {out.message};
+      break;
+    }
     if (ctl.status != control::SolveStatus::kConverged && out.message.empty())
       out.message = At(t) + std::string(control::ToString(ctl.status)) + " " +
                     ctl.message;

@@ -262,5 +262,52 @@ TEST(ConfigTest, DuplicateKeysHugeNumbersEmptyRunsUnknownMetrics) {
   ExpectError(j, {"paper[0].ours", "no metric named \"steady_tau\""});
 }
 
+// Settings that would make a run hang are refused before it starts.
+TEST(ConfigTest, SettingsThatWouldHangAreRefused) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["plant"]["tracking"] = "servo";
+  j["cases"][0]["plant"]["servo_gain_per_s"] = 1e12;
+  ExpectError(j, {"plant.servo_gain_per_s", "<= 1e5"});
+  j = PaperStudy();
+  j["cases"][0]["controller"]["mode"] = "continuous";
+  j["cases"][0]["controller"]["max_substep_s"] = 1e-300;
+  ExpectError(j, {"controller.max_substep_s", ">= 1e-3 / control_rate_hz"});
+}
+
+// Magnitudes that overflow a run (infinite columns, NaN torques, a trap in
+// the exact solver, figures that cannot be drawn) are refused when read.
+TEST(ConfigTest, MeaninglessMagnitudesAreRefused) {
+  const std::vector<std::pair<std::vector<std::string>, double>> cases = {
+      {{"plant", "gravity_m_per_s2"}, 0},  // set below as a vector
+      {{"plant", "damping_Ns_per_m"}, 1e300},
+      {{"plant", "stiffness_N_per_m"}, 1e300},
+      {{"gains", "k"}, 1e308},
+      {{"controller", "row_scale"}, 1e308},
+      {{"controller", "jmpi", "lambda_max"}, 1e300},
+      {{"sensors", "force_quantization_N"}, 1e-320},
+  };
+  for (const auto& [path, value] : cases) {
+    nlohmann::json j = PaperStudy();
+    nlohmann::json* at = &j["cases"][0];
+    for (size_t i = 0; i + 1 < path.size(); ++i) at = &(*at)[path[i]];
+    if (path.back() == "gravity_m_per_s2")
+      (*at)[path.back()] = {0, -1e308, 0};
+    else
+      (*at)[path.back()] = value;
+    ExpectError(j, {path.back()});
+  }
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["reference"]["F_d"] = {0, -1e300};
+  ExpectError(j, {"reference.F_d", "at most 1e+06 N"});
+  j = PaperStudy();
+  nlohmann::json& arc = j["cases"][3];
+  ASSERT_EQ(arc["reference"]["type"], "arc");
+  arc["reference"]["radius_m"] = 1e300;
+  ExpectError(j, {"reference.radius_m", "at most"});
+  arc["reference"]["radius_m"] = 0.1;
+  arc["reference"]["move_s"] = 1e-300;
+  ExpectError(j, {"reference.move_s", ">= 1e-3"});
+}
+
 }  // namespace
 }  // namespace mfstudy::study

@@ -22,18 +22,16 @@ RunConfig FixedPoint() {
   return cfg;
 }
 
-// Gains of 1e308 overflow the QP; with certification on, the exact solver
-// must never see the overflowed data (GMP traps on it).
-TEST(HostileRunsTest, OverflowingQpIsACountedStatusNotACrash) {
+// Gains of 1e308 would overflow the QP (and trap the exact solver): the
+// reader refuses them, and a run given them anyway fails, naming the rule.
+TEST(HostileRunsTest, OverflowingGainsFailTheRunNotTheProgram) {
   RunConfig cfg = FixedPoint();
   ASSERT_TRUE(cfg.controller.certify);
   cfg.gains.k = 1e308;
   const RunOutcome out = SimulateRun(cfg);
-  EXPECT_NE(out.status, RunStatus::kOk);
-  EXPECT_GT(out.solver.value("exact_unsolved_ticks", 0L) +
-                out.solver.value("exact_infeasible_ticks", 0L),
-            0)
-      << out.solver.dump();
+  EXPECT_EQ(out.status, RunStatus::kFailed);
+  EXPECT_NE(out.message.find("k: must be > 0 and <= 1e6"), std::string::npos)
+      << out.message;
 }
 
 // A log that would not fit in memory fails before it is reserved, naming
