@@ -109,19 +109,44 @@ double RateAt(const ContactLog& log, ContactLaw law, int i) {
   return model::IsDamped(law) ? log.depth_rate_m_per_s[i] : 0.0;
 }
 
-// The samples that determine the fit: force above 2 % of its peak.
+// The median of the positive forces: a scale no single outlier moves.
+double CalcTypicalForce(const ContactLog& log) {
+  std::vector<double> positive;
+  for (double f : log.force_N)
+    if (f > 0) positive.push_back(f);
+  return Median(positive);
+}
+
+// The samples that determine the fit: force above 2 % of the typical contact
+// force (a fraction of the peak would let one outlier hide every sample).
 std::vector<int> FindContactSamples(const ContactLog& log) {
-  const double fmax = *std::max_element(log.force_N.begin(), log.force_N.end());
+  const double typical = CalcTypicalForce(log);
   std::vector<int> contact;
   for (int i = 0; i < static_cast<int>(log.force_N.size()); ++i)
-    if (log.force_N[i] > 0.02 * fmax) contact.push_back(i);
+    if (log.force_N[i] > 0.02 * typical) contact.push_back(i);
   return contact;
+}
+
+// A stiffness needs a range of depths in contact: too narrow a range (all
+// depths equal, all zero) determines nothing, whatever the fit's covariance
+// says.
+void CheckExcitation(const ContactLog& log, const std::vector<int>& contact) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (int i : contact) {
+    lo = std::min(lo, log.depth_m[i]);
+    hi = std::max(hi, log.depth_m[i]);
+  }
+  if (!(hi - lo >= 1e-7))
+    Fail(log.source, "too little excitation to identify a law: over the " +
+                         std::to_string(contact.size()) +
+                         " contact samples the depth varies by " +
+                         std::to_string(hi - lo) + " m (at least 1e-7 m)");
 }
 
 // Start: the line through the contact samples (k, offset), c = 0, n = 1.
 Params CalcInitialGuess(const ContactLog& log,
                         const std::vector<int>& contact) {
-  const double fmax = *std::max_element(log.force_N.begin(), log.force_N.end());
+  const double fmax = CalcTypicalForce(log);
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (int i : contact) {
     sx += log.depth_m[i];
@@ -281,6 +306,7 @@ ContactLog LoadContactLog(const std::string& path) {
   std::string line;
   if (!std::getline(in, line))
     Fail(path, "empty file (a header row is required)");
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 BOM
   const std::vector<std::string> header = SplitCsv(line);
   auto column = [&](const std::string& name) {
     const auto it = std::find(header.begin(), header.end(), name);
@@ -369,6 +395,7 @@ LawFit FitContactLaw(const ContactLog& log, ContactLaw law,
     Fail(log.source, std::to_string(contact.size()) + " contact samples for " +
                          std::to_string(fit.unknowns) + " unknowns of " + name +
                          ": need more samples in contact than unknowns");
+  CheckExcitation(log, contact);
   Params p = CalcInitialGuess(log, contact);
   const std::unique_ptr<FitProblem> problem = BuildProblem(log, law, &p);
   const auto [ok, report] =

@@ -46,6 +46,13 @@ TEST(IdentifyCommandTest, BadLogs) {
                "needs a \"depth_rate\"", model::ContactLaw::kKelvinVoigt);
   ExpectBadLog("", "empty file");
   ExpectBadLog("depth,force\n1e300,1\n0.002,2\n", "not a contact depth");
+  std::string flat = "depth,force\n", zero = "depth,force\n";
+  for (int i = 0; i < 50; ++i) {
+    flat += "0.001,1\n";  // constant depth and force: no stiffness in it
+    zero += "0," + std::to_string(1 + i) + "\n";  // force with no depth
+  }
+  ExpectBadLog(flat, "too little excitation", model::ContactLaw::kLinear);
+  ExpectBadLog(zero, "too little excitation", model::ContactLaw::kLinear);
   ExpectBadLog("depth,force\n0.001,1e300\n0.002,2\n", "not a contact force");
 }
 
@@ -80,6 +87,27 @@ TEST(IdentifyCommandTest, WritesJsonAndFigure) {
   EXPECT_TRUE(std::filesystem::exists(options.out_dir + "/identify.json"));
   EXPECT_GT(std::filesystem::file_size(options.out_dir + "/identify_fit.png"),
             1000u);
+}
+
+// One huge outlier among 500 good samples: the contact samples are found by
+// the typical force, and the robust loss keeps k; a BOM before the header is
+// read as such.
+TEST(IdentifyCommandTest, OutlierAndBom) {
+  std::string text = "\xEF\xBB\xBF" "depth,force\n";
+  for (int i = 0; i < 500; ++i) {
+    const double depth = 1e-5 * (i + 1);
+    text += std::to_string(depth) + "," + std::to_string(2000.0 * depth) + "\n";
+  }
+  text += "0.003,1e6\n";
+  IdentifyCommandOptions options;
+  options.log_path = Write("outlier.csv", text);
+  options.law = model::ContactLaw::kLinear;
+  options.out_dir = ::testing::TempDir() + "identify_outlier";
+  options.quiet = true;
+  std::filesystem::remove_all(options.out_dir);
+  const nlohmann::json j = RunIdentify(options);
+  EXPECT_NEAR(j["parameters"]["k"]["value"].get<double>(), 2000.0, 20.0)
+      << j.dump();
 }
 
 }  // namespace
