@@ -49,6 +49,12 @@ add_subdirectory(model)
 add_subdirectory(report)
 add_subdirectory(study)
 
+# libFuzzer targets: a clang build with -fsanitize=fuzzer-no-link (scripts/fuzz.sh).
+option(MFSTUDY_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(MFSTUDY_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
 # Our own switch: a dependency's CMake config sets BUILD_TESTING=OFF in the cache.
 option(MFSTUDY_BUILD_TESTS "Build the GoogleTest suites and register them with CTest" ON)
 if(MFSTUDY_BUILD_TESTS)

@@ -11,27 +11,28 @@
 #include <vector>
 
 namespace mfstudy::model {
-using namespace SimTK;  // inside our namespace only: SimTK's operator!= breaks
-                        // Eigen globally
+// Inside our namespace only: SimTK's operator!= breaks Eigen globally. SimTK
+// has a class Eigen too, so Eigen's namespace is written ::Eigen here.
+using namespace SimTK;
 
 namespace {
 
-Vec3 ToSimTK(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-Eigen::Vector3d ToEigen(const Vec3& v) { return {v[0], v[1], v[2]}; }
-Eigen::VectorXd ToEigen(const Vector& v) {
-  Eigen::VectorXd out(v.size());
+Vec3 ToSimTK(const ::Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+::Eigen::Vector3d ToEigen(const Vec3& v) { return {v[0], v[1], v[2]}; }
+::Eigen::VectorXd ToEigen(const Vector& v) {
+  ::Eigen::VectorXd out(v.size());
   for (int i = 0; i < v.size(); ++i) out[i] = v[i];
   return out;
 }
-Rotation ToSimTK(const Eigen::Matrix3d& R) {
+Rotation ToSimTK(const ::Eigen::Matrix3d& R) {
   Mat33 m;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) m(i, j) = R(i, j);
   return Rotation(m, true);
 }
-Transform ToSimTK(const Eigen::Isometry3d& X) {
-  return Transform(ToSimTK(Eigen::Matrix3d(X.linear())),
-                   ToSimTK(Eigen::Vector3d(X.translation())));
+Transform ToSimTK(const ::Eigen::Isometry3d& X) {
+  return Transform(ToSimTK(::Eigen::Matrix3d(X.linear())),
+                   ToSimTK(::Eigen::Vector3d(X.translation())));
 }
 
 struct ContactReading {
@@ -108,7 +109,7 @@ class VelocityServo : public Force::Custom::Implementation {
   VelocityServo(const GeneralForceSubsystem& forces,
                 const SimbodyMatterSubsystem& matter,
                 const Force::Gravity& gravity, double gain,
-                const Eigen::VectorXd& limit)
+                const ::Eigen::VectorXd& limit)
       : forces_(forces),
         matter_(matter),
         gravity_(gravity),
@@ -151,7 +152,7 @@ class VelocityServo : public Force::Custom::Implementation {
   const SimbodyMatterSubsystem& matter_;
   const Force::Gravity& gravity_;
   double gain_;
-  Eigen::VectorXd limit_;
+  ::Eigen::VectorXd limit_;
   mutable DiscreteVariableIndex command_index_;
 };
 
@@ -180,7 +181,7 @@ bool PlantOptions::IsValid(int num_dofs, std::string* error) const {
   if (motor_limit_Nm.size() != 0 && motor_limit_Nm.size() != num_dofs)
     return fail("motor_limit_Nm: must have one entry per joint");
   // A loop, not an Eigen comparison: SimTK's catch-all operators would take it.
-  for (Eigen::Index i = 0; i < motor_limit_Nm.size(); ++i)
+  for (::Eigen::Index i = 0; i < motor_limit_Nm.size(); ++i)
     if (!(motor_limit_Nm[i] > 0))
       return fail("motor_limit_Nm: entries must be > 0");
   if (!(gravity_W.norm() <= 1e3))
@@ -213,7 +214,7 @@ struct Plant::Impl {
   Impl(const RobotModel& r, const PlantOptions& o) : robot(r), options(o) {}
   const MobilizedBody& tool_body() const { return pins.back(); }
 
-  State MakeState(const Eigen::VectorXd& q) const {
+  State MakeState(const ::Eigen::VectorXd& q) const {
     State s = default_state;
     for (size_t i = 0; i < pins.size(); ++i) pins[i].setOneQ(s, 0, q[i]);
     system.realize(s, Stage::Position);
@@ -253,8 +254,8 @@ Plant::Plant(const RobotModel& robot,
     if (options.tracking == Tracking::kPrescribed)
       m.motions.emplace_back(m.pins.back(), 0.0);
   }
-  m.tool_station = ToSimTK(Eigen::Vector3d(robot.X_NT().translation()));
-  m.R_NT = ToSimTK(Eigen::Matrix3d(robot.X_NT().linear()));
+  m.tool_station = ToSimTK(::Eigen::Vector3d(robot.X_NT().translation()));
+  m.R_NT = ToSimTK(::Eigen::Matrix3d(robot.X_NT().linear()));
   auto* contact =
       new ContactForce(m.tool_body(), m.tool_station, surface, options.contact);
   Force::Custom(m.forces, contact);  // the subsystem takes ownership
@@ -274,19 +275,19 @@ Plant::~Plant() = default;
 const RobotModel& Plant::robot() const { return impl_->robot; }
 const PlantOptions& Plant::options() const { return impl_->options; }
 
-Eigen::MatrixXd Plant::CalcSimbodyStationJacobian(
-    const Eigen::VectorXd& q) const {
+::Eigen::MatrixXd Plant::CalcSimbodyStationJacobian(
+    const ::Eigen::VectorXd& q) const {
   const State s = impl_->MakeState(q);
   Matrix J;
   impl_->matter.calcStationJacobian(
       s, impl_->tool_body().getMobilizedBodyIndex(), impl_->tool_station, J);
-  Eigen::MatrixXd out(J.nrow(), J.ncol());
+  ::Eigen::MatrixXd out(J.nrow(), J.ncol());
   for (int r = 0; r < J.nrow(); ++r)
     for (int c = 0; c < J.ncol(); ++c) out(r, c) = J(r, c);
   return out;
 }
 
-Eigen::Vector3d Plant::CalcSimbodyToolPosition(const Eigen::VectorXd& q) const {
+::Eigen::Vector3d Plant::CalcSimbodyToolPosition(const ::Eigen::VectorXd& q) const {
   const State s = impl_->MakeState(q);
   return ToEigen(
       impl_->tool_body().findStationLocationInGround(s, impl_->tool_station));
@@ -296,7 +297,7 @@ struct PlantRun::Impl {
   const Plant::Impl& plant;
   RungeKuttaMersonIntegrator integ;
 
-  Impl(const Plant::Impl& p, const Eigen::VectorXd& q0)
+  Impl(const Plant::Impl& p, const ::Eigen::VectorXd& q0)
       : plant(p), integ(p.system) {
     if (q0.size() != p.robot.num_dofs() || !q0.allFinite()) {
       throw std::invalid_argument(
@@ -313,7 +314,7 @@ struct PlantRun::Impl {
   }
 };
 
-PlantRun::PlantRun(const Plant& plant, const Eigen::VectorXd& q0)
+PlantRun::PlantRun(const Plant& plant, const ::Eigen::VectorXd& q0)
     : impl_(std::make_unique<Impl>(*plant.impl_, q0)) {}
 PlantRun::~PlantRun() = default;
 
@@ -348,7 +349,7 @@ PlantSample PlantRun::Sample() const {
   return out;
 }
 
-void PlantRun::SetCommand(const Eigen::VectorXd& omega) {
+void PlantRun::SetCommand(const ::Eigen::VectorXd& omega) {
   const Plant::Impl& p = impl_->plant;
   if (omega.size() != p.robot.num_dofs()) {
     throw std::invalid_argument(

@@ -303,6 +303,10 @@ void CalcStandardErrors(FitProblem* fp, Params* p, double rss, LawFit* fit) {
 ContactLog LoadContactLog(const std::string& path) {
   std::ifstream in(path);
   if (!in) Fail(path, "cannot open log file");
+  return ParseContactLog(in, path);
+}
+
+ContactLog ParseContactLog(std::istream& in, const std::string& path) {
   std::string line;
   if (!std::getline(in, line))
     Fail(path, "empty file (a header row is required)");

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <istream>
 #include <map>
 #include <string>
 #include <vector>
@@ -21,6 +22,9 @@ struct ContactLog {
 /// column or row, and the rule: missing columns, non-numbers or NaN, negative
 /// force, no contact sample, all-zero force (a bad input: exit code 2).
 ContactLog LoadContactLog(const std::string& path);
+
+/// The same from a stream; `source` names it in messages.
+ContactLog ParseContactLog(std::istream& in, const std::string& source);
 
 /// Options of a fit (Ceres Solver::Options in spirit: inputs only).
 struct IdentifyOptions {

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Builds the whole project and its tests with AddressSanitizer and
+# UndefinedBehaviorSanitizer (g++) into build-asan/ and runs every test under
+# them (the mutation test, which builds its own mutants, aside).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/deps.sh
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_CXX_FLAGS="$flags" \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
+cmake --build build-asan -j "$(nproc)"
+# Third-party libraries (Mesa's llvmpipe, urdfdom) keep allocations until exit:
+# leaks are not what this run looks for.
+ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E qp_assembly_mutation_test

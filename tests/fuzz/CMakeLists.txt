@@ -1,0 +1,10 @@
+# libFuzzer targets (scripts/fuzz.sh builds them with clang): the study reader
+# and identify's CSV reader with its fit.
+foreach(fuzzer study_reader_fuzz contact_log_fuzz)
+  add_executable(${fuzzer} ${fuzzer}.cc)
+  target_include_directories(${fuzzer} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${fuzzer} PRIVATE MFSTUDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
+endforeach()
+target_link_libraries(study_reader_fuzz PRIVATE mfstudy_config)
+target_link_libraries(contact_log_fuzz PRIVATE mfstudy_identify)
