@@ -74,8 +74,8 @@ BodyInertia Merge(const BodyInertia& a, const BodyInertia& b) {
 // handler is global, so parses take turns.
 class ParseErrors : public console_bridge::OutputHandler {
  public:
-  void log(const std::string& text, console_bridge::LogLevel level,
-           const char*, int) override {
+  void log(const std::string& text, console_bridge::LogLevel level, const char*,
+           int) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
       errors += (errors.empty() ? "" : "; ") + text;
   }
@@ -149,10 +149,15 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
   if (!tip)
     Fail(urdf_path, "robot.tool_link = \"" + tool_link + "\": no such link");
 
-  // Walk from the tool up to the root, then replay root -> tool.
+  // Walk from the tool up to the root, then replay root -> tool. A chain
+  // longer than the links there are is a cycle (urdfdom lets one through).
   std::vector<urdf::LinkConstSharedPtr> path;
-  for (urdf::LinkConstSharedPtr l = tip; l; l = l->getParent())
+  for (urdf::LinkConstSharedPtr l = tip; l; l = l->getParent()) {
+    if (path.size() > urdf->links_.size())
+      Fail(urdf_path,
+           "the links' parents form a cycle above \"" + tool_link + "\"");
     path.push_back(l);
+  }
   std::reverse(path.begin(), path.end());
   CheckLinks(urdf_path, *urdf, path);
 

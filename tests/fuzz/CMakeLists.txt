@@ -1,6 +1,6 @@
-# libFuzzer targets (scripts/fuzz.sh builds them with clang): the study reader
-# and identify's CSV reader with its fit.
-foreach(fuzzer study_reader_fuzz contact_log_fuzz)
+# libFuzzer targets (scripts/fuzz.sh builds them with clang): the study reader,
+# identify's CSV reader with its fit, the URDF loader, the mesh loader.
+foreach(fuzzer study_reader_fuzz contact_log_fuzz urdf_fuzz mesh_fuzz)
   add_executable(${fuzzer} ${fuzzer}.cc)
   target_include_directories(${fuzzer} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${fuzzer} PRIVATE MFSTUDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -8,3 +8,5 @@ foreach(fuzzer study_reader_fuzz contact_log_fuzz)
 endforeach()
 target_link_libraries(study_reader_fuzz PRIVATE mfstudy_config)
 target_link_libraries(contact_log_fuzz PRIVATE mfstudy_identify)
+target_link_libraries(urdf_fuzz PRIVATE mfstudy_model)
+target_link_libraries(mesh_fuzz PRIVATE mfstudy_surfaces)

@@ -192,5 +192,19 @@ TEST(RobotModelTest, RejectsUnphysicalLinks) {
       {"link \"side\"", "not on the chain"}));
 }
 
+// A chain of parents that loops (urdfdom lets one through) is refused, not
+// walked forever (found by tests/fuzz/urdf_fuzz.cc).
+TEST(RobotModelTest, RejectsACycleOfLinks) {
+  const std::string path = ::testing::TempDir() + "cycle.urdf";
+  std::ofstream(path) << R"(<robot name="cycle">
+  <link name="base"/><link name="tool"/><link name="x"/>
+  <joint name="a" type="fixed"><parent link="tool"/><child link="x"/></joint>
+  <joint name="b" type="fixed"><parent link="x"/><child link="tool"/></joint>
+</robot>)";
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      [&] { RobotModel::LoadUrdf(path, "tool", TaskSpace::kXYZ); },
+      {"cycle.urdf", "cycle"}));
+}
+
 }  // namespace
 }  // namespace mfstudy::model
