@@ -12,7 +12,6 @@
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
-
 #include <unistd.h>
 
 #include <cstdio>
@@ -147,7 +146,15 @@ TriangleMesh LoadTriangleMesh(const std::string& path) {
   if (!std::ifstream(path).good()) Fail(path, "cannot open mesh file");
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polygons;
-  if (!CGAL::IO::read_polygon_soup(path, points, polygons) || points.empty()) {
+  bool read = false;
+  try {
+    read = CGAL::IO::read_polygon_soup(path, points, polygons);
+  } catch (const std::exception& e) {
+    // CGAL's readers throw on some malformed files (a negative count
+    // becomes a vector::resize beyond max_size): a bad input, not a failure.
+    Fail(path, std::string("not a readable mesh: ") + e.what());
+  }
+  if (!read || points.empty()) {
     Fail(path, "not a readable OFF, OBJ, STL or PLY mesh, or empty");
   }
   TriangleMesh mesh;

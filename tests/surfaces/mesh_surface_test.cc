@@ -105,6 +105,12 @@ TEST(MeshSurfaceTest, Errors) {
   ExpectError([&] { LoadMeshSurface(quad); }, "triangles");
   const std::string junk = WriteTemp("junk.off", "this is not a mesh\n");
   ExpectError([&] { LoadMeshSurface(junk); }, "not a readable");
+  // A negative per-face count makes CGAL's OFF reader resize beyond
+  // max_size and throw std::length_error (found by tests/fuzz/mesh_fuzz.cc).
+  const std::string negative = ::testing::TempDir() + "negative.off";
+  std::ofstream(negative)
+      << "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n-4 0 1 2\n";
+  ExpectError([&] { LoadMeshSurface(negative); }, "not a readable");
 }
 
 TEST(MeshSurfaceTest, OffRoundTrip) {
