@@ -17,7 +17,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The instance of rnn_solver_test: ω* = (0.5, 0.5) with ω₂ ≤ 0.5 active.
-TEST(QpCertificateTest, HandSolvableInstance) {
+control::VelocityQp HandSolvableQp() {
   control::VelocityQp qp;
   qp.c = Eigen::Vector2d(1.0, 0.0);
   qp.E = Eigen::RowVector2d(1.0, 1.0);
@@ -27,6 +27,11 @@ TEST(QpCertificateTest, HandSolvableInstance) {
   qp.w_max = Eigen::Vector2d(kInf, 0.5);
   qp.G = Eigen::MatrixXd::Zero(4, 2);
   qp.h = Eigen::VectorXd::Ones(4);
+  return qp;
+}
+
+TEST(QpCertificateTest, HandSolvableInstance) {
+  control::VelocityQp qp = HandSolvableQp();
   const ExactQpSolution s = SolveQpExactly(qp);
   ASSERT_EQ(s.status, ExactQpSolution::Status::kOptimal);
   EXPECT_DOUBLE_EQ(s.omega[0], 0.5);  // exact arithmetic, rounded once
@@ -40,15 +45,7 @@ TEST(QpCertificateTest, HandSolvableInstance) {
 // Non-finite data, or finite data whose products overflow, are not solved:
 // exact arithmetic traps on them.
 TEST(QpCertificateTest, NonFiniteDataIsNotSolved) {
-  control::VelocityQp qp;
-  qp.c = Eigen::Vector2d(1.0, 0.0);
-  qp.E = Eigen::RowVector2d(1.0, 1.0);
-  qp.b = Eigen::VectorXd::Constant(1, 1.0);
-  qp.rho = 1.0;
-  qp.w_min = Eigen::Vector2d(-1, -1);
-  qp.w_max = Eigen::Vector2d(1, 1);
-  qp.G = Eigen::MatrixXd::Zero(4, 2);
-  qp.h = Eigen::VectorXd::Ones(4);
+  const control::VelocityQp qp = HandSolvableQp();
   for (int variant = 0; variant < 3; ++variant) {
     control::VelocityQp bad = qp;
     if (variant == 0) bad.c[0] = std::nan("");
