@@ -32,16 +32,18 @@ void ReadSurfaceConfig(internal::Reader r, MeshCache* meshes,
       cfg->require_closed = r.Bool("require_closed", cfg->require_closed);
       if (!fs::exists(cfg->mesh_path))
         r.Fail("path", "file not found: " + cfg->mesh_path);
+      // Read and checked once per file and closedness rule, not once per run.
       std::shared_ptr<const surfaces::TriangleMesh>& mesh =
-          (*meshes)[cfg->mesh_path];
+          (*meshes)[cfg->mesh_path + (cfg->require_closed ? "\n(closed)" : "")];
       try {
-        if (!mesh)
-          mesh = std::make_shared<const surfaces::TriangleMesh>(
+        if (!mesh) {
+          cfg->mesh = std::make_shared<const surfaces::TriangleMesh>(
               surfaces::LoadTriangleMesh(cfg->mesh_path));
+          MakeSurface(*cfg);  // the mesh's rules, checked before anything runs
+          mesh = cfg->mesh;
+        }
         cfg->mesh = mesh;
-        MakeSurface(*cfg);  // the mesh's rules, checked before anything runs
       } catch (const std::invalid_argument& e) {
-        mesh.reset();
         r.Fail("path", e.what());
       }
       break;

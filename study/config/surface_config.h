@@ -38,7 +38,8 @@ namespace internal {
 class Reader;
 }
 
-/// Meshes read so far, by file, so that a study reads each once.
+/// Meshes read and checked so far, by file (and closedness rule), so that a
+/// study reads each once.
 using MeshCache =
     std::map<std::string, std::shared_ptr<const surfaces::TriangleMesh>>;
 
