@@ -21,10 +21,7 @@ CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release \
 cmake --build build-fuzz -j "$(nproc)" --target study_reader_fuzz contact_log_fuzz urdf_fuzz mesh_fuzz
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-# mesh_fuzz is built but not run here yet: CGAL's readers allocate what a
-# malformed header's counts say (19 GB for one input it found), which needs a
-# bound of ours on the counts before CGAL reads the file.
-for name in study_reader contact_log urdf; do
+for name in study_reader contact_log urdf mesh; do
   corpus="$work/$name"
   cp -r "tests/fuzz/corpus/$name" "$corpus"
   echo "fuzz: $name, ${runs[$name]} inputs" >&2

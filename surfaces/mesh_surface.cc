@@ -5,6 +5,7 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/OFF/File_scanner_OFF.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/locate.h>
@@ -15,7 +16,9 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "surfaces/surface.h"
@@ -35,6 +38,8 @@ using VertexNormals = Mesh::Property_map<Mesh::Vertex_index, Vector>;
 Eigen::Vector3d ToEigen(const Point& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Vector3d ToEigen(const Vector& v) { return {v.x(), v.y(), v.z()}; }
 
+constexpr double kMaxCoordinate_m = 1e3;
+
 [[noreturn]] void Fail(const std::string& source, const std::string& rule) {
   throw std::invalid_argument(source + ": " + rule);
 }
@@ -48,7 +53,9 @@ class MeshSurface final : public Surface {
     std::vector<Point> points;
     points.reserve(in.vertices.size());
     for (const Eigen::Vector3d& v : in.vertices) {
-      if (!v.allFinite()) Fail(source, "a vertex is not finite");
+      // Beyond this, CGAL's exact fallback overflows (GMP traps on inf).
+      if (!v.allFinite() || v.cwiseAbs().maxCoeff() > kMaxCoordinate_m)
+        Fail(source, "a vertex is not finite or is beyond 1e3 m");
       points.emplace_back(v.x(), v.y(), v.z());
     }
     std::vector<std::vector<std::size_t>> polygons;
@@ -142,13 +149,103 @@ std::unique_ptr<Surface> MakeMeshSurface(const TriangleMesh& mesh,
   return std::make_unique<MeshSurface>(mesh, source, require_closed);
 }
 
+namespace {
+
+using Soup = std::vector<std::vector<std::size_t>>;
+
+// CGAL's read_OFF sizes its arrays from the header's counts and each face's
+// count before reading them, so a few malformed bytes can ask for gigabytes
+// (mesh_fuzz found a 19 GB request). OFF files are therefore read here with
+// CGAL's scanner, every declared size bounded first: each vertex and face
+// takes at least two bytes of the file, and a face has three vertices.
+bool ReadOffTriangles(const std::string& path, std::vector<Point>& points,
+                      Soup& polygons) {
+  const std::uintmax_t bytes = std::filesystem::file_size(path);
+  std::ifstream in(path, std::ios::binary);
+  CGAL::File_scanner_OFF scanner(in);
+  if (!in) return false;
+  const std::size_t n_vertices = scanner.size_of_vertices();
+  const std::size_t n_faces = scanner.size_of_facets();
+  if (n_vertices > bytes / 2 || n_faces > bytes / 2 ||
+      n_vertices + n_faces > bytes / 2) {
+    Fail(path, "header declares " + std::to_string(n_vertices) +
+                   " vertices and " + std::to_string(n_faces) +
+                   " faces, more than a file of " + std::to_string(bytes) +
+                   " bytes holds");
+  }
+  points.reserve(n_vertices);
+  for (std::size_t i = 0; i < n_vertices; ++i) {
+    double x = 0, y = 0, z = 0, w = 1;
+    scanner.scan_vertex(x, y, z, w);
+    if (scanner.has_normals()) {
+      double nx, ny, nz;
+      scanner.scan_normal(nx, ny, nz);
+    }
+    if (scanner.has_vcolors()) {
+      unsigned char r, g, b;
+      scanner.scan_color(r, g, b);
+    }
+    if (scanner.has_textures()) {
+      double u, v;
+      scanner.scan_texture(u, v);
+    }
+    if (!in || !(w != 0)) return false;
+    points.emplace_back(x / w, y / w, z / w);
+  }
+  polygons.reserve(n_faces);
+  for (std::size_t i = 0; i < n_faces; ++i) {
+    std::size_t corners = 0;
+    scanner.scan_facet(corners, i);
+    if (!in && !in.eof()) return false;
+    if (corners != 3) Fail(path, "faces must be triangles");
+    std::vector<std::size_t> face(3);
+    for (std::size_t j = 0; j < 3; ++j) {
+      scanner.scan_facet_vertex_index(face[j], j + 1, i);
+      if (!in) return false;
+    }
+    if (scanner.has_fcolors()) {
+      unsigned char r, g, b;
+      scanner.scan_color(r, g, b);
+    }
+    polygons.push_back(std::move(face));
+  }
+  return !in.fail();
+}
+
+// CGAL's PLY reader sizes each list (a face's vertex indices) from a count
+// read from the file: with a count type wider than 8 bits one face can ask for
+// gigabytes, so only 8-bit counts (the usual `list uchar int`) are read.
+void CheckPlyListCounts(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line) && line.rfind("end_header", 0) != 0) {
+    std::istringstream words(line);
+    std::string keyword, kind, count_type;
+    words >> keyword >> kind >> count_type;
+    if (keyword == "property" && kind == "list" && count_type != "uchar" &&
+        count_type != "uint8" && count_type != "char" && count_type != "int8") {
+      Fail(path, "PLY list count type '" + count_type.substr(0, 16) +
+                     "' is wider than 8 bits (use list uchar)");
+    }
+  }
+}
+
+}  // namespace
+
 TriangleMesh LoadTriangleMesh(const std::string& path) {
   if (!std::ifstream(path).good()) Fail(path, "cannot open mesh file");
   std::vector<Point> points;
-  std::vector<std::vector<std::size_t>> polygons;
+  Soup polygons;
   bool read = false;
   try {
-    read = CGAL::IO::read_polygon_soup(path, points, polygons);
+    const std::filesystem::path extension =
+        std::filesystem::path(path).extension();
+    if (extension == ".ply") CheckPlyListCounts(path);
+    read = extension == ".off" ? ReadOffTriangles(path, points, polygons)
+                               : CGAL::IO::read_polygon_soup(path, points,
+                                                             polygons);
+  } catch (const std::invalid_argument&) {
+    throw;
   } catch (const std::exception& e) {
     // CGAL's readers throw on some malformed files (a negative count
     // becomes a vector::resize beyond max_size): a bad input, not a failure.

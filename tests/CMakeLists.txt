@@ -65,6 +65,7 @@ add_mfstudy_test(hostile_runs_test study/run/hostile_runs_test.cc mfstudy_run)
 add_mfstudy_suite(paper_study_test study/run/paper_study_test.cc mfstudy_run)
 add_mfstudy_suite(planar_fixed_point_test study/run/planar_fixed_point_test.cc mfstudy_run)
 add_mfstudy_test(rnn_modes_test study/run/rnn_modes_test.cc mfstudy_run)
+add_mfstudy_test(run_log_test study/run/run_log_test.cc mfstudy_run)
 add_mfstudy_test(sensors_test study/run/sensors_test.cc mfstudy_run)
 add_mfstudy_test(surfaces_study_test study/run/surfaces_study_test.cc mfstudy_run)
 

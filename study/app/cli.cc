@@ -104,8 +104,9 @@ int DoIdentify(const IdentifyArgs& a) {
   if (a.model != "auto") options.law = model::ParseContactLaw(a.model);
   options.out_dir = a.out_dir;
   options.quiet = a.quiet;
-  RunIdentify(options);
-  return 0;
+  // Published either way; a fit that did not converge, or that the log
+  // cannot determine, is not a result to use.
+  return RunIdentify(options)["status"] == "converged" ? 0 : 1;
 }
 
 int DoMakeMesh(const MakeMeshArgs& a) {

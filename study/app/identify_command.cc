@@ -1,6 +1,7 @@
 #include "study/app/identify_command.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -59,16 +60,24 @@ nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
     fits.push_back(FitContactLaw(log, law, IdentifyOptions{}));
     if (!options.quiet) std::cerr << "  " << fits.back().message << "\n";
   }
+  // A law the log cannot determine is chosen only if none can be.
   const LawFit& best = *std::min_element(
-      fits.begin(), fits.end(),
-      [](const LawFit& a, const LawFit& b) { return a.bic < b.bic; });
+      fits.begin(), fits.end(), [](const LawFit& a, const LawFit& b) {
+        const bool a_bad = a.status == LawFit::Status::kUnidentifiable;
+        const bool b_bad = b.status == LawFit::Status::kUnidentifiable;
+        return a_bad != b_bad ? b_bad : a.bic < b.bic;
+      });
   nlohmann::json out;
   out["source"] = options.log_path;
   out["model"] = model::ToString(best.law);
-  out["status"] = best.status == LawFit::Status::kConverged ? "converged"
-                                                            : "no_convergence";
-  for (const auto& [name, vs] : best.parameters)
-    out["parameters"][name] = {{"value", vs.first}, {"stderr", vs.second}};
+  out["status"] = ToString(best.status);
+  if (best.status != LawFit::Status::kConverged) out["message"] = best.message;
+  for (const auto& [name, vs] : best.parameters) {
+    out["parameters"][name] = {
+        {"value", vs.first},
+        {"stderr", std::isfinite(vs.second) ? nlohmann::json(vs.second)
+                                            : nlohmann::json()}};
+  }
   out["rms_N"] = best.rms_N;
   out["samples"] = best.samples;
   if (!options.law) {
@@ -91,6 +100,10 @@ nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
     std::error_code ec;
     fs::remove_all(tmp, ec);
     throw;
+  }
+  if (!options.quiet && best.status != LawFit::Status::kConverged) {
+    std::cerr << "mfstudy identify: " << ToString(best.status) << ": "
+              << best.message << "\n";
   }
   if (!options.quiet) {
     std::cerr << "mfstudy identify: " << model::ToString(best.law)

@@ -3,6 +3,8 @@
 
 #include <ceres/ceres.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -250,6 +252,53 @@ double CalcInformationCriteria(const ContactLog& log, const Params& p,
   return rss;
 }
 
+constexpr const char* kParamNames[kNumParams] = {"k", "offset", "c", "n"};
+
+// The smallest singular value of the plain residuals' Jacobian at the optimum
+// with every column scaled to unit norm (so units do not count), relative to
+// the largest, below which the fit is said not to determine its parameters:
+// a standard error then says nothing (a direction the data do not move).
+constexpr double kMinReciprocalCondition = 1e-6;
+
+// Empty when the log determines every free parameter; otherwise the reason,
+// naming the parameter the data determine least.
+std::string CheckIdentifiable(FitProblem* fp, ContactLaw law) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.apply_loss_function = false;
+  ceres::CRSMatrix crs;
+  fp->problem.Evaluate(eo, nullptr, nullptr, nullptr, &crs);
+  std::vector<int> free;
+  for (int j = 0; j < kNumParams; ++j)
+    if (!IsFixed(law, j)) free.push_back(j);
+  const int d = static_cast<int>(free.size());
+  if (crs.num_cols != d) return "";  // the manifold's tangent space, as built
+  Eigen::MatrixXd JtJ = Eigen::MatrixXd::Zero(d, d);
+  for (int r = 0; r < crs.num_rows; ++r)
+    for (int a = crs.rows[r]; a < crs.rows[r + 1]; ++a)
+      for (int b = crs.rows[r]; b < crs.rows[r + 1]; ++b)
+        JtJ(crs.cols[a], crs.cols[b]) += crs.values[a] * crs.values[b];
+  Eigen::VectorXd scale(d);
+  for (int j = 0; j < d; ++j) {
+    if (!(JtJ(j, j) > 0))
+      return "the log does not determine " +
+             std::string(kParamNames[free[j]]) +
+             " (the fit does not depend on it at any sample)";
+    scale[j] = 1 / std::sqrt(JtJ(j, j));
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+      scale.asDiagonal() * JtJ * scale.asDiagonal());
+  const double rcond = std::sqrt(
+      std::max(0.0, eig.eigenvalues()[0]) / eig.eigenvalues()[d - 1]);
+  if (rcond >= kMinReciprocalCondition) return "";
+  int worst = 0;
+  eig.eigenvectors().col(0).cwiseAbs().maxCoeff(&worst);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3g", rcond);
+  return "the log does not determine " + std::string(kParamNames[free[worst]]) +
+         " apart from the other parameters (reciprocal condition " + buf +
+         " of the scaled Jacobian, below " + "1e-6)";
+}
+
 // Standard errors: the Gauss–Newton covariance at the optimum (plain squared
 // loss), scaled by the residual variance RSS/(N − p): the residuals are in
 // newtons, not whitened. Fills fit->parameters.
@@ -408,7 +457,27 @@ LawFit FitContactLaw(const ContactLog& log, ContactLaw law,
   fit.message = report;
   const double rss = CalcInformationCriteria(log, p, &fit);
   CalcStandardErrors(problem.get(), &p, rss, &fit);
+  const std::string unidentifiable = CheckIdentifiable(problem.get(), law);
+  if (!unidentifiable.empty()) {
+    fit.status = LawFit::Status::kUnidentifiable;
+    fit.message = unidentifiable;
+    for (auto& parameter : fit.parameters) parameter.second.second = NAN;
+  }
   return fit;
+}
+
+const char* ToString(LawFit::Status status) {
+  switch (status) {
+    case LawFit::Status::kNotSolved:
+      return "not_solved";
+    case LawFit::Status::kConverged:
+      return "converged";
+    case LawFit::Status::kNoConvergence:
+      return "no_convergence";
+    case LawFit::Status::kUnidentifiable:
+      return "unidentifiable";
+  }
+  return "?";
 }
 
 double CalcFittedForce(const LawFit& fit, double depth, double rate) {

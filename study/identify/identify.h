@@ -34,7 +34,9 @@ struct IdentifyOptions {
 
 /// Result of fitting one law (outputs only).
 struct LawFit {
-  enum class Status { kNotSolved, kConverged, kNoConvergence };
+  /// kUnidentifiable: the log does not determine the law's parameters (see
+  /// `message`); the values are Ceres' answer, the standard errors NaN.
+  enum class Status { kNotSolved, kConverged, kNoConvergence, kUnidentifiable };
   model::ContactLaw law{model::ContactLaw::kLinear};
   Status status{Status::kNotSolved};
   std::string message{"FitContactLaw was not called"};
@@ -43,6 +45,9 @@ struct LawFit {
   double rms_N{}, aic{}, bic{};
   int samples{}, unknowns{};
 };
+
+/// `not_solved`, `converged`, `no_convergence`, `unidentifiable`.
+const char* ToString(LawFit::Status status);
 
 /// Fits F = law(δ, δ̇), δ = depth − offset, F = 0 for δ ≤ 0, with Ceres
 /// (automatic derivatives, Huber loss scaled from the data, k > 0 through

@@ -1,5 +1,6 @@
 #include "study/run/run_log.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -7,14 +8,32 @@
 namespace mfstudy::study {
 namespace {
 
-// %.17g round-trips every double, and is the same on every run.
+// %.17g round-trips every double, and is the same on every run. A value
+// that does not exist for a tick (rnn_gap where the tick was not certified)
+// is NaN in the log and an empty field in the file.
 void Put(std::string* line, double v) {
+  if (std::isnan(v)) {
+    line->push_back(',');
+    return;
+  }
   char buf[32];
   std::snprintf(buf, sizeof buf, ",%.17g", v);
   line->append(buf);
 }
 
 }  // namespace
+
+bool IsFinite(const TickRecord& r) {
+  for (const double v :
+       {r.t_s, r.depth_m, r.force_N, r.force_desired_N, r.depth_rate_m_per_s,
+        r.position_error_m, r.force_error_N, r.normal_force_error_N,
+        r.tau_norm_Nm, r.orientation_error_rad, r.kkt_residual, r.g_max,
+        r.damping})
+    if (!std::isfinite(v)) return false;
+  return r.q.allFinite() && r.w.allFinite() && r.dq.allFinite() &&
+         r.tau.allFinite() && r.motor.allFinite() && r.p_W.allFinite() &&
+         r.f_W.allFinite();
+}
 
 void WriteRunCsv(const RunLog& log, const std::string& path) {
   std::ofstream out(path);

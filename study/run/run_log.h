@@ -50,6 +50,11 @@ struct RunLog {
   std::vector<TickRecord> ticks;
 };
 
+/// Whether every value of the record is finite, rnn_gap apart (NaN where the
+/// tick was not certified; the CSV writes it as an empty field). A run logs
+/// only finite records: it stops at the first that is not.
+bool IsFinite(const TickRecord& r);
+
 /// Writes one header row and one row per tick (the columns: docs/outputs.md).
 void WriteRunCsv(const RunLog& log, const std::string& path);
 

@@ -137,18 +137,6 @@ TickRecord MakeTickRecord(const model::RobotModel& robot,
 
 std::string At(double t) { return "t = " + std::to_string(t) + " s: "; }
 
-// Every logged value is finite (rnn_gap is NaN by design where not certified).
-bool IsFinite(const TickRecord& r) {
-  return r.q.allFinite() && r.w.allFinite() && r.dq.allFinite() &&
-         r.tau.allFinite() && r.motor.allFinite() && r.p_W.allFinite() &&
-         r.f_W.allFinite() &&
-         std::isfinite(r.depth_m + r.force_N + r.force_desired_N +
-                       r.depth_rate_m_per_s + r.position_error_m +
-                       r.force_error_N + r.normal_force_error_N +
-                       r.tau_norm_Nm + r.orientation_error_rad +
-                       r.kkt_residual + r.g_max + r.damping);
-}
-
 // Why a run that went to its end is not ok.
 std::vector<std::string> FindReasons(const SolverStats& stats) {
   std::vector<std::string> reasons;

@@ -100,17 +100,41 @@ TEST(MeshSurfaceTest, Errors) {
       },
       "open");
   ExpectError([] { LoadMeshSurface("/nonexistent/mesh.off"); }, "cannot open");
+  TriangleMesh far = fin;  // beyond 1e3 m CGAL's exact fallback overflows
+  far.faces = {{0, 1, 2}};
+  far.vertices[1].x() = 1e200;
+  ExpectError([&] { MakeMeshSurface(far, "far.off"); }, "beyond 1e3 m");
   const std::string quad = WriteTemp(
       "quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
   ExpectError([&] { LoadMeshSurface(quad); }, "triangles");
   const std::string junk = WriteTemp("junk.off", "this is not a mesh\n");
   ExpectError([&] { LoadMeshSurface(junk); }, "not a readable");
-  // A negative per-face count makes CGAL's OFF reader resize beyond
-  // max_size and throw std::length_error (found by tests/fuzz/mesh_fuzz.cc).
-  const std::string negative = ::testing::TempDir() + "negative.off";
-  std::ofstream(negative)
-      << "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n-4 0 1 2\n";
-  ExpectError([&] { LoadMeshSurface(negative); }, "not a readable");
+  // A negative per-face count made CGAL's OFF reader resize beyond max_size
+  // (found by tests/fuzz/mesh_fuzz.cc); a huge one asks for gigabytes.
+  const std::string negative = WriteTemp(
+      "negative.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n-4 0 1 2\n");
+  ExpectError([&] { LoadMeshSurface(negative); }, "triangles");
+  const std::string long_face = WriteTemp(
+      "long_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2000000000 0 1 2\n");
+  ExpectError([&] { LoadMeshSurface(long_face); }, "triangles");
+  // Counts in the header are bounded by the file's size before anything is
+  // allocated (CGAL would reserve 24 GB for this 25-byte file).
+  const std::string huge = WriteTemp("huge.off", "OFF\n1000000000 1 0\n0 0 0\n");
+  ExpectError([&] { LoadMeshSurface(huge); }, "more than a file of 25 bytes");
+  const std::string wide_list = WriteTemp(
+      "wide.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list int int vertex_indices\nend_header\n0 0 0\n1 0 0\n"
+      "0 1 0\n2000000000 0 1 2\n");
+  ExpectError([&] { LoadMeshSurface(wide_list); }, "wider than 8 bits");
+  const std::string ply = WriteTemp(
+      "triangle.ply",
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 4\n"
+      "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n"
+      "0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  EXPECT_EQ(LoadTriangleMesh(ply).faces.size(), 4u);
 }
 
 TEST(MeshSurfaceTest, OffRoundTrip) {

@@ -292,4 +292,32 @@ TEST_F(CliTest, AFailingRunFailsAloneWithAnyJobs) {
   }
 }
 
+// A case whose figures cannot be drawn (here gnuplot, found on PATH, fails)
+// keeps its runs: the study is published with the case's report_error, and
+// the exit code is 1.
+TEST_F(CliTest, ACaseWhoseFiguresFailIsPublishedWithItsReason) {
+  const fs::path bin = dir_ / "bin";
+  fs::create_directories(bin);
+  std::ofstream(bin / "gnuplot") << "#!/bin/sh\necho broken gnuplot >&2\nexit 1\n";
+  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+  const std::string study = Write(study_, "s.json");
+  const fs::path out = dir_ / "out";
+  const std::string cmd = "PATH=" + bin.string() + ":\"$PATH\" " +
+                          MFSTUDY_BINARY + " run " + study + " --out " +
+                          out.string() + " -q >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 1);
+  std::ifstream in(out / "results.json");
+  ASSERT_TRUE(in);
+  const nlohmann::json c =
+      nlohmann::json::parse(in)["cases"]["planar_fixed_point"];
+  EXPECT_EQ(c["runs"]["rnn"]["status"], "ok");
+  ASSERT_TRUE(c.contains("report_error"));
+  EXPECT_NE(c["report_error"].get<std::string>().find("broken gnuplot"),
+            std::string::npos)
+      << c["report_error"];
+  EXPECT_TRUE(fs::exists(out / "index.html"));
+}
+
 }  // namespace

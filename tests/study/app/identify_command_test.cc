@@ -110,5 +110,33 @@ TEST(IdentifyCommandTest, OutlierAndBom) {
       << j.dump();
 }
 
+// A log with no depth rate variation cannot identify a damped law: asked for
+// one, the output says `unidentifiable` with the reason and no standard
+// errors; under `auto` the law it can determine is chosen.
+TEST(IdentifyCommandTest, UnidentifiableLawIsSaidSo) {
+  std::string text = "depth,force,depth_rate\n";
+  for (int i = 0; i < 500; ++i) {
+    const double depth = 1e-5 * (i + 1);
+    text += std::to_string(depth) + "," + std::to_string(2000.0 * depth) +
+            ",0\n";
+  }
+  IdentifyCommandOptions options;
+  options.log_path = Write("static.csv", text);
+  options.law = model::ContactLaw::kKelvinVoigt;
+  options.out_dir = ::testing::TempDir() + "identify_static";
+  options.quiet = true;
+  std::filesystem::remove_all(options.out_dir);
+  const nlohmann::json j = RunIdentify(options);
+  EXPECT_EQ(j["status"], "unidentifiable");
+  EXPECT_NE(j["message"].get<std::string>().find("does not determine c"),
+            std::string::npos);
+  EXPECT_TRUE(j["parameters"]["c"]["stderr"].is_null());
+  options.law.reset();
+  std::filesystem::remove_all(options.out_dir);
+  const nlohmann::json any = RunIdentify(options);
+  EXPECT_EQ(any["status"], "converged");
+  EXPECT_EQ(any["model"], "linear");
+}
+
 }  // namespace
 }  // namespace mfstudy::study

@@ -93,6 +93,38 @@ TEST_P(IdentifyLawTest, EstimatesCoverageAndModelChoice) {
   }
 }
 
+// A log that cannot separate a damped law's parameters is `unidentifiable`,
+// with no standard errors, rather than `converged` with a tiny one.
+TEST(IdentifyTest, UndeterminedParametersAreUnidentifiable) {
+  // A press whose depth rate is zero throughout: nothing determines c.
+  ContactLog still = Synthetic(kTruths[0], 7);
+  for (double& rate : still.depth_rate_m_per_s) rate = 0;
+  const LawFit a = FitContactLaw(still, ContactLaw::kKelvinVoigt, {});
+  EXPECT_EQ(a.status, LawFit::Status::kUnidentifiable);
+  EXPECT_NE(a.message.find("does not determine c"), std::string::npos)
+      << a.message;
+  EXPECT_TRUE(std::isnan(a.parameters.at("k").second));
+  // The same log fits the linear law: k needs no rate.
+  EXPECT_EQ(FitContactLaw(still, ContactLaw::kLinear, {}).status,
+            LawFit::Status::kConverged);
+  // An exponential indentation, δ = δ₀ eᵗ: δ̇ = δ at every sample, so k δ and
+  // c δ̇ are the same column and only k + c is determined.
+  ContactLog exponential;
+  exponential.source = "exponential";
+  for (int i = 0; i < 1000; ++i) {
+    const double t = 1e-3 * i, depth = 1e-4 * std::exp(t);
+    exponential.t_s.push_back(t);
+    exponential.depth_m.push_back(depth);
+    exponential.depth_rate_m_per_s.push_back(depth);
+    exponential.force_N.push_back(2050.0 * depth);
+  }
+  const LawFit b = FitContactLaw(exponential, ContactLaw::kKelvinVoigt, {});
+  EXPECT_EQ(b.status, LawFit::Status::kUnidentifiable) << b.message;
+  EXPECT_NE(b.message.find("apart from the other parameters"),
+            std::string::npos)
+      << b.message;
+}
+
 INSTANTIATE_TEST_SUITE_P(Laws, IdentifyLawTest, ::testing::ValuesIn(kTruths),
                          [](const auto& test_info) {
                            return std::string(

@@ -46,6 +46,26 @@ TEST(HostileRunsTest, ALogTooLargeFailsTheRunBeforeAllocating) {
   EXPECT_TRUE(out.log.ticks.empty());
 }
 
+// A mesh of triangles 1e200 m across (the reader refuses it; given to the
+// run directly) made CGAL's exact fallback trap in GMP (SIGFPE) at the
+// plant's first contact query: now the run fails at its start, naming the
+// rule, and the program goes on.
+TEST(HostileRunsTest, AnOverflowingMeshFailsTheRunNotTheProgram) {
+  RunConfig cfg = FixedPoint();
+  auto mesh = std::make_shared<surfaces::TriangleMesh>();
+  const double big = 1e200;
+  mesh->vertices = {{-big, 0, -big}, {big, 0, -big}, {big, 0, big},
+                    {-big, 0, big}};
+  mesh->faces = {{0, 2, 1}, {0, 3, 2}};
+  cfg.surface.type = SurfaceType::kMesh;
+  cfg.surface.mesh_path = "huge.off";
+  cfg.surface.mesh = mesh;
+  const RunOutcome out = SimulateRun(cfg);
+  EXPECT_EQ(out.status, RunStatus::kFailed);
+  EXPECT_NE(out.message.find("beyond 1e3 m"), std::string::npos)
+      << out.message;
+}
+
 // The metrics a paper block may name are the scalar metrics a run has.
 TEST(HostileRunsTest, PaperMetricNamesAreTheRunsScalarMetrics) {
   RunConfig cfg = FixedPoint();
