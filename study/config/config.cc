@@ -316,6 +316,14 @@ RunConfig ReadRun(const json& merged, const std::string& file,
                   &cfg.orientation, &cfg.gains);
   ReadGains(r.Object("gains"), &cfg.gains, &cfg.controller.eps_s);
   ReadLimits(r.Object("limits"), robot, &cfg.bounds);
+  for (int i = 0; i < n; ++i) {
+    if (!(cfg.q0[i] >= cfg.bounds.q_min[i] && cfg.q0[i] <= cfg.bounds.q_max[i]))
+      r.Fail("q0", "joint " + std::to_string(i + 1) + " starts at " +
+                       std::to_string(cfg.q0[i]) +
+                       " rad, outside its limits [" +
+                       std::to_string(cfg.bounds.q_min[i]) + ", " +
+                       std::to_string(cfg.bounds.q_max[i]) + "]");
+  }
   ReadPlant(r.Object("plant"), n, &cfg.plant);
   ReadSensors(r.Object("sensors"), &cfg.sensors);
   ReadController(r.Object("controller"), cfg.plant.contact.stiffness_N_per_m,

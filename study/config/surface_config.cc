@@ -25,6 +25,12 @@ std::string_view ToString(SurfaceType type) {
 // Each surface type's keys (docs/surfaces.md).
 void ReadSurfaceConfig(internal::Reader r, MeshCache* meshes,
                        SurfaceConfig* cfg) {
+  // No arm study has geometry beyond 1e3 m (and the projections would lose
+  // every digit of the tool's position to it).
+  auto within = [&r](const char* key, const Eigen::VectorXd& v) {
+    if (!(v.cwiseAbs().maxCoeff() <= 1e3))
+      r.Fail(key, "must be at most 1e3 m in magnitude");
+  };
   cfg->type = r.Enum<SurfaceType>("type", std::nullopt, kSurfaceTypes);
   switch (cfg->type) {
     case SurfaceType::kMesh: {
@@ -50,6 +56,7 @@ void ReadSurfaceConfig(internal::Reader r, MeshCache* meshes,
     }
     case SurfaceType::kPlane:
       cfg->plane.point_W = r.Vector("point", 3, Eigen::Vector3d::Zero());
+      within("point", cfg->plane.point_W);
       cfg->plane.normal_W = r.Vector("normal", 3);
       if (cfg->plane.normal_W.norm() < 1e-12)
         r.Fail("normal", "must be a non-zero vector");
@@ -60,10 +67,14 @@ void ReadSurfaceConfig(internal::Reader r, MeshCache* meshes,
       if (cfg->cylinder.axis_W.norm() < 1e-12)
         r.Fail("axis", "must be a non-zero vector");
       cfg->cylinder.radius_m = r.Positive("radius_m");
+      within("center", cfg->cylinder.center_W);
+      within("radius_m", Eigen::VectorXd::Constant(1, cfg->cylinder.radius_m));
       break;
     case SurfaceType::kSphere:
       cfg->sphere.center_W = r.Vector("center", 3);
       cfg->sphere.radius_m = r.Positive("radius_m");
+      within("center", cfg->sphere.center_W);
+      within("radius_m", Eigen::VectorXd::Constant(1, cfg->sphere.radius_m));
       break;
   }
   r.Finish();

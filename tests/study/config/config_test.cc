@@ -307,6 +307,23 @@ TEST(ConfigTest, MeaninglessMagnitudesAreRefused) {
   arc["reference"]["radius_m"] = 0.1;
   arc["reference"]["move_s"] = 1e-300;
   ExpectError(j, {"reference.move_s", ">= 1e-3"});
+  // Surface geometry (found by a sweep of 1e300 over every number).
+  j = PaperStudy();
+  j["cases"][0]["surface"]["point"] = {1e300, 0, 0};
+  ExpectError(j, {"surface.point", "at most 1e3 m"});
+  j = PaperStudy();
+  j["cases"][3]["surface"]["center"] = {0, -1e300, 0};
+  ExpectError(j, {"surface.center", "at most 1e3 m"});
+}
+
+// A start outside the joint limits (a sweep found q0 = 1e300 rad run as
+// "degraded", every tick infeasible) is refused before anything runs.
+TEST(ConfigTest, StartOutsideTheJointLimitsIsRefused) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["q0"][2] = 1e300;
+  ExpectError(j, {"q0", "joint 3 starts at", "outside its limits"});
+  j["cases"][0]["q0"][2] = 2.5;  // q_max is 2 rad
+  ExpectError(j, {"q0", "joint 3"});
 }
 
 }  // namespace
