@@ -309,6 +309,8 @@ std::string_view ToString(SolveStatus status) {
       return "infeasible";
     case SolveStatus::kNonFinite:
       return "non_finite";
+    case SolveStatus::kSampled:
+      return "sampled";
   }
   return "unknown";
 }

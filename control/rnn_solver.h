@@ -49,9 +49,13 @@ enum class SolveStatus {
   kInfeasible,
   /// NaN/Inf in the QP data: ω = 0 returned, state reset.
   kNonFinite,
+  /// The network read mid-flow (the sampled and continuous modes): its
+  /// updates or its flow went as they should, but its state is not at the
+  /// equilibrium (KKT residual above tolerance).
+  kSampled,
 };
 /// How many SolveStatus values there are (for counters indexed by status).
-inline constexpr int kNumSolveStatus = 4;
+inline constexpr int kNumSolveStatus = 5;
 std::string_view ToString(SolveStatus status);
 
 struct RnnOptions {

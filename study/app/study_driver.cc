@@ -140,6 +140,7 @@ Cases WriteRuns(const StudyConfig& study,
     json& r = (*results)["cases"][cfg.case_name]["runs"][cfg.run_name];
     r["status"] = ToString(out.status);
     r["message"] = out.message;
+    r["reasons"] = out.reasons;
     r["metrics"] = CalcRunMetrics(cfg, out);
     r["solver"] = out.solver;
     r["limit_events"] = CalcLimitEvents(cfg, out);

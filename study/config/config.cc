@@ -251,6 +251,7 @@ void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
   c->max_substep_s = r.NonNegative("max_substep_s", c->max_substep_s);
   ReadJmpi(r.Object("jmpi"), &c->jmpi);
   c->certify = r.Bool("certify", c->certify);
+  c->midpoint_jacobian = r.Bool("midpoint_jacobian", c->midpoint_jacobian);
   c->rnn.kkt_tolerance = r.Number("kkt_tolerance", c->rnn.kkt_tolerance);
   c->rnn.max_newton_iterations =
       r.Integer("max_newton_iterations", c->rnn.max_newton_iterations);

@@ -102,6 +102,9 @@ struct ControllerConfig {
   double eps_s{0.005};
   /// The controller's k̂_f [N/m] (defaults to the plant's).
   double k_f_N_per_m{};
+  /// Task Jacobians at the middle of the tick the command is held for,
+  /// θ + ½ Δt ω_prev, instead of at its start (docs/controller.md: why).
+  bool midpoint_jacobian{true};
 };
 
 /// Imperfect sensors (seeded from the run's `seed`): what the controller sees,

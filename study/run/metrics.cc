@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace mfstudy::study {
 namespace {
 
-// A limit is violated when a value is beyond it by more than this (round-off).
-constexpr double kViolationTolerance = 1e-9;
 // "Steady" is the last 10 % of the run.
 constexpr double kSteadyFraction = 0.9;
 
@@ -53,26 +52,58 @@ void AddTorqueMetrics(const RunConfig& cfg,
   (*m)["J_tau_Nms"] = j_tau;
 }
 
-// The errors' maxima for t ≥ settle_s, and the first tick in contact.
+// The errors' maxima twice: for t ≥ settle_s (the paper's steady state) and
+// over the whole run from the first tick in contact on.
 void AddErrorMetrics(const RunConfig& cfg, const std::vector<TickRecord>& ticks,
                      nlohmann::json* m) {
-  double max_pos = 0.0, max_force = 0.0, max_orient = 0.0,
-         max_normal_force = 0.0, first_contact = -1.0;
-  for (const TickRecord& r : ticks) {
-    if (r.t_s >= cfg.settle_s) {
-      max_pos = std::max(max_pos, r.position_error_m);
-      max_force = std::max(max_force, r.force_error_N);
-      max_normal_force = std::max(max_normal_force, r.normal_force_error_N);
-      max_orient = std::max(max_orient, r.orientation_error_rad);
+  struct Maxima {
+    double position = 0, force = 0, normal_force = 0, orientation = 0;
+    void Add(const TickRecord& r) {
+      position = std::max(position, r.position_error_m);
+      force = std::max(force, r.force_error_N);
+      normal_force = std::max(normal_force, r.normal_force_error_N);
+      orientation = std::max(orientation, r.orientation_error_rad);
     }
-    if (first_contact < 0 && r.depth_m > 0) first_contact = r.t_s;
+  } settled, since_contact;
+  bool touched = false;
+  for (const TickRecord& r : ticks) {
+    touched = touched || r.depth_m > 0;
+    if (r.t_s >= cfg.settle_s) settled.Add(r);
+    if (touched) since_contact.Add(r);
   }
-  (*m)["max_position_error_m"] = max_pos;
-  (*m)["max_force_error_N"] = max_force;
-  (*m)["max_normal_force_error_N"] = max_normal_force;
-  if (cfg.orientation.enabled) (*m)["max_orientation_error_rad"] = max_orient;
-  (*m)["first_contact_s"] =
-      first_contact >= 0 ? nlohmann::json(first_contact) : nlohmann::json();
+  (*m)["max_position_error_m"] = settled.position;
+  (*m)["max_force_error_N"] = settled.force;
+  (*m)["max_normal_force_error_N"] = settled.normal_force;
+  if (cfg.orientation.enabled)
+    (*m)["max_orientation_error_rad"] = settled.orientation;
+  const nlohmann::json none;  // never touched: no maximum since contact
+  auto since = [&](double v) { return touched ? nlohmann::json(v) : none; };
+  (*m)["max_position_error_since_contact_m"] = since(since_contact.position);
+  (*m)["max_force_error_since_contact_N"] = since(since_contact.force);
+  (*m)["max_normal_force_error_since_contact_N"] =
+      since(since_contact.normal_force);
+  if (cfg.orientation.enabled) {
+    (*m)["max_orientation_error_since_contact_rad"] =
+        since(since_contact.orientation);
+  }
+}
+
+nlohmann::json ToJson(const ContactSummary& c) {
+  auto time_or_null = [](double t) {
+    return t >= 0 ? nlohmann::json(t) : nlohmann::json();
+  };
+  return {{"first_contact_s", time_or_null(c.first_contact_s)},
+          {"initial_depth_m", c.initial_depth_m},
+          {"losses", c.losses},
+          {"lost_s", c.lost_s},
+          {"longest_loss_s", c.longest_loss_s},
+          {"first_loss_s", time_or_null(c.first_loss_s)}};
+}
+
+std::string Format(const char* format, double a, double b = 0, double c = 0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
 }
 
 // Chattering: total variation of the command, over the run and after
@@ -107,11 +138,96 @@ nlohmann::json CalcChattering(const RunConfig& cfg,
 
 }  // namespace
 
+ContactSummary CalcContactSummary(const std::vector<TickRecord>& ticks) {
+  ContactSummary c;
+  if (ticks.empty()) return c;
+  c.initial_depth_m = ticks.front().depth_m;
+  const double dt =
+      ticks.size() > 1 ? ticks[1].t_s - ticks[0].t_s : 0.0;  // one tick
+  double loss_start = -1;
+  auto end_loss = [&](double t_end) {
+    const double length = t_end - loss_start;
+    c.lost_s += length;
+    c.longest_loss_s = std::max(c.longest_loss_s, length);
+    loss_start = -1;
+  };
+  for (const TickRecord& r : ticks) {
+    const bool in_contact = r.depth_m > 0;
+    if (c.first_contact_s < 0) {
+      if (in_contact) c.first_contact_s = r.t_s;
+      continue;
+    }
+    if (!in_contact && loss_start < 0) {
+      loss_start = r.t_s;
+      ++c.losses;
+      if (c.first_loss_s < 0) c.first_loss_s = r.t_s;
+    } else if (in_contact && loss_start >= 0) {
+      end_loss(r.t_s);
+    }
+  }
+  if (loss_start >= 0) end_loss(ticks.back().t_s + dt);
+  return c;
+}
+
+std::vector<std::string> FindPhysicalReasons(
+    const RunConfig& cfg, const std::vector<TickRecord>& ticks) {
+  std::vector<std::string> reasons;
+  if (ticks.empty()) return reasons;
+  const ContactSummary c = CalcContactSummary(ticks);
+  if (c.first_contact_s < 0) reasons.push_back("never touched the surface");
+  if (c.initial_depth_m > kMaxInitialDepth_m) {
+    reasons.push_back(Format("starts %.3g m inside the surface (more than %g m)",
+                             c.initial_depth_m, kMaxInitialDepth_m));
+  }
+  if (c.losses > 0) {
+    reasons.push_back(
+        "lost contact " + std::to_string(c.losses) + " time(s) after the first" +
+        Format(" contact, %.6g s in all (longest %.6g s, first at t = %.6g s)",
+               c.lost_s, c.longest_loss_s, c.first_loss_s));
+  }
+  const control::JointBounds& b = cfg.bounds;
+  struct Channel {
+    const char* name;
+    const char* unit;
+    const Eigen::VectorXd TickRecord::*value;
+    const Eigen::VectorXd* lo;
+    const Eigen::VectorXd* hi;
+  };
+  const Channel channels[] = {
+      {"joint position", "rad", &TickRecord::q, &b.q_min, &b.q_max},
+      {"joint velocity", "rad/s", &TickRecord::dq, &b.dq_min, &b.dq_max},
+      {"joint torque", "N m", &TickRecord::tau, &b.tau_min, &b.tau_max}};
+  for (const Channel& ch : channels) {
+    long ticks_over = 0;
+    double worst = 0;
+    for (const TickRecord& r : ticks) {
+      const Eigen::VectorXd& v = r.*ch.value;
+      const double over = std::max((v - *ch.hi).maxCoeff(),
+                                   (*ch.lo - v).maxCoeff());
+      if (over > kViolationTolerance) {
+        ++ticks_over;
+        worst = std::max(worst, over);
+      }
+    }
+    if (ticks_over > 0) {
+      reasons.push_back(std::string(ch.name) + " beyond its bounds on " +
+                        std::to_string(ticks_over) +
+                        Format(" ticks, by up to %.3g ", worst) + ch.unit);
+    }
+  }
+  return reasons;
+}
+
 nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
   const std::vector<TickRecord>& ticks = out.log.ticks;
   nlohmann::json m;
   AddTorqueMetrics(cfg, ticks, &m);
   AddErrorMetrics(cfg, ticks, &m);
+  const ContactSummary contact = CalcContactSummary(ticks);
+  m["first_contact_s"] = contact.first_contact_s >= 0
+                             ? nlohmann::json(contact.first_contact_s)
+                             : nlohmann::json();
+  m["contact"] = ToJson(contact);
   m["violations"] = CountViolations(cfg.bounds, ticks);
   m["chattering"] = CalcChattering(cfg, ticks);
   if (out.solver.contains("rnn_gap_max"))

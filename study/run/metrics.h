@@ -7,6 +7,35 @@
 
 namespace mfstudy::study {
 
+/// Contact over a run, from its log: a tick is in contact when its depth is
+/// positive; a loss is a stretch of ticks out of contact after the first
+/// in contact, lasting from its first tick to the next tick in contact (or
+/// the end of the log).
+struct ContactSummary {
+  /// Time of the first tick in contact; negative if the tool never touched.
+  double first_contact_s{-1};
+  /// Depth at the first tick [m] (positive: the run starts inside).
+  double initial_depth_m{0};
+  int losses{0};
+  double lost_s{0}, longest_loss_s{0};
+  /// Start of the first loss; negative if contact was never lost.
+  double first_loss_s{-1};
+};
+
+ContactSummary CalcContactSummary(const std::vector<TickRecord>& ticks);
+
+/// A run that starts deeper than this inside the surface is not ok.
+constexpr double kMaxInitialDepth_m = 1e-3;
+/// A value beyond a joint bound by more than this is a violation.
+constexpr double kViolationTolerance = 1e-9;
+
+/// Why a run whose every tick was solved is still not ok (docs/outputs.md):
+/// it never touched the surface, started inside it by more than
+/// kMaxInitialDepth_m, lost contact after the first, or left a joint bound
+/// by more than kViolationTolerance. Empty when none holds.
+std::vector<std::string> FindPhysicalReasons(const RunConfig& config,
+                                             const std::vector<TickRecord>& ticks);
+
 /// The metrics of a run from its log (documented in docs/outputs.md).
 nlohmann::json CalcRunMetrics(const RunConfig& config,
                               const RunOutcome& outcome);

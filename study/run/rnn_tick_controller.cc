@@ -29,8 +29,24 @@ class RnnTickController : public TickController {
     out.bounds_repaired = r.summary.bounds_repaired;
     return out;
   }
+  // `converged` only at the equilibrium: a network read mid-flow whose
+  // steps all went as they should is `sampled`.
+  void LabelMidFlow(double kkt_residual, control::SolveStatus* status) const {
+    if (*status == control::SolveStatus::kConverged &&
+        !(kkt_residual <= config_.rnn.kkt_tolerance))
+      *status = control::SolveStatus::kSampled;
+  }
+  // The network starts at the first tick's equilibrium, as if it had been
+  // running before the controller engaged: a run measures tracking, not the
+  // network's start from rest.
+  void StartAtEquilibrium(const control::VelocityQp& qp) {
+    if (started_) return;
+    state_ = control::SolveRnnEquilibrium(qp, state_, config_.rnn).state;
+    started_ = true;
+  }
   const ControllerConfig config_;
   control::RnnState state_;
+  bool started_{false};
 };
 
 // `converged`: the network's equilibrium, warm-started from the last tick.
@@ -48,6 +64,7 @@ class SampledRnn final : public RnnTickController {
  public:
   using RnnTickController::RnnTickController;
   TickControl Step(const control::VelocityQp& qp, double tick_s) override {
+    StartAtEquilibrium(qp);
     control::RnnResult r;
     r.state = state_;
     const double mu = config_.eps_s / (tick_s / config_.updates_per_tick);
@@ -62,6 +79,7 @@ class SampledRnn final : public RnnTickController {
       if (step.summary.status != control::SolveStatus::kConverged) break;
     }
     r.summary.kkt_residual = control::CalcKktResidual(qp, r.state);
+    LabelMidFlow(r.summary.kkt_residual, &r.summary.status);
     return Finish(r);
   }
 };
@@ -72,6 +90,7 @@ class ContinuousRnn final : public RnnTickController {
  public:
   using RnnTickController::RnnTickController;
   TickControl Step(const control::VelocityQp& qp, double tick_s) override {
+    StartAtEquilibrium(qp);
     const double substep =
         config_.max_substep_s > 0 ? config_.max_substep_s : tick_s;
     const control::RnnFlow flow = control::IntegrateRnnExactly(
@@ -82,6 +101,7 @@ class ContinuousRnn final : public RnnTickController {
     out.status = flow.status;
     out.iterations = flow.region_changes;
     out.kkt_residual = control::CalcKktResidual(qp, flow.state);
+    LabelMidFlow(out.kkt_residual, &out.status);
     return out;
   }
 };

@@ -13,6 +13,7 @@
 #include "model/kinematics.h"
 #include "model/plant.h"
 #include "study/certify/qp_certificate.h"
+#include "study/run/metrics.h"
 #include "study/run/reference.h"
 #include "study/run/sensors.h"
 #include "study/run/task_state.h"
@@ -142,7 +143,10 @@ std::vector<std::string> FindReasons(const SolverStats& stats) {
   std::vector<std::string> reasons;
   for (int i = 0; i < control::kNumSolveStatus; ++i) {
     const auto s = static_cast<control::SolveStatus>(i);
-    if (s != control::SolveStatus::kConverged && stats.counts[i] > 0)
+    // A network read mid-flow is what the sampled and continuous modes are:
+    // their runs are judged on contact and limits (FindPhysicalReasons).
+    if (s != control::SolveStatus::kConverged &&
+        s != control::SolveStatus::kSampled && stats.counts[i] > 0)
       reasons.push_back(std::to_string(stats.counts[i]) + " ticks " +
                         std::string(control::ToString(s)));
   }
@@ -188,15 +192,19 @@ class RunLoop {
     const model::ChainPose pose = model::CalcChainPose(robot_, sensed.q);
     const control::TaskReference ref =
         CalcReference(cfg_.reference, cfg_.orientation, robot_, *surface_, t);
-    const control::TaskState task = MakeTaskState(
+    control::TaskState task = MakeTaskState(
         robot_, sensed.q, pose, ref.F_d,
         -model::WorldToTask(robot_, sensed.f_W),  // the tool's force, as sensed
         CalcTaskToolFrame(robot_, *surface_, pose.X_WT.translation()),
         cfg_.orientation.enabled);
+    if (cfg_.controller.midpoint_jacobian && last_omega_.size() > 0)
+      UseMidpointJacobians(robot_, last_omega_, 1.0 / cfg_.control_rate_hz,
+                           &task);
     control::VelocityQp qp = control::MakeVelocityQp(
         task, ref, cfg_.gains, cfg_.bounds, cfg_.controller.k_f_N_per_m,
         cfg_.controller.formulation);
     const TickControl ctl = controller_->Step(qp, 1.0 / cfg_.control_rate_hz);
+    last_omega_ = ctl.omega;
     stats_.AddSolve(ctl);
     TickRecord rec = MakeTickRecord(robot_, s, sensed, pose, task, ref, ctl,
                                     cfg_.orientation.enabled, t);
@@ -243,6 +251,8 @@ class RunLoop {
   std::mt19937_64 rng_;
   SolverStats stats_;
   bool finite_{true};
+  // The command held over the last tick (empty before the first).
+  Eigen::VectorXd last_omega_;
 };
 
 // The log's memory, estimated before it is reserved: a run that would not fit
@@ -291,7 +301,8 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
       out.reasons = {out.message};
       break;
     }
-    if (ctl.status != control::SolveStatus::kConverged && out.message.empty())
+    if (ctl.status != control::SolveStatus::kConverged &&
+        ctl.status != control::SolveStatus::kSampled && out.message.empty())
       out.message = At(t) + std::string(control::ToString(ctl.status)) + " " +
                     ctl.message;
     if (k == num_ticks) break;
@@ -305,6 +316,8 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
   }
   if (!failed) {
     out.reasons = FindReasons(loop.stats());
+    for (std::string& reason : FindPhysicalReasons(cfg, out.log.ticks))
+      out.reasons.push_back(std::move(reason));
     out.status = out.reasons.empty() ? RunStatus::kOk : RunStatus::kDegraded;
   }
   out.solver = loop.SolverJson(out.log.ticks.size());

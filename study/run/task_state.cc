@@ -22,6 +22,15 @@ control::TaskState MakeTaskState(const model::RobotModel& robot,
   return task;
 }
 
+void UseMidpointJacobians(const model::RobotModel& robot,
+                          const Eigen::VectorXd& omega_prev, double dt_s,
+                          control::TaskState* task) {
+  const model::ChainPose mid =
+      model::CalcChainPose(robot, task->q + 0.5 * dt_s * omega_prev);
+  task->J = model::CalcToolJacobian3(mid).topRows(robot.task_dim());
+  if (task->J_w.size() > 0) task->J_w = model::CalcToolAngularJacobian(mid);
+}
+
 Eigen::MatrixXd CalcTaskToolFrame(const model::RobotModel& robot,
                                   const surfaces::Surface& surface,
                                   const Eigen::Vector3d& p_W) {

@@ -20,6 +20,15 @@ control::TaskState MakeTaskState(const model::RobotModel& robot,
                                  const Eigen::VectorXd& F,
                                  const Eigen::MatrixXd& S_t, bool orientation);
 
+/// Re-evaluates the task's Jacobians (J, and J_w with the orientation task)
+/// at θ_mid = θ + ½ Δt ω_prev. A command held for a tick moves the tool by
+/// ∫ J(θ(t)) ω dt, which J(θ_mid) ω Δt gives to second order in Δt: with the
+/// Jacobian of the tick's start the held command drifts off the constraint
+/// by ½ Δt² J̇ ω each tick (docs/controller.md).
+void UseMidpointJacobians(const model::RobotModel& robot,
+                          const Eigen::VectorXd& omega_prev, double dt_s,
+                          control::TaskState* task);
+
 /// S_t of the surface at the tool point p_W, in task components: rows are the
 /// tangents, then the outward normal.
 Eigen::MatrixXd CalcTaskToolFrame(const model::RobotModel& robot,

@@ -38,8 +38,8 @@ class CliTest : public ::testing::Test {
     for (auto& c : study_["cases"]) {
       c["robot"]["urdf"] =
           std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf";
-      c["duration_s"] = 0.3;
-      c["settle_s"] = 0.1;
+      c["duration_s"] = 0.7;  // first contact at 0.54 s: a run that never
+      c["settle_s"] = 0.6;    // touched the surface would not be ok
     }
   }
   void TearDown() override { fs::remove_all(dir_); }
