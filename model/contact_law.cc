@@ -43,9 +43,10 @@ bool ContactParams::IsValid(std::string* error) const {
     if (error) *error = what;
     return false;
   };
-  // Upper bounds far above any material, low enough that forces stay finite.
-  if (!(stiffness_N_per_m > 0) || !(stiffness_N_per_m <= 1e12))
-    return fail("stiffness_N_per_m: must be > 0 and <= 1e12");
+  // Bounds far beyond any material (foam is about 1e2 N/m), narrow enough
+  // that forces and the controller's division by k_f stay finite.
+  if (!(stiffness_N_per_m >= 1) || !(stiffness_N_per_m <= 1e12))
+    return fail("stiffness_N_per_m: must be >= 1 and <= 1e12");
   if (!(damping_Ns_per_m >= 0) || !(damping_Ns_per_m <= 1e9))
     return fail("damping_Ns_per_m: must be >= 0 and <= 1e9");
   if (!(exponent > 0) || !std::isfinite(exponent))

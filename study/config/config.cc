@@ -108,6 +108,8 @@ void CheckReferenceMagnitudes(const Reader& r, const ReferenceConfig& c) {
   vector_at_most("F_d", c.F_d, 1e6, "N");
   at_most("force_N", c.force_N, 1e6, "N");
   at_most("radius_m", c.radius_m, 1e3, "m");
+  at_most("phi_start_rad", c.phi_start_rad, 1e3, "rad");
+  at_most("phi_end_rad", c.phi_end_rad, 1e3, "rad");
   at_most("speed_m_per_s", c.speed_m_per_s, 1e3, "m/s");
   at_most("omega_rad_per_s", c.omega_rad_per_s, 1e4, "rad/s");
   at_most("force_omega_rad_per_s", c.force_omega_rad_per_s, 1e4, "rad/s");
@@ -257,6 +259,8 @@ void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
       r.Integer("max_newton_iterations", c->rnn.max_newton_iterations);
   r.Require(c->rnn.IsValid(&error), error);
   c->k_f_N_per_m = r.Positive("k_f_N_per_m", plant_k_f);
+  if (!(c->k_f_N_per_m >= 1 && c->k_f_N_per_m <= 1e12))
+    r.Fail("k_f_N_per_m", "must be >= 1 and <= 1e12");
   r.Finish();
 }
 

@@ -67,7 +67,7 @@ TEST(ConfigTest, WrongType) {
 TEST(ConfigTest, NegativeStiffness) {
   nlohmann::json j = PaperStudy();
   j["cases"][0]["plant"]["stiffness_N_per_m"] = -1000;
-  ExpectError(j, {"plant.stiffness_N_per_m", "-1000", "must be > 0"});
+  ExpectError(j, {"plant.stiffness_N_per_m", "-1000", "must be >= 1"});
 }
 
 TEST(ConfigTest, MinAboveMaxLimits) {
@@ -314,6 +314,12 @@ TEST(ConfigTest, MeaninglessMagnitudesAreRefused) {
   j = PaperStudy();
   j["cases"][3]["surface"]["center"] = {0, -1e300, 0};
   ExpectError(j, {"surface.center", "at most 1e3 m"});
+  j = PaperStudy();
+  j["cases"][3]["reference"]["phi_end_rad"] = 1e300;
+  ExpectError(j, {"reference.phi_end_rad", "at most 1000 rad"});
+  j = PaperStudy();
+  j["cases"][0]["plant"]["stiffness_N_per_m"] = 1e-300;  // k_f divides
+  ExpectError(j, {"stiffness_N_per_m", ">= 1"});
 }
 
 // A start outside the joint limits (a sweep found q0 = 1e300 rad run as
