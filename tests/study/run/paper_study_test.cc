@@ -71,6 +71,19 @@ TEST_F(PaperStudyTest, EveryRnnRunKeepsItsCommandFeasible) {
   }
 }
 
+// `converged` means at the equilibrium: no tick so labelled has a KKT
+// residual above its tolerance, whatever the mode.
+TEST_F(PaperStudyTest, EveryConvergedTickIsAtItsEquilibrium) {
+  for (const auto& [key, r] : runs_) {
+    if (r.config.controller.variant == Variant::kJmpi) continue;
+    for (const TickRecord& t : r.outcome.log.ticks) {
+      if (t.solver_status != control::SolveStatus::kConverged) continue;
+      ASSERT_LE(t.kkt_residual, r.config.controller.rnn.kkt_tolerance)
+          << key << " at t = " << t.t_s;
+    }
+  }
+}
+
 TEST_F(PaperStudyTest, FixedPointReduction) {
   const double opt = M("planar_fixed_point/rnn", "steady_tau_norm_Nm");
   const double no = M("planar_fixed_point/rnn_noopt", "steady_tau_norm_Nm");
@@ -126,6 +139,22 @@ TEST_F(PaperStudyTest, IiwaCircle) {
   EXPECT_GE((no - opt) / no, 0.08);  // paper 10.8 %
   EXPECT_TRUE(Exceeds("iiwa_circle/jmpi"));
   EXPECT_FALSE(Exceeds("iiwa_circle/rnn"));
+  EXPECT_EQ(Get("iiwa_circle/jmpi").outcome.status, RunStatus::kDegraded);
+}
+
+// The optimised iiwa runs keep contact at every tick after the first, and
+// their errors over the whole run from first contact on stay within the
+// paper's figures (about 1e-3 m and 2e-3 rad); the run is ok.
+TEST_F(PaperStudyTest, IiwaRunsKeepContactOverTheWholeRun) {
+  for (const char* key : {"iiwa_set_point/rnn", "iiwa_circle/rnn",
+                          "iiwa_set_point/rnn_noopt", "iiwa_circle/rnn_noopt"}) {
+    const RunResult& r = Get(key);
+    EXPECT_EQ(r.metrics["contact"]["losses"], 0) << key;
+    EXPECT_EQ(r.outcome.status, RunStatus::kOk) << key << ": "
+                                                << r.outcome.message;
+    EXPECT_LE(M(key, "max_position_error_since_contact_m"), 1e-3) << key;
+    EXPECT_LE(M(key, "max_orientation_error_since_contact_rad"), 2e-3) << key;
+  }
 }
 
 }  // namespace
