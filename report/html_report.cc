@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace mfstudy::report {
 namespace {
@@ -63,6 +65,45 @@ constexpr const char* kStyle =
     "font-weight:bold}\n"
     ".figs img{width:440px;margin:4px;border:1px solid #ddd}\n";
 
+// Names in the study file's order (results.json's `case_order`, or each
+// case's `run_order`); JSON objects keep none.
+std::vector<std::string> CaseOrder(const json& results) {
+  std::vector<std::string> names;
+  if (results.contains("case_order"))
+    return results["case_order"].get<std::vector<std::string>>();
+  for (const auto& c : results.at("cases").items()) names.push_back(c.key());
+  return names;
+}
+
+std::vector<std::string> RunOrder(const json& cs) {
+  std::vector<std::string> names;
+  if (cs.contains("run_order"))
+    return cs["run_order"].get<std::vector<std::string>>();
+  for (const auto& r : cs.at("runs").items()) names.push_back(r.key());
+  return names;
+}
+
+// How many of the paper's figures are reproduced, and which are not.
+void WriteSummary(const json& s, std::ostream& out) {
+  out << "<p><b>Against the paper:</b> <span class=\"reproduced\">"
+      << Format(s["reproduced"]) << " reproduced</span>, <span "
+      << "class=\"deviates\">" << Format(s["deviates"])
+      << " deviate</span>, " << Format(s["not_comparable"])
+      << " not comparable.";
+  for (const char* key : {"deviating", "not_comparable_figures"}) {
+    if (s[key].empty()) continue;
+    out << (std::string(key) == "deviating" ? " Deviating: "
+                                            : " Not comparable: ");
+    bool first = true;
+    for (const json& label : s[key]) {
+      out << (first ? "" : "; ") << Format(label);
+      first = false;
+    }
+    out << ".";
+  }
+  out << "</p>\n";
+}
+
 void WriteHead(const json& results, std::ostream& out) {
   const std::string study = results.value("study", "study");
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
@@ -76,30 +117,34 @@ void WriteHead(const json& results, std::ostream& out) {
       << Format(results.value("report_wall_s", json()))
       << " s). Data: <a href=\"results.json\">results.json</a>.</p>\n";
   out << "<ul>";
-  for (const auto& c : results.at("cases").items())
-    out << "<li><a href=\"#" << Escape(c.key()) << "\">" << Escape(c.key())
+  for (const std::string& name : CaseOrder(results))
+    out << "<li><a href=\"#" << Escape(name) << "\">" << Escape(name)
         << "</a></li>";
   out << "</ul>\n";
+  if (results.contains("summary")) WriteSummary(results["summary"], out);
 }
 
-void WritePaperTable(const json& cs, std::ostream& out) {
+// The case's comparison rows, in the paper block's order, with the band
+// that decides each verdict.
+void WritePaperTable(const json& rows, std::ostream& out) {
   out << "<table><tr><th>figure</th><th>paper</th><th>ours</th>"
-         "<th>deviation</th><th>verdict</th><th>note</th></tr>\n";
-  for (const auto& f : cs["verdict"].items()) {
-    const std::string v = f.value();
-    const json& dev = cs["deviation"][f.key()];
-    std::string d = Format(dev);
-    if (dev.is_number()) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%+.1f %%", 100 * dev.get<double>());
-      d = buf;
-    }
-    out << "<tr><td>" << Escape(f.key()) << "</td><td>"
-        << Format(cs["paper"][f.key()]) << "</td><td>"
-        << Format(cs["ours"][f.key()]) << "</td><td>" << d
-        << "</td><td class=\"" << v << "\">" << v
+         "<th>deviation</th><th>band</th><th>verdict</th><th>in the paper</th>"
+         "<th>note</th></tr>\n";
+  auto percent = [](const json& v, const char* format) {
+    if (!v.is_number()) return Format(v);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, format, 100 * v.get<double>());
+    return std::string(buf);
+  };
+  for (const json& row : rows) {
+    const std::string v = row["verdict"];
+    out << "<tr><td>" << Format(row["figure"]) << "</td><td>"
+        << Format(row["paper"]) << "</td><td>" << Format(row["ours"])
+        << "</td><td>" << percent(row["deviation"], "%+.1f %%") << "</td><td>"
+        << percent(row["band"], "±%.0f %%") << "</td><td class=\"" << v
+        << "\">" << v << "</td><td>" << Format(row["source"])
         << "</td><td style=\"text-align:left\">"
-        << Format(cs["notes"].value(f.key(), json())) << "</td></tr>\n";
+        << Format(row.value("note", json())) << "</td></tr>\n";
   }
   out << "</table>\n";
 }
@@ -108,25 +153,36 @@ void WriteRunsTable(const json& cs, std::ostream& out) {
   out << "<table><tr><th>run</th><th>status</th><th>steady ‖τ‖ [N m]</th>"
          "<th>mean ‖τ‖ [N m]</th><th>J<sub>τ</sub> [N m s]</th>"
          "<th>max position error [m]</th><th>max force error [N]</th>"
-         "<th>first contact [s]</th><th>violations q / q̇ / τ [ticks]</th>"
+         "<th>same since first contact [m], [N]</th>"
+         "<th>first contact [s]</th><th>contact losses (time lost [s])</th>"
+         "<th>violations q / q̇ / τ [ticks]</th>"
          "<th>RNN–exact gap [rad/s]</th><th>KKT residual</th>"
          "<th>settled TV of ω [rad/s²]</th><th>solver ticks</th>"
          "<th>wall [s]</th><th>files</th></tr>\n";
-  for (const auto& r : cs.at("runs").items()) {
-    const json& run = r.value();
+  for (const std::string& name : RunOrder(cs)) {
+    const json& run = cs.at("runs").at(name);
     const json& m = run.at("metrics");
+    const json& contact = m.at("contact");
+    // Why a run is not ok, next to its status.
+    std::string status = Format(run["status"]);
+    for (const json& reason : run.value("reasons", json::array()))
+      status += "<br><small>" + Format(reason) + "</small>";
     const json& v = m.at("violations");
     std::string counts;
     for (const auto& s : run.at("solver").at("status_counts").items())
       counts +=
           (counts.empty() ? "" : ", ") + s.key() + " " + Format(s.value());
-    out << "<tr><td>" << Escape(r.key()) << "</td><td>" << Format(run["status"])
-        << "</td><td>" << Format(m["steady_tau_norm_Nm"]) << "</td><td>"
+    out << "<tr><td>" << Escape(name) << "</td><td style=\"text-align:left\">"
+        << status << "</td><td>" << Format(m["steady_tau_norm_Nm"]) << "</td><td>"
         << Format(m["mean_tau_norm_Nm"]) << "</td><td>"
         << Format(m["J_tau_Nms"]) << "</td><td>"
         << Format(m["max_position_error_m"]) << "</td><td>"
         << Format(m["max_force_error_N"]) << "</td><td>"
+        << Format(m["max_position_error_since_contact_m"]) << ", "
+        << Format(m["max_force_error_since_contact_N"]) << "</td><td>"
         << Format(m["first_contact_s"]) << "</td><td>"
+        << Format(contact["losses"]) << " (" << Format(contact["lost_s"])
+        << ")</td><td>"
         << Format(v["joint_position"]) << " / " << Format(v["joint_velocity"])
         << " / " << Format(v["joint_torque"]) << "</td><td>"
         << Format(m.value("rnn_gap_max", json())) << "</td><td>"
@@ -197,7 +253,7 @@ void WriteExperiment(const json& e, std::ostream& out) {
 
 void WriteCase(const std::string& name, const json& cs, std::ostream& out) {
   out << "<h2 id=\"" << Escape(name) << "\">" << Escape(name) << "</h2>\n";
-  if (cs.contains("verdict")) WritePaperTable(cs, out);
+  if (cs.contains("comparison")) WritePaperTable(cs["comparison"], out);
   WriteRunsTable(cs, out);
   WriteGallery(cs.value("figures", json::array()), out);
   if (cs.contains("experiment")) WriteExperiment(cs["experiment"], out);
@@ -213,8 +269,8 @@ void WriteIndexHtml(const json& results, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write");
   WriteHead(results, out);
-  for (const auto& c : results.at("cases").items())
-    WriteCase(c.key(), c.value(), out);
+  for (const std::string& name : CaseOrder(results))
+    WriteCase(name, results.at("cases").at(name), out);
   out << "<h2>Machine</h2><p>" << Escape(Machine()) << "; "
       << MFSTUDY_LIBRARY_VERSIONS << ".</p>\n</body></html>\n";
   out.close();  // the last buffer is written here: check after it

@@ -182,8 +182,18 @@ void WriteCaseReports(const Cases& cases, const fs::path& tmp, json* results) {
       c["report_error"] = e.what();
     }
     const PaperSpec& paper = runs.configs.front()->paper;
-    if (!paper.empty()) c.update(ComparePaper(paper, c["runs"]));
+    if (!paper.empty()) c["comparison"] = ComparePaper(paper, c["runs"]);
   }
+  // JSON objects have no order: these give the study file's, which the
+  // report follows.
+  (*results)["case_order"] = cases.order;
+  for (const std::string& name : cases.order) {
+    json order = json::array();
+    for (const RunConfig* cfg : cases.runs.at(name).configs)
+      order.push_back(cfg->run_name);
+    (*results)["cases"][name]["run_order"] = order;
+  }
+  (*results)["summary"] = SummarizeComparisons(*results, cases.order);
 }
 
 }  // namespace

@@ -52,32 +52,47 @@ json Evaluate(const PaperExpression& e, const json& runs) {
 }  // namespace
 
 json ComparePaper(const PaperSpec& spec, const json& runs) {
-  json out = {{"paper", json::object()},
-              {"ours", json::object()},
-              {"deviation", json::object()},
-              {"verdict", json::object()},
-              {"notes", json::object()}};
+  json rows = json::array();
   for (const PaperEntry& f : spec) {
-    const std::string& name = f.figure;
     const json ours = Evaluate(f.ours, runs);
-    out["paper"][name] = f.paper;
-    out["ours"][name] = ours;
-    std::string verdict = "deviates";
-    if (f.paper.is_boolean()) {
-      out["deviation"][name] = ours == f.paper ? "none" : "opposite";
-      if (ours == f.paper) verdict = "reproduced";
-    } else if (ours.is_number()) {
+    json row = {{"figure", f.figure}, {"source", f.source},
+                {"paper", f.paper},   {"ours", ours},
+                {"deviation", nullptr}, {"band", nullptr},
+                {"verdict", "not_comparable"}};
+    if (f.paper.is_boolean() && ours.is_boolean()) {
+      row["deviation"] = ours == f.paper ? "none" : "opposite";
+      row["verdict"] = ours == f.paper ? "reproduced" : "deviates";
+    } else if (f.paper.is_number() && ours.is_number()) {
       const double p = f.paper, o = ours;
       const double dev = p != 0 ? (o - p) / std::abs(p) : o - p;
-      out["deviation"][name] = dev;
-      if (std::abs(dev) <= f.tolerance) verdict = "reproduced";
-    } else {
-      out["deviation"][name] = nullptr;
+      row["deviation"] = dev;
+      row["band"] = f.tolerance;
+      row["verdict"] = std::abs(dev) <= f.tolerance ? "reproduced" : "deviates";
     }
-    out["verdict"][name] = verdict;
-    if (f.note) out["notes"][name] = *f.note;
+    if (f.note) row["note"] = *f.note;
+    rows.push_back(std::move(row));
   }
-  return out;
+  return rows;
+}
+
+json SummarizeComparisons(const json& results,
+                          const std::vector<std::string>& case_order) {
+  json summary = {{"reproduced", 0}, {"deviates", 0}, {"not_comparable", 0},
+                  {"deviating", json::array()},
+                  {"not_comparable_figures", json::array()}};
+  for (const std::string& name : case_order) {
+    const json& c = results.at("cases").at(name);
+    if (!c.contains("comparison")) continue;
+    for (const json& row : c.at("comparison")) {
+      const std::string verdict = row.at("verdict");
+      summary[verdict] = summary[verdict].get<int>() + 1;
+      const std::string label = name + ": " + row.at("figure").get<std::string>();
+      if (verdict == "deviates") summary["deviating"].push_back(label);
+      if (verdict == "not_comparable")
+        summary["not_comparable_figures"].push_back(label);
+    }
+  }
+  return summary;
 }
 
 }  // namespace mfstudy::study

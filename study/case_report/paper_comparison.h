@@ -9,9 +9,16 @@ namespace mfstudy::study {
 /// Evaluates a case's `paper` block (config/paper_spec.h) against the case's
 /// runs as results.json has them (`metrics`, `limit_events`). Numbers are
 /// reproduced when |ours − paper| ≤ tolerance·|paper|; booleans when equal.
-/// Returns {paper: {...}, ours: {...}, deviation: {...}, verdict: {...},
-/// notes: {...}}, each keyed by figure.
+/// Returns one row per entry, in the block's order: {figure, source, paper,
+/// ours, deviation, band (the tolerance; null for yes/no figures), verdict
+/// (`reproduced`, `deviates`, or `not_comparable` when ours has no value of
+/// the paper's kind), note (if any)}.
 nlohmann::json ComparePaper(const PaperSpec& spec,
                             const nlohmann::json& case_runs);
+
+/// Counts of each verdict over every case's `comparison`, in case order, and
+/// which figures deviate or are not comparable ("case: figure").
+nlohmann::json SummarizeComparisons(const nlohmann::json& results,
+                                    const std::vector<std::string>& case_order);
 
 }  // namespace mfstudy::study

@@ -120,6 +120,7 @@ PaperSpec ReadPaperSpec(const json& spec,
     const std::string ours = r.String("ours");
     entry.tolerance = r.NonNegative("tolerance", entry.tolerance);
     if (r.Has("note")) entry.note = r.String("note");
+    if (r.Has("source")) entry.source = r.String("source");
     r.Finish();
     PaperExpression& e = entry.ours;
     if (!ParseExpression(ours, &e))

@@ -35,6 +35,8 @@ struct PaperEntry {
   PaperExpression ours;
   /// Numbers are reproduced when |ours − paper| ≤ tolerance·|paper|.
   double tolerance{0.2};
+  /// Where the paper states it (e.g. "Fig. 4, Sec. V-B"); empty if not given.
+  std::string source;
   std::optional<std::string> note;
 };
 
