@@ -62,7 +62,7 @@ add_mfstudy_test(identify_command_test study/app/identify_command_test.cc mfstud
 add_mfstudy_test(identification_study_test study/experiments/identification_study_test.cc mfstudy_experiments)
 add_mfstudy_test(identify_test study/identify/identify_test.cc mfstudy_identify)
 add_mfstudy_test(hostile_runs_test study/run/hostile_runs_test.cc mfstudy_run)
-add_mfstudy_suite(paper_study_test study/run/paper_study_test.cc mfstudy_run)
+add_mfstudy_suite(paper_study_test study/run/paper_study_test.cc mfstudy_run mfstudy_case_report)
 add_mfstudy_suite(planar_fixed_point_test study/run/planar_fixed_point_test.cc mfstudy_run)
 add_mfstudy_test(rnn_modes_test study/run/rnn_modes_test.cc mfstudy_run)
 add_mfstudy_test(physical_checks_test study/run/physical_checks_test.cc mfstudy_run)

@@ -2,9 +2,13 @@
 // comparison the paper makes, and the controller invariants in every run.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <thread>
 
+#include "study/case_report/paper_comparison.h"
 #include "study/config/config.h"
 #include "study/run/metrics.h"
 #include "study/run/runner.h"
@@ -57,6 +61,69 @@ class PaperStudyTest : public ::testing::Test {
   }
   static inline std::map<std::string, RunResult> runs_;
 };
+
+// A cell: yes/no, text, or a number printed with `format` after scaling.
+std::string FormatCell(const nlohmann::json& v, const char* format,
+                       double scale = 1.0) {
+  if (v.is_null()) return "";
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_string()) return v.get<std::string>();
+  char buf[32];
+  std::snprintf(buf, sizeof buf, format, scale * v.get<double>());
+  return buf;
+}
+
+// A case's comparison as docs/paper_cases.md shows it.
+std::string RenderComparison(const nlohmann::json& rows) {
+  std::string out =
+      "| figure | paper | ours | deviation | band | verdict | in the paper |\n"
+      "| --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const nlohmann::json& r : rows) {
+    out += "| " + r["figure"].get<std::string>() + " | " +
+           FormatCell(r["paper"], "%.4g") + " | " +
+           FormatCell(r["ours"], "%.4g") + " | " +
+           FormatCell(r["deviation"], "%+.1f %%", 100) + " | " +
+           FormatCell(r["band"], "±%.0f %%", 100) + " | " +
+           r["verdict"].get<std::string>() + " | " +
+           r["source"].get<std::string>() + " |\n";
+  }
+  return out;
+}
+
+// The numbers docs/paper_cases.md quotes are the runs': each case's table
+// between `<!-- results: CASE -->` and `<!-- end results -->` must be what the
+// paper block gives on these runs (the failure prints the table to paste).
+TEST_F(PaperStudyTest, DocumentedTablesAreTheResults) {
+  std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) + "/docs/paper_cases.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string docs = text.str();
+  const StudyConfig study =
+      LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+  std::map<std::string, nlohmann::json> case_runs;
+  std::map<std::string, const PaperSpec*> specs;
+  for (const RunConfig& cfg : study.runs) {
+    const RunResult& r = Get(cfg.case_name + "/" + cfg.run_name);
+    case_runs[cfg.case_name][cfg.run_name] = {{"metrics", r.metrics},
+                                              {"limit_events", r.events}};
+    specs[cfg.case_name] = &cfg.paper;
+  }
+  for (const auto& [name, spec] : specs) {
+    if (spec->empty()) continue;
+    const std::string expected =
+        RenderComparison(ComparePaper(*spec, case_runs[name]));
+    const std::string begin = "<!-- results: " + name + " -->\n";
+    const size_t a = docs.find(begin);
+    const size_t b = docs.find("<!-- end results -->", a);
+    if (a == std::string::npos || b == std::string::npos) {
+      ADD_FAILURE() << "docs/paper_cases.md lacks\n" << begin << expected
+                    << "<!-- end results -->";
+      continue;
+    }
+    EXPECT_EQ(docs.substr(a + begin.size(), b - a - begin.size()), expected)
+        << name << ": docs/paper_cases.md should read\n" << expected;
+  }
+}
 
 TEST_F(PaperStudyTest, EveryRnnRunKeepsItsCommandFeasible) {
   for (const auto& [key, r] : runs_) {
