@@ -8,6 +8,10 @@
 
 #include "model/kinematics.h"
 #include "model/robot_model.h"
+#include "study/config/config.h"
+#include "study/run/metrics.h"
+#include "study/run/runner.h"
+#include "tests/test_utilities.h"
 
 namespace mfstudy::study {
 namespace {
@@ -41,6 +45,25 @@ TEST(TaskStateTest, MidpointJacobianGivesTheHeldCommandsDisplacement) {
     EXPECT_NEAR(start / start_half, 4.0, 0.6) << trial;
     EXPECT_NEAR(mid / mid_half, 8.0, 1.2) << trial;
   }
+}
+
+// The cause it cures: with the Jacobian of the tick's start, the optimised
+// iiwa set point (100 Hz, the null-space motion near its speed bound) lifts
+// off the surface within its first 1.5 s; with the midpoint it keeps contact.
+TEST(TaskStateTest, TickStartJacobianLiftsTheIiwaOffItsSurface) {
+  const StudyConfig study =
+      LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+  RunConfig cfg = testing::FindRun(study, "iiwa_set_point", "rnn");
+  cfg.duration_s = 1.5;
+  cfg.settle_s = 1.0;
+  cfg.controller.certify = false;
+  ASSERT_TRUE(cfg.controller.midpoint_jacobian);
+  const RunOutcome mid = SimulateRun(cfg);
+  EXPECT_EQ(CalcContactSummary(mid.log.ticks).losses, 0);
+  cfg.controller.midpoint_jacobian = false;
+  const RunOutcome start = SimulateRun(cfg);
+  EXPECT_GE(CalcContactSummary(start.log.ticks).losses, 1);
+  EXPECT_EQ(start.status, RunStatus::kDegraded);
 }
 
 }  // namespace
