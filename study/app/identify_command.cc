@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <vector>
 
 #include "report/plot.h"
@@ -41,6 +43,27 @@ report::LinePlot MakeFitPlot(const ContactLog& log, const LawFit& fit,
   return plot;
 }
 
+// Every parameter with its standard error and unit, e.g. "k = 2000 ± 3 N/m".
+std::string FormatParameters(const LawFit& fit) {
+  const bool hc = fit.law == ContactLaw::kHuntCrossley;
+  const std::map<std::string, std::string> units = {
+      {"k", hc ? "N/m^n" : "N/m"},
+      {"offset", "m"},
+      {"c", hc ? "N s/m^(n+1)" : "N s/m"},
+      {"n", ""}};
+  std::string out;
+  for (const char* name : {"k", "offset", "c", "n"}) {
+    const auto it = fit.parameters.find(name);
+    if (it == fit.parameters.end()) continue;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s = %.6g ± %.3g", name, it->second.first,
+                  it->second.second);
+    out += (out.empty() ? "" : ", ") + std::string(buf);
+    if (!units.at(name).empty()) out += " " + units.at(name);
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
@@ -60,13 +83,7 @@ nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
     fits.push_back(FitContactLaw(log, law, IdentifyOptions{}));
     if (!options.quiet) std::cerr << "  " << fits.back().message << "\n";
   }
-  // A law the log cannot determine is chosen only if none can be.
-  const LawFit& best = *std::min_element(
-      fits.begin(), fits.end(), [](const LawFit& a, const LawFit& b) {
-        const bool a_bad = a.status == LawFit::Status::kUnidentifiable;
-        const bool b_bad = b.status == LawFit::Status::kUnidentifiable;
-        return a_bad != b_bad ? b_bad : a.bic < b.bic;
-      });
+  const LawFit& best = ChooseContactLaw(fits);
   nlohmann::json out;
   out["source"] = options.log_path;
   out["model"] = model::ToString(best.law);
@@ -80,6 +97,7 @@ nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
   }
   out["rms_N"] = best.rms_N;
   out["samples"] = best.samples;
+  out["contact_samples"] = best.contact_samples;
   if (!options.law) {
     for (const LawFit& f : fits)
       out["models"][std::string(model::ToString(f.law))] = {
@@ -106,10 +124,11 @@ nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
               << best.message << "\n";
   }
   if (!options.quiet) {
-    std::cerr << "mfstudy identify: " << model::ToString(best.law)
-              << ", k = " << best.parameters.at("k").first << " ± "
-              << best.parameters.at("k").second << ", rms " << best.rms_N
-              << " N; wrote " << (target / "identify.json").string() << "\n";
+    std::cerr << "mfstudy identify: " << model::ToString(best.law) << ", "
+              << FormatParameters(best) << "; rms " << best.rms_N << " N over "
+              << best.contact_samples << " samples in contact (of "
+              << best.samples << "); wrote "
+              << (target / "identify.json").string() << "\n";
   }
   return out;
 }

@@ -41,7 +41,7 @@ ContactLog MakeContactLog(const RunOutcome& out, const std::string& source) {
   for (const TickRecord& r : out.log.ticks) {
     log.t_s.push_back(r.t_s);
     log.depth_m.push_back(r.depth_m);
-    log.force_N.push_back(std::max(0.0, r.force_N));
+    log.force_N.push_back(r.force_N);  // noise below zero is data too
     log.depth_rate_m_per_s.push_back(r.depth_rate_m_per_s);
   }
   return log;

@@ -119,13 +119,14 @@ double CalcTypicalForce(const ContactLog& log) {
   return Median(positive);
 }
 
-// The samples that determine the fit: force above 2 % of the typical contact
-// force (a fraction of the peak would let one outlier hide every sample).
+// The samples in contact: positive depth (the log's depth is the
+// penetration of the nominal surface; the fitted offset moves the contact
+// point by a little). Found from depth, not force, so that neither an
+// outlier nor sensor noise decides it; the robust loss handles both.
 std::vector<int> FindContactSamples(const ContactLog& log) {
-  const double typical = CalcTypicalForce(log);
   std::vector<int> contact;
-  for (int i = 0; i < static_cast<int>(log.force_N.size()); ++i)
-    if (log.force_N[i] > 0.02 * typical) contact.push_back(i);
+  for (int i = 0; i < static_cast<int>(log.depth_m.size()); ++i)
+    if (log.depth_m[i] > 0) contact.push_back(i);
   return contact;
 }
 
@@ -246,9 +247,13 @@ double CalcInformationCriteria(const ContactLog& log, const Params& p,
     rss += r * r;
   }
   fit->rms_N = std::sqrt(rss / N);
-  fit->aic = N * std::log(std::max(rss, 1e-300) / N) + 2.0 * fit->unknowns;
-  fit->bic = N * std::log(std::max(rss, 1e-300) / N) +
-             fit->unknowns * std::log(double(N));
+  // A fit closer than a billionth of the typical force is as good as exact:
+  // below that the RSS is round-off, and comparing it between laws would
+  // pick whichever rounds lower.
+  const double floor = N * std::pow(1e-9 * CalcTypicalForce(log), 2);
+  const double rss_used = std::max({rss, floor, 1e-300});
+  fit->aic = N * std::log(rss_used / N) + 2.0 * fit->unknowns;
+  fit->bic = N * std::log(rss_used / N) + fit->unknowns * std::log(double(N));
   return rss;
 }
 
@@ -398,9 +403,6 @@ ContactLog ParseContactLog(std::istream& in, const std::string& path) {
     if (std::abs(f) > kMaxForce_N)
       Fail(path + ": row " + std::to_string(row),
            "force beyond ±1e7 N is not a contact force");
-    if (f < 0)
-      Fail(path + ": row " + std::to_string(row),
-           "force must be >= 0 (the normal force magnitude)");
     log.force_N.push_back(f);
     if (c_rate >= 0) {
       log.depth_rate_m_per_s.push_back(number(cells, c_rate, "depth_rate"));
@@ -447,7 +449,9 @@ LawFit FitContactLaw(const ContactLog& log, ContactLaw law,
   if (static_cast<int>(contact.size()) < fit.unknowns + 1)
     Fail(log.source, std::to_string(contact.size()) + " contact samples for " +
                          std::to_string(fit.unknowns) + " unknowns of " + name +
-                         ": need more samples in contact than unknowns");
+                         ": need more samples in contact (depth > 0) than "
+                         "unknowns");
+  fit.contact_samples = static_cast<int>(contact.size());
   CheckExcitation(log, contact);
   Params p = CalcInitialGuess(log, contact);
   const std::unique_ptr<FitProblem> problem = BuildProblem(log, law, &p);
@@ -464,6 +468,19 @@ LawFit FitContactLaw(const ContactLog& log, ContactLaw law,
     for (auto& parameter : fit.parameters) parameter.second.second = NAN;
   }
   return fit;
+}
+
+const LawFit& ChooseContactLaw(const std::vector<LawFit>& fits) {
+  if (fits.empty()) throw std::invalid_argument("no fits to choose from");
+  auto usable = [](const LawFit& f) {
+    return f.status == LawFit::Status::kConverged;
+  };
+  const LawFit* choice = nullptr;
+  for (const LawFit& f : fits) {
+    if (!usable(f)) continue;
+    if (!choice || f.bic < choice->bic - kBicMargin) choice = &f;
+  }
+  return choice ? *choice : fits.front();
 }
 
 const char* ToString(LawFit::Status status) {

@@ -43,8 +43,18 @@ struct LawFit {
   /// name → (value, standard error): k, offset, and c, n where the law has them.
   std::map<std::string, std::pair<double, double>> parameters;
   double rms_N{}, aic{}, bic{};
-  int samples{}, unknowns{};
+  /// Rows of the log, rows in contact (depth > 0), free parameters.
+  int samples{}, contact_samples{}, unknowns{};
 };
+
+/// How much lower a more complex law's BIC must be to be chosen over a
+/// simpler one ("very strong" evidence on Kass and Raftery's scale).
+inline constexpr double kBicMargin = 10.0;
+
+/// `auto`: of `fits`, ordered from the simplest law up, the simplest
+/// converged fit unless a more complex converged one lowers the BIC of the
+/// choice so far by more than kBicMargin; the first fit if none converged.
+const LawFit& ChooseContactLaw(const std::vector<LawFit>& fits);
 
 /// `not_solved`, `converged`, `no_convergence`, `unidentifiable`.
 const char* ToString(LawFit::Status status);

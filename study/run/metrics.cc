@@ -175,9 +175,14 @@ std::vector<std::string> FindPhysicalReasons(
   if (ticks.empty()) return reasons;
   const ContactSummary c = CalcContactSummary(ticks);
   if (c.first_contact_s < 0) reasons.push_back("never touched the surface");
-  if (c.initial_depth_m > kMaxInitialDepth_m) {
-    reasons.push_back(Format("starts %.3g m inside the surface (more than %g m)",
-                             c.initial_depth_m, kMaxInitialDepth_m));
+  const TickRecord& start = ticks.front();
+  const double start_force_N = start.f_W.norm();
+  const double allowed_N = 2 * std::abs(start.force_desired_N) + 1.0;
+  if (start.depth_m > 0 && start_force_N > allowed_N) {
+    reasons.push_back(
+        Format("starts %.3g m inside the surface, pressing %.4g N (more than "
+               "%.4g N: twice the desired force plus 1 N)",
+               start.depth_m, start_force_N, allowed_N));
   }
   if (c.losses > 0) {
     reasons.push_back(

@@ -24,15 +24,15 @@ struct ContactSummary {
 
 ContactSummary CalcContactSummary(const std::vector<TickRecord>& ticks);
 
-/// A run that starts deeper than this inside the surface is not ok.
-constexpr double kMaxInitialDepth_m = 1e-3;
 /// A value beyond a joint bound by more than this is a violation.
 constexpr double kViolationTolerance = 1e-9;
 
 /// Why a run whose every tick was solved is still not ok (docs/outputs.md):
-/// it never touched the surface, started inside it by more than
-/// kMaxInitialDepth_m, lost contact after the first, or left a joint bound
-/// by more than kViolationTolerance. Empty when none holds.
+/// it never touched the surface; it started inside it, pressing harder than
+/// twice the desired normal force plus 1 N (a start that already presses
+/// about as asked is a start in contact, not a mistake); it lost contact
+/// after the first; or it left a joint bound by more than
+/// kViolationTolerance. Empty when none holds.
 std::vector<std::string> FindPhysicalReasons(const RunConfig& config,
                                              const std::vector<TickRecord>& ticks);
 

@@ -37,10 +37,9 @@ TEST(IdentifyCommandTest, BadLogs) {
   ExpectBadLog("t,force\n0,1\n", "missing column \"depth\"");
   ExpectBadLog("depth,f\n0.001,1\n", "missing column \"force\"");
   ExpectBadLog("depth,force\n0.001,nan\n0.002,2\n", "not a finite number");
-  ExpectBadLog("depth,force\n0.001,1\n0.002,-2\n", "force must be >= 0");
   ExpectBadLog("depth,force\n0.001,0\n0.002,0\n", "zero everywhere");
   ExpectBadLog("depth,force\n0.001,1\n",
-               "need more samples in contact than unknowns",
+               "need more samples in contact",
                model::ContactLaw::kLinear);
   ExpectBadLog("depth,force\n0.001,1\n0.002,2\n0.003,3\n0.004,4\n",
                "needs a \"depth_rate\"", model::ContactLaw::kKelvinVoigt);
@@ -52,7 +51,8 @@ TEST(IdentifyCommandTest, BadLogs) {
     zero += "0," + std::to_string(1 + i) + "\n";  // force with no depth
   }
   ExpectBadLog(flat, "too little excitation", model::ContactLaw::kLinear);
-  ExpectBadLog(zero, "too little excitation", model::ContactLaw::kLinear);
+  ExpectBadLog(zero, "need more samples in contact (depth > 0)",
+               model::ContactLaw::kLinear);
   ExpectBadLog("depth,force\n0.001,1e300\n0.002,2\n", "not a contact force");
 }
 
@@ -108,6 +108,34 @@ TEST(IdentifyCommandTest, OutlierAndBom) {
   const nlohmann::json j = RunIdentify(options);
   EXPECT_NEAR(j["parameters"]["k"]["value"].get<double>(), 2000.0, 20.0)
       << j.dump();
+}
+
+// Sensor noise makes some readings negative near and out of contact: they are
+// data (the law gives 0 there), not errors; the identified k is the truth's.
+TEST(IdentifyCommandTest, NegativeReadingsAreData) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::string text = "depth,force\n";
+  int negative = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const double depth = -0.002 + 4e-3 * i / 3000.0;
+    const double force = std::max(0.0, 1000.0 * depth) + noise(rng);
+    negative += force < 0;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g,%.17g\n", depth, force);
+    text += buf;
+  }
+  ASSERT_GT(negative, 500);
+  IdentifyCommandOptions options;
+  options.log_path = Write("noisy.csv", text);
+  options.out_dir = ::testing::TempDir() + "identify_noisy";
+  options.quiet = true;
+  std::filesystem::remove_all(options.out_dir);
+  const nlohmann::json j = RunIdentify(options);
+  EXPECT_EQ(j["model"], "linear");
+  EXPECT_NEAR(j["parameters"]["k"]["value"].get<double>(), 1000.0, 10.0);
+  EXPECT_EQ(j["samples"], 3000);
+  EXPECT_EQ(j["contact_samples"], 1499);  // depth > 0 from i = 1501 on
 }
 
 // A log with no depth rate variation cannot identify a damped law: asked for

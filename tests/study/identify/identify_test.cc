@@ -82,14 +82,30 @@ TEST_P(IdentifyLawTest, EstimatesCoverageAndModelChoice) {
   EXPECT_GE(covered, 90) << model::ToString(truth.law);
   for (int trial = 0; trial < 5; ++trial) {
     const ContactLog log = Synthetic(truth, 5000 + trial, Samples(truth));
-    double best_bic = INFINITY;
-    ContactLaw best = ContactLaw::kLinear;
-    for (ContactLaw law : {ContactLaw::kLinear, ContactLaw::kKelvinVoigt,
-                           ContactLaw::kHuntCrossley}) {
-      const LawFit f = FitContactLaw(log, law, IdentifyOptions{});
-      if (f.bic < best_bic) best_bic = f.bic, best = law;
+    std::vector<LawFit> fits;
+    for (ContactLaw law : model::kContactLaws)
+      fits.push_back(FitContactLaw(log, law, IdentifyOptions{}));
+    EXPECT_EQ(ChooseContactLaw(fits).law, truth.law) << "trial " << trial;
+  }
+}
+
+// Noise-free logs of one law give that law under `auto`: round-off-level
+// residuals are not evidence for a more complex law.
+TEST(IdentifyTest, NoiseFreeLogsGiveTheirOwnLaw) {
+  for (const Truth& truth : kTruths) {
+    for (double scale : {0.5, 1.0, 3.0}) {
+      Truth t = truth;
+      t.k *= scale;
+      t.c *= scale;
+      ContactLog log = Synthetic(t, 1, Samples(t));
+      for (size_t i = 0; i < log.force_N.size(); ++i)
+        log.force_N[i] = LawForce(t, log.depth_m[i], log.depth_rate_m_per_s[i]);
+      std::vector<LawFit> fits;
+      for (ContactLaw law : model::kContactLaws)
+        fits.push_back(FitContactLaw(log, law, IdentifyOptions{}));
+      EXPECT_EQ(ChooseContactLaw(fits).law, t.law)
+          << model::ToString(t.law) << " scale " << scale;
     }
-    EXPECT_EQ(best, truth.law) << "trial " << trial;
   }
 }
 

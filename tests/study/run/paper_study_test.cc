@@ -211,7 +211,7 @@ TEST_F(PaperStudyTest, IiwaCircle) {
 
 // The optimised iiwa runs keep contact at every tick after the first, and
 // their errors over the whole run from first contact on stay within the
-// paper's figures (about 1e-3 m and 2e-3 rad); the run is ok.
+// paper's figures (about 1e-3 m, 1 N and 2e-3 rad); the run is ok.
 TEST_F(PaperStudyTest, IiwaRunsKeepContactOverTheWholeRun) {
   for (const char* key : {"iiwa_set_point/rnn", "iiwa_circle/rnn",
                           "iiwa_set_point/rnn_noopt", "iiwa_circle/rnn_noopt"}) {
@@ -221,6 +221,7 @@ TEST_F(PaperStudyTest, IiwaRunsKeepContactOverTheWholeRun) {
                                                 << r.outcome.message;
     EXPECT_LE(M(key, "max_position_error_since_contact_m"), 1e-3) << key;
     EXPECT_LE(M(key, "max_orientation_error_since_contact_rad"), 2e-3) << key;
+    EXPECT_LE(M(key, "max_force_error_since_contact_N"), 1.0) << key;
   }
 }
 
