@@ -311,6 +311,8 @@ std::string_view ToString(SolveStatus status) {
       return "non_finite";
     case SolveStatus::kSampled:
       return "sampled";
+    case SolveStatus::kDirect:
+      return "direct";
   }
   return "unknown";
 }

@@ -53,9 +53,12 @@ enum class SolveStatus {
   /// updates or its flow went as they should, but its state is not at the
   /// equilibrium (KKT residual above tolerance).
   kSampled,
+  /// A closed-form command (JMPI's pseudo-inverse): nothing iterated, so
+  /// nothing converged; it does not see the QP's inequalities.
+  kDirect,
 };
 /// How many SolveStatus values there are (for counters indexed by status).
-inline constexpr int kNumSolveStatus = 5;
+inline constexpr int kNumSolveStatus = 6;
 std::string_view ToString(SolveStatus status);
 
 struct RnnOptions {

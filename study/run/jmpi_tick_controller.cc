@@ -15,7 +15,7 @@ class JmpiTickController final : public TickController {
     out.damping = j.damping;
     if (j.omega.allFinite()) {
       out.omega = j.omega;
-      out.status = control::SolveStatus::kConverged;
+      out.status = control::SolveStatus::kDirect;
     } else {
       out.omega = Eigen::VectorXd::Zero(qp.num_dofs());
       out.status = control::SolveStatus::kNonFinite;

@@ -138,15 +138,21 @@ TickRecord MakeTickRecord(const model::RobotModel& robot,
 
 std::string At(double t) { return "t = " + std::to_string(t) + " s: "; }
 
+// A tick solved as its controller solves: the equilibrium, a network read
+// mid-flow (what the sampled and continuous modes are), or a closed-form
+// command. Such runs are judged on contact and limits (FindPhysicalReasons).
+bool IsRegular(control::SolveStatus s) {
+  return s == control::SolveStatus::kConverged ||
+         s == control::SolveStatus::kSampled ||
+         s == control::SolveStatus::kDirect;
+}
+
 // Why a run that went to its end is not ok.
 std::vector<std::string> FindReasons(const SolverStats& stats) {
   std::vector<std::string> reasons;
   for (int i = 0; i < control::kNumSolveStatus; ++i) {
     const auto s = static_cast<control::SolveStatus>(i);
-    // A network read mid-flow is what the sampled and continuous modes are:
-    // their runs are judged on contact and limits (FindPhysicalReasons).
-    if (s != control::SolveStatus::kConverged &&
-        s != control::SolveStatus::kSampled && stats.counts[i] > 0)
+    if (!IsRegular(s) && stats.counts[i] > 0)
       reasons.push_back(std::to_string(stats.counts[i]) + " ticks " +
                         std::string(control::ToString(s)));
   }
@@ -301,8 +307,7 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
       out.reasons = {out.message};
       break;
     }
-    if (ctl.status != control::SolveStatus::kConverged &&
-        ctl.status != control::SolveStatus::kSampled && out.message.empty())
+    if (!IsRegular(ctl.status) && out.message.empty())
       out.message = At(t) + std::string(control::ToString(ctl.status)) + " " +
                     ctl.message;
     if (k == num_ticks) break;
