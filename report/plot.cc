@@ -46,9 +46,9 @@ bool IsCompletePng(const std::filesystem::path& path) {
   return in && std::string(tag, 4) == "IEND";
 }
 
-// Runs `gnuplot SCRIPT` in `dir` with no shell in between; returns its exit
-// status and what it printed.
-int RunGnuplot(const std::string& dir, const std::string& script,
+// Runs `gnuplot SCRIPT...` in `dir` with no shell in between; returns its
+// exit status and what it printed.
+int RunGnuplot(const std::string& dir, const std::vector<std::string>& scripts,
                std::string* messages) {
   int out[2];
   if (pipe(out) != 0) throw std::runtime_error("cannot create a pipe");
@@ -58,12 +58,14 @@ int RunGnuplot(const std::string& dir, const std::string& script,
   posix_spawn_file_actions_adddup2(&actions, out[1], 1);
   posix_spawn_file_actions_adddup2(&actions, out[1], 2);
   posix_spawn_file_actions_addclose(&actions, out[0]);
-  const std::string arg = "./" + script;
-  char* const argv[] = {const_cast<char*>("gnuplot"),
-                        const_cast<char*>(arg.c_str()), nullptr};
+  std::vector<std::string> args;
+  for (const std::string& script : scripts) args.push_back("./" + script);
+  std::vector<char*> argv = {const_cast<char*>("gnuplot")};
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
   pid_t pid = 0;
   const int spawned =
-      posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+      posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   close(out[1]);
   if (spawned != 0) {
@@ -82,8 +84,8 @@ int RunGnuplot(const std::string& dir, const std::string& script,
 
 }  // namespace
 
-void WriteLinePlot(const LinePlot& plot, const std::string& dir,
-                   const std::string& stem) {
+void WritePlotFiles(const LinePlot& plot, const std::string& dir,
+                    const std::string& stem) {
   namespace fs = std::filesystem;
   const fs::path base(dir);
   {
@@ -107,7 +109,9 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir,
   }
   {
     std::ofstream gp(base / (stem + ".gp"));
-    gp << "set terminal pngcairo size " << plot.width_px << ","
+    // `reset`: scripts run one after another in one gnuplot (DrawPlots) do
+    // not inherit each other's settings.
+    gp << "reset\nset terminal pngcairo size " << plot.width_px << ","
        << plot.height_px << " enhanced font 'DejaVu Sans,12' linewidth 1.5\n"
        << "set output " << Local(stem + ".png") << "\n"
        << "set title " << Quote(Plain(plot.title)) << "\n"
@@ -151,13 +155,29 @@ void WriteLinePlot(const LinePlot& plot, const std::string& dir,
       throw std::runtime_error((base / (stem + ".gp")).string() +
                                ": cannot write");
   }
+}
+
+void DrawPlots(const std::string& dir, const std::vector<std::string>& stems) {
+  namespace fs = std::filesystem;
+  if (stems.empty()) return;
+  std::vector<std::string> scripts;
+  for (const std::string& stem : stems) scripts.push_back(stem + ".gp");
   std::string messages;
-  const int rc = RunGnuplot(base.string(), stem + ".gp", &messages);
-  if (rc != 0 || !IsCompletePng(base / (stem + ".png"))) {
-    throw std::runtime_error("gnuplot failed on " +
-                             (base / (stem + ".gp")).string() +
-                             " (is gnuplot-nox installed? is the disk full?): " + messages);
+  const int rc = RunGnuplot(dir, scripts, &messages);
+  for (const std::string& stem : stems) {
+    if (rc != 0 || !IsCompletePng(fs::path(dir) / (stem + ".png"))) {
+      throw std::runtime_error(
+          "gnuplot failed on " + (fs::path(dir) / (stem + ".gp")).string() +
+          (stems.size() > 1 ? " or a script after it" : "") +
+          " (is gnuplot-nox installed? is the disk full?): " + messages);
+    }
   }
+}
+
+void WriteLinePlot(const LinePlot& plot, const std::string& dir,
+                   const std::string& stem) {
+  WritePlotFiles(plot, dir, stem);
+  DrawPlots(dir, {stem});
 }
 
 }  // namespace mfstudy::report

@@ -31,8 +31,19 @@ struct LinePlot {
   int width_px{900}, height_px{560};
 };
 
-/// Writes DIR/STEM.dat, DIR/STEM.gp and DIR/STEM.png.
+/// Writes DIR/STEM.dat and DIR/STEM.gp, a script that draws DIR/STEM.png on
+/// its own (`gnuplot STEM.gp` in DIR), without running gnuplot.
+/// @throws std::runtime_error if a file cannot be written.
+void WritePlotFiles(const LinePlot& plot, const std::string& dir,
+                    const std::string& stem);
+
+/// Runs the scripts DIR/STEM.gp of `stems` in one gnuplot process (starting
+/// gnuplot costs more than drawing a figure) and checks that every PNG is
+/// complete.
 /// @throws std::runtime_error if gnuplot is missing or fails.
+void DrawPlots(const std::string& dir, const std::vector<std::string>& stems);
+
+/// WritePlotFiles, then DrawPlots of that one figure.
 void WriteLinePlot(const LinePlot& plot, const std::string& dir,
                    const std::string& stem);
 

@@ -33,9 +33,16 @@ report::Series Constant(const std::string& label, double t0, double t1,
   return {label, {t0, t1}, {y, y}};
 }
 
-std::string Write(report::LinePlot plot, const fs::path& dir,
+// A case's figures: written one by one, drawn by one gnuplot at the end.
+struct FigureBatch {
+  fs::path dir;
+  std::vector<std::string> stems;
+};
+
+std::string Write(const report::LinePlot& plot, FigureBatch* batch,
                   const std::string& stem) {
-  report::WriteLinePlot(plot, dir.string(), stem);
+  report::WritePlotFiles(plot, batch->dir.string(), stem);
+  batch->stems.push_back(stem);
   return "figures/" + stem + ".png";
 }
 
@@ -61,16 +68,16 @@ struct CaseRuns {
   }
 };
 
-std::string WriteTauNormFigure(const CaseRuns& c, const fs::path& dir) {
+std::string WriteTauNormFigure(const CaseRuns& c, FigureBatch* batch) {
   report::LinePlot p;
   p.title = c.name + ": norm of the contact joint torque";
   p.x_label = "t [s]";
   p.y_label = "||{/Symbol t}|| = ||J^T F|| [N m]";
   p.series = c.Each([](const TickRecord& r) { return r.tau_norm_Nm; });
-  return Write(p, dir, c.name + "_tau_norm");
+  return Write(p, batch, c.name + "_tau_norm");
 }
 
-std::string WriteForceFigure(const CaseRuns& c, const fs::path& dir) {
+std::string WriteForceFigure(const CaseRuns& c, FigureBatch* batch) {
   report::LinePlot p;
   p.title = c.name + ": normal contact force";
   p.x_label = "t [s]";
@@ -79,10 +86,10 @@ std::string WriteForceFigure(const CaseRuns& c, const fs::path& dir) {
   p.series.push_back(
       TimeSeries("F_d", *c.FirstLogged(),
                  [](const TickRecord& r) { return r.force_desired_N; }));
-  return Write(p, dir, c.name + "_force");
+  return Write(p, batch, c.name + "_force");
 }
 
-std::string WritePositionErrorFigure(const CaseRuns& c, const fs::path& dir) {
+std::string WritePositionErrorFigure(const CaseRuns& c, FigureBatch* batch) {
   report::LinePlot p;
   p.title = c.name + ": position error along the surface";
   p.x_label = "t [s]";
@@ -90,13 +97,13 @@ std::string WritePositionErrorFigure(const CaseRuns& c, const fs::path& dir) {
   p.log_y = true;
   p.series = c.Each(
       [](const TickRecord& r) { return std::max(r.position_error_m, 1e-12); });
-  return Write(p, dir, c.name + "_position_error");
+  return Write(p, batch, c.name + "_position_error");
 }
 
 // Joint angles or speeds of one run, with the extreme limits as dashed lines.
 std::string WriteJointFigure(const std::string& name, const RunConfig& cfg,
                              const RunOutcome& out, bool speeds,
-                             const fs::path& dir) {
+                             FigureBatch* batch) {
   const int n = out.log.num_dofs;
   const double t0 = out.log.ticks.front().t_s, t1 = out.log.ticks.back().t_s;
   report::LinePlot p;
@@ -115,14 +122,14 @@ std::string WriteJointFigure(const std::string& name, const RunConfig& cfg,
   p.series.push_back(Constant("upper limit", t0, t1, hi.maxCoeff()));
   p.dashed_tail = 2;
   return Write(
-      p, dir,
+      p, batch,
       name + "_" + cfg.run_name + (speeds ? "_joint_speeds" : "_joints"));
 }
 
 // Fig. 4(a) style, planar arms: the tool path, the arm at six instants and
 // the surface's trace.
 std::string WritePathFigure(const std::string& name, const RunConfig& cfg,
-                            const RunOutcome& out, const fs::path& dir) {
+                            const RunOutcome& out, FigureBatch* batch) {
   const model::RobotModel& robot = cfg.robot_model();
   report::LinePlot p;
   p.title = name + " / " + cfg.run_name + ": tool path and arm poses";
@@ -155,7 +162,7 @@ std::string WritePathFigure(const std::string& name, const RunConfig& cfg,
     surface.y.push_back(v.y());
   }
   p.series.push_back(std::move(surface));
-  return Write(p, dir, name + "_" + cfg.run_name + "_path");
+  return Write(p, batch, name + "_" + cfg.run_name + "_path");
 }
 
 }  // namespace
@@ -165,16 +172,19 @@ std::vector<std::string> WriteCaseFigures(
     const std::vector<const RunOutcome*>& outs, const fs::path& dir) {
   const CaseRuns runs{name, cfgs, outs};
   if (!runs.FirstLogged()) return {};  // no run of the case has a log
-  std::vector<std::string> paths = {WriteTauNormFigure(runs, dir),
-                                    WriteForceFigure(runs, dir),
-                                    WritePositionErrorFigure(runs, dir)};
+  FigureBatch batch{dir, {}};
+  std::vector<std::string> paths = {WriteTauNormFigure(runs, &batch),
+                                    WriteForceFigure(runs, &batch),
+                                    WritePositionErrorFigure(runs, &batch)};
   for (size_t i = 0; i < cfgs.size(); ++i) {
     if (outs[i]->log.ticks.empty()) continue;
     for (bool speeds : {false, true})
-      paths.push_back(WriteJointFigure(name, *cfgs[i], *outs[i], speeds, dir));
+      paths.push_back(
+          WriteJointFigure(name, *cfgs[i], *outs[i], speeds, &batch));
     if (cfgs[i]->robot.task_space == model::TaskSpace::kXY)
-      paths.push_back(WritePathFigure(name, *cfgs[i], *outs[i], dir));
+      paths.push_back(WritePathFigure(name, *cfgs[i], *outs[i], &batch));
   }
+  report::DrawPlots(dir.string(), batch.stems);
   return paths;
 }
 
