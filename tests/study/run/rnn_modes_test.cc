@@ -55,6 +55,17 @@ TEST(RnnModesTest, ContinuousAndSampledModesTrackAndPress) {
     EXPECT_EQ(m["violations"]["joint_velocity"], 0) << mode;
     EXPECT_EQ(out.solver["command_outside_bounds_ticks"], 0) << mode;
     EXPECT_LE(out.solver["g_max"].get<double>(), 1e-9) << mode;
+    // `converged` only at the equilibrium; the network read mid-flow is
+    // `sampled` (it was logged `converged` at residuals up to 2.7).
+    long sampled = 0;
+    for (const TickRecord& r : out.log.ticks) {
+      if (r.solver_status == control::SolveStatus::kConverged) {
+        EXPECT_LE(r.kkt_residual, cfg.controller.rnn.kkt_tolerance)
+            << mode << " at t = " << r.t_s;
+      }
+      sampled += r.solver_status == control::SolveStatus::kSampled;
+    }
+    EXPECT_GT(sampled, 0) << mode;
   }
 }
 
