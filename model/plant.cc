@@ -293,12 +293,19 @@ const PlantOptions& Plant::options() const { return impl_->options; }
       impl_->tool_body().findStationLocationInGround(s, impl_->tool_station));
 }
 
+// With prescribed speeds the joints' motion over a tick is known exactly (q
+// moves by ω Δt; the revolute joints' q̇ is u) and nothing else has a
+// continuous state: the run sets q and realizes once per tick instead of
+// integrating. The servo plant is integrated (RungeKuttaMerson).
 struct PlantRun::Impl {
   const Plant::Impl& plant;
   RungeKuttaMersonIntegrator integ;
+  const bool prescribed;
+  State state;  // the prescribed plant's; the servo's is the integrator's
+  ::Eigen::VectorXd omega;
 
   Impl(const Plant::Impl& p, const ::Eigen::VectorXd& q0)
-      : plant(p), integ(p.system) {
+      : plant(p), integ(p.system), prescribed(!p.servo) {
     if (q0.size() != p.robot.num_dofs() || !q0.allFinite()) {
       throw std::invalid_argument(
           "PlantRun: q0 must be finite with one entry per joint");
@@ -308,9 +315,20 @@ struct PlantRun::Impl {
       p.system.realize(s, Stage::Time);
       p.system.prescribe(s);
     }
+    omega = ::Eigen::VectorXd::Zero(q0.size());
+    if (prescribed) {
+      if (s.getNQ() != q0.size())
+        throw std::logic_error("PlantRun: a prescribed plant has one q per joint");
+      state = s;
+      p.system.realize(state, Stage::Acceleration);
+      return;
+    }
     integ.setAccuracy(p.options.integrator_accuracy);
     integ.setInternalStepLimit(kStepsPerCall);
     integ.initialize(s);
+  }
+  const State& getState() const {
+    return prescribed ? state : integ.getState();
   }
 };
 
@@ -320,7 +338,7 @@ PlantRun::~PlantRun() = default;
 
 PlantSample PlantRun::Sample() const {
   const Plant::Impl& p = impl_->plant;
-  const State& s = impl_->integ.getState();
+  const State& s = impl_->getState();
   p.system.realize(s, Stage::Acceleration);
   PlantSample out;
   out.t_s = s.getTime();
@@ -355,6 +373,15 @@ void PlantRun::SetCommand(const ::Eigen::VectorXd& omega) {
     throw std::invalid_argument(
         "PlantRun::SetCommand: omega has the wrong size");
   }
+  if (impl_->prescribed) {
+    impl_->omega = omega;
+    State& s = impl_->state;
+    for (size_t i = 0; i < p.motions.size(); ++i)
+      p.motions[i].setRate(s, omega[i]);
+    p.system.realize(s, Stage::Time);
+    p.system.prescribe(s);
+    return;
+  }
   State& s = impl_->integ.updAdvancedState();
   if (p.servo) {
     Vector& cmd = p.servo->updCommand(s);
@@ -370,6 +397,17 @@ void PlantRun::SetCommand(const ::Eigen::VectorXd& omega) {
 }
 
 void PlantRun::AdvanceTo(double t_s) {
+  if (impl_->prescribed) {
+    State& s = impl_->state;
+    const double dt = t_s - s.getTime();
+    if (!(dt >= 0)) throw std::runtime_error("PlantRun::AdvanceTo: time runs back");
+    Vector& q = s.updQ();  // one angle per pin joint, q̇ = u
+    for (int i = 0; i < q.size(); ++i) q[i] += impl_->omega[i] * dt;
+    s.setTime(t_s);
+    impl_->plant.system.realize(s, Stage::Time);
+    impl_->plant.system.prescribe(s);
+    return;
+  }
   try {
     // Each call returns at t_s, at an event, or after kStepsPerCall steps.
     for (int call = 0; impl_->integ.getTime() < t_s - 1e-12; ++call) {
