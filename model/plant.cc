@@ -403,9 +403,7 @@ void PlantRun::AdvanceTo(double t_s) {
     if (!(dt >= 0)) throw std::runtime_error("PlantRun::AdvanceTo: time runs back");
     Vector& q = s.updQ();  // one angle per pin joint, q̇ = u
     for (int i = 0; i < q.size(); ++i) q[i] += impl_->omega[i] * dt;
-    s.setTime(t_s);
-    impl_->plant.system.realize(s, Stage::Time);
-    impl_->plant.system.prescribe(s);
+    s.setTime(t_s);  // u stays as SetCommand prescribed it
     return;
   }
   try {

@@ -74,5 +74,5 @@ add_mfstudy_test(surfaces_study_test study/run/surfaces_study_test.cc mfstudy_ru
 # Benchmarks: built with the tests, run by scripts/bench.sh (never by ctest).
 find_package(benchmark REQUIRED)
 add_executable(controller_bench bench/controller_bench.cc)
-target_link_libraries(controller_bench PRIVATE mfstudy_run mfstudy_identify benchmark::benchmark)
+target_link_libraries(controller_bench PRIVATE mfstudy_run mfstudy_certify mfstudy_identify benchmark::benchmark)
 target_compile_definitions(controller_bench PRIVATE MFSTUDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,13 +5,19 @@
 #include <benchmark/benchmark.h>
 
 #include <functional>
+#include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "control/jmpi_controller.h"
 #include "control/motion_force_qp.h"
 #include "control/rnn_solver.h"
 #include "model/kinematics.h"
+#include "model/plant.h"
+#include "study/certify/qp_certificate.h"
+#include "study/config/config.h"
 #include "study/identify/identify.h"
+#include "study/run/runner.h"
 #include "study/run/task_state.h"
 #include "surfaces/mesh_generators.h"
 #include "surfaces/surface.h"
@@ -244,6 +250,75 @@ void BM_IdentifyHuntCrossley(benchmark::State& state) {
   }
 }
 
+// The shares of a closed-loop tick (docs/benchmarks.md): the exact CGAL
+// certificate of one tick's QP, the plant's command-advance-sample step, and
+// whole runs of the paper's cases per tick, certified or not.
+void BM_ExactCertificate(benchmark::State& state, int n) {
+  TickSetup s = MakeSetup(n);
+  WarmUp(&s);
+  const control::VelocityQp qp = AssembleQp(s, s.q);
+  for (auto _ : state) {
+    const study::ExactQpSolution e = study::SolveQpExactly(qp);
+    if (e.status != study::ExactQpSolution::Status::kOptimal)
+      state.SkipWithError("not optimal");
+    benchmark::DoNotOptimize(e.omega.data());
+  }
+}
+
+study::RunConfig PaperRun(const std::string& case_name) {
+  const study::StudyConfig study = study::LoadStudy(
+      std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+  for (const study::RunConfig& cfg : study.runs)
+    if (cfg.case_name == case_name && cfg.run_name == "rnn") return cfg;
+  throw std::runtime_error("no such case: " + case_name);
+}
+
+void BM_PlantTick(benchmark::State& state, const std::string& case_name) {
+  const study::RunConfig cfg = PaperRun(case_name);
+  const model::Plant plant(cfg.robot_model(), study::MakeSurface(cfg.surface),
+                           cfg.plant);
+  auto run = std::make_unique<model::PlantRun>(plant, cfg.q0);
+  const double dt = 1.0 / cfg.control_rate_hz;
+  const Eigen::VectorXd omega =
+      Eigen::VectorXd::Constant(cfg.q0.size(), 0.01);
+  double t = 0;
+  for (auto _ : state) {
+    run->SetCommand(t < 1.0 ? omega : -omega);  // stays near q0
+    t += dt;
+    run->AdvanceTo(t);
+    benchmark::DoNotOptimize(run->Sample().f_W.data());
+    if (t >= 2.0) {  // a fresh run every 2 s of plant time
+      state.PauseTiming();
+      t = 0;
+      run = std::make_unique<model::PlantRun>(plant, cfg.q0);
+      state.ResumeTiming();
+    }
+  }
+}
+
+// A whole run, reported per control tick (`per_tick`): 1 s of
+// planar_fixed_point (the approach, then contact from 0.54 s) or 3 s of
+// iiwa_set_point (in contact throughout).
+void BM_ClosedLoop(benchmark::State& state, const std::string& case_name,
+                   double duration_s, bool certify) {
+  study::RunConfig cfg = PaperRun(case_name);
+  cfg.duration_s = duration_s;
+  cfg.settle_s = 0;
+  cfg.controller.certify = certify;
+  double ticks_per_run = 0;
+  for (auto _ : state) {
+    const study::RunOutcome out = study::SimulateRun(cfg);
+    if (out.status == study::RunStatus::kFailed)
+      state.SkipWithError(out.message.c_str());
+    ticks_per_run = static_cast<double>(out.log.ticks.size());
+    benchmark::DoNotOptimize(out.log.ticks.data());
+  }
+  // Seconds per tick: ticks × iterations / time, inverted.
+  state.counters["per_tick"] = benchmark::Counter(
+      ticks_per_run, benchmark::Counter::kIsIterationInvariantRate |
+                         benchmark::Counter::kInvert);
+}
+
 const int kRegistered = [] {
   benchmark::RegisterBenchmark("identify/hunt_crossley/1e5_samples",
                                BM_IdentifyHuntCrossley)
@@ -254,8 +329,24 @@ const int kRegistered = [] {
   benchmark::RegisterBenchmark(
       "surface/closest_point_1e5/100k_triangles/random", BM_MeshQueries, false)
       ->Unit(benchmark::kMillisecond);
+  for (bool certify : {false, true}) {
+    const std::string tag = certify ? "/certified" : "/uncertified";
+    benchmark::RegisterBenchmark(("loop/planar_fixed_point_1kHz" + tag).c_str(),
+                                 BM_ClosedLoop, "planar_fixed_point", 1.0,
+                                 certify)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("loop/iiwa_set_point_100Hz" + tag).c_str(),
+                                 BM_ClosedLoop, "iiwa_set_point", 3.0, certify)
+        ->Unit(benchmark::kMillisecond);
+  }
+  benchmark::RegisterBenchmark("plant/prescribed_tick/planar_fixed_point",
+                               BM_PlantTick, "planar_fixed_point");
+  benchmark::RegisterBenchmark("plant/prescribed_tick/iiwa_set_point",
+                               BM_PlantTick, "iiwa_set_point");
   for (int n : {4, 7}) {
     const std::string tag = "/n" + std::to_string(n);
+    benchmark::RegisterBenchmark(("tick/exact_certificate" + tag).c_str(),
+                                 BM_ExactCertificate, n);
     benchmark::RegisterBenchmark(("tick/assembly_only" + tag).c_str(),
                                  BM_Kinematics, n);
     benchmark::RegisterBenchmark(("tick/rnn_converged" + tag).c_str(),
