@@ -51,10 +51,22 @@ class Reader {
   [[noreturn]] void Fail(const std::string& key,
                          const std::string& rule) const {
     std::ostringstream msg;
-    msg << file_ << ": " << Path(key);
-    if (!key.empty() && j_.contains(key)) msg << " = " << j_.at(key).dump();
+    msg << file_ << ": " << Excerpt(Path(key));
+    if (!key.empty() && j_.contains(key))
+      msg << " = " << Excerpt(j_.at(key).dump());
     msg << ": " << rule;
     throw ConfigError(msg.str());
+  }
+
+  /// At most the first 60 bytes of `s` (cut at a UTF-8 character boundary)
+  /// and its length, when it is longer than 80: a message quotes a value,
+  /// it does not repeat a 100 KB one.
+  static std::string Excerpt(const std::string& s) {
+    if (s.size() <= 80) return s;
+    size_t end = 60;
+    while (end > 0 && (static_cast<unsigned char>(s[end]) & 0xC0) == 0x80)
+      --end;
+    return s.substr(0, end) + "… (" + std::to_string(s.size()) + " bytes)";
   }
 
   std::string Path(const std::string& key) const {

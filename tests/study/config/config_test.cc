@@ -233,6 +233,29 @@ TEST(ConfigTest, NamesAreIdentifiers) {
 }
 
 // Deep nesting is refused while parsing (no recursion runs away on it).
+// A message quotes an excerpt of a long value or key, not all of it.
+TEST(ConfigTest, MessagesQuoteAnExcerpt) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["gains"]["k"] = std::string(100000, 'x');
+  try {
+    ParseStudy(j.dump(), kStudyPath);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_LT(m.size(), 400u) << m.size();
+    EXPECT_NE(m.find("(100002 bytes)"), std::string::npos) << m;
+    EXPECT_NE(m.find("gains.k"), std::string::npos) << m;
+  }
+  j = PaperStudy();
+  j["cases"][0]["gains"][std::string(5000, 'z')] = 1;
+  try {
+    ParseStudy(j.dump(), kStudyPath);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 400u);
+  }
+}
+
 TEST(ConfigTest, NestingIsBounded) {
   std::string deep = "{\"study\": \"x\", \"cases\": ";
   for (int i = 0; i < 100000; ++i) deep += "[";
