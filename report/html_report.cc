@@ -65,22 +65,24 @@ constexpr const char* kStyle =
     "font-weight:bold}\n"
     ".figs img{width:440px;margin:4px;border:1px solid #ddd}\n";
 
-// Names in the study file's order (results.json's `case_order`, or each
-// case's `run_order`); JSON objects keep none.
-std::vector<std::string> CaseOrder(const json& results) {
+// The keys of holder[objects] in the study file's order, holder[order]
+// (results.json's `case_order`, a case's `run_order`): JSON objects keep none.
+std::vector<std::string> InFileOrder(const json& holder, const char* order,
+                                     const char* objects) {
+  if (holder.contains(order))
+    return holder[order].get<std::vector<std::string>>();
   std::vector<std::string> names;
-  if (results.contains("case_order"))
-    return results["case_order"].get<std::vector<std::string>>();
-  for (const auto& c : results.at("cases").items()) names.push_back(c.key());
+  for (const auto& item : holder.at(objects).items())
+    names.push_back(item.key());
   return names;
 }
 
+std::vector<std::string> CaseOrder(const json& results) {
+  return InFileOrder(results, "case_order", "cases");
+}
+
 std::vector<std::string> RunOrder(const json& cs) {
-  std::vector<std::string> names;
-  if (cs.contains("run_order"))
-    return cs["run_order"].get<std::vector<std::string>>();
-  for (const auto& r : cs.at("runs").items()) names.push_back(r.key());
-  return names;
+  return InFileOrder(cs, "run_order", "runs");
 }
 
 // How many of the paper's figures are reproduced, and which are not.

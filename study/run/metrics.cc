@@ -10,24 +10,50 @@ namespace {
 // "Steady" is the last 10 % of the run.
 constexpr double kSteadyFraction = 0.9;
 
-// Ticks where any joint left a limit by more than kViolationTolerance.
+// One kind of joint bound: q, the plant's θ̇, or the contact torque τ.
+struct BoundChannel {
+  const char* key;   // in results.json's `violations`
+  const char* name;  // in a reason
+  const char* unit;
+  Eigen::VectorXd TickRecord::*value;
+  const Eigen::VectorXd control::JointBounds::*lo;
+  const Eigen::VectorXd control::JointBounds::*hi;
+};
+const BoundChannel kBoundChannels[] = {
+    {"joint_position", "joint position", "rad", &TickRecord::q,
+     &control::JointBounds::q_min, &control::JointBounds::q_max},
+    {"joint_velocity", "joint velocity", "rad/s", &TickRecord::dq,
+     &control::JointBounds::dq_min, &control::JointBounds::dq_max},
+    {"joint_torque", "joint torque", "N m", &TickRecord::tau,
+     &control::JointBounds::tau_min, &control::JointBounds::tau_max}};
+
+// Ticks where some joint was beyond a bound of `ch` by more than
+// kViolationTolerance, and by how much at most.
+struct Violation {
+  long ticks = 0;
+  double worst = 0;
+};
+Violation FindViolation(const BoundChannel& ch, const control::JointBounds& b,
+                        const std::vector<TickRecord>& ticks) {
+  Violation out;
+  for (const TickRecord& r : ticks) {
+    const Eigen::VectorXd& v = r.*ch.value;
+    const double over = std::max((v - b.*ch.hi).maxCoeff(),
+                                 (b.*ch.lo - v).maxCoeff());
+    if (over > kViolationTolerance) {
+      ++out.ticks;
+      out.worst = std::max(out.worst, over);
+    }
+  }
+  return out;
+}
+
 nlohmann::json CountViolations(const control::JointBounds& b,
                                const std::vector<TickRecord>& ticks) {
-  auto outside = [](const Eigen::VectorXd& v, const Eigen::VectorXd& lo,
-                    const Eigen::VectorXd& hi) {
-    return ((v.array() < lo.array() - kViolationTolerance) ||
-            (v.array() > hi.array() + kViolationTolerance))
-        .any();
-  };
-  long v_pos = 0, v_vel = 0, v_tau = 0;
-  for (const TickRecord& r : ticks) {
-    v_pos += outside(r.q, b.q_min, b.q_max);
-    v_vel += outside(r.dq, b.dq_min, b.dq_max);
-    v_tau += outside(r.tau, b.tau_min, b.tau_max);
-  }
-  return {{"joint_position", v_pos},
-          {"joint_velocity", v_vel},
-          {"joint_torque", v_tau}};
+  nlohmann::json counts;
+  for (const BoundChannel& ch : kBoundChannels)
+    counts[ch.key] = FindViolation(ch, b, ticks).ticks;
+  return counts;
 }
 
 // ‖τ‖ over the run: its mean over the last 10 %, its mean, its integral.
@@ -190,34 +216,12 @@ std::vector<std::string> FindPhysicalReasons(
         Format(" contact, %.6g s in all (longest %.6g s, first at t = %.6g s)",
                c.lost_s, c.longest_loss_s, c.first_loss_s));
   }
-  const control::JointBounds& b = cfg.bounds;
-  struct Channel {
-    const char* name;
-    const char* unit;
-    const Eigen::VectorXd TickRecord::*value;
-    const Eigen::VectorXd* lo;
-    const Eigen::VectorXd* hi;
-  };
-  const Channel channels[] = {
-      {"joint position", "rad", &TickRecord::q, &b.q_min, &b.q_max},
-      {"joint velocity", "rad/s", &TickRecord::dq, &b.dq_min, &b.dq_max},
-      {"joint torque", "N m", &TickRecord::tau, &b.tau_min, &b.tau_max}};
-  for (const Channel& ch : channels) {
-    long ticks_over = 0;
-    double worst = 0;
-    for (const TickRecord& r : ticks) {
-      const Eigen::VectorXd& v = r.*ch.value;
-      const double over = std::max((v - *ch.hi).maxCoeff(),
-                                   (*ch.lo - v).maxCoeff());
-      if (over > kViolationTolerance) {
-        ++ticks_over;
-        worst = std::max(worst, over);
-      }
-    }
-    if (ticks_over > 0) {
+  for (const BoundChannel& ch : kBoundChannels) {
+    const Violation v = FindViolation(ch, cfg.bounds, ticks);
+    if (v.ticks > 0) {
       reasons.push_back(std::string(ch.name) + " beyond its bounds on " +
-                        std::to_string(ticks_over) +
-                        Format(" ticks, by up to %.3g ", worst) + ch.unit);
+                        std::to_string(v.ticks) +
+                        Format(" ticks, by up to %.3g ", v.worst) + ch.unit);
     }
   }
   return reasons;
