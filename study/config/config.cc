@@ -253,6 +253,10 @@ void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
   c->max_substep_s = r.NonNegative("max_substep_s", c->max_substep_s);
   ReadJmpi(r.Object("jmpi"), &c->jmpi);
   c->certify = r.Bool("certify", c->certify);
+  c->certify_exact_every_ticks = r.Integer(
+      "certify_exact_every_ticks", c->certify_exact_every_ticks, 1);
+  c->certify_tolerance_rad_per_s =
+      r.Positive("certify_tolerance_rad_per_s", c->certify_tolerance_rad_per_s);
   c->midpoint_jacobian = r.Bool("midpoint_jacobian", c->midpoint_jacobian);
   c->rnn.kkt_tolerance = r.Number("kkt_tolerance", c->rnn.kkt_tolerance);
   c->rnn.max_newton_iterations =

@@ -96,8 +96,14 @@ struct ControllerConfig {
   double max_substep_s{0.0};
   control::RnnOptions rnn;
   control::JmpiParams jmpi;
-  /// Solve every tick's QP exactly with CGAL as a certificate.
+  /// Certify every tick's command: the primal-dual bound each tick, CGAL's
+  /// exact solve on every `certify_exact_every_ticks`-th tick and wherever
+  /// the bound fails (docs/controller.md, "The certificate").
   bool certify{true};
+  /// 1: the exact solve on every tick.
+  int certify_exact_every_ticks{100};
+  /// A tick's bound passes when its distance bound is at most this [rad/s].
+  double certify_tolerance_rad_per_s{1e-7};
   /// ε of (23) [s].
   double eps_s{0.005};
   /// The controller's k̂_f [N/m] (defaults to the plant's).

@@ -71,6 +71,7 @@ const std::vector<std::string> kScalarMetrics = {"steady_tau_norm_Nm",
                                                  "max_orientation_error_since_contact_rad",
                                                  "first_contact_s",
                                                  "rnn_gap_max",
+                                                 "rnn_gap_bound_max",
                                                  "kkt_residual_max",
                                                  "simulated_s",
                                                  "wall_s"};

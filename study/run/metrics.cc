@@ -239,8 +239,8 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
   m["contact"] = ToJson(contact);
   m["violations"] = CountViolations(cfg.bounds, ticks);
   m["chattering"] = CalcChattering(cfg, ticks);
-  if (out.solver.contains("rnn_gap_max"))
-    m["rnn_gap_max"] = out.solver["rnn_gap_max"];
+  for (const char* key : {"rnn_gap_max", "rnn_gap_bound_max"})
+    if (out.solver.contains(key)) m[key] = out.solver[key];
   m["kkt_residual_max"] = out.solver.value("kkt_residual_max", 0.0);
   m["simulated_s"] = ticks.empty() ? 0.0 : ticks.back().t_s;
   m["wall_s"] = out.wall_s;

@@ -27,6 +27,8 @@ class RnnTickController : public TickController {
     out.kkt_residual = r.summary.kkt_residual;
     out.iterations = r.summary.iterations;
     out.bounds_repaired = r.summary.bounds_repaired;
+    out.lambda1 = r.state.lambda1;
+    out.lambda2 = r.state.lambda2;
     return out;
   }
   // `converged` only at the equilibrium: a network read mid-flow whose
@@ -101,6 +103,8 @@ class ContinuousRnn final : public RnnTickController {
     out.status = flow.status;
     out.iterations = flow.region_changes;
     out.kkt_residual = control::CalcKktResidual(qp, flow.state);
+    out.lambda1 = flow.state.lambda1;
+    out.lambda2 = flow.state.lambda2;
     LabelMidFlow(out.kkt_residual, &out.status);
     return out;
   }

@@ -10,7 +10,8 @@ namespace {
 
 // The shortest text that reads back as the same double (std::to_chars),
 // the same on every run, and about six times faster than %.17g. A value
-// that does not exist for a tick (rnn_gap where the tick was not certified)
+// that does not exist for a tick (rnn_gap where the tick was not solved
+// exactly)
 // is NaN in the log and an empty field in the file.
 void Put(std::string* line, double v) {
   line->push_back(',');
@@ -49,7 +50,7 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
   header +=
       ",force,force_desired,depth_rate,position_error,force_error,tau_norm,"
       "solver_status,kkt_residual,"
-      "iterations,rnn_gap,"
+      "iterations,rnn_gap,rnn_gap_bound,"
       "g_max,damping,orientation_error,normal_force_error";
   out << header << '\n';
   std::string line;
@@ -73,6 +74,7 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
     Put(&line, r.kkt_residual);
     line += "," + std::to_string(r.iterations);
     Put(&line, r.rnn_gap);
+    Put(&line, r.rnn_gap_bound);
     Put(&line, r.g_max);
     Put(&line, r.damping);
     Put(&line, r.orientation_error_rad);

@@ -37,8 +37,12 @@ struct TickRecord {
   control::SolveStatus solver_status{control::SolveStatus::kMaxIterations};
   double kkt_residual{};
   int iterations{};
-  /// ‖ω − ω_exact‖∞ against CGAL's exact optimum (NaN if not certified).
+  /// ‖ω − ω_exact‖∞ against CGAL's exact optimum (NaN where the tick was not
+  /// solved exactly).
   double rnn_gap{};
+  /// The primal-dual certificate's bound on ‖ω − ω*‖₂ (NaN where the tick was
+  /// not certified or the certificate has no bound).
+  double rnn_gap_bound{};
   /// max g(ω) of (18) at the command.
   double g_max{};
   /// JMPI's λ² (0 for the RNN).
@@ -50,8 +54,8 @@ struct RunLog {
   std::vector<TickRecord> ticks;
 };
 
-/// Whether every value of the record is finite, rnn_gap apart (NaN where the
-/// tick was not certified; the CSV writes it as an empty field). A run logs
+/// Whether every value of the record is finite, rnn_gap and rnn_gap_bound
+/// apart (NaN where they do not exist; the CSV writes an empty field). A run logs
 /// only finite records: it stops at the first that is not.
 bool IsFinite(const TickRecord& r);
 

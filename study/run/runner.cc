@@ -9,6 +9,7 @@
 #include <random>
 
 #include "control/motion_force_qp.h"
+#include "control/primal_dual_certificate.h"
 #include "control/rnn_solver.h"
 #include "model/kinematics.h"
 #include "model/plant.h"
@@ -29,9 +30,12 @@ constexpr long kProgressEveryTicks = 2000;
 struct SolverStats {
   std::array<long, control::kNumSolveStatus> counts{};
   double kkt_max = 0.0, gap_max = 0.0;
+  // The largest primal-dual bound; +inf once a tick had none.
+  double gap_bound_max = 0.0;
   double g_max = -std::numeric_limits<double>::infinity();
   long iterations = 0, repaired = 0, outside = 0;
   long exact_infeasible = 0, exact_unsolved = 0;
+  long exact_ticks = 0, bound_failed = 0;
 
   long count(control::SolveStatus s) const {
     return counts[static_cast<int>(s)];
@@ -64,6 +68,11 @@ struct SolverStats {
       j["g_max"] = g_max;
       if (certify) {
         j["rnn_gap_max"] = gap_max;
+        j["rnn_gap_bound_max"] = std::isfinite(gap_bound_max)
+                                     ? nlohmann::json(gap_bound_max)
+                                     : nlohmann::json();
+        j["certificate_failed_ticks"] = bound_failed;
+        j["exact_ticks"] = exact_ticks;
         j["exact_infeasible_ticks"] = exact_infeasible;
         if (exact_unsolved > 0) j["exact_unsolved_ticks"] = exact_unsolved;
       }
@@ -72,10 +81,26 @@ struct SolverStats {
   }
 };
 
-// Certifies the command against the exact optimum of the (repaired) QP.
-void Certify(const TickControl& ctl, control::VelocityQp* qp, TickRecord* rec,
-             SolverStats* stats) {
+// Certifies the command on the (repaired) QP: the primal-dual bound from the
+// command's duals on every tick; the exact optimum on every
+// `certify_exact_every_ticks`-th tick and wherever the bound fails.
+void Certify(long tick, const ControllerConfig& cc, const TickControl& ctl,
+             control::VelocityQp* qp, TickRecord* rec, SolverStats* stats) {
   control::RepairBounds(qp);
+  const double tol = cc.certify_tolerance_rad_per_s;
+  const control::PrimalDualCertificate cert = control::CalcPrimalDualCertificate(
+      *qp, ctl.omega, ctl.lambda1, ctl.lambda2, tol);
+  // A bound exists where the moved constraints stay within the tolerance.
+  const bool has_bound =
+      cert.constraint_move <= tol && std::isfinite(cert.distance_bound);
+  if (has_bound) rec->rnn_gap_bound = cert.distance_bound;
+  stats->gap_bound_max = std::max(
+      stats->gap_bound_max,
+      has_bound ? cert.distance_bound : std::numeric_limits<double>::infinity());
+  const bool passed = has_bound && cert.distance_bound <= tol;
+  stats->bound_failed += !passed;
+  if (passed && tick % cc.certify_exact_every_ticks != 0) return;
+  ++stats->exact_ticks;
   const ExactQpSolution exact = SolveQpExactly(*qp);
   switch (exact.status) {
     case ExactQpSolution::Status::kOptimal:
@@ -215,7 +240,8 @@ class RunLoop {
     TickRecord rec = MakeTickRecord(robot_, s, sensed, pose, task, ref, ctl,
                                     cfg_.orientation.enabled, t);
     rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
-    if (certify_) Certify(ctl, &qp, &rec, &stats_);
+    rec.rnn_gap_bound = std::numeric_limits<double>::quiet_NaN();
+    if (certify_) Certify(tick_++, cfg_.controller, ctl, &qp, &rec, &stats_);
     rec.g_max = (qp.G * ctl.omega - qp.h).maxCoeff();
     if (controller_->certifiable())
       stats_.g_max = std::max(stats_.g_max, rec.g_max);
@@ -257,6 +283,8 @@ class RunLoop {
   std::mt19937_64 rng_;
   SolverStats stats_;
   bool finite_{true};
+  // Ticks taken so far (the exact solve's sampling counts them).
+  long tick_{0};
   // The command held over the last tick (empty before the first).
   Eigen::VectorXd last_omega_;
 };

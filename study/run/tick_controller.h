@@ -27,6 +27,9 @@ struct TickControl {
   bool bounds_repaired{false};
   /// JMPI's λ² (0 for the RNN).
   double damping{};
+  /// The duals of (20b) and (20c) the command comes with (the network's λ₁,
+  /// λ₂; empty for a controller without them): the primal-dual certificate.
+  Eigen::VectorXd lambda1, lambda2;
 };
 
 class TickController {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <random>
 
+#include "control/primal_dual_certificate.h"
 #include "control/rnn_solver.h"
 #include "model/kinematics.h"
 #include "study/run/task_state.h"
@@ -15,6 +16,8 @@ namespace mfstudy::study {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// The study's default certify_tolerance_rad_per_s.
+constexpr double kMaxMove = 1e-7;
 
 // The instance of rnn_solver_test: ω* = (0.5, 0.5) with ω₂ ≤ 0.5 active.
 control::VelocityQp HandSolvableQp() {
@@ -63,6 +66,7 @@ struct RobotCase {
   control::Formulation kind;
   double gap_bound;
   int max_unflagged;
+  double certificate_bound;
 };
 
 class RandomQpTest : public ::testing::TestWithParam<RobotCase> {};
@@ -88,7 +92,7 @@ TEST_P(RandomQpTest, ConvergedRnnMatchesExactSolver) {
   form.kind = rc.kind;
   form.rho = 0.05;
   int optimal = 0, infeasible = 0, unflagged = 0;
-  double gap_max = 0.0;
+  double gap_max = 0.0, bound_max = 0.0, used_max = 0.0;
   for (int trial = 0; trial < 1000; ++trial) {
     Eigen::VectorXd q(n);
     for (int i = 0; i < n; ++i) q[i] = 1.95 * u(rng);
@@ -127,6 +131,33 @@ TEST_P(RandomQpTest, ConvergedRnnMatchesExactSolver) {
           << "trial " << trial;
       gap_max = std::max(
           gap_max, (rnn.state.omega - exact.omega).lpNorm<Eigen::Infinity>());
+      // The primal-dual certificate of the network's state must certify the
+      // converged state, and its bound must hold against the exact optimum
+      // of the QP it names (the bounds moved onto the command), for the state
+      // and for commands moved off it with the state's duals.
+      const control::PrimalDualCertificate cert =
+          control::CalcPrimalDualCertificate(qp, rnn.state.omega,
+                                             rnn.state.lambda1,
+                                             rnn.state.lambda2, kMaxMove);
+      EXPECT_LE(cert.constraint_move, kMaxMove) << trial;
+      bound_max = std::max(bound_max, cert.distance_bound);
+      std::mt19937 probe_rng(trial);  // the instances' draws stay as they were
+      for (int probe = 0; probe <= n; ++probe) {
+        Eigen::VectorXd w = rnn.state.omega;
+        if (probe > 0) w[probe - 1] += 1e-4 * u(probe_rng);
+        w = w.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
+        control::VelocityQp moved;
+        const control::PrimalDualCertificate c =
+            control::CalcPrimalDualCertificate(qp, w, rnn.state.lambda1,
+                                               rnn.state.lambda2, kMaxMove,
+                                               &moved);
+        const ExactQpSolution at_moved = SolveQpExactly(moved);
+        ASSERT_EQ(at_moved.status, ExactQpSolution::Status::kOptimal)
+            << trial << " probe " << probe << ": " << at_moved.message;
+        const double distance = (w - at_moved.omega).norm();
+        used_max = std::max(used_max, distance / c.distance_bound);
+        EXPECT_LE(distance, c.distance_bound) << trial << " probe " << probe;
+      }
     } else {
       ASSERT_EQ(exact.status, ExactQpSolution::Status::kInfeasible)
           << exact.message;
@@ -143,6 +174,10 @@ TEST_P(RandomQpTest, ConvergedRnnMatchesExactSolver) {
   std::snprintf(gap_text, sizeof gap_text, "%.3g", gap_max);
   RecordProperty("gap_max", gap_text);
   RecordProperty("unflagged", unflagged);
+  std::snprintf(gap_text, sizeof gap_text, "%.3g", bound_max);
+  RecordProperty("certificate_bound_max", gap_text);
+  std::snprintf(gap_text, sizeof gap_text, "%.3g", used_max);
+  RecordProperty("distance_over_bound_max", gap_text);
   // Some instances are infeasible (x_d too far for the escape-velocity bounds
   // near a limit). Most must be optimal.
   EXPECT_GT(optimal, 800);
@@ -153,6 +188,11 @@ TEST_P(RandomQpTest, ConvergedRnnMatchesExactSolver) {
   // k_f make the residual a weaker bound. Each case's bound is 10x its
   // measured gap.
   EXPECT_LT(gap_max, rc.gap_bound);
+  // The certificate's bound on the distance, measured: 3.1e-9 (planar) and
+  // 2.7e-9 (iiwa) with the conditioned rows, about the exact gap; 1.5e-6 with
+  // the literal ones, whose k_f-scaled rows and duals make the rounding
+  // allowance large. Each case's limit is 10x its measured bound.
+  EXPECT_LT(bound_max, rc.certificate_bound);
   // Infeasible instances the RNN reports as max_iterations instead, its
   // relaxation not converging: 1 of the iiwa's 122 (trial 814), none else.
   EXPECT_LE(unflagged, rc.max_unflagged);
@@ -161,11 +201,14 @@ TEST_P(RandomQpTest, ConvergedRnnMatchesExactSolver) {
 INSTANTIATE_TEST_SUITE_P(
     Robots, RandomQpTest,
     ::testing::Values(RobotCase{"planar4.urdf", model::TaskSpace::kXY,
-                                control::Formulation::kConditioned, 2e-8, 0},
+                                control::Formulation::kConditioned, 2e-8, 0,
+                                3e-8},
                       RobotCase{"iiwa7.urdf", model::TaskSpace::kXYZ,
-                                control::Formulation::kConditioned, 2e-8, 1},
+                                control::Formulation::kConditioned, 2e-8, 1,
+                                3e-8},
                       RobotCase{"planar4.urdf", model::TaskSpace::kXY,
-                                control::Formulation::kLiteral, 7e-8, 0}),
+                                control::Formulation::kLiteral, 7e-8, 0,
+                                1.5e-5}),
     [](const auto& test_info) {
       return std::string(test_info.param.task == model::TaskSpace::kXY
                              ? "planar4"

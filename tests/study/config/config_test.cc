@@ -150,6 +150,13 @@ TEST(ConfigTest, OneSpellingAndOneSourceOfEachRule) {
   j["cases"][0]["controller"]["max_newton_iterations"] = 0;
   ExpectError(j, {"controller.max_newton_iterations", "must be >= 1"});
   j = PaperStudy();
+  j["cases"][0]["controller"]["certify_exact_every_ticks"] = 0;
+  ExpectError(j, {"controller.certify_exact_every_ticks",
+                  "must be an integer >= 1"});
+  j = PaperStudy();
+  j["cases"][0]["controller"]["certify_tolerance_rad_per_s"] = -1e-7;
+  ExpectError(j, {"controller.certify_tolerance_rad_per_s", "must be > 0"});
+  j = PaperStudy();
   j["cases"][0]["plant"]["integrator_accuracy"] = 0.1;
   ExpectError(j, {"plant.integrator_accuracy", "<= 1e-2"});
 }

@@ -23,7 +23,7 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
   return fields;
 }
 
-TEST(RunLogTest, UncertifiedGapIsEmptyAndValuesRoundTrip) {
+TEST(RunLogTest, MissingGapsAreEmptyAndValuesRoundTrip) {
   RunLog log;
   log.num_dofs = 2;
   TickRecord r;
@@ -32,8 +32,10 @@ TEST(RunLogTest, UncertifiedGapIsEmptyAndValuesRoundTrip) {
   r.p_W = Eigen::Vector3d(1, 2, 3);
   r.f_W = Eigen::Vector3d::Zero();
   r.rnn_gap = std::numeric_limits<double>::quiet_NaN();
+  r.rnn_gap_bound = std::numeric_limits<double>::quiet_NaN();
   log.ticks = {r, r};
   log.ticks[1].rnn_gap = 2.5e-9;
+  log.ticks[1].rnn_gap_bound = 3.5e-9;
   const std::string path = ::testing::TempDir() + "run_log_test.csv";
   WriteRunCsv(log, path);
   std::ifstream in(path);
@@ -51,6 +53,10 @@ TEST(RunLogTest, UncertifiedGapIsEmptyAndValuesRoundTrip) {
       EXPECT_EQ(a[i], "");
       EXPECT_EQ(std::stod(b[i]), 2.5e-9);
     }
+    if (names[i] == "rnn_gap_bound") {
+      EXPECT_EQ(a[i], "");
+      EXPECT_EQ(std::stod(b[i]), 3.5e-9);
+    }
     if (names[i] == "q2") {
       EXPECT_EQ(std::stod(a[i]), -1.0 / 3.0);
     }
@@ -59,12 +65,12 @@ TEST(RunLogTest, UncertifiedGapIsEmptyAndValuesRoundTrip) {
 }
 
 // The check that stops a run at its first non-finite tick looks at every
-// value of the record, rnn_gap apart.
+// value of the record, rnn_gap and rnn_gap_bound apart.
 TEST(RunLogTest, IsFiniteLooksAtEveryValueButTheGap) {
   TickRecord r;
   r.q = r.w = r.dq = r.tau = r.motor = Eigen::Vector2d::Zero();
   r.p_W = r.f_W = Eigen::Vector3d::Zero();
-  r.rnn_gap = std::numeric_limits<double>::quiet_NaN();
+  r.rnn_gap = r.rnn_gap_bound = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(IsFinite(r));
   const double inf = std::numeric_limits<double>::infinity();
   for (double TickRecord::*v :
