@@ -204,7 +204,6 @@ struct Plant::Impl {
   GeneralForceSubsystem forces{system};
   Force::Gravity gravity{forces, matter, -YAxis, 0.0};
   std::vector<MobilizedBody::Pin> pins;
-  std::vector<Motion::Steady> motions;
   Vec3 tool_station{0};
   Rotation R_NT;
   const ContactForce* contact{nullptr};
@@ -251,8 +250,6 @@ Plant::Plant(const RobotModel& robot,
     m.pins.emplace_back(parent, ToSimTK(j.X_PJ) * Transform(R_JM), body,
                         Transform(R_JM));
     parent = m.pins.back();
-    if (options.tracking == Tracking::kPrescribed)
-      m.motions.emplace_back(m.pins.back(), 0.0);
   }
   m.tool_station = ToSimTK(::Eigen::Vector3d(robot.X_NT().translation()));
   m.R_NT = ToSimTK(::Eigen::Matrix3d(robot.X_NT().linear()));
@@ -293,10 +290,14 @@ const PlantOptions& Plant::options() const { return impl_->options; }
       impl_->tool_body().findStationLocationInGround(s, impl_->tool_station));
 }
 
-// With prescribed speeds the joints' motion over a tick is known exactly (q
-// moves by ω Δt; the revolute joints' q̇ is u) and nothing else has a
-// continuous state: the run sets q and realizes once per tick instead of
-// integrating. The servo plant is integrated (RungeKuttaMerson).
+// With prescribed speeds the joints' motion over a tick is known exactly (u =
+// ω, u̇ = 0, q moves by ω Δt; the revolute joints' q̇ is u) and nothing else
+// has a continuous state: the run sets q and u and realizes the forces
+// (Stage::Dynamics) once per tick instead of integrating; the motors' torques
+// are the inverse dynamics of u̇ = 0 under gravity and contact. No Simbody
+// Motion: its rate is an Instance-stage variable, and changing it every tick
+// re-realized the whole System from Instance on (two thirds of a tick). The
+// servo plant is integrated (RungeKuttaMerson).
 struct PlantRun::Impl {
   const Plant::Impl& plant;
   RungeKuttaMersonIntegrator integ;
@@ -311,16 +312,12 @@ struct PlantRun::Impl {
           "PlantRun: q0 must be finite with one entry per joint");
     }
     State s = p.MakeState(q0);
-    if (!p.motions.empty()) {
-      p.system.realize(s, Stage::Time);
-      p.system.prescribe(s);
-    }
     omega = ::Eigen::VectorXd::Zero(q0.size());
     if (prescribed) {
       if (s.getNQ() != q0.size())
         throw std::logic_error("PlantRun: a prescribed plant has one q per joint");
       state = s;
-      p.system.realize(state, Stage::Acceleration);
+      p.system.realize(state, Stage::Dynamics);
       return;
     }
     integ.setAccuracy(p.options.integrator_accuracy);
@@ -339,7 +336,7 @@ PlantRun::~PlantRun() = default;
 PlantSample PlantRun::Sample() const {
   const Plant::Impl& p = impl_->plant;
   const State& s = impl_->getState();
-  p.system.realize(s, Stage::Acceleration);
+  p.system.realize(s, p.servo ? Stage::Acceleration : Stage::Dynamics);
   PlantSample out;
   out.t_s = s.getTime();
   out.q = ToEigen(s.getQ());
@@ -347,11 +344,14 @@ PlantSample PlantRun::Sample() const {
   if (p.servo) {
     out.motor_Nm = ToEigen(p.servo->CalcTorque(s));
   } else {
+    // The torques that keep u̇ = 0 against gravity, contact and the
+    // velocity-dependent forces.
     Vector tau;
-    p.matter.findMotionForces(s, tau);
-    // Simbody reports motion forces as constraint reactions (−applied); the
-    // motor applies the opposite torque to its joint.
-    out.motor_Nm = -ToEigen(tau);
+    p.matter.calcResidualForceIgnoringConstraints(
+        s, p.system.getMobilityForces(s, Stage::Dynamics),
+        p.system.getRigidBodyForces(s, Stage::Dynamics),
+        Vector(s.getNU(), 0.0), tau);
+    out.motor_Nm = ToEigen(tau);
   }
   const MobilizedBody& body = p.tool_body();
   out.p_WT = ToEigen(body.findStationLocationInGround(s, p.tool_station));
@@ -375,25 +375,14 @@ void PlantRun::SetCommand(const ::Eigen::VectorXd& omega) {
   }
   if (impl_->prescribed) {
     impl_->omega = omega;
-    State& s = impl_->state;
-    for (size_t i = 0; i < p.motions.size(); ++i)
-      p.motions[i].setRate(s, omega[i]);
-    p.system.realize(s, Stage::Time);
-    p.system.prescribe(s);
+    Vector& u = impl_->state.updU();  // one speed per pin joint
+    for (int i = 0; i < u.size(); ++i) u[i] = omega[i];
     return;
   }
   State& s = impl_->integ.updAdvancedState();
-  if (p.servo) {
-    Vector& cmd = p.servo->updCommand(s);
-    for (int i = 0; i < omega.size(); ++i) cmd[i] = omega[i];
-    impl_->integ.reinitialize(Stage::Dynamics, false);
-    return;
-  }
-  for (size_t i = 0; i < p.motions.size(); ++i)
-    p.motions[i].setRate(s, omega[i]);
-  p.system.realize(s, Stage::Time);
-  p.system.prescribe(s);
-  impl_->integ.reinitialize(Stage::Instance, false);
+  Vector& cmd = p.servo->updCommand(s);
+  for (int i = 0; i < omega.size(); ++i) cmd[i] = omega[i];
+  impl_->integ.reinitialize(Stage::Dynamics, false);
 }
 
 void PlantRun::AdvanceTo(double t_s) {
@@ -403,7 +392,7 @@ void PlantRun::AdvanceTo(double t_s) {
     if (!(dt >= 0)) throw std::runtime_error("PlantRun::AdvanceTo: time runs back");
     Vector& q = s.updQ();  // one angle per pin joint, q̇ = u
     for (int i = 0; i < q.size(); ++i) q[i] += impl_->omega[i] * dt;
-    s.setTime(t_s);  // u stays as SetCommand prescribed it
+    s.setTime(t_s);  // u stays as SetCommand set it
     return;
   }
   try {

@@ -83,7 +83,9 @@ struct SolverStats {
 
 // Certifies the command on the (repaired) QP: the primal-dual bound from the
 // command's duals on every tick; the exact optimum on every
-// `certify_exact_every_ticks`-th tick and wherever the bound fails.
+// `certify_exact_every_ticks`-th tick and wherever the bound fails on a tick
+// that claims more than `sampled` (a network read mid-flow claims no optimum:
+// its distance from one is measured on the sample).
 void Certify(long tick, const ControllerConfig& cc, const TickControl& ctl,
              control::VelocityQp* qp, TickRecord* rec, SolverStats* stats) {
   control::RepairBounds(qp);
@@ -99,7 +101,9 @@ void Certify(long tick, const ControllerConfig& cc, const TickControl& ctl,
       has_bound ? cert.distance_bound : std::numeric_limits<double>::infinity());
   const bool passed = has_bound && cert.distance_bound <= tol;
   stats->bound_failed += !passed;
-  if (passed && tick % cc.certify_exact_every_ticks != 0) return;
+  const bool claims_optimum = ctl.status != control::SolveStatus::kSampled;
+  if ((passed || !claims_optimum) && tick % cc.certify_exact_every_ticks != 0)
+    return;
   ++stats->exact_ticks;
   const ExactQpSolution exact = SolveQpExactly(*qp);
   switch (exact.status) {
