@@ -53,26 +53,88 @@ NaturalMap EvalNaturalMap(const VelocityQp& qp, const RnnState& xi) {
   return out;
 }
 
-// Ψ(ξ) = μ(ξ − ξ₀) + DΦ(ξ) with D = diag(I, −I, I) (the sign of ε ξ̇ flipped).
-Eigen::VectorXd CalcStepResidual(const NaturalMap& map,
-                                 const Eigen::VectorXd& v,
-                                 const Eigen::VectorXd& v0, double mu, int n,
-                                 int p) {
-  Eigen::VectorXd psi = map.phi;
-  psi.segment(n, p) *= -1.0;
-  return psi + mu * (v - v0);
-}
+}  // namespace
 
-// Generalised Jacobian of Ψ (the Clarke element picked by the active sets).
-Eigen::MatrixXd CalcStepJacobian(const VelocityQp& qp, const NaturalMap& map,
-                                 double mu) {
+// Buffers of the Newton solves, sized once per (n, p): the converged mode's
+// fast path allocates nothing once they are.
+struct RnnWorkspace::Buffers {
+  int n{-1}, p{-1};
+  Eigen::MatrixXd Q;  // ρI + EᵀE
+  Eigen::VectorXd inv_diag;  // 1/Qᵢᵢ (1 where Qᵢᵢ = 0)
+  Eigen::VectorXd v, v0, psi, step;
+  Eigen::VectorXd eq, eq_minus_l1, grad, z, s, t, eq_step, g_step;
+  Eigen::Array<bool, Eigen::Dynamic, 1> free1, active3;
+  // The box's active set: −1/+1 clamped at the lower/upper bound, 0 free.
+  Eigen::VectorXi clamp;
+  // The active sets of the last equilibrium found (valid when has_last).
+  Eigen::VectorXi last_clamp;
+  Eigen::Array<bool, Eigen::Dynamic, 1> last_active3;
+  bool has_last{false};
+  // ‖Φ‖∞ where the last solve stopped at an equilibrium (NaN otherwise).
+  double solved_norm{std::numeric_limits<double>::quiet_NaN()};
+  Eigen::VectorXi idx_free, idx_active;
+  Eigen::MatrixXd H, Ct, S, jac;
+  Eigen::VectorXd rF, r2;
+  // The start of a solve, kept for the slow paths; bounds repaired where
+  // they cross.
+  RnnState warm;
+  VelocityQp repaired;
+
+  void Resize(int num_dofs, int num_eq) {
+    if (num_dofs == n && num_eq == p) return;
+    n = num_dofs;
+    p = num_eq;
+    const int m = 2 * n, N = n + p + m;
+    Q.resize(n, n);
+    inv_diag.resize(n);
+    for (Eigen::VectorXd* x : {&v, &v0, &psi, &step}) x->resize(N);
+    for (Eigen::VectorXd* x : {&grad, &z, &t}) x->resize(n);
+    for (Eigen::VectorXd* x : {&eq, &eq_minus_l1, &eq_step}) x->resize(p);
+    for (Eigen::VectorXd* x : {&s, &g_step}) x->resize(m);
+    free1.resize(n);
+    active3.resize(m);
+    clamp.resize(n);
+    last_clamp.resize(n);
+    last_active3.resize(m);
+    has_last = false;
+    idx_free.resize(n);
+    idx_active.resize(m);
+    H.resize(n, n);
+    Ct.resize(n, p + m);
+    S.resize(p + m, p + m);
+    rF.resize(n);
+    r2.resize(p + m);
+  }
+  // Once per solve (PrepareSolve): the Hessian of (20a) with the damping.
+  void Prepare(const VelocityQp& qp) {
+    Resize(qp.num_dofs(), qp.num_equalities());
+    Q.noalias() = qp.E.transpose().lazyProduct(qp.E);
+    Q.diagonal().array() += qp.rho;
+    inv_diag =
+        (Q.diagonal().array() > 0).select(Q.diagonal().cwiseInverse(), 1.0);
+  }
+};
+
+RnnWorkspace::RnnWorkspace() : buffers_(std::make_unique<Buffers>()) {}
+RnnWorkspace::~RnnWorkspace() = default;
+RnnWorkspace::RnnWorkspace(RnnWorkspace&&) noexcept = default;
+RnnWorkspace& RnnWorkspace::operator=(RnnWorkspace&&) noexcept = default;
+
+namespace {
+
+using NewtonBuffers = RnnWorkspace::Buffers;
+
+// Generalised Jacobian of Ψ(ξ) = μ(ξ − ξ₀) + DΦ(ξ), D = diag(I, −I, I) (the
+// Clarke element picked by the active sets), in full: the fallback's system.
+void CalcStepJacobian(const VelocityQp& qp, const NewtonBuffers& ws, double mu,
+                      Eigen::MatrixXd* jac) {
   const int n = qp.num_dofs(), p = qp.num_equalities(), N = n + p + 2 * n;
-  Eigen::MatrixXd Jac = mu * Eigen::MatrixXd::Identity(N, N);
-  const Eigen::MatrixXd Q =
-      qp.rho * Eigen::MatrixXd::Identity(n, n) + qp.E.transpose() * qp.E;
+  Eigen::MatrixXd& Jac = *jac;
+  Jac.setZero(N, N);
+  Jac.diagonal().setConstant(mu);
   for (int i = 0; i < n; ++i) {
-    if (map.free1(i)) {
-      Jac.block(i, 0, 1, n) += Q.row(i);
+    if (ws.free1(i)) {
+      Jac.block(i, 0, 1, n) += ws.Q.row(i);
       Jac.block(i, n, 1, p) -= qp.E.col(i).transpose();
       Jac.block(i, n + p, 1, 2 * n) += qp.G.col(i).transpose();
     } else {
@@ -81,47 +143,199 @@ Eigen::MatrixXd CalcStepJacobian(const VelocityQp& qp, const NaturalMap& map,
   }
   Jac.block(n, 0, p, n) += qp.E;
   for (int j = 0; j < 2 * n; ++j) {
-    if (map.active3(j)) {
+    if (ws.active3(j)) {
       Jac.block(n + p + j, 0, 1, n) -= qp.G.row(j);
     } else {
       Jac(n + p + j, n + p + j) += 1.0;
     }
   }
-  return Jac;
 }
 
-// LU first (the common, nonsingular case); where the Jacobian is singular
-// (the literal rows are rank-deficient, or clamped joints overdetermine ω)
-// the rank-revealing least-squares step instead.
-Eigen::VectorXd SolveNewtonSystem(const Eigen::MatrixXd& Jac,
-                                  const Eigen::VectorXd& psi) {
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jac);
-  const Eigen::VectorXd step = lu.solve(psi);
-  if (step.allFinite() && (Jac * step - psi).lpNorm<Eigen::Infinity>() <=
-                              1e-9 * (1.0 + psi.lpNorm<Eigen::Infinity>())) {
-    return step;
+// Ψ at ws.v for the active sets in ws.clamp and ws.active3 (and ws.free1
+// from them), from the gradient and row values EvalStepResidual computed.
+void FillStepRhs(const VelocityQp& qp, double mu, NewtonBuffers* w) {
+  NewtonBuffers& ws = *w;
+  const int n = qp.num_dofs(), p = qp.num_equalities(), m = 2 * n;
+  const auto omega = ws.v.head(n);
+  const auto lambda2 = ws.v.tail(m);
+  ws.free1 = ws.clamp.array() == 0;
+  for (int i = 0; i < n; ++i)
+    ws.psi[i] = ws.clamp[i] == 0
+                    ? ws.grad[i]
+                    : omega[i] - (ws.clamp[i] < 0 ? qp.w_min[i] : qp.w_max[i]);
+  ws.psi.segment(n, p) = ws.eq;
+  // Φ3 = λ₂ − (λ₂ + g)⁺: −g on an active row, λ₂ on an inactive one.
+  for (int j = 0; j < m; ++j)
+    ws.psi[n + p + j] = ws.active3(j) ? lambda2[j] - ws.s[j] : lambda2[j];
+  if (mu != 0.0) ws.psi += mu * (ws.v - ws.v0);
+}
+
+// Ψ at ws.v (against ws.v0 when μ > 0) into ws.psi, and the active sets;
+// returns the residual the solve stops on, ‖Ψ‖∞ (at μ = 0: ‖Φ‖∞).
+//
+// At μ = 0 (the equilibrium) the box's active set is read from the Jacobi-
+// scaled step z = ω − diag(Q)⁻¹ ∂L/∂ω instead of ω − ∂L/∂ω: both have the same
+// fixed points, and a Newton step on a free row is the same whatever the
+// row's scale, but the unit step overshoots the box where Q is large (the
+// conditioned rows' row_scale² |J|²), so that a warm start from the last tick
+// clamped joints that are free and Newton went through a dozen wrong active
+// sets. The stopping test stays on the network's own Φ.
+double EvalStepResidual(const VelocityQp& qp, double mu, NewtonBuffers* w) {
+  NewtonBuffers& ws = *w;
+  const int n = qp.num_dofs(), p = qp.num_equalities(), m = 2 * n;
+  const auto omega = ws.v.head(n);
+  const auto lambda1 = ws.v.segment(n, p);
+  const auto lambda2 = ws.v.tail(m);
+  ws.eq.noalias() = qp.E * omega;
+  ws.eq -= qp.b;  // E ω − b = −Φ2
+  ws.eq_minus_l1 = ws.eq - lambda1;
+  ws.grad = qp.c + qp.rho * omega;  // ∂L/∂ω of (23a)
+  ws.grad.noalias() += qp.E.transpose() * ws.eq_minus_l1;
+  ws.grad.noalias() += qp.G.transpose() * lambda2;
+  if (mu == 0.0)
+    ws.z = omega - ws.grad.cwiseProduct(ws.inv_diag);
+  else
+    ws.z = omega - ws.grad;
+  for (int i = 0; i < n; ++i)
+    ws.clamp[i] = ws.z[i] <= qp.w_min[i] ? -1 : (ws.z[i] >= qp.w_max[i] ? 1 : 0);
+  ws.s = lambda2 - qp.h;
+  ws.s.noalias() += qp.G * omega;
+  ws.active3 = ws.s.array() > 0.0;
+  FillStepRhs(qp, mu, &ws);
+  if (mu != 0.0) return ws.psi.lpNorm<Eigen::Infinity>();
+  // ‖Φ‖∞ with Φ1 = ω − P_Ω(ω − ∂L/∂ω).
+  double norm = ws.psi.tail(p + m).lpNorm<Eigen::Infinity>();
+  for (int i = 0; i < n; ++i)
+    norm = std::max(norm, std::abs(omega[i] -
+                                   std::clamp(omega[i] - ws.grad[i],
+                                              qp.w_min[i], qp.w_max[i])));
+  return norm;
+}
+
+// The Newton step J Δ = Ψ reduced by its structure: a clamped joint's and an
+// inactive row's unknowns are read off their rows ((1 + μ)Δ = Ψ); the free
+// joints x, the equality duals and the active rows' duals y solve
+//   H x − Cᵀ y = r_F,  C x + μ y = r₂,  H = μI + Q_FF,  C = [E_F ; −G_AF],
+// by Cholesky factors of H and of the Schur complement S = C H⁻¹ Cᵀ + μI.
+// False where H or S is not positive definite (ρ = μ = 0, or dependent
+// rows): the caller takes the full system then.
+bool SolveReducedStep(const VelocityQp& qp, double mu, NewtonBuffers* w) {
+  NewtonBuffers& ws = *w;
+  const int n = qp.num_dofs(), p = qp.num_equalities(), m = 2 * n;
+  int nf = 0, na = 0;
+  for (int i = 0; i < n; ++i)
+    if (ws.free1(i)) ws.idx_free[nf++] = i;
+  for (int j = 0; j < m; ++j)
+    if (ws.active3(j)) ws.idx_active[na++] = j;
+  const int k = p + na;
+  // Directly known parts of the step.
+  for (int i = 0; i < n; ++i)
+    ws.step[i] = ws.free1(i) ? 0.0 : ws.psi[i] / (1.0 + mu);
+  for (int j = 0; j < m; ++j)
+    ws.step[n + p + j] = ws.active3(j) ? 0.0 : ws.psi[n + p + j] / (1.0 + mu);
+  const auto d_omega = ws.step.head(n);   // clamped entries only, so far
+  const auto d_lambda2 = ws.step.tail(m);  // inactive entries only, so far
+  // r_F = Ψ_F − Q_F· Δω_clamped − G_·Fᵀ Δλ₂_inactive.
+  ws.t.noalias() = ws.Q * d_omega;
+  ws.t.noalias() += qp.G.transpose() * d_lambda2;
+  auto H = ws.H.topLeftCorner(nf, nf);
+  auto Ct = ws.Ct.topLeftCorner(nf, k);
+  auto rF = ws.rF.head(nf);
+  auto r2 = ws.r2.head(k);
+  for (int a = 0; a < nf; ++a) {
+    const int i = ws.idx_free[a];
+    rF[a] = ws.psi[i] - ws.t[i];
+    for (int b = 0; b < nf; ++b) H(a, b) = ws.Q(i, ws.idx_free[b]);
+    H(a, a) += mu;
+    for (int r = 0; r < p; ++r) Ct(a, r) = qp.E(r, i);
+    for (int r = 0; r < na; ++r) Ct(a, p + r) = -qp.G(ws.idx_active[r], i);
   }
-  return Jac.completeOrthogonalDecomposition().solve(psi);
+  // r₂ = Ψ₂ − C_clamped Δω_clamped, rows (eq; active).
+  ws.eq_step.noalias() = qp.E * d_omega;
+  ws.g_step.noalias() = qp.G * d_omega;
+  for (int r = 0; r < p; ++r) r2[r] = ws.psi[n + r] - ws.eq_step[r];
+  for (int r = 0; r < na; ++r) {
+    const int j = ws.idx_active[r];
+    r2[p + r] = ws.psi[n + p + j] + ws.g_step[j];
+  }
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt_h(H);
+  if (llt_h.info() != Eigen::Success) return false;
+  // W = L⁻¹ Cᵀ, S = Wᵀ W + μI; H⁻¹ = L⁻ᵀ L⁻¹.
+  llt_h.matrixL().solveInPlace(Ct);
+  auto S = ws.S.topLeftCorner(k, k);
+  S.noalias() = Ct.transpose().lazyProduct(Ct);
+  S.diagonal().array() += mu;
+  llt_h.matrixL().solveInPlace(rF);  // L⁻¹ r_F
+  r2.noalias() -= Ct.transpose() * rF;  // r₂ − C H⁻¹ r_F
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt_s(S);
+  if (llt_s.info() != Eigen::Success) return false;
+  llt_s.solveInPlace(r2);  // y
+  rF.noalias() += Ct * r2;  // L⁻¹(r_F + Cᵀ y)
+  llt_h.matrixL().transpose().solveInPlace(rF);  // x
+  for (int a = 0; a < nf; ++a) ws.step[ws.idx_free[a]] = rF[a];
+  for (int r = 0; r < p; ++r) ws.step[n + r] = r2[r];
+  for (int r = 0; r < na; ++r) ws.step[n + p + ws.idx_active[r]] = r2[p + r];
+  return ws.step.allFinite();
+}
+
+// The full system, where the reduced one does not apply: LU first (the
+// common, nonsingular case); where the Jacobian is singular (the literal rows
+// are rank-deficient, or clamped joints overdetermine ω) the rank-revealing
+// least-squares step instead.
+void SolveFullStep(const VelocityQp& qp, double mu, NewtonBuffers* w) {
+  NewtonBuffers& ws = *w;
+  CalcStepJacobian(qp, ws, mu, &ws.jac);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(ws.jac);
+  ws.step = lu.solve(ws.psi);
+  if (ws.step.allFinite() &&
+      (ws.jac * ws.step - ws.psi).lpNorm<Eigen::Infinity>() <=
+          1e-9 * (1.0 + ws.psi.lpNorm<Eigen::Infinity>()))
+    return;
+  ws.step = ws.jac.completeOrthogonalDecomposition().solve(ws.psi);
+}
+
+void LoadState(const RnnState& xi, Eigen::VectorXd* v) {
+  const Eigen::Index n = xi.omega.size(), p = xi.lambda1.size();
+  v->head(n) = xi.omega;
+  v->segment(n, p) = xi.lambda1;
+  v->tail(xi.lambda2.size()) = xi.lambda2;
+}
+
+void StoreState(const Eigen::VectorXd& v, int n, int p, RnnState* xi) {
+  xi->omega = v.head(n);
+  xi->lambda1 = v.segment(n, p);
+  xi->lambda2 = v.tail(2 * n);
 }
 
 // Semismooth Newton on Ψ = 0 from `start`. Returns true when ‖Ψ‖∞ ≤ tolerance.
+// `out` may be `start` or `xi0`: both are read before it is written.
 bool SolveNewton(const VelocityQp& qp, const RnnState& xi0,
                  const RnnState& start, double mu, const RnnOptions& options,
-                 RnnState* out, int* iterations) {
+                 NewtonBuffers* w, RnnState* out, int* iterations) {
+  NewtonBuffers& ws = *w;
   const int n = qp.num_dofs(), p = qp.num_equalities();
-  const Eigen::VectorXd v0 = Stack(xi0);
-  Eigen::VectorXd v = Stack(start);
+  if (mu != 0.0) LoadState(xi0, &ws.v0);
+  LoadState(start, &ws.v);
+  ws.solved_norm = std::numeric_limits<double>::quiet_NaN();
   double best = std::numeric_limits<double>::infinity();
   int stalled = 0;
+  bool solved = false;
   for (int it = 0; it <= options.max_newton_iterations; ++it) {
-    const RnnState xi = Unstack(v, qp);
-    const NaturalMap map = EvalNaturalMap(qp, xi);
-    const Eigen::VectorXd psi = CalcStepResidual(map, v, v0, mu, n, p);
-    if (!psi.allFinite()) break;
-    const double norm = psi.lpNorm<Eigen::Infinity>();
+    const double norm = EvalStepResidual(qp, mu, &ws);
+    if (!ws.psi.allFinite()) break;
     if (norm <= options.kkt_tolerance) {
-      *out = xi;
-      return true;
+      solved = true;
+      if (mu == 0.0) ws.solved_norm = norm;
+      break;
+    }
+    // The first step of an equilibrium solve takes the last equilibrium's
+    // active sets: the warm start's stale duals misread a weakly active
+    // bound, and a wrong free set sends the null-space motion (curvature ρ)
+    // far out of the box.
+    if (it == 0 && mu == 0.0 && ws.has_last) {
+      ws.clamp = ws.last_clamp;
+      ws.active3 = ws.last_active3;
+      FillStepRhs(qp, mu, &ws);
     }
     // Φ is piecewise linear: a step that does not shrink Ψ means the active
     // set cycles or the Jacobian is singular there; give up early.
@@ -129,45 +343,69 @@ bool SolveNewton(const VelocityQp& qp, const RnnState& xi0,
     best = std::min(best, norm);
     if (it == options.max_newton_iterations || stalled >= 3) break;
     ++*iterations;
-    v -= SolveNewtonSystem(CalcStepJacobian(qp, map, mu), psi);
+    if (!SolveReducedStep(qp, mu, &ws)) SolveFullStep(qp, mu, &ws);
+    ws.v -= ws.step;
+    if (mu == 0.0) {
+      // Back onto Ω and λ₂ ≥ 0, where the equilibrium is: the projection
+      // only brings an iterate nearer to it. Without it a step from a wrong
+      // free set lands far outside the box, clamps more joints than (20b)
+      // leaves free, and the next system is singular.
+      ws.v.head(n) = ws.v.head(n).cwiseMax(qp.w_min).cwiseMin(qp.w_max);
+      ws.v.tail(2 * n) = ws.v.tail(2 * n).cwiseMax(0.0);
+    }
   }
-  *out = Unstack(v, qp);
-  return false;
+  if (mu == 0.0) {
+    ws.has_last = solved;
+    if (solved) {
+      ws.last_clamp = ws.clamp;
+      ws.last_active3 = ws.active3;
+    }
+  }
+  StoreState(ws.v, n, p, out);
+  return solved;
 }
 
 // Bounds may be infinite (no bound); everything else must be finite.
+// (One comparison per entry: NaN fails both tests; Eigen's allFinite()
+// subtracts the matrix from itself first.)
 bool AllFinite(const VelocityQp& qp) {
-  auto no_nan = [](const Eigen::VectorXd& v) { return !v.hasNaN(); };
-  return qp.c.allFinite() && qp.E.allFinite() && qp.b.allFinite() &&
+  auto finite = [](const auto& x) {
+    return (x.array().abs() <= std::numeric_limits<double>::max()).all();
+  };
+  auto no_nan = [](const Eigen::VectorXd& v) {
+    return (v.array() == v.array()).all();
+  };
+  return finite(qp.c) && finite(qp.E) && finite(qp.b) &&
          std::isfinite(qp.rho) && no_nan(qp.w_min) && no_nan(qp.w_max) &&
-         qp.G.allFinite() && no_nan(qp.h);
+         finite(qp.G) && no_nan(qp.h);
 }
 
-RnnState Sanitize(const RnnState& xi, const VelocityQp& qp) {
+// A start state of the right sizes, finite, with λ₂ ≥ 0 (in place).
+void Sanitize(const VelocityQp& qp, RnnState* s) {
   const int n = qp.num_dofs(), p = qp.num_equalities();
-  RnnState s = xi;
-  if (s.omega.size() != n || !s.omega.allFinite())
-    s.omega = Eigen::VectorXd::Zero(n);
-  if (s.lambda1.size() != p || !s.lambda1.allFinite())
-    s.lambda1 = Eigen::VectorXd::Zero(p);
-  if (s.lambda2.size() != 2 * n || !s.lambda2.allFinite())
-    s.lambda2 = Eigen::VectorXd::Zero(2 * n);
-  s.lambda2 = s.lambda2.cwiseMax(0.0);
-  return s;
+  if (s->omega.size() != n || !s->omega.allFinite()) s->omega.setZero(n);
+  if (s->lambda1.size() != p || !s->lambda1.allFinite()) s->lambda1.setZero(p);
+  if (s->lambda2.size() != 2 * n || !s->lambda2.allFinite())
+    s->lambda2.setZero(2 * n);
+  s->lambda2 = s->lambda2.cwiseMax(0.0);
 }
 
 // One backward-Euler step of length Δt = ε/μ; where Newton cannot solve it,
 // two steps of Δt/2 instead (μ doubles, and the step's Jacobian is closer to
 // μI), down to Δt/2¹⁰.
+// `out` may be `xi`.
 bool StepImplicitSplitting(const VelocityQp& qp, const RnnState& xi, double mu,
-                           const RnnOptions& options, int depth, RnnState* out,
-                           int* iterations) {
-  if (SolveNewton(qp, xi, xi, mu, options, out, iterations)) return true;
+                           const RnnOptions& options, int depth,
+                           NewtonBuffers* ws, RnnState* out, int* iterations) {
+  if (depth == 0) ws->warm = xi;  // the step's start, kept if Newton fails
+  const RnnState& start = depth == 0 ? ws->warm : xi;
+  if (SolveNewton(qp, start, start, mu, options, ws, out, iterations))
+    return true;
   if (depth >= 10) return false;
-  RnnState half;
-  return StepImplicitSplitting(qp, xi, 2 * mu, options, depth + 1, &half,
+  RnnState from = start, half;
+  return StepImplicitSplitting(qp, from, 2 * mu, options, depth + 1, ws, &half,
                                iterations) &&
-         StepImplicitSplitting(qp, half, 2 * mu, options, depth + 1, out,
+         StepImplicitSplitting(qp, half, 2 * mu, options, depth + 1, ws, out,
                                iterations);
 }
 
@@ -177,17 +415,20 @@ bool StepImplicitSplitting(const VelocityQp& qp, const RnnState& xi, double mu,
 // integrated with implicit steps of growing length: a step with μ > 0 has a
 // nonsingular Jacobian, and as Δt → ∞ (μ → 0) the step lands on the
 // equilibrium.
+// `out` may be `warm`.
 bool SolveEquilibrium(const VelocityQp& qp, const RnnState& warm,
-                      const RnnOptions& options, RnnState* out,
-                      int* iterations) {
-  if (SolveNewton(qp, warm, warm, 0.0, options, out, iterations)) return true;
-  RnnState xi = warm;
+                      const RnnOptions& options, NewtonBuffers* ws,
+                      RnnState* out, int* iterations) {
+  ws->warm = warm;  // kept for the slow path if Newton fails
+  if (SolveNewton(qp, ws->warm, ws->warm, 0.0, options, ws, out, iterations))
+    return true;
+  RnnState xi = ws->warm;
   // μ starts at the curvature scale ‖Q‖ (a step then contracts) and shrinks
   // after each accepted step; a step Newton cannot solve is retried shorter.
   double mu = options.proximal_mu * std::max(1.0, qp.rho + qp.E.squaredNorm());
   for (int k = 0; k < options.max_proximal_steps; ++k) {
     RnnState next;
-    if (SolveNewton(qp, xi, xi, mu, options, &next, iterations)) {
+    if (SolveNewton(qp, xi, xi, mu, options, ws, &next, iterations)) {
       xi = next;
       if (EvalNaturalMap(qp, xi).phi.lpNorm<Eigen::Infinity>() <=
           options.kkt_tolerance) {
@@ -353,54 +594,88 @@ void RequireValid(const RnnOptions& options) {
 }
 
 // The common entry of every mode: finite data (else the kNonFinite result:
-// ω = 0, state reset), repaired bounds, a start state of the right sizes.
-bool PrepareSolve(const VelocityQp& qp_in, const RnnState& xi, VelocityQp* qp,
-                  RnnState* start, RnnResult* result) {
+// ω = 0, state reset), bounds repaired (in the workspace's copy, only where
+// they cross), a start state of the right sizes. The QP to solve, or nullptr.
+const VelocityQp* PrepareSolve(const VelocityQp& qp_in, NewtonBuffers* ws,
+                               RnnState* xi, RnnSummary* summary) {
+  *summary = RnnSummary{};
   if (!AllFinite(qp_in)) {
-    result->state = RnnState::Zero(qp_in.num_dofs(), qp_in.num_equalities());
-    result->summary = RnnSummary{};
-    result->summary.status = SolveStatus::kNonFinite;
-    result->summary.message = "non-finite QP data; omega = 0";
-    return false;
+    *xi = RnnState::Zero(qp_in.num_dofs(), qp_in.num_equalities());
+    summary->status = SolveStatus::kNonFinite;
+    summary->message = "non-finite QP data; omega = 0";
+    return nullptr;
   }
-  *qp = qp_in;
-  result->summary.bounds_repaired = RepairBounds(qp);
-  *start = Sanitize(xi, *qp);
-  return true;
+  const VelocityQp* qp = &qp_in;
+  bool crossed = false;
+  for (int i = 0; i < qp_in.num_dofs(); ++i)
+    crossed |= qp_in.w_min[i] > qp_in.w_max[i];
+  if (crossed) {
+    ws->repaired = qp_in;
+    summary->bounds_repaired = RepairBounds(&ws->repaired);
+    qp = &ws->repaired;
+  }
+  Sanitize(*qp, xi);
+  ws->Prepare(*qp);
+  return qp;
+}
+
+// ‖Φ‖∞ at ξ, through the workspace (prepared for qp).
+double CalcKktResidual(const VelocityQp& qp, const RnnState& xi,
+                       NewtonBuffers* ws) {
+  LoadState(xi, &ws->v);
+  return EvalStepResidual(qp, 0.0, ws);
+}
+
+// Whether anything moved.
+bool ClampToBox(const VelocityQp& qp, Eigen::VectorXd* omega) {
+  bool moved = false;
+  for (int i = 0; i < omega->size(); ++i) {
+    const double c = std::clamp((*omega)[i], qp.w_min[i], qp.w_max[i]);
+    moved |= c != (*omega)[i];
+    (*omega)[i] = c;
+  }
+  return moved;
 }
 
 }  // namespace
 
-RnnResult StepRnnImplicit(const VelocityQp& qp_in, const RnnState& xi,
-                          double mu, const RnnOptions& options) {
+void StepRnnImplicit(const VelocityQp& qp_in, double mu,
+                     const RnnOptions& options, RnnWorkspace* workspace,
+                     RnnState* xi, RnnSummary* summary) {
   RequireValid(options);
-  VelocityQp qp;
-  RnnState start;
-  RnnResult result;
-  if (!PrepareSolve(qp_in, xi, &qp, &start, &result)) return result;
-  const bool ok = StepImplicitSplitting(
-      qp, start, mu, options, 0, &result.state, &result.summary.iterations);
-  result.state.omega = result.state.omega.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
-  result.summary.status =
-      ok ? SolveStatus::kConverged : SolveStatus::kMaxIterations;
-  result.summary.kkt_residual = CalcKktResidual(qp, result.state);
+  NewtonBuffers* ws = &workspace->buffers();
+  const VelocityQp* qp = PrepareSolve(qp_in, ws, xi, summary);
+  if (!qp) return;
+  const bool ok = StepImplicitSplitting(*qp, *xi, mu, options, 0, ws, xi,
+                                        &summary->iterations);
+  ClampToBox(*qp, &xi->omega);
+  summary->status = ok ? SolveStatus::kConverged : SolveStatus::kMaxIterations;
+  summary->kkt_residual = CalcKktResidual(*qp, *xi, ws);
+}
+
+RnnResult StepRnnImplicit(const VelocityQp& qp, const RnnState& xi, double mu,
+                          const RnnOptions& options) {
+  RnnWorkspace workspace;
+  RnnResult result{xi, {}};
+  StepRnnImplicit(qp, mu, options, &workspace, &result.state, &result.summary);
   return result;
 }
 
-RnnResult SolveRnnEquilibrium(const VelocityQp& qp_in, const RnnState& xi,
-                              const RnnOptions& options) {
+void SolveRnnEquilibrium(const VelocityQp& qp_in, const RnnOptions& options,
+                         RnnWorkspace* workspace, RnnState* xi,
+                         RnnSummary* summary) {
   RequireValid(options);
-  VelocityQp qp;
-  RnnState warm;
-  RnnResult result;
-  if (!PrepareSolve(qp_in, xi, &qp, &warm, &result)) return result;
-  RnnSummary& sum = result.summary;
-  if (SolveEquilibrium(qp, warm, options, &result.state, &sum.iterations)) {
+  NewtonBuffers* ws = &workspace->buffers();
+  const VelocityQp* qp_ptr = PrepareSolve(qp_in, ws, xi, summary);
+  if (!qp_ptr) return;
+  const VelocityQp& qp = *qp_ptr;
+  RnnSummary& sum = *summary;
+  if (SolveEquilibrium(qp, *xi, options, ws, xi, &sum.iterations)) {
     sum.status = SolveStatus::kConverged;
   } else {
     // (20b) and (20c) may be unreachable inside Ω: take the relaxation's ω.
     RnnState relaxed = RnnState::Zero(qp.num_dofs(), qp.num_equalities());
-    relaxed.omega = warm.omega;
+    relaxed.omega = ws->warm.omega;
     const bool soft_ok =
         SolveRelaxation(qp, options.infeasible_penalty, options, &relaxed.omega,
                         &sum.iterations);
@@ -413,7 +688,8 @@ RnnResult SolveRnnEquilibrium(const VelocityQp& qp_in, const RnnState& xi,
          g_violation > 1e-6 * (1.0 + qp.h.cwiseAbs().maxCoeff()));
     sum.status =
         infeasible ? SolveStatus::kInfeasible : SolveStatus::kMaxIterations;
-    if (soft_ok) result.state = relaxed;
+    if (soft_ok) *xi = relaxed;
+    ws->solved_norm = std::numeric_limits<double>::quiet_NaN();
     std::ostringstream msg;
     msg << (infeasible ? "constraints unreachable inside the bounds"
                        : "no KKT point found")
@@ -421,8 +697,18 @@ RnnResult SolveRnnEquilibrium(const VelocityQp& qp_in, const RnnState& xi,
         << ", max g(w) = " << g_violation;
     sum.message = msg.str();
   }
-  result.state.omega = result.state.omega.cwiseMax(qp.w_min).cwiseMin(qp.w_max);
-  sum.kkt_residual = CalcKktResidual(qp, result.state);
+  // The residual Newton stopped on is the state's, unless the state moved.
+  const bool moved = ClampToBox(qp, &xi->omega);
+  sum.kkt_residual = !moved && !std::isnan(ws->solved_norm)
+                         ? ws->solved_norm
+                         : CalcKktResidual(qp, *xi, ws);
+}
+
+RnnResult SolveRnnEquilibrium(const VelocityQp& qp, const RnnState& xi,
+                              const RnnOptions& options) {
+  RnnWorkspace workspace;
+  RnnResult result{xi, {}};
+  SolveRnnEquilibrium(qp, options, &workspace, &result.state, &result.summary);
   return result;
 }
 
@@ -494,15 +780,18 @@ RnnFlow IntegrateRnnExactly(const VelocityQp& qp_in, const RnnState& xi,
                             int max_pieces) {
   RnnFlow flow;
   const int n = qp_in.num_dofs(), p = qp_in.num_equalities(), N = n + p + 2 * n;
-  VelocityQp qp;
-  RnnState x;
-  RnnResult prepared;
-  if (!PrepareSolve(qp_in, xi, &qp, &x, &prepared)) {
-    flow.state = prepared.state;
+  RnnWorkspace workspace;
+  RnnState x = xi;
+  RnnSummary prepared;
+  const VelocityQp* qp_ptr =
+      PrepareSolve(qp_in, &workspace.buffers(), &x, &prepared);
+  if (!qp_ptr) {
+    flow.state = x;
     flow.omega_mean = Eigen::VectorXd::Zero(n);
     flow.status = SolveStatus::kNonFinite;
     return flow;
   }
+  const VelocityQp& qp = *qp_ptr;
   Eigen::VectorXd integral = Eigen::VectorXd::Zero(n);
   auto advance = [&](const Eigen::MatrixXd& K, double h) {
     Eigen::VectorXd y(N + 1 + n);

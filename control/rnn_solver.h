@@ -24,6 +24,7 @@
 // clang-format on
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -105,11 +106,38 @@ double CalcKktResidual(const VelocityQp& qp, const RnnState& xi);
 /// bound): ω_max = ω_min there, so the joint returns at the speed limit.
 bool RepairBounds(VelocityQp* qp);
 
+/// The buffers of the network's Newton solves, sized on first use for a QP's
+/// (n, p) and reused: with one per controller, a tick's solve allocates
+/// nothing on its fast path (Newton from the warm start). Not shared between
+/// threads.
+class RnnWorkspace {
+ public:
+  RnnWorkspace();
+  ~RnnWorkspace();
+  RnnWorkspace(RnnWorkspace&&) noexcept;
+  RnnWorkspace& operator=(RnnWorkspace&&) noexcept;
+  struct Buffers;
+  Buffers& buffers() { return *buffers_; }
+
+ private:
+  std::unique_ptr<Buffers> buffers_;
+};
+
 /// One backward-Euler step μ(ξ⁺ − ξ) + DΦ(ξ⁺) = 0 of the network; μ = ε/Δt ≥ 0.
+/// ξ in `xi` is replaced by ξ⁺.
+void StepRnnImplicit(const VelocityQp& qp, double mu, const RnnOptions& options,
+                     RnnWorkspace* workspace, RnnState* xi,
+                     RnnSummary* summary);
+/// The same with a workspace of its own.
 RnnResult StepRnnImplicit(const VelocityQp& qp, const RnnState& xi, double mu,
                           const RnnOptions& options);
 
-/// The `converged` mode: the network's equilibrium, warm-started from `xi`.
+/// The `converged` mode: the network's equilibrium, warm-started from `xi`
+/// and written there.
+void SolveRnnEquilibrium(const VelocityQp& qp, const RnnOptions& options,
+                         RnnWorkspace* workspace, RnnState* xi,
+                         RnnSummary* summary);
+/// The same with a workspace of its own.
 RnnResult SolveRnnEquilibrium(const VelocityQp& qp, const RnnState& xi,
                               const RnnOptions& options);
 

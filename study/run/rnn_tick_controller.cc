@@ -18,17 +18,17 @@ class RnnTickController : public TickController {
   }
 
  protected:
-  TickControl Finish(const control::RnnResult& r) {
-    state_ = r.state;
+  // The command and its duals from the network's state.
+  TickControl Finish(const control::RnnSummary& summary) const {
     TickControl out;
-    out.omega = r.state.omega;
-    out.status = r.summary.status;
-    out.message = r.summary.message;
-    out.kkt_residual = r.summary.kkt_residual;
-    out.iterations = r.summary.iterations;
-    out.bounds_repaired = r.summary.bounds_repaired;
-    out.lambda1 = r.state.lambda1;
-    out.lambda2 = r.state.lambda2;
+    out.omega = state_.omega;
+    out.status = summary.status;
+    out.message = summary.message;
+    out.kkt_residual = summary.kkt_residual;
+    out.iterations = summary.iterations;
+    out.bounds_repaired = summary.bounds_repaired;
+    out.lambda1 = state_.lambda1;
+    out.lambda2 = state_.lambda2;
     return out;
   }
   // `converged` only at the equilibrium: a network read mid-flow whose
@@ -43,11 +43,14 @@ class RnnTickController : public TickController {
   // network's start from rest.
   void StartAtEquilibrium(const control::VelocityQp& qp) {
     if (started_) return;
-    state_ = control::SolveRnnEquilibrium(qp, state_, config_.rnn).state;
+    control::RnnSummary ignored;
+    control::SolveRnnEquilibrium(qp, config_.rnn, &workspace_, &state_,
+                                 &ignored);
     started_ = true;
   }
   const ControllerConfig config_;
   control::RnnState state_;
+  control::RnnWorkspace workspace_;
   bool started_{false};
 };
 
@@ -56,7 +59,10 @@ class ConvergedRnn final : public RnnTickController {
  public:
   using RnnTickController::RnnTickController;
   TickControl Step(const control::VelocityQp& qp, double) override {
-    return Finish(control::SolveRnnEquilibrium(qp, state_, config_.rnn));
+    control::RnnSummary summary;
+    control::SolveRnnEquilibrium(qp, config_.rnn, &workspace_, &state_,
+                                 &summary);
+    return Finish(summary);
   }
 };
 
@@ -67,22 +73,20 @@ class SampledRnn final : public RnnTickController {
   using RnnTickController::RnnTickController;
   TickControl Step(const control::VelocityQp& qp, double tick_s) override {
     StartAtEquilibrium(qp);
-    control::RnnResult r;
-    r.state = state_;
+    control::RnnSummary total, step;
     const double mu = config_.eps_s / (tick_s / config_.updates_per_tick);
     for (int u = 0; u < config_.updates_per_tick; ++u) {
-      const control::RnnResult step =
-          control::StepRnnImplicit(qp, r.state, mu, config_.rnn);
-      r.state = step.state;
-      r.summary.iterations += step.summary.iterations;
-      r.summary.bounds_repaired |= step.summary.bounds_repaired;
-      r.summary.status = step.summary.status;
-      r.summary.message = step.summary.message;
-      if (step.summary.status != control::SolveStatus::kConverged) break;
+      control::StepRnnImplicit(qp, mu, config_.rnn, &workspace_, &state_,
+                               &step);
+      total.iterations += step.iterations;
+      total.bounds_repaired |= step.bounds_repaired;
+      total.status = step.status;
+      total.message = step.message;
+      total.kkt_residual = step.kkt_residual;
+      if (step.status != control::SolveStatus::kConverged) break;
     }
-    r.summary.kkt_residual = control::CalcKktResidual(qp, r.state);
-    LabelMidFlow(r.summary.kkt_residual, &r.summary.status);
-    return Finish(r);
+    LabelMidFlow(total.kkt_residual, &total.status);
+    return Finish(total);
   }
 };
 

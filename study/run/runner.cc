@@ -209,8 +209,9 @@ namespace {
 // noise, the statistics).
 class RunLoop {
  public:
-  explicit RunLoop(const RunConfig& cfg)
+  RunLoop(const RunConfig& cfg, const QpObserver& observe_qp)
       : cfg_(cfg),
+        observe_qp_(observe_qp),
         robot_(cfg.robot_model()),
         surface_(MakeSurface(cfg.surface)),
         plant_(robot_, surface_, cfg.plant),
@@ -238,6 +239,7 @@ class RunLoop {
     control::VelocityQp qp = control::MakeVelocityQp(
         task, ref, cfg_.gains, cfg_.bounds, cfg_.controller.k_f_N_per_m,
         cfg_.controller.formulation);
+    if (observe_qp_) observe_qp_(qp);
     const TickControl ctl = controller_->Step(qp, 1.0 / cfg_.control_rate_hz);
     last_omega_ = ctl.omega;
     stats_.AddSolve(ctl);
@@ -278,6 +280,7 @@ class RunLoop {
 
  private:
   const RunConfig& cfg_;
+  const QpObserver& observe_qp_;
   const model::RobotModel& robot_;
   const std::shared_ptr<const surfaces::Surface> surface_;
   const model::Plant plant_;
@@ -321,8 +324,8 @@ void FailAtStart(const std::string& why, RunOutcome* out) {
 }
 
 RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
-                    RunOutcome out) {
-  RunLoop loop(cfg);
+                    const QpObserver& observe_qp, RunOutcome out) {
+  RunLoop loop(cfg, observe_qp);
   const double dt = 1.0 / cfg.control_rate_hz;
   const long num_ticks = std::lround(cfg.duration_s * cfg.control_rate_hz);
   CheckLogSize(cfg, num_ticks);
@@ -363,13 +366,14 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
 
 }  // namespace
 
-RunOutcome SimulateRun(const RunConfig& cfg, const ProgressFn& progress) {
+RunOutcome SimulateRun(const RunConfig& cfg, const ProgressFn& progress,
+                       const QpObserver& observe_qp) {
   const auto start = std::chrono::steady_clock::now();
   RunOutcome out;
   out.message.clear();
   out.log.num_dofs = cfg.robot_model().num_dofs();
   try {
-    out = Simulate(cfg, progress, std::move(out));
+    out = Simulate(cfg, progress, observe_qp, std::move(out));
   } catch (const std::exception& e) {
     FailAtStart(e.what(), &out);
   }

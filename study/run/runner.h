@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "control/motion_force_qp.h"
 #include "study/config/config.h"
 #include "study/run/run_log.h"
 #include "study/run/run_status.h"
@@ -27,11 +28,16 @@ struct RunOutcome {
 /// Progress callback: (simulated time, duration) in seconds.
 using ProgressFn = std::function<void(double, double)>;
 
+/// Sees each tick's QP as assembled, before the controller solves it (the
+/// benchmarks replay a run's QPs).
+using QpObserver = std::function<void(const control::VelocityQp&)>;
+
 /// Simulates one run: the Simbody plant and the run's controller at the
 /// control rate, every tick logged. Never throws: a run that cannot start
 /// (the plant refuses the model, the log would not fit in memory) or stops
 /// is `failed` with the reason, so it fails that run only.
 RunOutcome SimulateRun(const RunConfig& config,
-                       const ProgressFn& progress = {});
+                       const ProgressFn& progress = {},
+                       const QpObserver& observe_qp = {});
 
 }  // namespace mfstudy::study

@@ -4,10 +4,14 @@
 // scripts/bench.sh.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "control/jmpi_controller.h"
 #include "control/motion_force_qp.h"
@@ -21,6 +25,17 @@
 #include "study/run/task_state.h"
 #include "surfaces/mesh_generators.h"
 #include "surfaces/surface.h"
+
+// Heap allocations are counted by interposing malloc (Eigen allocates with
+// std::malloc, not operator new): glibc's own entry point does the work.
+extern "C" void* __libc_malloc(std::size_t size);
+namespace {
+thread_local long g_mallocs = 0;
+}  // namespace
+extern "C" void* malloc(std::size_t size) {
+  ++g_mallocs;
+  return __libc_malloc(size);
+}
 
 namespace mfstudy {
 namespace {
@@ -319,6 +334,63 @@ void BM_ClosedLoop(benchmark::State& state, const std::string& case_name,
                          benchmark::Counter::kInvert);
 }
 
+
+// The converged RNN on a run's own QPs, replayed in order, each warm-started
+// from the previous solution with one workspace: the median and mean time of
+// one solve (per-solve clock readings), heap allocations per solve, and the
+// largest distance from CGAL's exact optimum of each QP.
+void BM_StudyQps(benchmark::State& state, const std::string& case_name,
+                 long first_tick, long num_ticks) {
+  study::RunConfig cfg = PaperRun(case_name);
+  cfg.duration_s = (first_tick + num_ticks - 1) / cfg.control_rate_hz;
+  cfg.controller.certify = false;
+  std::vector<control::VelocityQp> qps;
+  long tick = 0;
+  study::SimulateRun(cfg, {}, [&](const control::VelocityQp& qp) {
+    if (tick++ >= first_tick) qps.push_back(qp);
+  });
+  const control::RnnOptions options = cfg.controller.rnn;
+  double gap_max = 0;
+  {
+    control::RnnState xi;
+    control::RnnWorkspace ws;
+    control::RnnSummary sum;
+    for (const control::VelocityQp& qp : qps) {
+      control::SolveRnnEquilibrium(qp, options, &ws, &xi, &sum);
+      const study::ExactQpSolution exact = study::SolveQpExactly(qp);
+      if (exact.status == study::ExactQpSolution::Status::kOptimal)
+        gap_max = std::max(
+            gap_max, (xi.omega - exact.omega).lpNorm<Eigen::Infinity>());
+    }
+  }
+  std::vector<double> times_s;
+  long mallocs = 0, solves = 0, converged = 0;
+  for (auto _ : state) {
+    control::RnnState xi;
+    control::RnnWorkspace ws;
+    control::RnnSummary sum;
+    control::SolveRnnEquilibrium(qps.front(), options, &ws, &xi, &sum);
+    for (const control::VelocityQp& qp : qps) {
+      const long before = g_mallocs;
+      const auto t0 = std::chrono::steady_clock::now();
+      control::SolveRnnEquilibrium(qp, options, &ws, &xi, &sum);
+      const auto t1 = std::chrono::steady_clock::now();
+      mallocs += g_mallocs - before;
+      times_s.push_back(std::chrono::duration<double>(t1 - t0).count());
+      converged += sum.status == control::SolveStatus::kConverged;
+      ++solves;
+    }
+  }
+  std::sort(times_s.begin(), times_s.end());
+  double total = 0;
+  for (double t : times_s) total += t;
+  state.counters["solve_median_us"] = 1e6 * times_s[times_s.size() / 2];
+  state.counters["solve_mean_us"] = 1e6 * total / times_s.size();
+  state.counters["mallocs_per_solve"] = double(mallocs) / solves;
+  state.counters["converged_share"] = double(converged) / solves;
+  state.counters["gap_vs_exact"] = gap_max;
+}
+
 const int kRegistered = [] {
   benchmark::RegisterBenchmark("identify/hunt_crossley/1e5_samples",
                                BM_IdentifyHuntCrossley)
@@ -339,6 +411,14 @@ const int kRegistered = [] {
                                  BM_ClosedLoop, "iiwa_set_point", 3.0, certify)
         ->Unit(benchmark::kMillisecond);
   }
+  // The yardstick: 2000 consecutive ticks of planar_line in contact,
+  // all 1501 of iiwa_circle.
+  benchmark::RegisterBenchmark("rnn/study_qps/planar_line_2000", BM_StudyQps,
+                               "planar_line", 5000, 2000)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("rnn/study_qps/iiwa_circle_1501", BM_StudyQps,
+                               "iiwa_circle", 0, 1501)
+      ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("plant/prescribed_tick/planar_fixed_point",
                                BM_PlantTick, "planar_fixed_point");
   benchmark::RegisterBenchmark("plant/prescribed_tick/iiwa_set_point",
