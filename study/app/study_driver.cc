@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <functional>
 #include <thread>
 #include <vector>
 
@@ -89,26 +90,31 @@ class Progress {
   std::mutex mutex_;
 };
 
-// Every run on a pool of `jobs` threads, in file order of the results.
-std::vector<RunOutcome> SimulateAll(const StudyConfig& study, int jobs,
-                                    Progress* progress) {
-  const size_t num_runs = study.runs.size();
-  std::vector<RunOutcome> outcomes(num_runs);
+// body(0), …, body(count − 1) on a pool of `jobs` threads (the calling one
+// among them); each body writes only its own results.
+void ParallelFor(size_t count, int jobs,
+                 const std::function<void(size_t)>& body) {
   std::atomic<size_t> next{0};
   auto worker = [&] {
-    for (size_t i = next++; i < num_runs; i = next++) {
-      const RunConfig& cfg = study.runs[i];
-      progress->Started(cfg);
-      outcomes[i] = SimulateRun(cfg, progress->ForRun(cfg));
-      progress->Finished(cfg, outcomes[i]);
-    }
+    for (size_t i = next++; i < count; i = next++) body(i);
   };
-  const int threads =
-      std::max(1, std::min<int>(jobs, static_cast<int>(num_runs)));
+  const int threads = std::max(1, std::min<int>(jobs, static_cast<int>(count)));
   std::vector<std::thread> pool;
   for (int j = 1; j < threads; ++j) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
+}
+
+// Every run on a pool of `jobs` threads, in file order of the results.
+std::vector<RunOutcome> SimulateAll(const StudyConfig& study, int jobs,
+                                    Progress* progress) {
+  std::vector<RunOutcome> outcomes(study.runs.size());
+  ParallelFor(study.runs.size(), jobs, [&](size_t i) {
+    const RunConfig& cfg = study.runs[i];
+    progress->Started(cfg);
+    outcomes[i] = SimulateRun(cfg, progress->ForRun(cfg));
+    progress->Finished(cfg, outcomes[i]);
+  });
   return outcomes;
 }
 
@@ -165,23 +171,32 @@ void RunExperiments(const Cases& cases, Progress* progress, json* results) {
   }
 }
 
-// Figures, frames and the paper comparison of each case.
-void WriteCaseReports(const Cases& cases, const fs::path& tmp, json* results) {
+// Figures, frames and the paper comparison of each case; the cases' figures
+// and frames on a pool of `jobs` threads (each case its own gnuplot process
+// and rendering contexts).
+void WriteCaseReports(const Cases& cases, const fs::path& tmp, int jobs,
+                      json* results) {
   fs::create_directories(tmp / "frames");
-  for (const std::string& name : cases.order) {
+  std::vector<json> reports(cases.order.size());
+  ParallelFor(cases.order.size(), jobs, [&](size_t i) {
+    const std::string& name = cases.order[i];
     const CaseRuns& runs = cases.runs.at(name);
-    json& c = (*results)["cases"][name];
     // A case whose figures cannot be drawn keeps its runs; the error is kept
     // with it and the study's exit code says so.
     try {
-      c["figures"] =
+      reports[i]["figures"] =
           WriteCaseFigures(name, runs.configs, runs.outcomes, tmp / "figures");
-      c["frames"] =
+      reports[i]["frames"] =
           WriteCaseFrames(name, runs.configs, runs.outcomes, tmp / "frames");
     } catch (const std::runtime_error& e) {
-      c["report_error"] = e.what();
+      reports[i] = {{"report_error", e.what()}};
     }
-    const PaperSpec& paper = runs.configs.front()->paper;
+  });
+  for (size_t i = 0; i < cases.order.size(); ++i) {
+    const std::string& name = cases.order[i];
+    json& c = (*results)["cases"][name];
+    c.update(reports[i]);
+    const PaperSpec& paper = cases.runs.at(name).configs.front()->paper;
     if (!paper.empty()) c["comparison"] = ComparePaper(paper, c["runs"]);
   }
   // JSON objects have no order: these give the study file's, which the
@@ -214,7 +229,7 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     const Cases cases = WriteRuns(study, outcomes, tmp, &results);
     RunExperiments(cases, &progress, &results);
     const Clock::time_point report_start = Clock::now();
-    WriteCaseReports(cases, tmp, &results);
+    WriteCaseReports(cases, tmp, options.jobs, &results);
     results["report_wall_s"] = SecondsSince(report_start);
     results["study_wall_s"] = SecondsSince(start);
     WriteJson(results, tmp / "results.json");
