@@ -1,7 +1,8 @@
 #include "control/jmpi_controller.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -26,14 +27,18 @@ JmpiResult CalcJmpiCommand(const VelocityQp& qp, const JmpiParams& params) {
     throw std::invalid_argument("JmpiParams: " + error);
   JmpiResult out;
   const int n = qp.num_dofs(), p = qp.num_equalities();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(qp.E);
-  out.sigma_min = svd.singularValues().minCoeff();
+  // σ_min(E) from the eigenvalues of the p × p matrix E Eᵀ (E has full row
+  // rank or is near it; p ≤ n): cheaper than an SVD of E, to compile too.
+  const Eigen::MatrixXd EEt0 = qp.E * qp.E.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+      EEt0, Eigen::EigenvaluesOnly);
+  out.sigma_min = std::sqrt(std::max(eig.eigenvalues().minCoeff(), 0.0));
   if (out.sigma_min < params.sigma_threshold) {
     const double r = out.sigma_min / params.sigma_threshold;
     out.damping = params.lambda_max * params.lambda_max * (1.0 - r * r);
   }
   const Eigen::MatrixXd EEt =
-      qp.E * qp.E.transpose() + out.damping * Eigen::MatrixXd::Identity(p, p);
+      EEt0 + out.damping * Eigen::MatrixXd::Identity(p, p);
   // E⁺ = Eᵀ (E Eᵀ + λ² I)⁻¹, solved, not inverted.
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(EEt);
   const Eigen::MatrixXd E_pinv =

@@ -31,7 +31,9 @@ struct JmpiParams {
 struct JmpiResult {
   Eigen::VectorXd omega;  ///< n [rad/s]
   double damping{0.0};    ///< λ² used this tick
-  double sigma_min{0.0};  ///< smallest singular value of E
+  /// Smallest singular value of E, from the eigenvalues of E Eᵀ (so to about
+  /// 1e-8 ‖E‖ near a singularity; the damping needs it to σ₀ = 0.02).
+  double sigma_min{0.0};
 };
 
 /// One JMPI command from the tick's QP data (uses E, b and c = Hᵀ Jᵀ F_d).

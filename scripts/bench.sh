@@ -12,8 +12,13 @@ taskset -c "$core" ./build/bin/controller_bench \
   --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
   --benchmark_out=out/bench/benchmarks.json --benchmark_out_format=json "$@"
 # The medians, one line per benchmark (per_tick: a closed-loop run's time per
-# control tick).
+# control tick; rnn/study_qps: the median and mean of one solve, heap
+# allocations per solve, distance from CGAL's optimum).
 jq -r '.benchmarks[] | select(.aggregate_name == "median")
   | [.run_name, (.real_time | tostring) + " " + .time_unit,
-     (if .per_tick then "per_tick " + ((.per_tick * 1e6 * 100 | round) / 100 | tostring) + " us" else "" end)]
+     (if .per_tick then "per_tick " + ((.per_tick * 1e6 * 100 | round) / 100 | tostring) + " us"
+      elif .solve_median_us then "solve median " + (.solve_median_us | tostring)
+        + " us, mean " + (.solve_mean_us | tostring) + " us, mallocs "
+        + (.mallocs_per_solve | tostring) + ", gap " + (.gap_vs_exact | tostring)
+      else "" end)]
   | @tsv' out/bench/benchmarks.json

@@ -5,7 +5,7 @@
 #include <CGAL/QP_functions.h>
 #include <CGAL/QP_models.h>
 
-#include <Eigen/SVD>
+#include <Eigen/QR>
 #include <cmath>
 
 namespace mfstudy::study {
@@ -41,10 +41,12 @@ ExactQpSolution SolveQpExactly(const control::VelocityQp& qp) {
   Eigen::MatrixXd E_red;
   Eigen::VectorXd b_red;
   if (qp.num_equalities() > 0) {
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(qp.E, Eigen::ComputeFullU);
-    svd.setThreshold(1e-12);
-    const int rank = static_cast<int>(svd.rank());
-    const Eigen::MatrixXd U = svd.matrixU().leftCols(rank);
+    // E P = Q R with column pivoting: Q's first rank columns span range(E).
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(qp.E);
+    qr.setThreshold(1e-12);
+    const int rank = static_cast<int>(qr.rank());
+    const Eigen::MatrixXd U =
+        Eigen::MatrixXd(qr.householderQ()).leftCols(rank);
     const double off_range = (qp.b - U * (U.transpose() * qp.b)).norm();
     if (off_range > 1e-9 * (1.0 + qp.b.norm())) {
       ExactQpSolution out;

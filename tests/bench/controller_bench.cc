@@ -15,6 +15,7 @@
 
 #include "control/jmpi_controller.h"
 #include "control/motion_force_qp.h"
+#include "control/primal_dual_certificate.h"
 #include "control/rnn_solver.h"
 #include "model/kinematics.h"
 #include "model/plant.h"
@@ -280,6 +281,22 @@ void BM_ExactCertificate(benchmark::State& state, int n) {
   }
 }
 
+// The certificate every tick gets: the primal-dual bound of the converged
+// state (1e-7 rad/s: the study's default tolerance).
+void BM_PrimalDualCertificate(benchmark::State& state, int n) {
+  TickSetup s = MakeSetup(n);
+  WarmUp(&s);
+  const control::VelocityQp qp = AssembleQp(s, s.q);
+  const control::RnnState xi =
+      control::SolveRnnEquilibrium(qp, s.warm, control::RnnOptions{}).state;
+  for (auto _ : state) {
+    const control::PrimalDualCertificate c = control::CalcPrimalDualCertificate(
+        qp, xi.omega, xi.lambda1, xi.lambda2, 1e-7);
+    if (!(c.distance_bound <= 1e-7)) state.SkipWithError("not certified");
+    benchmark::DoNotOptimize(c.distance_bound);
+  }
+}
+
 study::RunConfig PaperRun(const std::string& case_name) {
   const study::StudyConfig study = study::LoadStudy(
       std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
@@ -427,6 +444,8 @@ const int kRegistered = [] {
     const std::string tag = "/n" + std::to_string(n);
     benchmark::RegisterBenchmark(("tick/exact_certificate" + tag).c_str(),
                                  BM_ExactCertificate, n);
+    benchmark::RegisterBenchmark(("tick/primal_dual_certificate" + tag).c_str(),
+                                 BM_PrimalDualCertificate, n);
     benchmark::RegisterBenchmark(("tick/assembly_only" + tag).c_str(),
                                  BM_Kinematics, n);
     benchmark::RegisterBenchmark(("tick/rnn_converged" + tag).c_str(),

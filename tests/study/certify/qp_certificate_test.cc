@@ -188,10 +188,10 @@ TEST_P(RandomQpTest, ConvergedRnnMatchesExactSolver) {
   // k_f make the residual a weaker bound. Each case's bound is 10x its
   // measured gap.
   EXPECT_LT(gap_max, rc.gap_bound);
-  // The certificate's bound on the distance, measured: 3.1e-9 (planar) and
-  // 2.7e-9 (iiwa) with the conditioned rows, about the exact gap; 1.5e-6 with
+  // The certificate's bound on the distance, measured: 2.3e-9 (planar) and
+  // 2.0e-9 (iiwa) with the conditioned rows, about the exact gap; 8.9e-7 with
   // the literal ones, whose k_f-scaled rows and duals make the rounding
-  // allowance large. Each case's limit is 10x its measured bound.
+  // allowance large. Each limit is about 10x its measured bound.
   EXPECT_LT(bound_max, rc.certificate_bound);
   // Infeasible instances the RNN reports as max_iterations instead, its
   // relaxation not converging: 1 of the iiwa's 122 (trial 814), none else.
@@ -208,7 +208,7 @@ INSTANTIATE_TEST_SUITE_P(
                                 3e-8},
                       RobotCase{"planar4.urdf", model::TaskSpace::kXY,
                                 control::Formulation::kLiteral, 7e-8, 0,
-                                1.5e-5}),
+                                1e-5}),
     [](const auto& test_info) {
       return std::string(test_info.param.task == model::TaskSpace::kXY
                              ? "planar4"
