@@ -191,7 +191,8 @@ double EvalStepResidual(const VelocityQp& qp, double mu, NewtonBuffers* w) {
   ws.eq_minus_l1 = ws.eq - lambda1;
   ws.grad = qp.c + qp.rho * omega;  // ∂L/∂ω of (23a)
   ws.grad.noalias() += qp.E.transpose() * ws.eq_minus_l1;
-  ws.grad.noalias() += qp.G.transpose() * lambda2;
+  for (int j = 0; j < m; ++j)  // Gᵀλ₂: most rows are inactive, λ₂ⱼ = 0
+    if (lambda2[j] != 0.0) ws.grad += lambda2[j] * qp.G.row(j).transpose();
   if (mu == 0.0)
     ws.z = omega - ws.grad.cwiseProduct(ws.inv_diag);
   else
@@ -236,8 +237,12 @@ bool SolveReducedStep(const VelocityQp& qp, double mu, NewtonBuffers* w) {
   const auto d_omega = ws.step.head(n);   // clamped entries only, so far
   const auto d_lambda2 = ws.step.tail(m);  // inactive entries only, so far
   // r_F = Ψ_F − Q_F· Δω_clamped − G_·Fᵀ Δλ₂_inactive.
-  ws.t.noalias() = ws.Q * d_omega;
-  ws.t.noalias() += qp.G.transpose() * d_lambda2;
+  // (Both steps are sparse: a few clamped joints, a few nonzero duals.)
+  ws.t.setZero();
+  for (int i = 0; i < n; ++i)
+    if (d_omega[i] != 0.0) ws.t += d_omega[i] * ws.Q.col(i);
+  for (int j = 0; j < m; ++j)
+    if (d_lambda2[j] != 0.0) ws.t += d_lambda2[j] * qp.G.row(j).transpose();
   auto H = ws.H.topLeftCorner(nf, nf);
   auto Ct = ws.Ct.topLeftCorner(nf, k);
   auto rF = ws.rF.head(nf);
@@ -251,8 +256,13 @@ bool SolveReducedStep(const VelocityQp& qp, double mu, NewtonBuffers* w) {
     for (int r = 0; r < na; ++r) Ct(a, p + r) = -qp.G(ws.idx_active[r], i);
   }
   // r₂ = Ψ₂ − C_clamped Δω_clamped, rows (eq; active).
-  ws.eq_step.noalias() = qp.E * d_omega;
-  ws.g_step.noalias() = qp.G * d_omega;
+  ws.eq_step.setZero();
+  ws.g_step.setZero();
+  for (int i = 0; i < n; ++i) {
+    if (d_omega[i] == 0.0) continue;
+    ws.eq_step += d_omega[i] * qp.E.col(i);
+    ws.g_step += d_omega[i] * qp.G.col(i);
+  }
   for (int r = 0; r < p; ++r) r2[r] = ws.psi[n + r] - ws.eq_step[r];
   for (int r = 0; r < na; ++r) {
     const int j = ws.idx_active[r];
