@@ -19,7 +19,10 @@ endfunction()
 function(add_mfstudy_test name source)
   add_mfstudy_executable(${name} ${source} ${ARGN})
   mfstudy_module_of(${source} module)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
+  # Listed when ctest runs, not when the build links (PRE_TEST): the build
+  # then does not start every test executable once.
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS ${module})
 endfunction()
 function(add_mfstudy_suite name source)
   add_mfstudy_executable(${name} ${source} ${ARGN})

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
+#include <Eigen/LU>
 #include <random>
 
 namespace mfstudy::control {
@@ -94,9 +94,10 @@ TEST(MotionForceQpTest, ConditionedRowsHaveTheLiteralSolutionSet) {
         MakeVelocityQp(s, r, Gains{}, MakeBounds(), 1000.0, con);
     // A solution of the conditioned rows solves the literal ones, and the
     // conditioned null space is the literal one.
-    const Eigen::VectorXd w = b.E.completeOrthogonalDecomposition().solve(b.b);
-    EXPECT_LT((a.E * w - a.b).norm(), 1e-9 * (1 + a.b.norm()));
     Eigen::FullPivLU<Eigen::MatrixXd> la(a.E), lb(b.E);
+    const Eigen::VectorXd w = lb.solve(b.b);  // one solution (rows independent)
+    EXPECT_LT((b.E * w - b.b).norm(), 1e-12 * (1 + b.b.norm()));
+    EXPECT_LT((a.E * w - a.b).norm(), 1e-9 * (1 + a.b.norm()));
     EXPECT_EQ(la.rank(), lb.rank());
     EXPECT_LT((a.E * lb.kernel()).norm(), 1e-9 * a.E.norm());
   }
