@@ -7,26 +7,15 @@
 
 #include <limits>
 
+#include "tests/control/hand_solved_qps.h"
+
 namespace mfstudy::control {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// min ω₁ + ½‖Eω − b‖² + ½‖ω‖²  s.t.  ω₁ + ω₂ = 1,  ω₂ ≤ 0.5 (box).
-// KKT: ω* = (0.5, 0.5), λ₁* = 1.5, the upper bound's dual μ = 1.
-VelocityQp OneBoundActive() {
-  VelocityQp qp;
-  qp.c = Eigen::Vector2d(1.0, 0.0);
-  qp.E = Eigen::RowVector2d(1.0, 1.0);
-  qp.b = Eigen::VectorXd::Constant(1, 1.0);
-  qp.rho = 1.0;
-  qp.w_min = Eigen::Vector2d(-kInf, -kInf);
-  qp.w_max = Eigen::Vector2d(kInf, 0.5);
-  qp.G = Eigen::MatrixXd::Zero(4, 2);
-  qp.h = Eigen::VectorXd::Ones(4);
-  return qp;
-}
-
+// OneBoundActiveQp: ω* = (0.5, 0.5), λ₁* = 1.5, the upper bound's dual 1.
+using testing::OneBoundActiveQp;
 const Eigen::Vector2d kOptimum(0.5, 0.5);
 const Eigen::VectorXd kLambda1 = Eigen::VectorXd::Constant(1, 1.5);
 const Eigen::VectorXd kNoLambda2 = Eigen::VectorXd::Zero(4);
@@ -34,7 +23,7 @@ constexpr double kMaxMove = 1e-7;
 
 TEST(PrimalDualCertificateTest, ExactKktPointIsCertifiedToRounding) {
   const PrimalDualCertificate c = CalcPrimalDualCertificate(
-      OneBoundActive(), kOptimum, kLambda1, kNoLambda2, kMaxMove);
+      OneBoundActiveQp(), kOptimum, kLambda1, kNoLambda2, kMaxMove);
   EXPECT_LE(c.constraint_move, 1e-13);
   EXPECT_LE(c.distance_bound, 1e-13);
   EXPECT_GT(c.distance_bound, 0.0);  // the rounding allowance, never zero
@@ -46,7 +35,7 @@ TEST(PrimalDualCertificateTest, WrongDualGivesItsResidualOverRho) {
   for (const double delta : {1e-9, 1e-6, 1e-3}) {
     const Eigen::VectorXd lambda1 = kLambda1.array() + delta;
     const PrimalDualCertificate c = CalcPrimalDualCertificate(
-        OneBoundActive(), kOptimum, lambda1, kNoLambda2, kMaxMove);
+        OneBoundActiveQp(), kOptimum, lambda1, kNoLambda2, kMaxMove);
     EXPECT_GE(c.distance_bound, delta);
     EXPECT_NEAR(c.distance_bound, delta, 1e-13) << delta;
     EXPECT_LE(c.constraint_move, 1e-13);
@@ -80,7 +69,7 @@ TEST(PrimalDualCertificateTest, UnconstrainedBoundIsTheDistance) {
 TEST(PrimalDualCertificateTest, InfeasibleCommandShowsAsConstraintMove) {
   const Eigen::Vector2d w(0.5 - 1e-6, 0.5);  // E w − b = −1e-6
   const PrimalDualCertificate c = CalcPrimalDualCertificate(
-      OneBoundActive(), w, kLambda1, kNoLambda2, kMaxMove);
+      OneBoundActiveQp(), w, kLambda1, kNoLambda2, kMaxMove);
   EXPECT_GE(c.constraint_move, 1e-6 / std::sqrt(2.0));
   EXPECT_NEAR(c.constraint_move, 1e-6 / std::sqrt(2.0), 1e-12);
 }
@@ -90,9 +79,9 @@ TEST(PrimalDualCertificateTest, InfeasibleCommandShowsAsConstraintMove) {
 TEST(PrimalDualCertificateTest, BoundFartherThanMaxMoveTakesNoDual) {
   const Eigen::Vector2d w(0.5 + 1e-6, 0.5 - 1e-6);  // on E w = b, inside
   const PrimalDualCertificate near = CalcPrimalDualCertificate(
-      OneBoundActive(), w, kLambda1, kNoLambda2, 1e-5);
+      OneBoundActiveQp(), w, kLambda1, kNoLambda2, 1e-5);
   const PrimalDualCertificate far = CalcPrimalDualCertificate(
-      OneBoundActive(), w, kLambda1, kNoLambda2, 1e-7);
+      OneBoundActiveQp(), w, kLambda1, kNoLambda2, 1e-7);
   EXPECT_NEAR(near.constraint_move, 1e-6, 1e-12);  // the bound moved onto ω̂
   EXPECT_LE(far.constraint_move, 1e-13);            // nothing moved
   EXPECT_GT(far.distance_bound, 0.9);  // the dual μ = 1 left in r, over ρ = 1
@@ -102,7 +91,7 @@ TEST(PrimalDualCertificateTest, BoundFartherThanMaxMoveTakesNoDual) {
 // dual), so its share of the gradient shows in the residual instead of a
 // large move of the row.
 TEST(PrimalDualCertificateTest, DualOnInactiveRowIsDropped) {
-  VelocityQp qp = OneBoundActive();
+  VelocityQp qp = OneBoundActiveQp();
   qp.G(0, 0) = 1.0;  // ω₁ ≤ 1: slack 0.5 at the optimum
   Eigen::VectorXd lambda2 = kNoLambda2;
   lambda2[0] = 1e-8;
@@ -113,7 +102,7 @@ TEST(PrimalDualCertificateTest, DualOnInactiveRowIsDropped) {
 }
 
 TEST(PrimalDualCertificateTest, WithoutDampingThereIsNoDistanceBound) {
-  VelocityQp qp = OneBoundActive();
+  VelocityQp qp = OneBoundActiveQp();
   qp.rho = 0.0;
   EXPECT_EQ(CalcPrimalDualCertificate(qp, kOptimum, kLambda1, kNoLambda2, kMaxMove)
                 .distance_bound,
@@ -121,7 +110,7 @@ TEST(PrimalDualCertificateTest, WithoutDampingThereIsNoDistanceBound) {
 }
 
 TEST(PrimalDualCertificateTest, MismatchedOrNonFiniteInputsAreNotCertified) {
-  const VelocityQp qp = OneBoundActive();
+  const VelocityQp qp = OneBoundActiveQp();
   Eigen::VectorXd nan_dual = kLambda1;
   nan_dual[0] = std::nan("");
   for (const PrimalDualCertificate& c :
@@ -137,7 +126,7 @@ TEST(PrimalDualCertificateTest, MismatchedOrNonFiniteInputsAreNotCertified) {
 TEST(PrimalDualCertificateTest, NamesThePerturbedQp) {
   const Eigen::Vector2d w(0.5 - 1e-10, 0.5 - 1e-10);
   VelocityQp moved;
-  CalcPrimalDualCertificate(OneBoundActive(), w, kLambda1, kNoLambda2, kMaxMove,
+  CalcPrimalDualCertificate(OneBoundActiveQp(), w, kLambda1, kNoLambda2, kMaxMove,
                             &moved);
   EXPECT_DOUBLE_EQ(moved.b[0], 1.0 - 2e-10);
   EXPECT_EQ(moved.w_max[1], w[1]);

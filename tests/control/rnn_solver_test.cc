@@ -6,26 +6,14 @@
 
 #include <limits>
 
+#include "tests/control/hand_solved_qps.h"
+
 namespace mfstudy::control {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using testing::EqualityOnlyQp;
 
-// min ½‖ω‖² + ω₁ + ½‖Eω − b‖²  s.t.  ω₁ + ω₂ = 1 (and optional bounds).
-// KKT by hand: ω = Eᵀλ − c, so ω = (λ − 1, λ) and 2λ − 1 = 1:
-// ω* = (0, 1), λ₁* = 1.
-VelocityQp EqualityOnly() {
-  VelocityQp qp;
-  qp.c = Eigen::Vector2d(1.0, 0.0);
-  qp.E = Eigen::RowVector2d(1.0, 1.0);
-  qp.b = Eigen::VectorXd::Constant(1, 1.0);
-  qp.rho = 1.0;
-  qp.w_min = Eigen::Vector2d(-kInf, -kInf);
-  qp.w_max = Eigen::Vector2d(kInf, kInf);
-  qp.G = Eigen::MatrixXd::Zero(4, 2);
-  qp.h = Eigen::VectorXd::Ones(4);
-  return qp;
-}
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The solver stops at ‖Φ‖∞ ≤ 1e-10; Φ is linear near the solution with
 // slopes of order 1 here, so the iterate is within ~1e-10 of the optimum.
@@ -33,7 +21,7 @@ constexpr double kTol = 1e-9;
 
 TEST(RnnSolverTest, EqualityOnly) {
   const RnnResult r =
-      SolveRnnEquilibrium(EqualityOnly(), RnnState::Zero(2, 1), RnnOptions{});
+      SolveRnnEquilibrium(EqualityOnlyQp(), RnnState::Zero(2, 1), RnnOptions{});
   EXPECT_EQ(r.summary.status, SolveStatus::kConverged);
   EXPECT_NEAR(r.state.omega[0], 0.0, kTol);
   EXPECT_NEAR(r.state.omega[1], 1.0, kTol);
@@ -43,7 +31,7 @@ TEST(RnnSolverTest, EqualityOnly) {
 
 // ω₂ ≤ 0.5 active: ω* = (0.5, 0.5); stationarity of free ω₁: 0.5 + 1 − λ = 0.
 TEST(RnnSolverTest, OneBoxBoundActive) {
-  VelocityQp qp = EqualityOnly();
+  VelocityQp qp = EqualityOnlyQp();
   qp.w_max[1] = 0.5;
   const RnnResult r =
       SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
@@ -56,7 +44,7 @@ TEST(RnnSolverTest, OneBoxBoundActive) {
 // The same bound written as a torque-rate row g₀ = ω₂ − 0.5 ≤ 0: its dual is
 // the bound's multiplier ν = λ − ω₂ = 1.
 TEST(RnnSolverTest, TorqueRateBoundActive) {
-  VelocityQp qp = EqualityOnly();
+  VelocityQp qp = EqualityOnlyQp();
   qp.G(0, 1) = 1.0;
   qp.h[0] = 0.5;
   const RnnResult r =
@@ -70,7 +58,7 @@ TEST(RnnSolverTest, TorqueRateBoundActive) {
 }
 
 TEST(RnnSolverTest, RedundantEqualityRows) {
-  VelocityQp qp = EqualityOnly();
+  VelocityQp qp = EqualityOnlyQp();
   qp.E = Eigen::MatrixXd(2, 2);
   qp.E << 1, 1, 2, 2;  // the literal A J has m such redundant rows
   qp.b = Eigen::Vector2d(1.0, 2.0);
@@ -86,7 +74,7 @@ TEST(RnnSolverTest, RedundantEqualityRows) {
 // ω₁ + ω₂ = 10 inside |ω| ≤ 1 is impossible: reported, and the least-squares ω
 // (1, 1) returned.
 TEST(RnnSolverTest, InfeasibleEqualityIsReported) {
-  VelocityQp qp = EqualityOnly();
+  VelocityQp qp = EqualityOnlyQp();
   qp.b[0] = 10.0;
   qp.w_min = Eigen::Vector2d(-1, -1);
   qp.w_max = Eigen::Vector2d(1, 1);
@@ -100,7 +88,7 @@ TEST(RnnSolverTest, InfeasibleEqualityIsReported) {
 }
 
 TEST(RnnSolverTest, NonFiniteInputIsReported) {
-  VelocityQp qp = EqualityOnly();
+  VelocityQp qp = EqualityOnlyQp();
   qp.b[0] = std::numeric_limits<double>::quiet_NaN();
   const RnnResult r =
       SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
@@ -109,7 +97,7 @@ TEST(RnnSolverTest, NonFiniteInputIsReported) {
 }
 
 TEST(RnnSolverTest, CrossedBoundsAreRepaired) {
-  VelocityQp qp = EqualityOnly();
+  VelocityQp qp = EqualityOnlyQp();
   qp.w_min = Eigen::Vector2d(-2, -2);
   qp.w_max =
       Eigen::Vector2d(-3, 2);  // joint 1 beyond its upper limit: escape −3 < −2
@@ -119,7 +107,7 @@ TEST(RnnSolverTest, CrossedBoundsAreRepaired) {
 }
 
 TEST(RnnSolverTest, WarmStartAtTheOptimumTakesNoIteration) {
-  const VelocityQp qp = EqualityOnly();
+  const VelocityQp qp = EqualityOnlyQp();
   const RnnResult first =
       SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
   const RnnResult again = SolveRnnEquilibrium(qp, first.state, RnnOptions{});
@@ -130,7 +118,7 @@ TEST(RnnSolverTest, WarmStartAtTheOptimumTakesNoIteration) {
 // The network (23) integrated by explicit Euler rests at the same point the
 // solver finds: the derivative vanishes there, and integration reaches it.
 TEST(RnnSolverTest, ExplicitNetworkConvergesToTheEquilibrium) {
-  VelocityQp qp = EqualityOnly();
+  VelocityQp qp = EqualityOnlyQp();
   qp.w_max[1] = 0.5;
   const RnnResult eq =
       SolveRnnEquilibrium(qp, RnnState::Zero(2, 1), RnnOptions{});
@@ -147,7 +135,7 @@ TEST(RnnSolverTest, ExplicitNetworkConvergesToTheEquilibrium) {
 // One implicit step satisfies the backward-Euler relation ε(ξ⁺ − ξ)/Δt =
 // (23)(ξ⁺).
 TEST(RnnSolverTest, ImplicitStepIsBackwardEuler) {
-  const VelocityQp qp = EqualityOnly();
+  const VelocityQp qp = EqualityOnlyQp();
   const double eps = 0.005, dt = 0.001;
   const RnnState xi0 = RnnState::Zero(2, 1);
   const RnnResult r = StepRnnImplicit(qp, xi0, eps / dt, RnnOptions{});

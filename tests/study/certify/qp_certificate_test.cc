@@ -11,6 +11,7 @@
 #include "control/rnn_solver.h"
 #include "model/kinematics.h"
 #include "study/run/task_state.h"
+#include "tests/control/hand_solved_qps.h"
 
 namespace mfstudy::study {
 namespace {
@@ -19,22 +20,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // The study's default certify_tolerance_rad_per_s.
 constexpr double kMaxMove = 1e-7;
 
-// The instance of rnn_solver_test: ω* = (0.5, 0.5) with ω₂ ≤ 0.5 active.
-control::VelocityQp HandSolvableQp() {
-  control::VelocityQp qp;
-  qp.c = Eigen::Vector2d(1.0, 0.0);
-  qp.E = Eigen::RowVector2d(1.0, 1.0);
-  qp.b = Eigen::VectorXd::Constant(1, 1.0);
-  qp.rho = 1.0;
-  qp.w_min = Eigen::Vector2d(-kInf, -kInf);
-  qp.w_max = Eigen::Vector2d(kInf, 0.5);
-  qp.G = Eigen::MatrixXd::Zero(4, 2);
-  qp.h = Eigen::VectorXd::Ones(4);
-  return qp;
-}
+// ω* = (0.5, 0.5) with ω₂ ≤ 0.5 active (tests/control/hand_solved_qps.h).
+using testing::OneBoundActiveQp;
 
 TEST(QpCertificateTest, HandSolvableInstance) {
-  control::VelocityQp qp = HandSolvableQp();
+  control::VelocityQp qp = OneBoundActiveQp();
   const ExactQpSolution s = SolveQpExactly(qp);
   ASSERT_EQ(s.status, ExactQpSolution::Status::kOptimal);
   EXPECT_DOUBLE_EQ(s.omega[0], 0.5);  // exact arithmetic, rounded once
@@ -48,7 +38,7 @@ TEST(QpCertificateTest, HandSolvableInstance) {
 // Non-finite data, or finite data whose products overflow, are not solved:
 // exact arithmetic traps on them.
 TEST(QpCertificateTest, NonFiniteDataIsNotSolved) {
-  const control::VelocityQp qp = HandSolvableQp();
+  const control::VelocityQp qp = OneBoundActiveQp();
   for (int variant = 0; variant < 3; ++variant) {
     control::VelocityQp bad = qp;
     if (variant == 0) bad.c[0] = std::nan("");
