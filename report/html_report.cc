@@ -111,8 +111,11 @@ void WriteHead(const json& results, std::ostream& out) {
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
       << "<title>mfstudy: " << Escape(study) << "</title>\n<style>\n"
       << kStyle << "</style></head><body>\n<h1>mfstudy: " << Escape(study)
-      << "</h1>\n"
-      << "<p>Source: <code>" << Format(results.value("source", json()))
+      << "</h1>\n";
+  if (results.contains("description"))
+    out << "<p class=\"description\">" << Format(results["description"])
+        << "</p>\n";
+  out << "<p>Source: <code>" << Format(results.value("source", json()))
       << "</code>. Study wall time: "
       << Format(results.value("study_wall_s", json()))
       << " s (figures and frames "
@@ -164,6 +167,9 @@ void WriteRunsTable(const json& cs, std::ostream& out) {
   for (const std::string& name : RunOrder(cs)) {
     const json& run = cs.at("runs").at(name);
     const json& m = run.at("metrics");
+    std::string run_cell = Escape(name);
+    if (run.contains("description"))
+      run_cell += "<br><small>" + Format(run["description"]) + "</small>";
     const json& contact = m.at("contact");
     // Why a run is not ok, next to its status.
     std::string status = Format(run["status"]);
@@ -174,7 +180,7 @@ void WriteRunsTable(const json& cs, std::ostream& out) {
     for (const auto& s : run.at("solver").at("status_counts").items())
       counts +=
           (counts.empty() ? "" : ", ") + s.key() + " " + Format(s.value());
-    out << "<tr><td>" << Escape(name) << "</td><td style=\"text-align:left\">"
+    out << "<tr><td>" << run_cell << "</td><td style=\"text-align:left\">"
         << status << "</td><td>" << Format(m["steady_tau_norm_Nm"]) << "</td><td>"
         << Format(m["mean_tau_norm_Nm"]) << "</td><td>"
         << Format(m["J_tau_Nms"]) << "</td><td>"
@@ -255,6 +261,9 @@ void WriteExperiment(const json& e, std::ostream& out) {
 
 void WriteCase(const std::string& name, const json& cs, std::ostream& out) {
   out << "<h2 id=\"" << Escape(name) << "\">" << Escape(name) << "</h2>\n";
+  if (cs.contains("description"))
+    out << "<p class=\"description\">" << Format(cs["description"])
+        << "</p>\n";
   if (cs.contains("comparison")) WritePaperTable(cs["comparison"], out);
   WriteRunsTable(cs, out);
   WriteGallery(cs.value("figures", json::array()), out);

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "model/contact_law.h"
 #include "study/app/identify_command.h"
@@ -16,6 +17,7 @@ namespace {
 
 struct RunArgs {
   std::string study_path, out_dir;
+  std::vector<std::string> only;
   int jobs{2};
   bool quiet{false};
 };
@@ -38,6 +40,9 @@ CLI::App* AddRun(CLI::App& app, RunArgs* a) {
                   "Output folder (default: out/<study name>)");
   run->add_option("--jobs,-j", a->jobs, "Runs simulated in parallel")
       ->check(CLI::Range(1, 64));
+  run->add_option("--only", a->only,
+                  "Run only CASE or CASE/RUN (fnmatch globs; repeatable)")
+      ->allow_extra_args(false);
   run->add_flag("--quiet,-q", a->quiet, "No progress on stderr");
   return run;
 }
@@ -79,7 +84,8 @@ CLI::App* AddIdentify(CLI::App& app, IdentifyArgs* a) {
 }
 
 int DoRun(const RunArgs& a) {
-  const StudyConfig study = LoadStudy(a.study_path);
+  StudyConfig study = LoadStudy(a.study_path);
+  if (!a.only.empty()) study = SelectRuns(study, a.only);
   StudyOptions options;
   options.out_dir = a.out_dir.empty() ? "out/" + study.name : a.out_dir;
   options.jobs = a.jobs;

@@ -144,6 +144,7 @@ Cases WriteRuns(const StudyConfig& study,
     WriteRunCsv(out.log, (run_dir / (cfg.run_name + ".csv")).string());
     WriteJson(cfg.resolved, cfg_dir / (cfg.run_name + ".json"));
     json& r = (*results)["cases"][cfg.case_name]["runs"][cfg.run_name];
+    if (!cfg.run_description.empty()) r["description"] = cfg.run_description;
     r["status"] = ToString(out.status);
     r["message"] = out.message;
     r["reasons"] = out.reasons;
@@ -152,7 +153,12 @@ Cases WriteRuns(const StudyConfig& study,
     r["limit_events"] = CalcLimitEvents(cfg, out);
     r["csv"] = "runs/" + cfg.case_name + "/" + cfg.run_name + ".csv";
     r["config"] = "config/" + cfg.case_name + "/" + cfg.run_name + ".json";
-    if (!cases.runs.count(cfg.case_name)) cases.order.push_back(cfg.case_name);
+    if (!cases.runs.count(cfg.case_name)) {
+      cases.order.push_back(cfg.case_name);
+      if (!cfg.case_description.empty())
+        (*results)["cases"][cfg.case_name]["description"] =
+            cfg.case_description;
+    }
     cases.runs[cfg.case_name].configs.push_back(&cfg);
     cases.runs[cfg.case_name].outcomes.push_back(&out);
   }
@@ -226,6 +232,7 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     json results;
     results["study"] = study.name;
     results["source"] = study.source_path;
+    if (!study.description.empty()) results["description"] = study.description;
     const Cases cases = WriteRuns(study, outcomes, tmp, &results);
     RunExperiments(cases, &progress, &results);
     const Clock::time_point report_start = Clock::now();

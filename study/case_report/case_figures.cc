@@ -177,7 +177,7 @@ std::vector<std::string> WriteCaseFigures(
                                     WriteForceFigure(runs, &batch),
                                     WritePositionErrorFigure(runs, &batch)};
   for (size_t i = 0; i < cfgs.size(); ++i) {
-    if (outs[i]->log.ticks.empty()) continue;
+    if (outs[i]->log.ticks.empty() || !cfgs[i]->report.run_figures) continue;
     for (bool speeds : {false, true})
       paths.push_back(
           WriteJointFigure(name, *cfgs[i], *outs[i], speeds, &batch));

@@ -93,10 +93,13 @@ std::vector<std::string> WriteCaseFrames(
       return std::min(
           last, static_cast<size_t>(std::lround(t * cfg.control_rate_hz)));
     };
-    std::vector<double> times = cfg.frame_times_s;
-    if (times.empty())
+    std::vector<double> times;
+    if (cfg.frame_times_s) {
+      times = *cfg.frame_times_s;
+    } else {
       for (int k = 0; k < 6; ++k)
         times.push_back(out.log.ticks[last].t_s * k / 5);
+    }
     for (size_t k = 0; k < times.size(); ++k) {
       char stem[256];
       std::snprintf(stem, sizeof stem, "%s_%s_%zu_t%.1fs.png", name.c_str(),
@@ -106,6 +109,7 @@ std::vector<std::string> WriteCaseFrames(
           (dir / stem).string());
       paths.push_back(std::string("frames/") + stem);
     }
+    if (!cfg.report.animation) continue;
     std::vector<report::Image> anim;
     const int frames = 30;
     for (int k = 0; k < frames; ++k)

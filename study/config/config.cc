@@ -1,5 +1,8 @@
 #include "study/config/config.h"
 
+#include <fnmatch.h>
+
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -294,9 +297,10 @@ void ReadSensors(Reader r, SensorConfig* s) {
   r.Finish();
 }
 
-std::vector<double> ReadFrameTimes(Reader* r, double duration_s) {
+std::optional<std::vector<double>> ReadFrameTimes(Reader* r,
+                                                  double duration_s) {
+  if (!r->Has("frames_s")) return std::nullopt;
   std::vector<double> times;
-  if (!r->Has("frames_s")) return times;
   const json& f = r->Get("frames_s");
   if (!f.is_array()) r->Fail("frames_s", "must be an array of times [s]");
   for (const json& t : f) {
@@ -307,6 +311,12 @@ std::vector<double> ReadFrameTimes(Reader* r, double duration_s) {
   return times;
 }
 
+void ReadReportOptions(Reader r, RunReportOptions* o) {
+  o->run_figures = r.Bool("run_figures", o->run_figures);
+  o->animation = r.Bool("animation", o->animation);
+  r.Finish();
+}
+
 // One run's merged block. The case's `paper` and `experiment` were read with
 // the case; here they are only marked as known keys.
 RunConfig ReadRun(const json& merged, const std::string& file,
@@ -314,6 +324,7 @@ RunConfig ReadRun(const json& merged, const std::string& file,
   RunConfig cfg;
   Reader r(merged, file, where);
   r.String("name");
+  r.String("description", "");
   ReadRobot(r.Object("robot"), inputs, &cfg.robot);
   const model::RobotModel& robot = cfg.robot_model();
   const int n = robot.num_dofs(), m = robot.task_dim();
@@ -353,6 +364,7 @@ RunConfig ReadRun(const json& merged, const std::string& file,
   if (r.Has("paper")) r.Get("paper");
   if (r.Has("experiment")) r.Get("experiment");
   cfg.frame_times_s = ReadFrameTimes(&r, cfg.duration_s);
+  ReadReportOptions(r.Object("report"), &cfg.report);
   if (cfg.duration_s * cfg.control_rate_hz < 1) {
     r.Fail("duration_s", "duration_s * control_rate_hz must be >= 1 tick");
   }
@@ -360,8 +372,31 @@ RunConfig ReadRun(const json& merged, const std::string& file,
     r.Fail("duration_s", "duration_s * control_rate_hz must be <= 1e8 ticks");
   }
   r.Finish();
-  cfg.resolved = merged;
   return cfg;
+}
+
+// The run as a study of its own: rerunnable from wherever it is written, so
+// its input files are named by absolute paths. The case's `paper` and
+// `experiment` compare or reuse several runs and stay with the case.
+json MakeOneRunStudy(const std::string& study_name, json merged,
+                     const RunConfig& cfg) {
+  merged.erase("paper");
+  merged.erase("experiment");
+  merged.erase("description");
+  if (!cfg.case_description.empty())
+    merged["description"] = cfg.case_description;
+  merged["name"] = cfg.case_name;
+  merged["robot"]["urdf"] = fs::absolute(cfg.robot.urdf_path).string();
+  if (cfg.surface.type == SurfaceType::kMesh)
+    merged["surface"]["path"] = fs::absolute(cfg.surface.mesh_path).string();
+  json run = {{"name", cfg.run_name}};
+  if (!cfg.run_description.empty())
+    run["description"] = cfg.run_description;
+  merged["runs"] = json::array({run});
+  return {{"study", study_name},
+          {"description", "Run " + cfg.case_name + "/" + cfg.run_name +
+                              " of study " + study_name + ", resolved"},
+          {"cases", json::array({merged})}};
 }
 
 void RejectNulls(const json& j, const Reader& r, const std::string& path) {
@@ -389,9 +424,16 @@ std::vector<std::string> ReadRunNames(const json& runs, const std::string& file,
   return names;
 }
 
+// A string-valued `description`, or "".
+std::string ReadDescription(const json& j, const std::string& file,
+                            const std::string& where) {
+  Reader r(j, file, where);
+  return r.String("description", "");
+}
+
 void ReadCase(const json& c, size_t ci, const std::string& path,
-              std::set<std::string>* case_names, StudyInputs* inputs,
-              StudyConfig* study) {
+              const json& defaults, std::set<std::string>* case_names,
+              StudyInputs* inputs, StudyConfig* study) {
   const std::string cwhere = "cases[" + std::to_string(ci) + "]";
   Reader cr(c, path, cwhere);
   const std::string case_name = cr.Name("name");
@@ -402,16 +444,22 @@ void ReadCase(const json& c, size_t ci, const std::string& path,
     cr.Fail("runs", "must be a non-empty array");
   const std::vector<std::string> run_names = ReadRunNames(runs, path, cwhere);
   const std::string where = cwhere + "(" + case_name + ")";
+  const std::string case_description = ReadDescription(c, path, cwhere);
   const PaperSpec paper =
       c.contains("paper") ? ReadPaperSpec(c["paper"], run_names, path, where)
                           : PaperSpec{};
   std::optional<ExperimentSpec> experiment;
   if (c.contains("experiment"))
     experiment = ReadExperimentSpec(c["experiment"], path, where);
-  json base = c;
-  base.erase("runs");
+  // defaults, then the case, then the run: each a JSON merge patch.
+  json case_patch = c;
+  case_patch.erase("runs");
+  RejectNulls(case_patch, cr, "");
+  json base = defaults;
+  base.merge_patch(case_patch);
   for (size_t ri = 0; ri < runs.size(); ++ri) {
-    Reader rr(runs[ri], path, cwhere + ".runs[" + std::to_string(ri) + "]");
+    const std::string rwhere = cwhere + ".runs[" + std::to_string(ri) + "]";
+    Reader rr(runs[ri], path, rwhere);
     json patch = runs[ri];
     patch.erase("name");
     // Merge-patch semantics would silently drop a null key (a typo included).
@@ -422,11 +470,24 @@ void ReadCase(const json& c, size_t ci, const std::string& path,
         ReadRun(merged, path, where + ".runs[" + run_names[ri] + "]", inputs);
     cfg.case_name = case_name;
     cfg.run_name = run_names[ri];
+    cfg.case_description = case_description;
+    cfg.run_description = ReadDescription(runs[ri], path, rwhere);
     cfg.paper = paper;
     cfg.experiment = experiment;
-    cfg.resolved["run"] = run_names[ri];
+    cfg.resolved = MakeOneRunStudy(study->name, std::move(merged), cfg);
     study->runs.push_back(std::move(cfg));
   }
+}
+
+// `defaults`: any key a case may hold, except those that name or compare runs.
+json ReadDefaults(Reader* top, const std::string& path) {
+  if (!top->Has("defaults")) return json::object();
+  const json& d = top->Get("defaults");
+  Reader dr(d, path, "defaults");
+  for (const char* key : {"name", "runs", "paper", "experiment", "description"})
+    if (dr.Has(key)) dr.Fail(key, "belongs to a case, not to the defaults");
+  RejectNulls(d, dr, "");
+  return d;
 }
 
 // Figures and frames are named <case>_<run>_…: two runs may not share that.
@@ -520,7 +581,8 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
   study.source_path = path;
   Reader top(root, path, "");
   study.name = top.Name("study");
-  top.String("description", "");
+  study.description = top.String("description", "");
+  const json defaults = ReadDefaults(&top, path);
   const json& cases = top.Get("cases");
   if (!cases.is_array() || cases.empty())
     top.Fail("cases", "must be a non-empty array");
@@ -528,9 +590,39 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
   std::set<std::string> case_names;
   StudyInputs inputs;
   for (size_t ci = 0; ci < cases.size(); ++ci)
-    ReadCase(cases[ci], ci, path, &case_names, &inputs, &study);
+    ReadCase(cases[ci], ci, path, defaults, &case_names, &inputs, &study);
   CheckFileStems(study);
   return study;
+}
+
+StudyConfig SelectRuns(const StudyConfig& study,
+                       const std::vector<std::string>& patterns) {
+  auto matches = [](const std::string& pattern, const RunConfig& r) {
+    const std::string subject = pattern.find('/') == std::string::npos
+                                    ? r.case_name
+                                    : r.case_name + "/" + r.run_name;
+    return fnmatch(pattern.c_str(), subject.c_str(), 0) == 0;
+  };
+  for (const std::string& pattern : patterns) {
+    if (std::none_of(study.runs.begin(), study.runs.end(),
+                     [&](const RunConfig& r) { return matches(pattern, r); }))
+      throw ConfigError("--only " + pattern + ": matches no run of study " +
+                        study.name + " (" + study.source_path + ")");
+  }
+  StudyConfig selected = study;
+  selected.runs.clear();
+  std::map<std::string, int> total, kept;
+  for (const RunConfig& r : study.runs) {
+    ++total[r.case_name];
+    if (std::any_of(patterns.begin(), patterns.end(),
+                    [&](const std::string& p) { return matches(p, r); })) {
+      ++kept[r.case_name];
+      selected.runs.push_back(r);
+    }
+  }
+  for (RunConfig& r : selected.runs)
+    if (kept[r.case_name] < total[r.case_name]) r.paper.clear();
+  return selected;
 }
 
 StudyConfig LoadStudy(const std::string& path) {

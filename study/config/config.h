@@ -122,6 +122,14 @@ struct SensorConfig {
   double encoder_noise_rad{0}, encoder_bias_rad{0}, encoder_quantization_rad{0};
 };
 
+/// Study key `report`: the run's own figures and animation.
+struct RunReportOptions {
+  /// The joint, joint-speed and (planar) path figures of this run.
+  bool run_figures{true};
+  /// The GIF of this run.
+  bool animation{true};
+};
+
 /// One run: a case with one run's overrides applied, fully validated.
 struct RunConfig {
   std::string case_name, run_name;
@@ -143,16 +151,23 @@ struct RunConfig {
   PaperSpec paper;
   /// The case's `experiment` (none: nullopt).
   std::optional<ExperimentSpec> experiment;
-  /// Instants of the 3-D frames [s] (empty: six spread over the run).
-  std::vector<double> frame_times_s;
-  /// The merged, defaulted config, as written to the report.
+  /// Instants of the 3-D stills [s]: nullopt (`frames_s` left out) gives six
+  /// spread over the run, an empty list none.
+  std::optional<std::vector<double>> frame_times_s;
+  /// What the report draws of this run beyond its case's figures (study key
+  /// `report`).
+  RunReportOptions report;
+  /// The study's, the case's and the run's own `description` (may be empty).
+  std::string case_description, run_description;
+  /// This run as a one-run study (docs/studies.md, "Rerunning one run"):
+  /// the merged case and run, input paths absolute, q0 as solved.
   nlohmann::json resolved;
 
   const model::RobotModel& robot_model() const { return *robot.model; }
 };
 
 struct StudyConfig {
-  std::string name;
+  std::string name, description;
   std::string source_path;
   /// In file order: case by case, run by run.
   std::vector<RunConfig> runs;
@@ -165,5 +180,11 @@ StudyConfig LoadStudy(const std::string& path);
 /// Same, from text; `path` names the source in messages, and relative paths
 /// resolve against its folder.
 StudyConfig ParseStudy(const std::string& text, const std::string& path);
+
+/// The runs named by `patterns` (`CASE` or `CASE/RUN`, fnmatch globs), in
+/// study order. A case not selected whole loses its `paper` comparison.
+/// @throws ConfigError when a pattern selects no run.
+StudyConfig SelectRuns(const StudyConfig& study,
+                       const std::vector<std::string>& patterns);
 
 }  // namespace mfstudy::study

@@ -131,6 +131,60 @@ TEST_F(CliTest, SameConfigGivesByteIdenticalRunLogs) {
     EXPECT_EQ(slurp(dir_ / "a" / f), slurp(dir_ / "b" / f)) << f;
 }
 
+// config/<case>/<run>.json is a one-run study: run from another folder, it
+// reproduces its run's log byte for byte.
+TEST_F(CliTest, AWrittenConfigRerunsItsRunByteForByte) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli("run " + Write(study_, "s.json") + " --out " + out.string() +
+                   " -q"),
+            0);
+  const fs::path elsewhere = dir_ / "elsewhere";
+  fs::create_directories(elsewhere);
+  fs::copy_file(out / "config/planar_fixed_point/rnn_noopt.json",
+                elsewhere / "rerun.json");
+  ASSERT_EQ(RunCli("run " + (elsewhere / "rerun.json").string() + " --out " +
+                   (dir_ / "again").string() + " -q"),
+            0);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string csv = "runs/planar_fixed_point/rnn_noopt.csv";
+  EXPECT_GT(slurp(out / csv).size(), 1000u);
+  EXPECT_EQ(slurp(out / csv), slurp(dir_ / "again" / csv));
+  EXPECT_FALSE(fs::exists(dir_ / "again/runs/planar_fixed_point/rnn.csv"));
+}
+
+// --only runs what it names and no more; a pattern naming nothing is a usage
+// error before anything runs. Descriptions reach results.json and the page.
+TEST_F(CliTest, OnlyRunsTheSelectedRunsAndDescriptionsAreKept) {
+  study_["cases"][0]["description"] = "pressing on a plane";
+  study_["cases"][0]["runs"][0]["description"] = "with optimisation";
+  const std::string s = Write(study_, "s.json");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli("run " + s + " --only 'planar_fixed_point/*opt' --out " +
+                   out.string() + " -q"),
+            0);
+  EXPECT_FALSE(fs::exists(out / "runs/planar_fixed_point/rnn.csv"));
+  EXPECT_TRUE(fs::exists(out / "runs/planar_fixed_point/rnn_noopt.csv"));
+  EXPECT_EQ(RunCli("run " + s + " --only nothing --out " +
+                   (dir_ / "none").string()),
+            2);
+  EXPECT_FALSE(fs::exists(dir_ / "none"));
+  ASSERT_EQ(RunCli("run " + s + " --out " + out.string() + " -q"), 0);
+  std::ifstream in(out / "results.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  EXPECT_EQ(r["description"], study_["description"]);
+  const auto& c = r["cases"]["planar_fixed_point"];
+  EXPECT_EQ(c["description"], "pressing on a plane");
+  EXPECT_EQ(c["runs"]["rnn"]["description"], "with optimisation");
+  EXPECT_FALSE(c["runs"]["rnn_noopt"].contains("description"));
+  std::ifstream page(out / "index.html");
+  const std::string html(std::istreambuf_iterator<char>(page), {});
+  for (const char* text : {"pressing on a plane", "with optimisation"})
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+}
+
 TEST_F(CliTest, BadConfigExitsNonZeroAndKeepsThePreviousOutput) {
   const fs::path out = dir_ / "out";
   ASSERT_EQ(RunCli("run " + Write(study_, "good.json") + " --out " +

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -180,6 +181,10 @@ TEST(ConfigTest, SphereSurface) {
 // The defaults a run gets are the parameter types' own member defaults.
 TEST(ConfigTest, DefaultsAreTheTypesDefaults) {
   nlohmann::json j = PaperStudy();
+  nlohmann::json expanded = j["defaults"];
+  expanded.merge_patch(j["cases"][0]);
+  j.erase("defaults");
+  j["cases"] = {expanded};
   j["cases"][0].erase("gains");
   j["cases"][0]["controller"].erase("jmpi");
   j["cases"][0]["controller"].erase("rho");
@@ -360,6 +365,128 @@ TEST(ConfigTest, StartOutsideTheJointLimitsIsRefused) {
   ExpectError(j, {"q0", "joint 3 starts at", "outside its limits"});
   j["cases"][0]["q0"][2] = 2.5;  // q_max is 2 rad
   ExpectError(j, {"q0", "joint 3"});
+}
+
+// `defaults` lies under every case, the case under its runs: each a JSON
+// merge patch. Expanding paper.json's defaults into its cases by hand gives
+// the same runs.
+TEST(ConfigTest, DefaultsMergeUnderCasesAndRuns) {
+  const nlohmann::json j = PaperStudy();
+  ASSERT_TRUE(j.contains("defaults"));
+  nlohmann::json expanded = j;
+  expanded.erase("defaults");
+  for (nlohmann::json& c : expanded["cases"]) {
+    nlohmann::json merged = j["defaults"];
+    merged.merge_patch(c);
+    c = merged;
+  }
+  const StudyConfig a = ParseStudy(j.dump(), kStudyPath);
+  const StudyConfig b = ParseStudy(expanded.dump(), kStudyPath);
+  ASSERT_EQ(a.runs.size(), b.runs.size());
+  for (size_t i = 0; i < a.runs.size(); ++i)
+    EXPECT_EQ(a.runs[i].resolved, b.runs[i].resolved) << a.runs[i].run_name;
+  // The iiwa cases override the planar defaults.
+  const RunConfig& iiwa = testing::FindCase(a, "iiwa_circle");
+  EXPECT_EQ(iiwa.q0.size(), 7);
+  EXPECT_DOUBLE_EQ(iiwa.control_rate_hz, 100);
+  EXPECT_DOUBLE_EQ(testing::FindCase(a, "planar_line").control_rate_hz, 1000);
+  // A run's override beats the case's, which beats the defaults'.
+  nlohmann::json k = j;
+  k["defaults"]["gains"]["k"] = 3;
+  k["cases"][0]["gains"]["k"] = 5;
+  k["cases"][0]["runs"][1]["gains"] = {{"k", 7}};
+  const StudyConfig c = ParseStudy(k.dump(), kStudyPath);
+  EXPECT_DOUBLE_EQ(c.runs[0].gains.k, 5);
+  EXPECT_DOUBLE_EQ(c.runs[1].gains.k, 7);
+  EXPECT_DOUBLE_EQ(testing::FindCase(c, "planar_line").gains.k, 3);
+}
+
+TEST(ConfigTest, DefaultsAreCheckedLikeCases) {
+  nlohmann::json j = PaperStudy();
+  j["defaults"]["gains"]["kp"] = 1;
+  ExpectError(j, {"gains.kp", "unknown key"});
+  j = PaperStudy();
+  j["defaults"]["runs"] = nlohmann::json::array();
+  ExpectError(j, {"defaults.runs", "belongs to a case"});
+  j = PaperStudy();
+  j["defaults"]["seed"] = nullptr;
+  ExpectError(j, {"defaults.seed", "null is not a value"});
+  j = PaperStudy();
+  j["defaults"] = 3;
+  ExpectError(j, {"defaults", "must be a JSON object"});
+}
+
+TEST(ConfigTest, DescriptionsOfStudyCaseAndRunAreKept) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["description"] = "the case";
+  j["cases"][0]["runs"][1]["description"] = "the run";
+  const StudyConfig s = ParseStudy(j.dump(), kStudyPath);
+  EXPECT_EQ(s.description, j["description"].get<std::string>());
+  EXPECT_EQ(s.runs[0].case_description, "the case");
+  EXPECT_EQ(s.runs[0].run_description, "");
+  EXPECT_EQ(s.runs[1].run_description, "the run");
+  j["cases"][0]["runs"][1]["description"] = 4;
+  ExpectError(j, {"description", "must be a string"});
+}
+
+// frames_s left out: six stills; []: none. `report` chooses a run's own
+// figures and animation.
+TEST(ConfigTest, FramesAndReportOptions) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["frames_s"] = nlohmann::json::array();
+  j["cases"][0]["runs"][1]["report"] = {{"run_figures", false},
+                                        {"animation", false}};
+  const StudyConfig s = ParseStudy(j.dump(), kStudyPath);
+  ASSERT_TRUE(s.runs[0].frame_times_s.has_value());
+  EXPECT_TRUE(s.runs[0].frame_times_s->empty());
+  EXPECT_FALSE(testing::FindCase(s, "planar_line").frame_times_s.has_value());
+  EXPECT_TRUE(s.runs[0].report.run_figures && s.runs[0].report.animation);
+  EXPECT_FALSE(s.runs[1].report.run_figures || s.runs[1].report.animation);
+  j["cases"][0]["report"] = {{"frames", false}};
+  ExpectError(j, {"report.frames", "unknown key"});
+}
+
+TEST(ConfigTest, SelectRunsByCaseAndRunGlobs) {
+  const StudyConfig s = LoadStudy(kStudyPath);
+  auto names = [](const StudyConfig& t) {
+    std::vector<std::string> out;
+    for (const RunConfig& r : t.runs) out.push_back(r.case_name + "/" + r.run_name);
+    return out;
+  };
+  EXPECT_EQ(names(SelectRuns(s, {"planar_fixed_point"})),
+            (std::vector<std::string>{"planar_fixed_point/rnn",
+                                      "planar_fixed_point/rnn_noopt"}));
+  // Study order, whatever the order of the patterns.
+  EXPECT_EQ(names(SelectRuns(s, {"iiwa_*/jmpi", "planar_l*/rnn_noopt"})),
+            (std::vector<std::string>{"planar_line/rnn_noopt",
+                                      "planar_line_fd10/rnn_noopt",
+                                      "iiwa_circle/jmpi"}));
+  // A case cut short cannot be compared with the paper; a whole one can.
+  const StudyConfig part = SelectRuns(s, {"planar_arc/rnn", "planar_line"});
+  EXPECT_TRUE(testing::FindCase(part, "planar_arc").paper.empty());
+  EXPECT_FALSE(testing::FindCase(part, "planar_line").paper.empty());
+  EXPECT_TRUE(testing::ThrowsContaining<ConfigError>(
+      [&] { SelectRuns(s, {"planar_line", "planar_arc/rmm"}); },
+      {"--only planar_arc/rmm", "matches no run"}));
+}
+
+// A run's resolved config is a study of one run, read from anywhere: the
+// same run, and resolved again to itself.
+TEST(ConfigTest, ResolvedConfigIsAOneRunStudy) {
+  const StudyConfig s = LoadStudy(kStudyPath);
+  const std::string elsewhere =
+      (std::filesystem::temp_directory_path() / "x" / "r.json").string();
+  for (const RunConfig& r : s.runs) {
+    const StudyConfig one = ParseStudy(r.resolved.dump(), elsewhere);
+    ASSERT_EQ(one.runs.size(), 1u);
+    const RunConfig& o = one.runs[0];
+    EXPECT_EQ(o.case_name, r.case_name);
+    EXPECT_EQ(o.run_name, r.run_name);
+    EXPECT_EQ(o.q0, r.q0);
+    EXPECT_EQ(o.robot.urdf_path, r.robot.urdf_path);
+    EXPECT_EQ(o.resolved, r.resolved);
+    EXPECT_TRUE(o.paper.empty());
+  }
 }
 
 }  // namespace
