@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <fstream>
 #include <mutex>
@@ -63,6 +64,19 @@ BodyInertia Merge(const BodyInertia& a, const BodyInertia& b) {
   };
   c.I_com = shift(a) + shift(b);
   return c;
+}
+
+std::string JointTypeName(int type) {
+  switch (type) {
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    default:
+      return "of an unknown type";
+  }
 }
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
@@ -178,12 +192,20 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
       }
       continue;
     }
-    if (uj.type != urdf::Joint::REVOLUTE) {
-      Fail(urdf_path, "joint \"" + uj.name +
-                          "\": only revolute and fixed joints are supported");
+    const bool continuous = uj.type == urdf::Joint::CONTINUOUS;
+    if (uj.type != urdf::Joint::REVOLUTE && !continuous) {
+      Fail(urdf_path, "joint \"" + uj.name + "\" is " + JointTypeName(uj.type) +
+                          ": only revolute, continuous and fixed joints are "
+                          "supported");
+    }
+    if (uj.mimic) {
+      Fail(urdf_path, "joint \"" + uj.name + "\" mimics \"" +
+                          uj.mimic->joint_name +
+                          "\": mimic joints are not supported");
     }
     if (!uj.limits)
-      Fail(urdf_path, "joint \"" + uj.name + "\": missing <limit>");
+      Fail(urdf_path, "joint \"" + uj.name + "\": missing <limit>" +
+                          (continuous ? " (velocity and effort)" : ""));
     Joint j;
     j.name = uj.name;
     j.X_PJ = X_accum * X_PC;
@@ -191,10 +213,14 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
     if (std::abs(j.axis_J.norm() - 1.0) > 1e-9) {
       Fail(urdf_path, "joint \"" + uj.name + "\": axis must be a unit vector");
     }
-    j.limits = {uj.limits->lower, uj.limits->upper, uj.limits->velocity,
+    // A continuous joint turns without end: its URDF lower and upper are
+    // ignored (as ROS does).
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    j.limits = {continuous ? -kInf : uj.limits->lower,
+                continuous ? kInf : uj.limits->upper, uj.limits->velocity,
                 uj.limits->effort};
-    if (!std::isfinite(j.limits.q_min_rad) ||
-        !std::isfinite(j.limits.q_max_rad) ||
+    if ((!continuous && (!std::isfinite(j.limits.q_min_rad) ||
+                         !std::isfinite(j.limits.q_max_rad))) ||
         !(j.limits.dq_max_rad_per_s > 0) ||
         !std::isfinite(j.limits.dq_max_rad_per_s) ||
         !(j.limits.tau_max_Nm > 0) || !std::isfinite(j.limits.tau_max_Nm)) {
@@ -210,7 +236,7 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
     X_accum.setIdentity();
   }
   if (model.joints_.empty())
-    Fail(urdf_path, "no revolute joint between root and tool");
+    Fail(urdf_path, "no revolute or continuous joint between root and tool");
   model.X_NT_ = X_accum;
   return model;
 }

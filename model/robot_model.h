@@ -7,7 +7,8 @@
 
 namespace mfstudy::model {
 
-/// Limits of one revolute joint, SI units.
+/// Limits of one joint, SI units; a continuous joint's position limits are
+/// −∞ and +∞.
 struct JointLimits {
   double q_min_rad{};
   double q_max_rad{};
@@ -15,7 +16,7 @@ struct JointLimits {
   double tau_max_Nm{};        ///< symmetric effort limit
 };
 
-/// One revolute joint of a serial chain. X_PJ places the joint frame J in the
+/// One revolute (or continuous) joint of a serial chain. X_PJ places the joint frame J in the
 /// frame of the previous moving link P (or of the ground for the first joint);
 /// the joint rotates about axis_J, a unit vector in J.
 struct Joint {

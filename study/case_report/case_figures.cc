@@ -118,9 +118,17 @@ std::string WriteJointFigure(const std::string& name, const RunConfig& cfg,
   }
   const Eigen::VectorXd& lo = speeds ? cfg.bounds.dq_min : cfg.bounds.q_min;
   const Eigen::VectorXd& hi = speeds ? cfg.bounds.dq_max : cfg.bounds.q_max;
-  p.series.push_back(Constant("lower limit", t0, t1, lo.minCoeff()));
-  p.series.push_back(Constant("upper limit", t0, t1, hi.maxCoeff()));
-  p.dashed_tail = 2;
+  // A continuous joint has no position limit: only finite ones are drawn.
+  int limits = 0;
+  if (std::isfinite(lo.minCoeff())) {
+    p.series.push_back(Constant("lower limit", t0, t1, lo.minCoeff()));
+    ++limits;
+  }
+  if (std::isfinite(hi.maxCoeff())) {
+    p.series.push_back(Constant("upper limit", t0, t1, hi.maxCoeff()));
+    ++limits;
+  }
+  p.dashed_tail = limits;
   return Write(
       p, batch,
       name + "_" + cfg.run_name + (speeds ? "_joint_speeds" : "_joints"));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "model/plant.h"
@@ -204,6 +205,52 @@ TEST(RobotModelTest, RejectsACycleOfLinks) {
   EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
       [&] { RobotModel::LoadUrdf(path, "tool", TaskSpace::kXYZ); },
       {"cycle.urdf", "cycle"}));
+}
+
+// Continuous joints turn without position limits (their velocity and effort
+// still from the URDF); mimic and prismatic joints are refused by name.
+TEST(RobotModelTest, ContinuousJointsAndRefusedKinds) {
+  std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) +
+                   "/data/robots/planar4.urdf");
+  const std::string urdf((std::istreambuf_iterator<char>(in)), {});
+  const std::string joint2 = "<joint name=\"joint2\" type=\"revolute\">";
+  ASSERT_NE(urdf.find(joint2), std::string::npos);
+  auto with = [&](const std::string& to) {
+    std::string text = urdf;
+    text.replace(text.find(joint2), joint2.size(), to);
+    const std::string path = ::testing::TempDir() + "kinds.urdf";
+    std::ofstream(path) << text;
+    return path;
+  };
+  const RobotModel reference = RobotModel::LoadUrdf(
+      std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf", "tool",
+      TaskSpace::kXY);
+  const RobotModel model = RobotModel::LoadUrdf(
+      with("<joint name=\"joint2\" type=\"continuous\">"), "tool",
+      TaskSpace::kXY);
+  const JointLimits& l = model.joints()[1].limits;
+  EXPECT_EQ(l.q_min_rad, -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(l.q_max_rad, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(l.dq_max_rad_per_s, reference.joints()[1].limits.dq_max_rad_per_s);
+  EXPECT_EQ(l.tau_max_Nm, reference.joints()[1].limits.tau_max_Nm);
+  const Eigen::Vector4d q(0.3, 7.0, -0.2, 0.1);  // beyond 2π on joint 2
+  EXPECT_TRUE(CalcChainPose(model, q).X_WT.isApprox(
+      CalcChainPose(reference, Eigen::Vector4d(0.3, 7.0 - 2 * M_PI, -0.2, 0.1))
+          .X_WT,
+      1e-12));
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      [&] {
+        RobotModel::LoadUrdf(
+            with(joint2 + "<mimic joint=\"joint1\" multiplier=\"1\"/>"), "tool",
+            TaskSpace::kXY);
+      },
+      {"kinds.urdf", "joint \"joint2\" mimics \"joint1\"", "not supported"}));
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      [&] {
+        RobotModel::LoadUrdf(with("<joint name=\"joint2\" type=\"prismatic\">"),
+                             "tool", TaskSpace::kXY);
+      },
+      {"joint \"joint2\" is prismatic", "revolute, continuous and fixed"}));
 }
 
 }  // namespace

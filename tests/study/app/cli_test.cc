@@ -185,6 +185,35 @@ TEST_F(CliTest, OnlyRunsTheSelectedRunsAndDescriptionsAreKept) {
     EXPECT_NE(html.find(text), std::string::npos) << text;
 }
 
+// A URDF with a continuous joint (no position limits) runs and is reported
+// like any other: no infinite limit reaches a figure or results.json.
+TEST_F(CliTest, AContinuousJointRunsAndIsReported) {
+  std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) +
+                   "/data/robots/planar4.urdf");
+  std::string urdf((std::istreambuf_iterator<char>(in)), {});
+  const std::string joint1 = "<joint name=\"joint1\" type=\"revolute\">";
+  ASSERT_NE(urdf.find(joint1), std::string::npos);
+  urdf.replace(urdf.find(joint1), joint1.size(),
+               "<joint name=\"joint1\" type=\"continuous\">");
+  std::ofstream(dir_ / "continuous.urdf") << urdf;
+  for (auto& c : study_["cases"])
+    c["robot"]["urdf"] = (dir_ / "continuous.urdf").string();
+  // The study's own position limits would hide the URDF's: none here.
+  ASSERT_TRUE(study_["defaults"]["limits"].contains("q_min"));
+  study_["defaults"]["limits"].erase("q_min");
+  study_["defaults"]["limits"].erase("q_max");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli("run " + Write(study_, "s.json") + " --out " + out.string() +
+                   " -q"),
+            0);
+  std::ifstream r(out / "results.json");
+  const nlohmann::json results = nlohmann::json::parse(r);
+  EXPECT_EQ(results["cases"]["planar_fixed_point"]["runs"]["rnn"]["status"],
+            "ok");
+  EXPECT_GT(fs::file_size(out / "figures/planar_fixed_point_rnn_joints.png"),
+            1000u);
+}
+
 TEST_F(CliTest, BadConfigExitsNonZeroAndKeepsThePreviousOutput) {
   const fs::path out = dir_ / "out";
   ASSERT_EQ(RunCli("run " + Write(study_, "good.json") + " --out " +
