@@ -108,7 +108,6 @@ void CheckReferenceMagnitudes(const Reader& r, const ReferenceConfig& c) {
   vector_at_most("sin_amplitude", c.sin_amplitude, 1e3, "m");
   for (const Eigen::VectorXd& p : c.waypoints)
     vector_at_most("waypoints", p, 1e3, "m");
-  vector_at_most("F_d", c.F_d, 1e6, "N");
   at_most("force_N", c.force_N, 1e6, "N");
   at_most("radius_m", c.radius_m, 1e3, "m");
   at_most("phi_start_rad", c.phi_start_rad, 1e3, "rad");
@@ -119,6 +118,16 @@ void CheckReferenceMagnitudes(const Reader& r, const ReferenceConfig& c) {
   at_most("force_amplitude", c.force_amplitude, 1e3, "");
   if (c.type == ReferenceType::kArc && !(c.move_s >= 1e-3))
     r.Fail("move_s", "must be >= 1e-3 s");
+}
+
+// Every reference type names its force one way (docs/studies.md, "Force"):
+// the vector F_d of earlier versions is refused with its replacement.
+void RefuseForceVector(const Reader& r) {
+  if (r.Has("F_d"))
+    r.Fail("F_d",
+           "replaced by force_N: how hard the tool presses on the surface "
+           "[N, >= 0], along the surface's inward normal (F_d = -force_N n; "
+           "F_d [0, -10] on a plane of normal [0, 1, 0] is force_N 10)");
 }
 
 void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
@@ -132,7 +141,8 @@ void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
       break;
     case ReferenceType::kFixedPoint:
       cfg->x_d = r.Vector("x_d", m);
-      cfg->F_d = r.Vector("F_d", m);
+      RefuseForceVector(r);
+      cfg->force_N = r.NonNegative("force_N");
       cfg->force_amplitude =
           r.NonNegative("force_amplitude", cfg->force_amplitude);
       cfg->force_omega_rad_per_s =
@@ -145,7 +155,8 @@ void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
       cfg->sin_amplitude =
           r.Vector("sin_amplitude", m, Eigen::VectorXd::Zero(m));
       cfg->omega_rad_per_s = r.Number("omega_rad_per_s");
-      cfg->F_d = r.Vector("F_d", m);
+      RefuseForceVector(r);
+      cfg->force_N = r.NonNegative("force_N");
       break;
     case ReferenceType::kArc:
       cfg->center = r.Vector("center", m);
@@ -386,9 +397,11 @@ json MakeOneRunStudy(const std::string& study_name, json merged,
   if (!cfg.case_description.empty())
     merged["description"] = cfg.case_description;
   merged["name"] = cfg.case_name;
-  merged["robot"]["urdf"] = fs::absolute(cfg.robot.urdf_path).string();
+  merged["robot"]["urdf"] =
+      fs::absolute(cfg.robot.urdf_path).lexically_normal().string();
   if (cfg.surface.type == SurfaceType::kMesh)
-    merged["surface"]["path"] = fs::absolute(cfg.surface.mesh_path).string();
+    merged["surface"]["path"] =
+        fs::absolute(cfg.surface.mesh_path).lexically_normal().string();
   json run = {{"name", cfg.run_name}};
   if (!cfg.run_description.empty())
     run["description"] = cfg.run_description;

@@ -38,9 +38,11 @@ enum class ReferenceType { kFixedPoint, kTrajectory, kArc, kSurfacePath };
 std::string_view ToString(ReferenceType type);
 
 // clang-format off
-/// x_d(t), F_d(t), in task components (m):
-///  `fixed_point`:  x_d and F_d constant;
-///  `trajectory`:   x_d = center + cos_amplitude·cos(ωt) + sin_amplitude·sin(ωt), F_d constant;
+/// x_d(t), F_d(t), in task components (m). F_d is the tool's force on the surface,
+/// always given as force_N ≥ 0, pressing along the surface's inward normal −n:
+///  `fixed_point`:  x_d constant, F_d = −force_N·n at the surface point closest to x_d;
+///  `trajectory`:   x_d = center + cos_amplitude·cos(ωt) + sin_amplitude·sin(ωt),
+///                  F_d = −force_N·n at the surface point closest to x_d(t);
 ///  `arc`:          x_d on the circle (center, radius) of the first two components at the
 ///                  angle φ(t) = φ₀ + (φ₁ − φ₀)(1 − cos(π t/move_s))/2 (held after move_s),
 ///                  F_d = −force_N·(cos φ, sin φ): pressing towards the centre;
@@ -51,14 +53,14 @@ std::string_view ToString(ReferenceType type);
 // clang-format on
 struct ReferenceConfig {
   ReferenceType type{ReferenceType::kFixedPoint};
-  Eigen::VectorXd x_d, F_d;
+  Eigen::VectorXd x_d;
   Eigen::VectorXd center, cos_amplitude, sin_amplitude;
   double omega_rad_per_s{0.0};
   double radius_m{0.0}, phi_start_rad{0.0}, phi_end_rad{0.0}, move_s{1.0};
   double force_N{0.0};
   std::vector<Eigen::VectorXd> waypoints;
   double speed_m_per_s{0.0}, start_s{0.0};
-  /// fixed_point and trajectory: F_d(t) = F_d (1 + force_amplitude sin(ω_F t)).
+  /// fixed_point: F_d(t) = F_d (1 + force_amplitude sin(ω_F t)).
   double force_amplitude{0.0}, force_omega_rad_per_s{0.0};
 };
 

@@ -58,26 +58,55 @@ control::TaskReference CalcSurfacePath(const ReferenceConfig& ref,
   return r;
 }
 
-control::TaskReference CalcFixedPoint(const ReferenceConfig& ref, double t) {
+// The tool's force on the surface when it presses with force_N along the
+// inward normal at the point of the surface closest to x (task components;
+// + 0.0 turns the −0 of a zero component into 0).
+Eigen::VectorXd CalcPressingForce(double force_N, const model::RobotModel& robot,
+                                  const surfaces::Surface& surface,
+                                  const Eigen::VectorXd& x) {
+  const Eigen::Vector3d n = surface.Project(model::TaskToWorld(robot, x)).n_W;
+  return (-force_N * model::WorldToTask(robot, n)).array() + 0.0;
+}
+
+control::TaskReference CalcFixedPoint(const ReferenceConfig& ref,
+                                      const model::RobotModel& robot,
+                                      const surfaces::Surface& surface,
+                                      double t) {
   const Eigen::Index m = ref.x_d.size();
   const double a = ref.force_amplitude, w = ref.force_omega_rad_per_s;
+  const Eigen::VectorXd F = CalcPressingForce(ref.force_N, robot, surface, ref.x_d);
   control::TaskReference r;
   r.x_d = ref.x_d;
   r.xdot_d = Eigen::VectorXd::Zero(m);
-  r.F_d = ref.F_d * (1 + a * std::sin(w * t));
-  r.Fdot_d = ref.F_d * (a * w * std::cos(w * t));
+  r.F_d = F * (1 + a * std::sin(w * t));
+  r.Fdot_d = F * (a * w * std::cos(w * t));
   return r;
 }
 
-control::TaskReference CalcTrajectory(const ReferenceConfig& ref, double t) {
+Eigen::VectorXd CalcTrajectoryPoint(const ReferenceConfig& ref, double t) {
   const double w = ref.omega_rad_per_s;
+  return ref.center + ref.cos_amplitude * std::cos(w * t) +
+         ref.sin_amplitude * std::sin(w * t);
+}
+
+// The normal is the surface's at x_d(t): its rate by the surface path's
+// finite difference (0 on a plane).
+control::TaskReference CalcTrajectory(const ReferenceConfig& ref,
+                                      const model::RobotModel& robot,
+                                      const surfaces::Surface& surface,
+                                      double t) {
+  const double w = ref.omega_rad_per_s, h = kPathRateStep_s;
   control::TaskReference r;
-  r.x_d = ref.center + ref.cos_amplitude * std::cos(w * t) +
-          ref.sin_amplitude * std::sin(w * t);
+  r.x_d = CalcTrajectoryPoint(ref, t);
   r.xdot_d = w * (-ref.cos_amplitude * std::sin(w * t) +
                   ref.sin_amplitude * std::cos(w * t));
-  r.F_d = ref.F_d;
-  r.Fdot_d = Eigen::VectorXd::Zero(ref.F_d.size());
+  r.F_d = CalcPressingForce(ref.force_N, robot, surface, r.x_d);
+  const double t_minus = std::max(0.0, t - h);
+  r.Fdot_d = (CalcPressingForce(ref.force_N, robot, surface,
+                                CalcTrajectoryPoint(ref, t + h)) -
+              CalcPressingForce(ref.force_N, robot, surface,
+                                CalcTrajectoryPoint(ref, t_minus))) /
+             (t + h - t_minus);
   return r;
 }
 
@@ -113,10 +142,10 @@ control::TaskReference CalcReference(const ReferenceConfig& ref,
     case ReferenceType::kSurfacePath:
       return CalcSurfacePath(ref, robot, surface, t);
     case ReferenceType::kFixedPoint:
-      r = CalcFixedPoint(ref, t);
+      r = CalcFixedPoint(ref, robot, surface, t);
       break;
     case ReferenceType::kTrajectory:
-      r = CalcTrajectory(ref, t);
+      r = CalcTrajectory(ref, robot, surface, t);
       break;
     case ReferenceType::kArc:
       r = CalcArc(ref, t);

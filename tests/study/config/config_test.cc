@@ -332,8 +332,8 @@ TEST(ConfigTest, MeaninglessMagnitudesAreRefused) {
     ExpectError(j, {path.back()});
   }
   nlohmann::json j = PaperStudy();
-  j["cases"][0]["reference"]["F_d"] = {0, -1e300};
-  ExpectError(j, {"reference.F_d", "at most 1e+06 N"});
+  j["cases"][0]["reference"]["force_N"] = 1e300;
+  ExpectError(j, {"reference.force_N", "at most 1e+06 N"});
   j = PaperStudy();
   nlohmann::json& arc = j["cases"][3];
   ASSERT_EQ(arc["reference"]["type"], "arc");
@@ -487,6 +487,21 @@ TEST(ConfigTest, ResolvedConfigIsAOneRunStudy) {
     EXPECT_EQ(o.resolved, r.resolved);
     EXPECT_TRUE(o.paper.empty());
   }
+}
+
+// One force convention for every reference type: force_N >= 0, the tool
+// pressing along the surface's inward normal. The old vector is refused with
+// its replacement named.
+TEST(ConfigTest, ForceIsForceNForEveryReference) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["reference"]["F_d"] = {0, -10};
+  ExpectError(j, {"reference.F_d", "replaced by force_N", "force_N 10"});
+  j = PaperStudy();
+  j["cases"][0]["reference"]["force_N"] = -10;
+  ExpectError(j, {"reference.force_N", "must be >= 0"});
+  j = PaperStudy();
+  j["cases"][0]["reference"].erase("force_N");
+  ExpectError(j, {"reference.force_N", "required key is missing"});
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ TEST_F(PhysicalChecksTest, StartingInsideIsNotOk) {
 // asks the tool to pull away from the surface.
 TEST_F(PhysicalChecksTest, ThePrintedForceSignNeverTouches) {
   RunConfig cfg = FixedPoint(1.5);
-  cfg.reference.F_d = -cfg.reference.F_d;
+  cfg.reference.force_N = -cfg.reference.force_N;
   ExpectReason(cfg, "never touched the surface");
 }
 
