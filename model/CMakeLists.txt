@@ -9,3 +9,8 @@ target_link_libraries(mfstudy_model
   PRIVATE SimTKsimbody SimTKmath SimTKcommon urdfdom::urdfdom_model
           console_bridge::console_bridge)
 mfstudy_uses_simbody(plant.cc)
+
+# Start poses from requests (Ceres; its headers in this one unit).
+add_library(mfstudy_ik inverse_kinematics.cc)
+target_include_directories(mfstudy_ik PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mfstudy_ik PUBLIC mfstudy_model PRIVATE Ceres::ceres)

@@ -8,7 +8,8 @@ add_library(mfstudy_config
   config/surface_config.cc)
 target_include_directories(mfstudy_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_config
-  PUBLIC mfstudy_control mfstudy_model mfstudy_surfaces nlohmann_json::nlohmann_json)
+  PUBLIC mfstudy_control mfstudy_model mfstudy_surfaces nlohmann_json::nlohmann_json
+  PRIVATE mfstudy_ik)
 
 # The exact QP solver that certifies the controller (CGAL inside).
 add_library(mfstudy_certify certify/qp_certificate.cc)

@@ -44,6 +44,7 @@ add_test(NAME qp_assembly_mutation_test
 set_tests_properties(qp_assembly_mutation_test PROPERTIES LABELS control)
 
 add_mfstudy_test(contact_law_test model/contact_law_test.cc mfstudy_contact_law)
+add_mfstudy_test(inverse_kinematics_test model/inverse_kinematics_test.cc mfstudy_ik)
 add_mfstudy_test(kinematics_test model/kinematics_test.cc mfstudy_model)
 add_mfstudy_test(plant_test model/plant_test.cc mfstudy_model)
 

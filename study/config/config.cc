@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "model/inverse_kinematics.h"
 #include "model/kinematics.h"
 #include "study/config/json_reader.h"
 
@@ -328,6 +329,77 @@ void ReadReportOptions(Reader r, RunReportOptions* o) {
   r.Finish();
 }
 
+// Where the reference starts, x_d(0), in task components.
+Eigen::VectorXd CalcReferenceStart(const ReferenceConfig& ref) {
+  switch (ref.type) {
+    case ReferenceType::kFixedPoint:
+      return ref.x_d;
+    case ReferenceType::kTrajectory:
+      return ref.center + ref.cos_amplitude;
+    case ReferenceType::kArc: {
+      Eigen::VectorXd x = ref.center;
+      x.head(2) += ref.radius_m * Eigen::Vector2d(std::cos(ref.phi_start_rad),
+                                                  std::sin(ref.phi_start_rad));
+      return x;
+    }
+    case ReferenceType::kSurfacePath:
+      return ref.waypoints.front();
+  }
+  return ref.x_d;
+}
+
+// `"q0": {"ik": {"seed": [...]}}`: the pose inside the joint limits that puts
+// the tool on the surface point closest to the reference's start, with the
+// tool axis along the orientation task's axis (if given) or into the surface
+// (−n) when the orientation task is on. Refused when there is none.
+Eigen::VectorXd SolveStartPose(Reader q0, Reader orientation,
+                               bool orientation_on, const RunConfig& cfg) {
+  const model::RobotModel& robot = cfg.robot_model();
+  const int n = robot.num_dofs();
+  const control::JointBounds& b = cfg.bounds;
+  Reader ik = q0.Object("ik");
+  q0.Finish();
+  if (!q0.Has("ik")) q0.Fail("ik", "required key is missing");
+  // The middle of each joint's range (0 for a joint without limits).
+  Eigen::VectorXd middle(n);
+  for (int i = 0; i < n; ++i)
+    middle[i] = std::isfinite(b.q_min[i]) && std::isfinite(b.q_max[i])
+                    ? 0.5 * (b.q_min[i] + b.q_max[i])
+                    : std::clamp(0.0, b.q_min[i], b.q_max[i]);
+  model::InverseKinematicsOptions options;
+  options.seed = ik.Vector("seed", n, middle);
+  options.q_min = b.q_min;
+  options.q_max = b.q_max;
+  ik.Finish();
+  for (int i = 0; i < n; ++i)
+    if (!(options.seed[i] >= b.q_min[i] && options.seed[i] <= b.q_max[i]))
+      ik.Fail("seed", "joint " + std::to_string(i + 1) +
+                          " is outside its limits");
+  const surfaces::SurfaceProjection on =
+      MakeSurface(cfg.surface)
+          ->Project(model::TaskToWorld(robot, CalcReferenceStart(cfg.reference)));
+  model::ToolPoseRequest request;
+  request.p_W = on.p_WC;
+  if (orientation_on) {
+    request.axis_W = -on.n_W;
+    if (orientation.Has("axis")) {
+      const Eigen::Vector3d axis = orientation.Vector("axis", 3);
+      if (axis.norm() > 1e-12) request.axis_W = axis.normalized();
+    }
+  }
+  const model::InverseKinematicsSummary solved =
+      model::SolveToolPose(robot, request, options);
+  if (solved.status != model::InverseKinematicsSummary::Status::kSolved) {
+    std::ostringstream where;
+    where << "no pose inside the joint limits puts the tool on the surface at ["
+          << request.p_W.transpose() << "] m"
+          << (request.axis_W ? " with its axis along the request" : "")
+          << " from this seed (" << solved.message << ")";
+    q0.Fail("ik", where.str());
+  }
+  return solved.q;
+}
+
 // One run's merged block. The case's `paper` and `experiment` were read with
 // the case; here they are only marked as known keys.
 RunConfig ReadRun(const json& merged, const std::string& file,
@@ -341,12 +413,17 @@ RunConfig ReadRun(const json& merged, const std::string& file,
   const int n = robot.num_dofs(), m = robot.task_dim();
   ReadSurfaceConfig(r.Object("surface"), &inputs->meshes, &cfg.surface);
   ReadReference(r.Object("reference"), m, &cfg.reference);
-  cfg.q0 = r.Vector("q0", n);
+  ReadLimits(r.Object("limits"), robot, &cfg.bounds);
+  if (r.Has("q0") && r.Get("q0").is_object()) {
+    cfg.q0 = SolveStartPose(r.Object("q0"), r.Object("orientation"),
+                            r.Has("orientation"), cfg);
+  } else {
+    cfg.q0 = r.Vector("q0", n);
+  }
   ReadOrientation(r.Object("orientation"), r.Has("orientation"),
                   model::CalcChainPose(robot, cfg.q0).X_WT.linear().col(2),
                   &cfg.orientation, &cfg.gains);
   ReadGains(r.Object("gains"), &cfg.gains, &cfg.controller.eps_s);
-  ReadLimits(r.Object("limits"), robot, &cfg.bounds);
   for (int i = 0; i < n; ++i) {
     if (!(cfg.q0[i] >= cfg.bounds.q_min[i] && cfg.q0[i] <= cfg.bounds.q_max[i]))
       r.Fail("q0", "joint " + std::to_string(i + 1) + " starts at " +
@@ -402,6 +479,9 @@ json MakeOneRunStudy(const std::string& study_name, json merged,
   if (cfg.surface.type == SurfaceType::kMesh)
     merged["surface"]["path"] =
         fs::absolute(cfg.surface.mesh_path).lexically_normal().string();
+  // A start pose solved from a request is kept as the angles it gave.
+  if (merged["q0"].is_object())
+    merged["q0"] = std::vector<double>(cfg.q0.data(), cfg.q0.data() + cfg.q0.size());
   json run = {{"name", cfg.run_name}};
   if (!cfg.run_description.empty())
     run["description"] = cfg.run_description;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "model/kinematics.h"
 #include "tests/test_utilities.h"
 
 namespace mfstudy::study {
@@ -502,6 +503,43 @@ TEST(ConfigTest, ForceIsForceNForEveryReference) {
   j = PaperStudy();
   j["cases"][0]["reference"].erase("force_N");
   ExpectError(j, {"reference.force_N", "required key is missing"});
+}
+
+// q0 as a request: the tool on the surface point closest to the reference's
+// start, inside the limits; the solved angles go into the resolved config.
+TEST(ConfigTest, StartPoseFromInverseKinematics) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["q0"] = {{"ik", {{"seed", {1.57, -1.26, -0.52, -0.52}}}}};
+  j["cases"][0]["reference"]["x_d"] = {0.25, 0.03};  // 3 cm above the plane
+  StudyConfig s = ParseStudy(j.dump(), kStudyPath);
+  const RunConfig& r = s.runs[0];
+  const Eigen::VectorXd tool = model::CalcToolPosition(r.robot_model(), r.q0);
+  EXPECT_NEAR(tool[0], 0.25, 1e-9);
+  EXPECT_NEAR(tool[1], 0.0, 1e-9);  // on the plane y = 0
+  EXPECT_TRUE((r.q0.array() >= r.bounds.q_min.array()).all() &&
+              (r.q0.array() <= r.bounds.q_max.array()).all());
+  const nlohmann::json& q0 = r.resolved["cases"][0]["q0"];
+  ASSERT_TRUE(q0.is_array());
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(q0[i].get<double>(), r.q0[i]);
+  // The iiwa with its orientation task: the tool axis into the plane.
+  j = PaperStudy();
+  nlohmann::json& iiwa = j["cases"][4];
+  ASSERT_EQ(iiwa["name"], "iiwa_set_point");
+  iiwa["q0"] = {{"ik", {{"seed", iiwa["q0"]}}}};
+  s = ParseStudy(j.dump(), kStudyPath);
+  const RunConfig& i = testing::FindCase(s, "iiwa_set_point");
+  const model::ChainPose pose = model::CalcChainPose(i.robot_model(), i.q0);
+  EXPECT_NEAR(pose.X_WT.translation().z(), i.surface.plane.point_W.z(), 1e-9);
+  EXPECT_LT((pose.X_WT.linear().col(2) + Eigen::Vector3d::UnitZ()).norm(), 1e-8);
+  // No pose reaches a point 1 m away; a seed must keep the limits.
+  j = PaperStudy();
+  j["cases"][0]["q0"] = {{"ik", nlohmann::json::object()}};
+  j["cases"][0]["reference"]["x_d"] = {1.0, 0.0};
+  ExpectError(j, {"q0.ik", "no pose inside the joint limits", "unreachable"});
+  j["cases"][0]["q0"] = {{"ik", {{"seed", {3, 0, 0, 0}}}}};
+  ExpectError(j, {"q0.ik.seed", "joint 1 is outside its limits"});
+  j["cases"][0]["q0"] = {{"ikk", nlohmann::json::object()}};
+  ExpectError(j, {"q0.ikk", "unknown key"});
 }
 
 }  // namespace
