@@ -35,6 +35,19 @@ ChainPose CalcChainPose(const RobotModel& model,
   return pose;
 }
 
+std::vector<Eigen::Isometry3d> CalcBodyPoses(
+    const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  CheckSize(model, q.size(), "q");
+  std::vector<Eigen::Isometry3d> X_WB(model.num_dofs());
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < model.num_dofs(); ++i) {
+    const Joint& j = model.joints()[i];
+    X_WP = X_WP * j.X_PJ * Eigen::AngleAxisd(q[i], j.axis_J);
+    X_WB[i] = X_WP;
+  }
+  return X_WB;
+}
+
 Eigen::Vector3d TaskToWorld(const RobotModel& model,
                             const Eigen::Ref<const Eigen::VectorXd>& v) {
   Eigen::Vector3d w = Eigen::Vector3d::Zero();

@@ -20,6 +20,10 @@ struct ChainPose {
 ChainPose CalcChainPose(const RobotModel& model,
                         const Eigen::Ref<const Eigen::VectorXd>& q);
 
+/// The frame of each moving body (its joint's child frame turned by θ_i), size n.
+std::vector<Eigen::Isometry3d> CalcBodyPoses(
+    const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& q);
+
 /// Eq. (1): f(θ), the tool position p_WT in the task components (m = task_dim).
 Eigen::VectorXd CalcToolPosition(const RobotModel& model,
                                  const Eigen::Ref<const Eigen::VectorXd>& q);

@@ -34,6 +34,53 @@ Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   return X;
 }
 
+// The link's collision shapes as capsules containing them, in a frame F with
+// X_FL placing the link; meshes are not read.
+std::vector<LinkCapsule> CapsulesInFrame(const urdf::Link& link, int body,
+                                         const Eigen::Isometry3d& X_FL) {
+  std::vector<LinkCapsule> out;
+  for (const urdf::CollisionSharedPtr& c : link.collision_array) {
+    if (!c || !c->geometry) continue;
+    const Eigen::Isometry3d X_FG = X_FL * ToIsometry(c->origin);
+    LinkCapsule cap;
+    cap.link = link.name;
+    cap.body = body;
+    cap.from_urdf = true;
+    Eigen::Vector3d half_axis = Eigen::Vector3d::Zero();
+    switch (c->geometry->type) {
+      case urdf::Geometry::SPHERE:
+        cap.radius_m = static_cast<const urdf::Sphere&>(*c->geometry).radius;
+        break;
+      case urdf::Geometry::CYLINDER: {
+        const auto& cyl = static_cast<const urdf::Cylinder&>(*c->geometry);
+        cap.radius_m = cyl.radius;
+        half_axis = Eigen::Vector3d(0, 0, 0.5 * cyl.length);
+        break;
+      }
+      case urdf::Geometry::BOX: {
+        const auto& box = static_cast<const urdf::Box&>(*c->geometry);
+        const Eigen::Vector3d d(box.dim.x, box.dim.y, box.dim.z);
+        Eigen::Index k;
+        d.maxCoeff(&k);
+        half_axis[k] = 0.5 * d[k];
+        Eigen::Vector3d rest = d;
+        rest[k] = 0;
+        cap.radius_m = 0.5 * rest.norm();
+        break;
+      }
+      default:
+        continue;
+    }
+    if (!(cap.radius_m >= 0) || !std::isfinite(cap.radius_m) ||
+        !half_axis.allFinite())
+      continue;
+    cap.a_B = X_FG * (-half_axis);
+    cap.b_B = X_FG * half_axis;
+    out.push_back(cap);
+  }
+  return out;
+}
+
 // Mass properties of `link` expressed in a frame F with X_FL placing the link.
 BodyInertia InertiaInFrame(const urdf::Link& link,
                            const Eigen::Isometry3d& X_FL) {
@@ -77,6 +124,29 @@ std::string JointTypeName(int type) {
     default:
       return "of an unknown type";
   }
+}
+
+// The capsules the arm is checked with: the last body's dropped (it carries
+// the tool), and for each other body without URDF shapes the segment from its
+// joint to the next (link names: the URDF's child link of that joint).
+std::vector<LinkCapsule> CheckedCapsules(const RobotModel& model) {
+  std::vector<LinkCapsule> out;
+  const int n = model.num_dofs();
+  for (int body = 0; body + 1 < n; ++body) {
+    bool any = false;
+    for (const LinkCapsule& c : model.link_capsules()) {
+      if (c.body != body) continue;
+      out.push_back(c);
+      any = true;
+    }
+    if (any) continue;
+    LinkCapsule c;
+    c.link = model.joints()[body].child_link;
+    c.body = body;
+    c.b_B = model.joints()[body + 1].X_PJ.translation();
+    out.push_back(c);
+  }
+  return out;
 }
 
 [[noreturn]] void Fail(const std::string& path, const std::string& what) {
@@ -189,6 +259,9 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
       if (!model.joints_.empty()) {
         model.bodies_.back() =
             Merge(model.bodies_.back(), InertiaInFrame(*path[i], X_accum));
+        for (LinkCapsule& c : CapsulesInFrame(
+                 *path[i], model.num_dofs() - 1, X_accum))
+          model.capsules_.push_back(std::move(c));
       }
       continue;
     }
@@ -208,6 +281,7 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
                           (continuous ? " (velocity and effort)" : ""));
     Joint j;
     j.name = uj.name;
+    j.child_link = uj.child_link_name;
     j.X_PJ = X_accum * X_PC;
     j.axis_J << uj.axis.x, uj.axis.y, uj.axis.z;
     if (std::abs(j.axis_J.norm() - 1.0) > 1e-9) {
@@ -233,11 +307,15 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
     model.joints_.push_back(j);
     model.bodies_.push_back(
         InertiaInFrame(*path[i], Eigen::Isometry3d::Identity()));
+    for (LinkCapsule& c : CapsulesInFrame(*path[i], model.num_dofs() - 1,
+                                          Eigen::Isometry3d::Identity()))
+      model.capsules_.push_back(std::move(c));
     X_accum.setIdentity();
   }
   if (model.joints_.empty())
     Fail(urdf_path, "no revolute or continuous joint between root and tool");
   model.X_NT_ = X_accum;
+  model.capsules_ = CheckedCapsules(model);
   return model;
 }
 

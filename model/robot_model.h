@@ -21,6 +21,8 @@ struct JointLimits {
 /// the joint rotates about axis_J, a unit vector in J.
 struct Joint {
   std::string name;
+  /// The URDF link it moves.
+  std::string child_link;
   Eigen::Isometry3d X_PJ{Eigen::Isometry3d::Identity()};
   Eigen::Vector3d axis_J{Eigen::Vector3d::UnitZ()};
   JointLimits limits;
@@ -32,6 +34,20 @@ struct BodyInertia {
   double mass_kg{};
   Eigen::Vector3d p_com{Eigen::Vector3d::Zero()};
   Eigen::Matrix3d I_com{Eigen::Matrix3d::Zero()};  ///< about the centre of mass
+};
+
+/// A capsule on one moving body: the segment a–b swept by a ball of radius r,
+/// in the body's frame (its joint's child frame, turned by the joint angle).
+struct LinkCapsule {
+  /// The URDF link it comes from.
+  std::string link;
+  /// The index of the joint that moves it.
+  int body{};
+  Eigen::Vector3d a_B{Eigen::Vector3d::Zero()}, b_B{Eigen::Vector3d::Zero()};
+  double radius_m{};
+  /// From the link's URDF collision geometry; false: the segment from its
+  /// joint to the next joint, radius 0 (the study may widen it).
+  bool from_urdf{false};
 };
 
 /// Which Cartesian components the task uses: the planar arm works in x-y.
@@ -59,6 +75,12 @@ class RobotModel {
   const std::vector<BodyInertia>& bodies() const { return bodies_; }
   /// Tool point T in the child frame of the last joint.
   const Eigen::Isometry3d& X_NT() const { return X_NT_; }
+  /// The arm's collision capsules, checked against the surface every tick:
+  /// each moving body's URDF collision shapes as capsules that contain them
+  /// (spheres, cylinders, boxes; meshes are not read), or where a body has
+  /// none, the segment to the next joint. The fixed base and the last body
+  /// (it carries the tool, whose contact is the plant's) are not checked.
+  const std::vector<LinkCapsule>& link_capsules() const { return capsules_; }
 
  private:
   std::string name_;
@@ -66,6 +88,7 @@ class RobotModel {
   std::vector<Joint> joints_;
   std::vector<BodyInertia> bodies_;
   Eigen::Isometry3d X_NT_{Eigen::Isometry3d::Identity()};
+  std::vector<LinkCapsule> capsules_;
 };
 
 }  // namespace mfstudy::model

@@ -15,6 +15,7 @@
 #include <CGAL/Surface_mesh.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -158,9 +159,46 @@ using Soup = std::vector<std::vector<std::size_t>>;
 // (mesh_fuzz found a 19 GB request). OFF files are therefore read here with
 // CGAL's scanner, every declared size bounded first: each vertex and face
 // takes at least two bytes of the file, and a face has three vertices.
+// CGAL 5.5's OFF header reader doubles the declared edge count in an int
+// before checking it (signed overflow on a large negative count, found by
+// mesh_fuzz) and reads binary OFF counts unchecked. The header's tokens are
+// therefore checked first: binary OFF is refused, and every count must be a
+// non-negative integer no larger than the file.
+void CheckOffHeader(const std::string& path, std::uintmax_t bytes) {
+  std::ifstream in(path, std::ios::binary);
+  auto next_token = [&in]() {
+    std::string token;
+    while (in >> token) {
+      if (token[0] != '#') return token;
+      std::string rest;
+      std::getline(in, rest);
+    }
+    return std::string();
+  };
+  const std::string keyword = next_token();
+  const size_t off = keyword.rfind("OFF");
+  if (off == std::string::npos || off + 3 != keyword.size()) return;  // CGAL refuses it
+  std::string token = next_token();
+  if (token.rfind("BINARY", 0) == 0)
+    Fail(path, "binary OFF is not supported: write the mesh as ASCII OFF, "
+               "STL or PLY");
+  const bool dimension = keyword.find('n') != std::string::npos;
+  for (int k = 0; k < (dimension ? 4 : 3); ++k, token = next_token()) {
+    const bool digits =
+        !token.empty() && token.size() <= 18 &&
+        std::all_of(token.begin(), token.end(),
+                    [](char c) { return c >= '0' && c <= '9'; });
+    if (!digits || std::stoull(token) > bytes)
+      Fail(path, "the OFF header's counts must be non-negative integers no "
+                 "larger than the file (" + std::to_string(bytes) +
+                 " bytes); found \"" + token.substr(0, 20) + "\"");
+  }
+}
+
 bool ReadOffTriangles(const std::string& path, std::vector<Point>& points,
                       Soup& polygons) {
   const std::uintmax_t bytes = std::filesystem::file_size(path);
+  CheckOffHeader(path, bytes);
   std::ifstream in(path, std::ios::binary);
   CGAL::File_scanner_OFF scanner(in);
   if (!in) return false;

@@ -49,6 +49,16 @@ class Surface {
       const Eigen::Vector3d& x_hint_W = Eigen::Vector3d::UnitX()) const;
 };
 
+/// How deep a capsule (segment a–b, radius r) reaches into the material:
+/// the largest r − signed distance over the segment where that is positive;
+/// a value ≤ 0 (not the clearance itself) when the capsule is clear.
+/// Found by branch and bound on the 1-Lipschitz signed distance, to within
+/// `resolution_m`, with at most `max_queries` projections (then a lower
+/// bound).
+double CalcCapsuleDepth(const Surface& surface, const Eigen::Vector3d& a_W,
+                        const Eigen::Vector3d& b_W, double radius_m,
+                        double resolution_m = 1e-4, int max_queries = 64);
+
 /// Infinite plane through `point_W` with outward normal `normal_W`.
 struct PlaneSpec {
   Eigen::Vector3d point_W{Eigen::Vector3d::Zero()};

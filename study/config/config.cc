@@ -48,6 +48,8 @@ void ReadRobot(Reader r, StudyInputs* inputs, RobotConfig* cfg) {
   cfg->urdf_path = r.FilePath("urdf");
   cfg->tool_link = r.String("tool_link");
   cfg->task_space = r.Enum("task_space", cfg->task_space, kTaskSpaces);
+  cfg->link_radius_m = r.NonNegative("link_radius_m", cfg->link_radius_m);
+  if (!(cfg->link_radius_m <= 1)) r.Fail("link_radius_m", "must be <= 1 m");
   r.Finish();
   const std::string key = cfg->urdf_path + '\n' + cfg->tool_link + '\n' +
                           std::string(model::ToString(cfg->task_space));

@@ -30,6 +30,8 @@ struct RobotConfig {
   std::string urdf_path;
   std::string tool_link;
   model::TaskSpace task_space{model::TaskSpace::kXYZ};
+  /// Radius of the link capsules the URDF does not give [m].
+  double link_radius_m{0};
   /// The URDF's kinematic model, parsed once per study and shared by its runs.
   std::shared_ptr<const model::RobotModel> model;
 };

@@ -1,6 +1,7 @@
 #include "study/run/metrics.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <cstdio>
 
@@ -195,6 +196,46 @@ ContactSummary CalcContactSummary(const std::vector<TickRecord>& ticks) {
   return c;
 }
 
+// Each link that went more than kLinkTolerance_m into the surface: its
+// deepest reach, its ticks and when it first did.
+struct LinkPenetration {
+  std::string link;
+  double max_depth_m = 0, first_s = 0;
+  long ticks = 0;
+};
+constexpr double kLinkTolerance_m = 1e-3;
+
+std::vector<LinkPenetration> FindLinkPenetrations(
+    const RunConfig& cfg, const std::vector<TickRecord>& ticks) {
+  const std::vector<model::LinkCapsule>& capsules =
+      cfg.robot_model().link_capsules();
+  std::map<std::string, LinkPenetration> by_link;
+  std::vector<std::string> order;
+  for (const TickRecord& r : ticks) {
+    // A link with several shapes counts a tick once, at its deepest.
+    std::map<std::string, double> deepest;
+    for (Eigen::Index i = 0; i < r.link_depths_m.size(); ++i) {
+      if (!(r.link_depths_m[i] > kLinkTolerance_m)) continue;
+      double& d = deepest[capsules.at(i).link];
+      d = std::max(d, r.link_depths_m[i]);
+    }
+    for (const auto& [name, depth] : deepest) {
+      auto [it, fresh] = by_link.try_emplace(name);
+      LinkPenetration& p = it->second;
+      if (fresh) {
+        p.link = name;
+        p.first_s = r.t_s;
+        order.push_back(name);
+      }
+      ++p.ticks;
+      p.max_depth_m = std::max(p.max_depth_m, depth);
+    }
+  }
+  std::vector<LinkPenetration> out;
+  for (const std::string& name : order) out.push_back(by_link[name]);
+  return out;
+}
+
 std::vector<std::string> FindPhysicalReasons(
     const RunConfig& cfg, const std::vector<TickRecord>& ticks) {
   std::vector<std::string> reasons;
@@ -215,6 +256,12 @@ std::vector<std::string> FindPhysicalReasons(
         "lost contact " + std::to_string(c.losses) + " time(s) after the first" +
         Format(" contact, %.6g s in all (longest %.6g s, first at t = %.6g s)",
                c.lost_s, c.longest_loss_s, c.first_loss_s));
+  }
+  for (const LinkPenetration& p : FindLinkPenetrations(cfg, ticks)) {
+    reasons.push_back(
+        "link " + p.link +
+        Format(" went up to %.3g m into the surface on ", p.max_depth_m) +
+        std::to_string(p.ticks) + Format(" ticks (first at t = %.6g s)", p.first_s));
   }
   for (const BoundChannel& ch : kBoundChannels) {
     const Violation v = FindViolation(ch, cfg.bounds, ticks);
@@ -238,6 +285,13 @@ nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
                              : nlohmann::json();
   m["contact"] = ToJson(contact);
   m["violations"] = CountViolations(cfg.bounds, ticks);
+  nlohmann::json links = nlohmann::json::array();
+  for (const LinkPenetration& p : FindLinkPenetrations(cfg, ticks))
+    links.push_back({{"link", p.link},
+                     {"max_depth_m", p.max_depth_m},
+                     {"ticks", p.ticks},
+                     {"first_s", p.first_s}});
+  m["link_penetrations"] = links;
   m["chattering"] = CalcChattering(cfg, ticks);
   for (const char* key : {"rnn_gap_max", "rnn_gap_bound_max"})
     if (out.solver.contains(key)) m[key] = out.solver[key];

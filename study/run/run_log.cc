@@ -32,7 +32,7 @@ bool IsFinite(const TickRecord& r) {
     if (!std::isfinite(v)) return false;
   return r.q.allFinite() && r.w.allFinite() && r.dq.allFinite() &&
          r.tau.allFinite() && r.motor.allFinite() && r.p_W.allFinite() &&
-         r.f_W.allFinite();
+         r.f_W.allFinite() && r.link_depths_m.allFinite();
 }
 
 void WriteRunCsv(const RunLog& log, const std::string& path) {
@@ -51,7 +51,7 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
       ",force,force_desired,depth_rate,position_error,force_error,tau_norm,"
       "solver_status,kkt_residual,"
       "iterations,rnn_gap,rnn_gap_bound,"
-      "g_max,damping,orientation_error,normal_force_error";
+      "g_max,damping,orientation_error,normal_force_error,link_depth";
   out << header << '\n';
   std::string line;
   for (const TickRecord& r : log.ticks) {
@@ -79,6 +79,7 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
     Put(&line, r.damping);
     Put(&line, r.orientation_error_rad);
     Put(&line, r.normal_force_error_N);
+    Put(&line, r.link_depths_m.size() ? r.link_depths_m.maxCoeff() : 0.0);
     out << line << '\n';
   }
   out.close();  // the last buffer is written here: check after it

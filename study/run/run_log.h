@@ -47,6 +47,9 @@ struct TickRecord {
   double g_max{};
   /// JMPI's λ² (0 for the RNN).
   double damping{};
+  /// How deep each capsule of RobotModel::link_capsules() (the tool's body
+  /// apart) reaches into the surface [m], 0 where it is clear.
+  Eigen::VectorXd link_depths_m;
 };
 
 struct RunLog {

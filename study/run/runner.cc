@@ -15,6 +15,7 @@
 #include "model/plant.h"
 #include "study/certify/qp_certificate.h"
 #include "study/run/metrics.h"
+#include "study/run/link_clearance.h"
 #include "study/run/reference.h"
 #include "study/run/sensors.h"
 #include "study/run/task_state.h"
@@ -245,6 +246,9 @@ class RunLoop {
     stats_.AddSolve(ctl);
     TickRecord rec = MakeTickRecord(robot_, s, sensed, pose, task, ref, ctl,
                                     cfg_.orientation.enabled, t);
+    rec.link_depths_m = CalcLinkDepths(
+        robot_, s.q, sensed.exact ? pose : model::CalcChainPose(robot_, s.q),
+        *surface_, cfg_.robot.link_radius_m);
     rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
     rec.rnn_gap_bound = std::numeric_limits<double>::quiet_NaN();
     if (certify_) Certify(tick_++, cfg_.controller, ctl, &qp, &rec, &stats_);

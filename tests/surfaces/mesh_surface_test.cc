@@ -120,7 +120,19 @@ TEST(MeshSurfaceTest, Errors) {
   // Counts in the header are bounded by the file's size before anything is
   // allocated (CGAL would reserve 24 GB for this 25-byte file).
   const std::string huge = WriteTemp("huge.off", "OFF\n1000000000 1 0\n0 0 0\n");
-  ExpectError([&] { LoadMeshSurface(huge); }, "more than a file of 25 bytes");
+  ExpectError([&] { LoadMeshSurface(huge); }, "no larger than the file (25 bytes)");
+  // CGAL doubles the edge count in an int before checking it, and reads a
+  // binary header unchecked (found by tests/fuzz/mesh_fuzz.cc under UBSan).
+  const std::string edges = WriteTemp(
+      "edges.off", "OFF\n3 1 -1340208592\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  ExpectError([&] { LoadMeshSurface(edges); }, "non-negative integers");
+  const std::string binary =
+      WriteTemp("binary.off", std::string("OFF\nBINARY#\n\x01\x02\xb0\x1e", 16));
+  ExpectError([&] { LoadMeshSurface(binary); }, "binary OFF is not supported");
+  const std::string commented = WriteTemp(
+      "commented.off",
+      "OFF # a comment\n# another\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(LoadTriangleMesh(commented).faces.size(), 1u);
   const std::string wide_list = WriteTemp(
       "wide.ply",
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
