@@ -12,4 +12,11 @@ namespace mfstudy::report {
 /// versions and wall times at the end.
 void WriteIndexHtml(const nlohmann::json& results, const std::string& path);
 
+/// Writes the one page of `mfstudy compare` (the content of compare.json):
+/// the summary, the runs whose status changed (with their reasons), the paper
+/// figures whose verdict changed, the runs found in one output only, and per
+/// matched run the metrics that differ (A, B, B − A, relative).
+void WriteCompareHtml(const nlohmann::json& comparison,
+                      const std::string& path);
+
 }  // namespace mfstudy::report

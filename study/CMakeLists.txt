@@ -43,7 +43,8 @@ target_link_libraries(mfstudy_case_report PUBLIC mfstudy_run mfstudy_report)
 
 # The application: the study driver, publishing, the subcommands, main.
 add_library(mfstudy_app
-  app/cli.cc app/identify_command.cc app/publish.cc app/study_driver.cc)
+  app/cli.cc app/compare_command.cc app/identify_command.cc app/publish.cc
+  app/study_driver.cc)
 target_include_directories(mfstudy_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_app
   PUBLIC mfstudy_config

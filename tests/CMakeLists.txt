@@ -61,6 +61,7 @@ add_dependencies(report_browser_test mfstudy)
 
 add_mfstudy_test(cli_test study/app/cli_test.cc nlohmann_json::nlohmann_json)
 add_dependencies(cli_test mfstudy)
+add_mfstudy_test(compare_command_test study/app/compare_command_test.cc mfstudy_app)
 add_mfstudy_test(case_frames_test study/case_report/case_frames_test.cc mfstudy_case_report)
 add_mfstudy_test(qp_certificate_test study/certify/qp_certificate_test.cc mfstudy_certify mfstudy_run mfstudy_config)
 add_mfstudy_test(config_test study/config/config_test.cc mfstudy_config)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "model/contact_law.h"
+#include "study/app/compare_command.h"
 #include "study/app/identify_command.h"
 #include "study/app/study_driver.h"
 #include "study/config/config.h"
@@ -25,6 +26,10 @@ struct RunArgs {
 struct MakeMeshArgs {
   std::string kind, out;
   int cells{60};
+};
+
+struct CompareArgs {
+  std::string a_dir, b_dir, out_dir{"out/compare"};
 };
 
 struct IdentifyArgs {
@@ -83,6 +88,17 @@ CLI::App* AddIdentify(CLI::App& app, IdentifyArgs* a) {
   return identify;
 }
 
+CLI::App* AddCompare(CLI::App& app, CompareArgs* a) {
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Set two study outputs side by side, runs matched by name");
+  compare->add_option("A", a->a_dir, "An output folder (with results.json)")
+      ->required();
+  compare->add_option("B", a->b_dir, "Another output folder")->required();
+  compare->add_option("--out", a->out_dir,
+                      "Output folder (compare.json, index.html)");
+  return compare;
+}
+
 int DoRun(const RunArgs& a) {
   StudyConfig study = LoadStudy(a.study_path);
   if (!a.only.empty()) study = SelectRuns(study, a.only);
@@ -136,6 +152,8 @@ int Main(int argc, char** argv) {
   CLI::App* run = AddRun(app, &run_args);
   CLI::App* make_mesh = AddMakeMesh(app, &mesh_args);
   CLI::App* identify = AddIdentify(app, &identify_args);
+  CompareArgs compare_args;
+  CLI::App* compare = AddCompare(app, &compare_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -143,6 +161,10 @@ int Main(int argc, char** argv) {
   }
   try {
     if (identify->parsed()) return DoIdentify(identify_args);
+    if (compare->parsed()) {
+      RunCompare({compare_args.a_dir, compare_args.b_dir, compare_args.out_dir});
+      return 0;
+    }
     if (make_mesh->parsed()) return DoMakeMesh(mesh_args);
     if (run->parsed()) return DoRun(run_args);
     return 2;
