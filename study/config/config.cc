@@ -377,9 +377,14 @@ Eigen::VectorXd SolveStartPose(Reader q0, Reader orientation,
     if (!(options.seed[i] >= b.q_min[i] && options.seed[i] <= b.q_max[i]))
       ik.Fail("seed", "joint " + std::to_string(i + 1) +
                           " is outside its limits");
-  const surfaces::SurfaceProjection on =
-      MakeSurface(cfg.surface)
-          ->Project(model::TaskToWorld(robot, CalcReferenceStart(cfg.reference)));
+  surfaces::SurfaceProjection on;
+  try {
+    on = MakeSurface(cfg.surface)
+             ->Project(
+                 model::TaskToWorld(robot, CalcReferenceStart(cfg.reference)));
+  } catch (const std::invalid_argument& e) {
+    q0.Fail("ik", std::string("the surface cannot be built: ") + e.what());
+  }
   model::ToolPoseRequest request;
   request.p_W = on.p_WC;
   if (orientation_on) {

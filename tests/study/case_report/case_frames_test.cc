@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "model/kinematics.h"
 #include "tests/test_utilities.h"
@@ -48,6 +49,46 @@ TEST(CaseFramesTest, LinkIsDrawnWhereItProjects) {
   EXPECT_EQ(corner[0], 255);
   EXPECT_EQ(corner[1], 255);
   EXPECT_EQ(corner[2], 255);
+}
+
+// frames_s: [] draws no stills and report.animation false no GIF; left out,
+// six stills and the GIF.
+TEST(CaseFramesTest, FramesAndAnimationAsTheStudyAsks) {
+  const StudyConfig study =
+      LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+  RunConfig cfg = testing::FindRun(study, "planar_fixed_point", "rnn");
+  RunOutcome out;
+  out.log.num_dofs = 4;
+  for (int k = 0; k < 3; ++k) {
+    TickRecord r;
+    r.t_s = 0.001 * k;
+    r.q = cfg.q0;
+    r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(4);
+    r.p_W = model::CalcChainPose(cfg.robot_model(), cfg.q0).X_WT.translation();
+    r.f_W.setZero();
+    out.log.ticks.push_back(r);
+  }
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "mfstudy_frames_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto count = [&](const RunConfig& c) {
+    const std::vector<std::string> paths =
+        WriteCaseFrames("case", {&c}, {&out}, dir);
+    int stills = 0, gifs = 0;
+    for (const std::string& p : paths) {
+      stills += p.size() > 4 && p.compare(p.size() - 4, 4, ".png") == 0;
+      gifs += p.size() > 4 && p.compare(p.size() - 4, 4, ".gif") == 0;
+    }
+    return std::pair{stills, gifs};
+  };
+  ASSERT_FALSE(cfg.frame_times_s.has_value());
+  EXPECT_EQ(count(cfg), (std::pair{6, 1}));
+  cfg.frame_times_s = std::vector<double>{};
+  EXPECT_EQ(count(cfg), (std::pair{0, 1}));
+  cfg.report.animation = false;
+  EXPECT_EQ(count(cfg), (std::pair{0, 0}));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
