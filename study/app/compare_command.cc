@@ -26,8 +26,17 @@ json ReadResults(const fs::path& dir) {
   std::ifstream in(file);
   if (!in) Fail(file, "cannot open (is this an mfstudy output folder?)");
   json j;
+  // Deeper documents are no results.json, and freeing one recurses into it.
+  constexpr int kMaxDepth = 32;
+  const json::parser_callback_t bounded = [&](int depth, json::parse_event_t,
+                                              json&) {
+    if (depth > kMaxDepth)
+      Fail(file, "JSON nested deeper than " + std::to_string(kMaxDepth) +
+                     " levels: not a study's results");
+    return true;
+  };
   try {
-    j = json::parse(in);
+    j = json::parse(in, bounded);
   } catch (const json::exception& e) {
     Fail(file, std::string("not valid JSON: ") + e.what());
   }

@@ -85,6 +85,11 @@ TEST(CompareCommandTest, WritesOnePageAndNeverOverAnInput) {
   EXPECT_THROW(RunCompare({(dir / "none").string(), (dir / "b").string(),
                            (dir / "out2").string()}),
                std::invalid_argument);
+  std::ofstream(dir / "b" / "results.json")
+      << std::string(100000, '[') + std::string(100000, ']');
+  EXPECT_THROW(RunCompare({(dir / "a").string(), (dir / "b").string(),
+                           (dir / "out2").string()}),
+               std::invalid_argument);
   std::ofstream(dir / "b" / "results.json") << "{\"cases\": 3}";
   EXPECT_THROW(RunCompare({(dir / "a").string(), (dir / "b").string(),
                            (dir / "out2").string()}),
