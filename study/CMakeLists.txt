@@ -41,11 +41,23 @@ add_library(mfstudy_case_report
 target_include_directories(mfstudy_case_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_case_report PUBLIC mfstudy_run mfstudy_report)
 
+# The program's version and commit, regenerated at every build (one small unit
+# recompiles when the commit changes).
+set(MFSTUDY_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/mfstudy_version.h)
+add_custom_target(mfstudy_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DVERSION=${PROJECT_VERSION} -DOUT=${MFSTUDY_VERSION_HEADER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/app/version.cmake
+  BYPRODUCTS ${MFSTUDY_VERSION_HEADER}
+  COMMENT "mfstudy version header")
+
 # The application: the study driver, publishing, the subcommands, main.
 add_library(mfstudy_app
   app/cli.cc app/compare_command.cc app/identify_command.cc app/publish.cc
-  app/study_driver.cc)
-target_include_directories(mfstudy_app PUBLIC ${PROJECT_SOURCE_DIR})
+  app/study_driver.cc app/version.cc)
+add_dependencies(mfstudy_app mfstudy_version)
+target_include_directories(mfstudy_app PUBLIC ${PROJECT_SOURCE_DIR}
+                           PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(mfstudy_app
   PUBLIC mfstudy_config
   PRIVATE mfstudy_case_report mfstudy_experiments mfstudy_identify mfstudy_report

@@ -10,6 +10,7 @@
 #include "study/app/compare_command.h"
 #include "study/app/identify_command.h"
 #include "study/app/study_driver.h"
+#include "study/app/version.h"
 #include "study/config/config.h"
 #include "surfaces/mesh_generators.h"
 
@@ -46,8 +47,10 @@ CLI::App* AddRun(CLI::App& app, RunArgs* a) {
   run->add_option("--jobs,-j", a->jobs, "Runs simulated in parallel")
       ->check(CLI::Range(1, 64));
   run->add_option("--only", a->only,
-                  "Run only CASE or CASE/RUN (fnmatch globs; repeatable)")
-      ->allow_extra_args(false);
+                  "Run only CASE or CASE/RUN (fnmatch globs; repeatable; "
+                  "default: every run)")
+      ->allow_extra_args(false)
+      ->default_str("");
   run->add_flag("--quiet,-q", a->quiet, "No progress on stderr");
   return run;
 }
@@ -114,8 +117,8 @@ int DoRun(const RunArgs& a) {
       failed += r.value()["status"] == "failed";
   }
   if (!a.quiet) {
-    std::cerr << "mfstudy: wrote " << options.out_dir << "/results.json ("
-              << study.runs.size() << " runs, " << failed << " failed)\n";
+    std::cerr << "mfstudy: " << study.runs.size() << " runs, " << failed
+              << " failed; the report: " << options.out_dir << "/index.html\n";
   }
   return failed > 0 ? 1 : 0;  // the others are published all the same
 }
@@ -145,7 +148,10 @@ int ExitCodeFor(const std::exception& error) {
 int Main(int argc, char** argv) {
   CLI::App app{
       "mfstudy: studies of the projection-RNN motion-force controller"};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
+  app.set_version_flag("--version", VersionString());
+  // Help texts show each option's default.
+  app.option_defaults()->always_capture_default();
   RunArgs run_args;
   MakeMeshArgs mesh_args;
   IdentifyArgs identify_args;
@@ -157,7 +163,13 @@ int Main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // A usage error is exit code 2 (docs/outputs.md); --help and --version 0.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  if (app.get_subcommands().empty()) {  // bare `mfstudy`: usage, a usage error
+    std::cerr << app.help();
+    return 2;
   }
   try {
     if (identify->parsed()) return DoIdentify(identify_args);
@@ -167,7 +179,7 @@ int Main(int argc, char** argv) {
     }
     if (make_mesh->parsed()) return DoMakeMesh(mesh_args);
     if (run->parsed()) return DoRun(run_args);
-    return 2;
+    return 2;  // unreachable: one subcommand was parsed
   } catch (const std::exception& e) {
     std::cerr << "mfstudy: error: " << e.what() << "\n";
     return ExitCodeFor(e);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -52,10 +53,47 @@ class CliTest : public ::testing::Test {
   nlohmann::json study_;
 };
 
-TEST_F(CliTest, HelpOnEverySubcommand) {
+// The output of the CLI with `args` (stdout and stderr) and its exit code.
+std::pair<std::string, int> RunCliOutput(const std::string& args) {
+  const std::string cmd = std::string(MFSTUDY_BINARY) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string text;
+  char buf[4096];
+  for (size_t got; (got = fread(buf, 1, sizeof buf, pipe)) > 0;)
+    text.append(buf, got);
+  const int rc = pclose(pipe);
+  return {text, WIFEXITED(rc) ? WEXITSTATUS(rc) : -1};
+}
+
+// --help and --version exit 0; a bare `mfstudy` prints its usage, and it and
+// every other usage error exit 2; help shows defaults.
+TEST_F(CliTest, HelpVersionAndUsageErrors) {
   EXPECT_EQ(RunCli("--help"), 0);
-  EXPECT_EQ(RunCli("run --help"), 0);
-  EXPECT_NE(RunCli(""), 0);
+  for (const char* sub : {"run", "identify", "make-mesh", "compare"})
+    EXPECT_EQ(RunCli(std::string(sub) + " --help"), 0) << sub;
+  const auto [version, version_rc] = RunCliOutput("--version");
+  EXPECT_EQ(version_rc, 0);
+  EXPECT_EQ(version.rfind("mfstudy 0.1.0 (commit ", 0), 0u) << version;
+  const auto [usage, usage_rc] = RunCliOutput("");
+  EXPECT_EQ(usage_rc, 2);
+  EXPECT_NE(usage.find("Usage:"), std::string::npos) << usage;
+  EXPECT_EQ(RunCli("nonsense"), 2);
+  EXPECT_EQ(RunCli("run"), 2);
+  EXPECT_EQ(RunCli("run s.json --jobs 0"), 2);
+  const auto [help, help_rc] = RunCliOutput("run --help");
+  EXPECT_NE(help.find("=2"), std::string::npos) << help;  // --jobs' default
+}
+
+// The last line of a run names the report.
+TEST_F(CliTest, TheLastLineNamesTheReport) {
+  const fs::path out = dir_ / "out";
+  const auto [text, rc] =
+      RunCliOutput("run " + Write(study_, "s.json") + " --out " + out.string());
+  ASSERT_EQ(rc, 0) << text;
+  const std::string last =
+      text.substr(text.find_last_of('\n', text.size() - 2) + 1);
+  EXPECT_NE(last.find((out / "index.html").string()), std::string::npos)
+      << last;
 }
 
 TEST_F(CliTest, RunWritesResultsCsvAndFigure) {
