@@ -1,6 +1,8 @@
 #include "study/app/cli.h"
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -51,7 +53,9 @@ CLI::App* AddRun(CLI::App& app, RunArgs* a) {
                   "default: every run)")
       ->allow_extra_args(false)
       ->default_str("");
-  run->add_flag("--quiet,-q", a->quiet, "No progress on stderr");
+  run->add_flag("--quiet,-q", a->quiet,
+                "One plain line per finished run, no status line (the default "
+                "when stderr is not a terminal)");
   return run;
 }
 
@@ -108,7 +112,8 @@ int DoRun(const RunArgs& a) {
   StudyOptions options;
   options.out_dir = a.out_dir.empty() ? "out/" + study.name : a.out_dir;
   options.jobs = a.jobs;
-  options.quiet = a.quiet;
+  // A status line only where someone watches it: a terminal, not --quiet.
+  options.status_line = !a.quiet && isatty(STDERR_FILENO);
   const nlohmann::json results = RunStudy(study, options);
   int failed = 0;
   for (const auto& c : results["cases"].items()) {
@@ -116,10 +121,8 @@ int DoRun(const RunArgs& a) {
     for (const auto& r : c.value()["runs"].items())
       failed += r.value()["status"] == "failed";
   }
-  if (!a.quiet) {
-    std::cerr << "mfstudy: " << study.runs.size() << " runs, " << failed
-              << " failed; the report: " << options.out_dir << "/index.html\n";
-  }
+  std::cerr << "mfstudy: " << study.runs.size() << " runs, " << failed
+            << " failed; the report: " << options.out_dir << "/index.html\n";
   return failed > 0 ? 1 : 0;  // the others are published all the same
 }
 

@@ -40,41 +40,59 @@ void WriteJson(const json& j, const fs::path& path) {
     throw std::runtime_error(path.string() + ": cannot write (disk full?)");
 }
 
-// Progress lines on stderr, one writer at a time.
+// What a study says on stderr while it runs (docs/outputs.md, "Progress"):
+// on a terminal one status line rewritten in place (runs done, simulated
+// time, an overall ETA, the report stage) with a line for each run that is
+// not ok; otherwise one plain line per finished run. One writer at a time.
 class Progress {
  public:
-  explicit Progress(bool quiet) : quiet_(quiet) {}
-
-  void Started(const RunConfig& cfg) {
-    Print(cfg, "started (" + Format(cfg.duration_s) + " s simulated)");
+  Progress(const StudyConfig& study, bool status_line)
+      : status_line_(status_line),
+        start_(Clock::now()),
+        simulated_(study.runs.size(), 0.0) {
+    for (const RunConfig& r : study.runs) total_s_ += r.duration_s;
   }
 
-  // Simulated time and an ETA from this run's own pace.
-  ProgressFn ForRun(const RunConfig& cfg) {
-    if (quiet_) return {};
-    const Clock::time_point run_start = Clock::now();
-    return [this, &cfg, run_start](double t, double duration) {
-      const double wall = SecondsSince(run_start);
-      if (t <= 0 || wall < 2.0) return;  // short runs print only start and end
+  // The simulated time of run i, for the status line's ETA.
+  ProgressFn ForRun(size_t i) {
+    if (!status_line_) return {};
+    return [this, i](double t, double) {
       std::lock_guard<std::mutex> lock(mutex_);
-      std::fprintf(stderr, "mfstudy: %s/%s t = %.1f of %.1f s, ETA %.0f s\n",
-                   cfg.case_name.c_str(), cfg.run_name.c_str(), t, duration,
-                   wall * (duration - t) / t);
+      simulated_[i] = t;
+      if (SecondsSince(last_draw_) >= 0.25) Draw();
     };
   }
 
-  void Finished(const RunConfig& cfg, const RunOutcome& out) {
-    std::string line = std::string(ToString(out.status)) + " in " +
+  void Finished(size_t i, const RunConfig& cfg, const RunOutcome& out) {
+    std::string line = cfg.case_name + "/" + cfg.run_name + " " +
+                       std::string(ToString(out.status)) + " in " +
                        Format(out.wall_s) + " s wall";
     if (!out.message.empty()) line += ": " + out.message;
     for (const std::string& reason : out.reasons) line += "\n  " + reason;
-    Print(cfg, line);
+    std::lock_guard<std::mutex> lock(mutex_);
+    simulated_[i] = cfg.duration_s;
+    ++done_;
+    // On a terminal the status line counts the ok runs; the others are told.
+    if (!status_line_ || out.status != RunStatus::kOk) Line(line);
+    if (status_line_) Draw();
   }
 
-  void Note(const std::string& text) {
-    if (quiet_) return;
+  // A step after the runs (an experiment, the report).
+  void Stage(const std::string& text) {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::cerr << "mfstudy: " << text << "\n";
+    stage_ = text;
+    if (status_line_) {
+      Draw();
+    } else {
+      Line(text);
+    }
+  }
+
+  // Ends the status line before the program's last line.
+  void Close() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (status_line_ && drawn_) std::fputs("\r\x1b[K", stderr);
+    drawn_ = false;
   }
 
  private:
@@ -83,10 +101,36 @@ class Progress {
     s << x;
     return s.str();
   }
-  void Print(const RunConfig& cfg, const std::string& text) {
-    Note(cfg.case_name + "/" + cfg.run_name + " " + text);
+  void Line(const std::string& text) {
+    if (status_line_ && drawn_) std::fputs("\r\x1b[K", stderr);
+    std::fprintf(stderr, "mfstudy: %s\n", text.c_str());
+    drawn_ = false;
+    if (status_line_) Draw();
   }
-  bool quiet_;
+  void Draw() {
+    double simulated = 0;
+    for (double t : simulated_) simulated += t;
+    const double wall = SecondsSince(start_);
+    char eta[48] = "";
+    if (simulated > 0 && simulated < total_s_)
+      std::snprintf(eta, sizeof eta, ", ETA %.0f s",
+                    wall * (total_s_ - simulated) / simulated);
+    std::fprintf(stderr, "\r\x1b[Kmfstudy: %zu/%zu runs done, %.1f of %.1f s "
+                         "simulated%s%s%s",
+                 done_, simulated_.size(), simulated, total_s_, eta,
+                 stage_.empty() ? "" : "; ", stage_.c_str());
+    std::fflush(stderr);
+    drawn_ = true;
+    last_draw_ = Clock::now();
+  }
+  const bool status_line_;
+  const Clock::time_point start_;
+  Clock::time_point last_draw_{};
+  std::vector<double> simulated_;
+  double total_s_{0};
+  size_t done_{0};
+  std::string stage_;
+  bool drawn_{false};
   std::mutex mutex_;
 };
 
@@ -111,9 +155,8 @@ std::vector<RunOutcome> SimulateAll(const StudyConfig& study, int jobs,
   std::vector<RunOutcome> outcomes(study.runs.size());
   ParallelFor(study.runs.size(), jobs, [&](size_t i) {
     const RunConfig& cfg = study.runs[i];
-    progress->Started(cfg);
-    outcomes[i] = SimulateRun(cfg, progress->ForRun(cfg));
-    progress->Finished(cfg, outcomes[i]);
+    outcomes[i] = SimulateRun(cfg, progress->ForRun(i));
+    progress->Finished(i, cfg, outcomes[i]);
   });
   return outcomes;
 }
@@ -170,8 +213,8 @@ void RunExperiments(const Cases& cases, Progress* progress, json* results) {
   for (const std::string& name : cases.order) {
     const RunConfig& first = *cases.runs.at(name).configs.front();
     if (!first.experiment) continue;
-    progress->Note(name + ": experiment \"" +
-                   std::string(ToString(first.experiment->type)) + "\"");
+    progress->Stage(name + ": experiment \"" +
+                    std::string(ToString(first.experiment->type)) + "\"");
     (*results)["cases"][name]["experiment"] =
         RunExperiment(first, *first.experiment);
   }
@@ -225,7 +268,7 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
   CheckOutputTarget(target);  // before hours of simulation, not after
   const fs::path tmp = MakeStagingDirectory(target);
   fs::create_directories(tmp / "figures");
-  Progress progress(options.quiet);
+  Progress progress(study, options.status_line);
   try {
     const std::vector<RunOutcome> outcomes =
         SimulateAll(study, options.jobs, &progress);
@@ -236,14 +279,17 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     const Cases cases = WriteRuns(study, outcomes, tmp, &results);
     RunExperiments(cases, &progress, &results);
     const Clock::time_point report_start = Clock::now();
+    progress.Stage("writing the report (figures, frames, index.html)");
     WriteCaseReports(cases, tmp, options.jobs, &results);
     results["report_wall_s"] = SecondsSince(report_start);
     results["study_wall_s"] = SecondsSince(start);
     WriteJson(results, tmp / "results.json");
     report::WriteIndexHtml(results, (tmp / "index.html").string());
     PublishDirectory(tmp, target);
+    progress.Close();
     return results;
   } catch (...) {
+    progress.Close();
     std::error_code ec;
     fs::remove_all(tmp, ec);
     throw;

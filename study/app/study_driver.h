@@ -12,8 +12,9 @@ struct StudyOptions {
   std::string out_dir;
   /// Runs simulated in parallel.
   int jobs{1};
-  /// No progress on stderr.
-  bool quiet{false};
+  /// On stderr, one status line rewritten in place (for a terminal);
+  /// otherwise one plain line per finished run.
+  bool status_line{false};
 };
 
 /// Runs every run of the study and publishes out_dir/{results.json, runs/,

@@ -84,6 +84,38 @@ TEST_F(CliTest, HelpVersionAndUsageErrors) {
   EXPECT_NE(help.find("=2"), std::string::npos) << help;  // --jobs' default
 }
 
+// Not on a terminal: one plain line per finished run, the report stage, the
+// last line; on one (a pseudo-terminal from script(1)), a status line
+// rewritten in place with the runs done and the simulated time.
+TEST_F(CliTest, ProgressIsALinePerRunOrOneStatusLine) {
+  const std::string s = Write(study_, "s.json");
+  const auto [plain, rc] =
+      RunCliOutput("run " + s + " --out " + (dir_ / "a").string());
+  ASSERT_EQ(rc, 0) << plain;
+  for (const char* run : {"planar_fixed_point/rnn ok in ",
+                          "planar_fixed_point/rnn_noopt ok in "}) {
+    const size_t at = plain.find(run);
+    EXPECT_NE(at, std::string::npos) << plain;
+    EXPECT_EQ(plain.find(run, at + 1), std::string::npos) << plain;
+  }
+  EXPECT_EQ(plain.find('\r'), std::string::npos);
+  EXPECT_NE(plain.find("writing the report"), std::string::npos);
+  if (std::system("command -v script >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "script(1) is not installed";
+  const fs::path log = dir_ / "tty.log";
+  const std::string cmd = "script -qec '" + std::string(MFSTUDY_BINARY) +
+                          " run " + s + " --out " + (dir_ / "b").string() +
+                          "' " + log.string() + " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(log);
+  const std::string tty(std::istreambuf_iterator<char>(in), {});
+  EXPECT_NE(tty.find("\r\x1b[Kmfstudy: 2/2 runs done, 1.4 of 1.4 s simulated"),
+            std::string::npos)
+      << tty;
+  EXPECT_EQ(tty.find("planar_fixed_point/rnn ok in"), std::string::npos);
+  EXPECT_NE(tty.find((dir_ / "b" / "index.html").string()), std::string::npos);
+}
+
 // The last line of a run names the report.
 TEST_F(CliTest, TheLastLineNamesTheReport) {
   const fs::path out = dir_ / "out";
