@@ -2,7 +2,9 @@
 
 #include <sys/utsname.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <map>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -63,7 +65,9 @@ constexpr const char* kStyle =
     "td:first-child{text-align:left}\n"
     ".reproduced{color:#1a7f37;font-weight:bold}.deviates{color:#b35900;"
     "font-weight:bold}\n"
-    ".figs img{width:440px;margin:4px;border:1px solid #ddd}\n";
+    ".figs{display:flex;flex-wrap:wrap}.figs figure{width:440px;margin:4px}"
+    ".figs img{width:440px;border:1px solid #ddd}"
+    ".figs figcaption{font-size:0.85em;color:#444}\n";
 
 // The keys of holder[objects] in the study file's order, holder[order]
 // (results.json's `case_order`, a case's `run_order`): JSON objects keep none.
@@ -106,6 +110,43 @@ void WriteSummary(const json& s, std::ostream& out) {
   out << "</p>\n";
 }
 
+// The study at a glance: cases and runs by status, and each run that is not
+// ok with its reasons, linked to its case.
+void WriteFront(const json& results, std::ostream& out) {
+  std::map<std::string, int> by_status;
+  int runs = 0;
+  std::string not_ok;
+  const std::vector<std::string> cases = CaseOrder(results);
+  for (const std::string& c : cases) {
+    const json& cs = results.at("cases").at(c);
+    for (const std::string& r : RunOrder(cs)) {
+      const json& run = cs.at("runs").at(r);
+      const std::string status = run.value("status", "unknown");
+      ++by_status[status];
+      ++runs;
+      if (status == "ok") continue;
+      not_ok += "<li><a href=\"#" + Escape(c) + "\">" + Escape(c + "/" + r) +
+                "</a>: " + Escape(status);
+      std::string why;
+      for (const json& reason : run.value("reasons", json::array()))
+        why += (why.empty() ? "" : "; ") + Format(reason);
+      if (!why.empty()) not_ok += " (" + why + ")";
+      not_ok += "</li>";
+    }
+  }
+  out << "<div class=\"summary\"><p><b>Summary:</b> " << cases.size()
+      << " cases, " << runs << " runs:";
+  bool first = true;
+  for (const auto& [status, count] : by_status) {
+    out << (first ? " " : ", ") << count << " " << Escape(status);
+    first = false;
+  }
+  out << ".</p>\n";
+  if (!not_ok.empty())
+    out << "<p>Not <code>ok</code>:</p><ul>" << not_ok << "</ul>\n";
+  out << "</div>\n";
+}
+
 void WriteHead(const json& results, std::ostream& out) {
   const std::string study = results.value("study", "study");
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
@@ -121,6 +162,7 @@ void WriteHead(const json& results, std::ostream& out) {
       << " s (figures and frames "
       << Format(results.value("report_wall_s", json()))
       << " s). Data: <a href=\"results.json\">results.json</a>.</p>\n";
+  WriteFront(results, out);
   out << "<ul>";
   for (const std::string& name : CaseOrder(results))
     out << "<li><a href=\"#" << Escape(name) << "\">" << Escape(name)
@@ -203,13 +245,74 @@ void WriteRunsTable(const json& cs, std::ostream& out) {
   out << "</table>\n";
 }
 
-// Images that open full size on click.
-void WriteGallery(const json& images, std::ostream& out) {
+// The paper's figures a case is compared with ("Fig. 4" from a comparison
+// row's source "Fig. 4, Sec. V-B"), for the captions.
+std::string PaperFigures(const json& cs) {
+  std::vector<std::string> figs;
+  for (const json& row : cs.value("comparison", json::array())) {
+    if (!row.contains("source") || !row["source"].is_string()) continue;
+    const std::string source = row["source"];
+    const std::string fig = source.substr(0, source.find(','));
+    if (fig.rfind("Fig", 0) == 0 &&
+        std::find(figs.begin(), figs.end(), fig) == figs.end())
+      figs.push_back(fig);
+  }
+  std::string out;
+  for (const std::string& f : figs) out += (out.empty() ? "" : ", ") + f;
+  return out;
+}
+
+// What a figure or frame of the case shows, from its file name
+// (figures/<case>_<kind>.png, figures/<case>_<run>_<kind>.png,
+// frames/<case>_<run>_<k>_t<T>s.png, frames/<case>_<run>.gif).
+std::string Caption(const std::string& src, const std::string& case_name,
+                    const std::vector<std::string>& runs,
+                    const std::string& paper) {
+  const std::string file = src.substr(src.find('/') + 1);
+  std::string stem = file.substr(0, file.rfind('.'));
+  if (stem.rfind(case_name + "_", 0) == 0) stem = stem.substr(case_name.size() + 1);
+  const bool gif = file.size() > 4 && file.compare(file.size() - 4, 4, ".gif") == 0;
+  const bool frame = src.rfind("frames/", 0) == 0;
+  std::string run;
+  for (const std::string& r : runs)
+    if ((stem == r || stem.rfind(r + "_", 0) == 0) && r.size() > run.size()) run = r;
+  const std::string kind = run.empty() ? stem : stem.substr(std::min(stem.size(), run.size() + 1));
+  std::string text;
+  if (gif) {
+    text = run + ": the run, animated";
+  } else if (frame) {
+    const size_t t = kind.rfind("_t");
+    text = run + ": the arm, the tool's path and its force on the surface at t = " +
+           (t == std::string::npos ? kind : kind.substr(t + 2));
+  } else if (kind == "tau_norm") {
+    text = "‖τ‖ = ‖Jᵀ F‖ over time, every run of the case";
+  } else if (kind == "force") {
+    text = "Normal contact force against the desired force, every run";
+  } else if (kind == "position_error") {
+    text = "Position error in the motion directions, every run";
+  } else if (kind == "joints") {
+    text = run + ": joint angles with their limits (dashed)";
+  } else if (kind == "joint_speeds") {
+    text = run + ": joint speeds with their limits (dashed)";
+  } else if (kind == "path") {
+    text = run + ": the tool's path and the arm at six instants";
+  } else {
+    text = stem;
+  }
+  if (!paper.empty() && !frame && !gif) text += " (the paper: " + paper + ")";
+  return text;
+}
+
+// Images that open full size on click, each with its caption.
+void WriteGallery(const json& images, const std::string& case_name,
+                  const std::vector<std::string>& runs,
+                  const std::string& paper, std::ostream& out) {
   out << "<div class=\"figs\">\n";
   for (const json& f : images) {
     const std::string src = f;
-    out << "<a href=\"" << Escape(src) << "\"><img src=\"" << Escape(src)
-        << "\" alt=\"" << Escape(src) << "\"></a>\n";
+    out << "<figure><a href=\"" << Escape(src) << "\"><img src=\"" << Escape(src)
+        << "\" alt=\"" << Escape(src) << "\"></a><figcaption>"
+        << Escape(Caption(src, case_name, runs, paper)) << "</figcaption></figure>\n";
   }
   out << "</div>\n";
 }
@@ -266,11 +369,13 @@ void WriteCase(const std::string& name, const json& cs, std::ostream& out) {
         << "</p>\n";
   if (cs.contains("comparison")) WritePaperTable(cs["comparison"], out);
   WriteRunsTable(cs, out);
-  WriteGallery(cs.value("figures", json::array()), out);
+  const std::vector<std::string> runs = RunOrder(cs);
+  const std::string paper = PaperFigures(cs);
+  WriteGallery(cs.value("figures", json::array()), name, runs, paper, out);
   if (cs.contains("experiment")) WriteExperiment(cs["experiment"], out);
-  if (cs.contains("frames")) {
+  if (cs.contains("frames") && !cs["frames"].empty()) {
     out << "<h3>3-D frames and animations</h3>\n";
-    WriteGallery(cs["frames"], out);
+    WriteGallery(cs["frames"], name, runs, paper, out);
   }
 }
 

@@ -1,0 +1,68 @@
+// Tests for report/html_report.h on hand-written results: the page's front
+// (cases and runs by status, each run that is not ok with its reasons) and a
+// caption under every image, naming the paper's figure where the case has
+// one.
+#include "report/html_report.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace mfstudy::report {
+namespace {
+
+using nlohmann::json;
+
+size_t Count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos;
+       at = text.find(what, at + 1))
+    ++n;
+  return n;
+}
+
+TEST(HtmlReportTest, FrontSummaryAndCaptions) {
+  const json metrics = {{"contact", json::object()},
+                        {"violations", json::object()},
+                        {"chattering", json::object()}};
+  const json run_ok = {{"status", "ok"},         {"reasons", json::array()},
+                       {"metrics", metrics},     {"solver", {{"status_counts", json::object()}}},
+                       {"csv", "runs/c/a.csv"},  {"config", "config/c/a.json"}};
+  json run_bad = run_ok;
+  run_bad["status"] = "degraded";
+  run_bad["reasons"] = {"link forearm went up to 0.1 m into the surface"};
+  const json results = {
+      {"study", "s"},
+      {"case_order", {"c"}},
+      {"cases",
+       {{"c",
+         {{"run_order", {"a", "b"}},
+          {"runs", {{"a", run_ok}, {"b", run_bad}}},
+          {"comparison",
+           {{{"figure", "x"}, {"paper", 1}, {"ours", 1}, {"deviation", 0},
+             {"band", 0.1}, {"verdict", "reproduced"},
+             {"source", "Fig. 6, Sec. V-D"}}}},
+          {"figures", {"figures/c_tau_norm.png", "figures/c_b_joints.png"}},
+          {"frames", {"frames/c_a_0_t1.0s.png", "frames/c_a.gif"}}}}}}};
+  const std::string path = ::testing::TempDir() + "html_report_test.html";
+  WriteIndexHtml(results, path);
+  std::ifstream in(path);
+  const std::string html(std::istreambuf_iterator<char>(in), {});
+  EXPECT_NE(html.find("<b>Summary:</b> 1 cases, 2 runs: 1 degraded, 1 ok."),
+            std::string::npos);
+  EXPECT_NE(html.find("<a href=\"#c\">c/b</a>: degraded (link forearm went up "
+                      "to 0.1 m into the surface)"),
+            std::string::npos);
+  // The summary comes before the first case.
+  EXPECT_LT(html.find("Summary:"), html.find("<h2 id=\"c\">"));
+  EXPECT_EQ(Count(html, "<img "), 4u);
+  EXPECT_EQ(Count(html, "<figcaption>"), 4u);
+  EXPECT_NE(html.find("every run of the case (the paper: Fig. 6)"),
+            std::string::npos);
+  EXPECT_NE(html.find("b: joint angles with their limits"), std::string::npos);
+  EXPECT_NE(html.find("a: the arm, the tool's path"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mfstudy::report
