@@ -65,8 +65,8 @@ constexpr const char* kStyle =
     "td:first-child{text-align:left}\n"
     ".reproduced{color:#1a7f37;font-weight:bold}.deviates{color:#b35900;"
     "font-weight:bold}\n"
-    ".figs{display:flex;flex-wrap:wrap}.figs figure{width:440px;margin:4px}"
-    ".figs img{width:440px;border:1px solid #ddd}"
+    ".figs{display:flex;flex-wrap:wrap}.figs figure{width:640px;margin:4px}"
+    ".figs img{width:640px;border:1px solid #ddd}"
     ".figs figcaption{font-size:0.85em;color:#444}\n";
 
 // The keys of holder[objects] in the study file's order, holder[order]

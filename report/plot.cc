@@ -112,12 +112,14 @@ void WritePlotFiles(const LinePlot& plot, const std::string& dir,
     // `reset`: scripts run one after another in one gnuplot (DrawPlots) do
     // not inherit each other's settings.
     gp << "reset\nset terminal pngcairo size " << plot.width_px << ","
-       << plot.height_px << " enhanced font 'DejaVu Sans,12' linewidth 1.5\n"
+       << plot.height_px << " enhanced font 'DejaVu Sans,15' linewidth 1.5\n"
        << "set output " << Local(stem + ".png") << "\n"
        << "set title " << Quote(Plain(plot.title)) << "\n"
        << "set xlabel " << Quote(plot.x_label) << "\n"
        << "set ylabel " << Quote(plot.y_label) << "\n"
-       << "set grid lc rgb '#dddddd'\nset key top right box opaque\n"
+       << "set grid lc rgb '#dddddd'\n"
+       // The key beside the data, never over it.
+       << "set key outside right top box\n"
        << "set style line 1 lc rgb '#1f77b4' lw 2\n"
        << "set style line 2 lc rgb '#d62728' lw 2 dt 2\n"
        << "set style line 3 lc rgb '#2ca02c' lw 2 dt 4\n"
@@ -128,6 +130,16 @@ void WritePlotFiles(const LinePlot& plot, const std::string& dir,
        << "set style line 8 lc rgb '#17becf' lw 2\n"
        << (plot.log_y ? "set logscale y\nset format y '10^{%L}'\n" : "")
        << (plot.equal_axes ? "set size ratio -1\n" : "");
+    if (plot.axes_range.size() == 4) {
+      gp << "set xrange [" << plot.axes_range[0] << ":" << plot.axes_range[1]
+         << "]\nset yrange [" << plot.axes_range[2] << ":"
+         << plot.axes_range[3] << "]\n";
+    } else if (plot.fixed_axes.size() != 4) {
+      // The data's own range with a margin above and below, so that a curve
+      // or a limit line at the extreme is not drawn on the border.
+      gp << "set autoscale xfix\nset autoscale yfix\n"
+         << (plot.log_y ? "" : "set offsets 0, 0, graph 0.08, graph 0.08\n");
+    }
     if (plot.fixed_axes.size() == 4) {
       gp << "set lmargin at screen 0.1\nset rmargin at screen 0.9\n"
          << "set bmargin at screen 0.1\nset tmargin at screen 0.9\n"

@@ -28,6 +28,9 @@ struct LinePlot {
   /// image on both axes (so a value's pixel is known, e.g. to probe it); empty:
   /// automatic.
   std::vector<double> fixed_axes;
+  /// The axes' ranges [x0, x1] × [y0, y1] alone (the plot area as gnuplot
+  /// lays it out); empty: the data's range with a margin.
+  std::vector<double> axes_range;
   int width_px{900}, height_px{560};
 };
 

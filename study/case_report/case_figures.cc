@@ -1,5 +1,6 @@
 #include "study/case_report/case_figures.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "model/kinematics.h"
@@ -164,6 +165,19 @@ std::string WritePathFigure(const std::string& name, const RunConfig& cfg,
     arm.y.push_back(pose.X_WT.translation().y());
     p.series.push_back(std::move(arm));
   }
+  // The view: the arm and the path with a margin; the surface's trace runs
+  // across the whole reach and is cut at the view's edge.
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const report::Series& series : p.series) {
+    for (size_t i = 0; i < series.x.size(); ++i) {
+      x0 = std::min(x0, series.x[i]);
+      x1 = std::max(x1, series.x[i]);
+      y0 = std::min(y0, series.y[i]);
+      y1 = std::max(y1, series.y[i]);
+    }
+  }
+  const double margin = 0.15 * std::max(x1 - x0, y1 - y0) + 1e-3;
+  p.axes_range = {x0 - margin, x1 + margin, y0 - margin, y1 + margin};
   report::Series surface{"surface", {}, {}};
   for (const Eigen::Vector3d& v : MakeSurface(cfg.surface)->MakePlanarTrace()) {
     surface.x.push_back(v.x());
