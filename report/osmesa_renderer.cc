@@ -139,6 +139,10 @@ Image OsMesaRenderer::Render(const Scene& s) {
     Color(sp.color);
     DrawSphere(m.quadric, sp.center, sp.radius);
   }
+  // Arrows are drawn over everything (the depth buffer cleared first, so
+  // that each arrow still hides its own back): the force at the tool would
+  // otherwise be inside the tool's link or the surface.
+  if (!s.arrows.empty()) glClear(GL_DEPTH_BUFFER_BIT);
   for (const Scene::Arrow& a : s.arrows) {
     const double len = a.vector.norm();
     if (len < 1e-9) continue;

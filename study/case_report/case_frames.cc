@@ -71,9 +71,11 @@ Scene MakeRunScene(const RunConfig& cfg, const Scene::Mesh& surface,
   path.points.push_back(r.p_W);
   s.lines.push_back(path);
   // The force of the tool on the surface (−f on the tool), 5 mm/N planar, 20
-  // mm/N iiwa.
+  // mm/N iiwa, drawn outside the material with its head at the tool: an arrow
+  // from the tool into the surface would be hidden by it.
   const double scale = planar ? 0.005 : 0.02;
-  s.arrows.push_back({r.p_W, -scale * r.f_W, planar ? 0.0025 : 0.006, kForce});
+  s.arrows.push_back({r.p_W + scale * r.f_W, -scale * r.f_W,
+                      planar ? 0.0025 : 0.006, kForce});
   return s;
 }
 

@@ -91,5 +91,31 @@ TEST(CaseFramesTest, FramesAndAnimationAsTheStudyAsks) {
   std::filesystem::remove_all(dir);
 }
 
+// In contact the force arrow is seen: drawn outside the plane with its head
+// at the tool, its red is in the iiwa's frame (it was hidden inside the
+// opaque plane when drawn from the tool into it).
+TEST(CaseFramesTest, TheForceArrowIsVisibleInContact) {
+  const StudyConfig study =
+      LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+  const RunConfig& cfg = testing::FindRun(study, "iiwa_set_point", "rnn");
+  RunOutcome out;
+  out.log.num_dofs = 7;
+  TickRecord r;
+  r.q = cfg.q0;
+  r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(7);
+  r.p_W = model::CalcChainPose(cfg.robot_model(), cfg.q0).X_WT.translation();
+  r.f_W = Eigen::Vector3d(0, 0, 5);  // the table pushes the tool up, 5 N
+  out.log.ticks.push_back(r);
+  report::OsMesaRenderer renderer(800, 600);
+  const report::Image img = renderer.Render(MakeRunScene(cfg, out, 0));
+  int red = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const std::array<int, 3> c = img.At(x, y);
+      red += c[0] > 150 && c[1] < 80 && c[2] < 80;
+    }
+  EXPECT_GT(red, 100);
+}
+
 }  // namespace
 }  // namespace mfstudy::study
