@@ -210,18 +210,29 @@ void WriteGif(const std::vector<Image>& frames, int delay_cs,
   int error = 0;
   GifFileType* gif = EGifOpenFileName(path.c_str(), false, &error);
   if (!gif) throw std::runtime_error(path + ": cannot write GIF");
-  // A 6×7×6 colour cube: 252 colours, enough for flat-shaded frames.
-  std::vector<GifColorType> colors(256);
-  for (int r = 0; r < 6; ++r)
-    for (int g = 0; g < 7; ++g)
-      for (int b = 0; b < 6; ++b) {
-        GifColorType& c = colors[r * 42 + g * 6 + b];
-        c.Red = static_cast<GifByteType>(r * 51);
-        c.Green = static_cast<GifByteType>(std::lround(g * 42.5));
-        c.Blue = static_cast<GifByteType>(b * 51);
-      }
-  ColorMapObject* map = GifMakeMapObject(256, colors.data());
+  // One palette for the whole animation, by giflib's median cut over every
+  // frame at once, so that each colour stays what the PNGs show (a fixed
+  // colour cube turned the grey plane pink).
   const int w = frames[0].width, h = frames[0].height;
+  const size_t pixels = static_cast<size_t>(w) * h;
+  std::vector<GifByteType> red(pixels * frames.size()),
+      green(red.size()), blue(red.size()), index(red.size());
+  for (size_t k = 0; k < frames.size(); ++k) {
+    if (frames[k].width != w || frames[k].height != h)
+      throw std::runtime_error(path + ": frames of different sizes");
+    for (size_t i = 0; i < pixels; ++i) {
+      red[k * pixels + i] = frames[k].rgb[3 * i];
+      green[k * pixels + i] = frames[k].rgb[3 * i + 1];
+      blue[k * pixels + i] = frames[k].rgb[3 * i + 2];
+    }
+  }
+  std::vector<GifColorType> colors(256);
+  int palette_size = 256;
+  if (GifQuantizeBuffer(w, h * static_cast<unsigned>(frames.size()),
+                        &palette_size, red.data(), green.data(), blue.data(),
+                        index.data(), colors.data()) != GIF_OK)
+    throw std::runtime_error(path + ": cannot quantize the frames' colours");
+  ColorMapObject* map = GifMakeMapObject(256, colors.data());
   EGifSetGifVersion(gif, true);  // GIF89a: frame delays and looping
   bool ok = EGifPutScreenDesc(gif, w, h, 8, 0, map) == GIF_OK;
   // NETSCAPE2.0 application extension: loop forever.
@@ -231,22 +242,15 @@ void WriteGif(const std::vector<Image>& frames, int delay_cs,
        EGifPutExtensionBlock(gif, 11, netscape) == GIF_OK &&
        EGifPutExtensionBlock(gif, 3, loop) == GIF_OK &&
        EGifPutExtensionTrailer(gif) == GIF_OK;
-  std::vector<GifByteType> line(w);
-  for (const Image& f : frames) {
+  for (size_t k = 0; k < frames.size(); ++k) {
     if (!ok) break;
     const unsigned char gce[] = {0, static_cast<unsigned char>(delay_cs & 0xff),
                                  static_cast<unsigned char>(delay_cs >> 8), 0};
     ok = EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, 4, gce) == GIF_OK &&
          EGifPutImageDesc(gif, 0, 0, w, h, false, nullptr) == GIF_OK;
-    for (int y = 0; ok && y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const auto p = f.At(x, y);
-        line[x] = static_cast<GifByteType>(std::lround(p[0] / 51.0) * 42 +
-                                           std::lround(p[1] / 42.5) * 6 +
-                                           std::lround(p[2] / 51.0));
-      }
-      ok = EGifPutLine(gif, line.data(), w) == GIF_OK;
-    }
+    for (int y = 0; ok && y < h; ++y)
+      ok = EGifPutLine(gif, &index[k * pixels + static_cast<size_t>(y) * w],
+                       w) == GIF_OK;
   }
   GifFreeMapObject(map);
   if (EGifCloseFile(gif, &error) != GIF_OK || !ok)

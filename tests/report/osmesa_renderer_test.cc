@@ -2,7 +2,11 @@
 // (never by diffing golden images).
 #include "report/osmesa_renderer.h"
 
+#include <gif_lib.h>
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
 
 #include <filesystem>
 #include <fstream>
@@ -71,6 +75,41 @@ TEST(OsMesaRendererTest, WritesPngAndGif) {
   char magic[6];
   in.read(magic, 6);
   EXPECT_EQ(std::string(magic, 6), "GIF89a");
+}
+
+// The GIF's colours are the frames' own: every pixel of a grey plane and a
+// red sphere, decoded with giflib, within a few levels of the rendered image
+// (a fixed colour cube made the grey plane pink).
+TEST(OsMesaRendererTest, GifColoursAreTrueToTheFrames) {
+  Scene scene = OneSphere();
+  Scene::Mesh plane;
+  plane.vertices = {{-2, 1, -2}, {2, 1, -2}, {2, 1, 2}, {-2, 1, 2}};
+  plane.normals = {{0, -1, 0}, {0, -1, 0}, {0, -1, 0}, {0, -1, 0}};
+  plane.faces = {{0, 1, 2}, {0, 2, 3}};
+  plane.color = {0.72f, 0.74f, 0.78f};
+  scene.meshes.push_back(plane);
+  OsMesaRenderer renderer(80, 60);
+  const Image img = renderer.Render(scene);
+  const std::string gif = ::testing::TempDir() + "colours.gif";
+  WriteGif({img, img}, 10, gif);
+  int error = 0;
+  GifFileType* in = DGifOpenFileName(gif.c_str(), &error);
+  ASSERT_NE(in, nullptr);
+  ASSERT_EQ(DGifSlurp(in), GIF_OK);
+  ASSERT_EQ(in->ImageCount, 2);
+  const ColorMapObject* map = in->SColorMap;
+  ASSERT_NE(map, nullptr);
+  const GifByteType* raster = in->SavedImages[0].RasterBits;
+  int worst = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const GifColorType c = map->Colors[raster[y * img.width + x]];
+      const auto p = img.At(x, y);
+      worst = std::max({worst, std::abs(c.Red - p[0]), std::abs(c.Green - p[1]),
+                        std::abs(c.Blue - p[2])});
+    }
+  DGifCloseFile(in, &error);
+  EXPECT_LE(worst, 12);
 }
 
 }  // namespace
