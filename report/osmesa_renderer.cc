@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <stdexcept>
 
@@ -255,6 +256,14 @@ void WriteGif(const std::vector<Image>& frames, int delay_cs,
   GifFreeMapObject(map);
   if (EGifCloseFile(gif, &error) != GIF_OK || !ok)
     throw std::runtime_error(path + ": GIF write failed");
+  // giflib creates the file owner-only (0600); readable like the PNGs.
+  std::error_code ec;
+  std::filesystem::permissions(
+      path,
+      std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
+          std::filesystem::perms::group_read |
+          std::filesystem::perms::others_read,
+      ec);
 }
 
 }  // namespace mfstudy::report

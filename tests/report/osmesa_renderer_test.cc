@@ -110,6 +110,10 @@ TEST(OsMesaRendererTest, GifColoursAreTrueToTheFrames) {
     }
   DGifCloseFile(in, &error);
   EXPECT_LE(worst, 12);
+  // Readable like the PNGs (giflib creates its files owner-only).
+  EXPECT_NE(std::filesystem::status(gif).permissions() &
+                std::filesystem::perms::others_read,
+            std::filesystem::perms::none);
 }
 
 }  // namespace
