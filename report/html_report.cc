@@ -273,9 +273,17 @@ std::string Caption(const std::string& src, const std::string& case_name,
   if (stem.rfind(case_name + "_", 0) == 0) stem = stem.substr(case_name.size() + 1);
   const bool gif = file.size() > 4 && file.compare(file.size() - 4, 4, ".gif") == 0;
   const bool frame = src.rfind("frames/", 0) == 0;
+  static const std::vector<std::string> kCaseKinds = {
+      "tau_norm", "force", "position_error", "orientation_error",
+      "rnn_vs_jmpi_joints"};
+  const bool case_figure =
+      !frame &&
+      std::find(kCaseKinds.begin(), kCaseKinds.end(), stem) != kCaseKinds.end();
   std::string run;
   for (const std::string& r : runs)
-    if ((stem == r || stem.rfind(r + "_", 0) == 0) && r.size() > run.size()) run = r;
+    if (!case_figure && (stem == r || stem.rfind(r + "_", 0) == 0) &&
+        r.size() > run.size())
+      run = r;
   const std::string kind = run.empty() ? stem : stem.substr(std::min(stem.size(), run.size() + 1));
   std::string text;
   if (gif) {
@@ -290,6 +298,13 @@ std::string Caption(const std::string& src, const std::string& case_name,
     text = "Normal contact force against the desired force, every run";
   } else if (kind == "position_error") {
     text = "Position error in the motion directions, every run";
+  } else if (kind == "orientation_error") {
+    text = "Angle of the tool axis from the desired one, every run";
+  } else if (kind == "rnn_vs_jmpi_joints") {
+    text = "Joint angles of the RNN run (solid) and the JMPI run (dashed), "
+           "with the limits";
+  } else if (kind == "trajectory") {
+    text = run + ": the tool's path from above against the desired path";
   } else if (kind == "joints") {
     text = run + ": joint angles with their limits (dashed)";
   } else if (kind == "joint_speeds") {
@@ -375,7 +390,24 @@ void WriteCase(const std::string& name, const json& cs, std::ostream& out) {
   if (cs.contains("experiment")) WriteExperiment(cs["experiment"], out);
   if (cs.contains("frames") && !cs["frames"].empty()) {
     out << "<h3>3-D frames and animations</h3>\n";
-    WriteGallery(cs["frames"], name, runs, paper, out);
+    // One heading per run: frames/<case>_<run>_… (the longest run name that
+    // fits, as with captions).
+    std::map<std::string, json> by_run;
+    for (const json& f : cs["frames"]) {
+      const std::string file = f.get<std::string>().substr(7);
+      std::string run;
+      for (const std::string& r : runs)
+        if (file.rfind(name + "_" + r + "_", 0) == 0 ||
+            file == name + "_" + r + ".gif")
+          if (r.size() > run.size()) run = r;
+      by_run[run].push_back(f);
+    }
+    for (const std::string& r : runs) {
+      if (!by_run.count(r)) continue;
+      out << "<h4>" << Escape(r) << "</h4>\n";
+      WriteGallery(by_run[r], name, runs, paper, out);
+    }
+    if (by_run.count("")) WriteGallery(by_run[""], name, runs, paper, out);
   }
 }
 

@@ -138,7 +138,10 @@ void WritePlotFiles(const LinePlot& plot, const std::string& dir,
       // The data's own range with a margin above and below, so that a curve
       // or a limit line at the extreme is not drawn on the border.
       gp << "set autoscale xfix\nset autoscale yfix\n"
-         << (plot.log_y ? "" : "set offsets 0, 0, graph 0.08, graph 0.08\n");
+         << (plot.log_y ? ""
+             : plot.equal_axes
+                 ? "set offsets graph 0.05, graph 0.05, graph 0.08, graph 0.08\n"
+                 : "set offsets 0, 0, graph 0.08, graph 0.08\n");
     }
     if (plot.fixed_axes.size() == 4) {
       gp << "set lmargin at screen 0.1\nset rmargin at screen 0.9\n"
@@ -155,6 +158,12 @@ void WritePlotFiles(const LinePlot& plot, const std::string& dir,
           static_cast<int>(i) >=
           static_cast<int>(plot.series.size()) - plot.dashed_tail;
       std::string style = "lines ls " + std::to_string(i % 8 + 1);
+      if (plot.paired_styles > 0) {
+        const int k = static_cast<int>(i);
+        const int pair = k % plot.paired_styles;
+        style = "lines ls " + std::to_string(pair % 8 + 1) +
+                (k >= plot.paired_styles ? " dt 2" : " dt 1");
+      }
       if (dots) style = "points pt 7 ps 0.4 lc rgb '#7f7f7f'";
       if (limit) style = "lines lc rgb '#000000' lw 1 dt 2";
       gp << (i ? ", \\\n    " : " ") << Local(stem + ".dat") << " index " << i

@@ -22,6 +22,9 @@ struct LinePlot {
   std::vector<bool> points;
   /// The last N series drawn as thin black dashes (limit lines).
   int dashed_tail{0};
+  /// N > 0: series i and i + N share a colour, the second group dashed (two
+  /// runs' joints in one figure).
+  int paired_styles{0};
   bool log_y{false};
   bool equal_axes{false};  ///< 1 m is as long on both axes (paths)
   /// Fixed axes [x0, x1] × [y0, y1] and a plot area from 10 % to 90 % of the

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <optional>
 
 #include "model/kinematics.h"
 #include "report/plot.h"
 #include "study/config/surface_config.h"
+#include "study/run/reference.h"
 
 namespace mfstudy::study {
 namespace {
@@ -99,6 +102,73 @@ std::string WritePositionErrorFigure(const CaseRuns& c, FigureBatch* batch) {
   p.series = c.Each(
       [](const TickRecord& r) { return std::max(r.position_error_m, 1e-12); });
   return Write(p, batch, c.name + "_position_error");
+}
+
+// The tool axis's angle from z_d, every run (cases with the orientation task).
+std::string WriteOrientationErrorFigure(const CaseRuns& c, FigureBatch* batch) {
+  report::LinePlot p;
+  p.title = c.name + ": orientation error of the tool axis";
+  p.x_label = "t [s]";
+  p.y_label = "orientation error [rad]";
+  p.series = c.Each([](const TickRecord& r) { return r.orientation_error_rad; });
+  return Write(p, batch, c.name + "_orientation_error");
+}
+
+// The paper's comparison of the two controllers: each joint of the RNN run
+// (solid) and of the JMPI run (dashed) in one figure, with the limits.
+std::string WriteRnnVsJmpiFigure(const CaseRuns& c, size_t rnn, size_t jmpi,
+                                 FigureBatch* batch) {
+  const RunOutcome& a = *c.outs[rnn];
+  const RunOutcome& b = *c.outs[jmpi];
+  const int n = a.log.num_dofs;
+  report::LinePlot p;
+  p.title = c.name + ": joint angles, " + c.cfgs[rnn]->run_name + " and " +
+            c.cfgs[jmpi]->run_name;
+  p.x_label = "t [s]";
+  p.y_label = "{/Symbol q} [rad]";
+  for (const auto& [run, out] :
+       {std::pair{rnn, &a}, std::pair{jmpi, &b}})
+    for (int j = 0; j < n; ++j)
+      p.series.push_back(TimeSeries(
+          c.cfgs[run]->run_name + " joint " + std::to_string(j + 1), *out,
+          [=](const TickRecord& r) { return r.q[j]; }));
+  // Same colour for a joint in both runs, solid for the first, dashed after.
+  p.paired_styles = n;
+  const RunConfig& cfg = *c.cfgs[rnn];
+  const double t0 = a.log.ticks.front().t_s, t1 = a.log.ticks.back().t_s;
+  int limits = 0;
+  for (const double bound : {cfg.bounds.q_min.minCoeff(), cfg.bounds.q_max.maxCoeff()})
+    if (std::isfinite(bound)) {
+      p.series.push_back(Constant(limits ? "upper limit" : "lower limit", t0, t1, bound));
+      ++limits;
+    }
+  p.dashed_tail = limits;
+  return Write(p, batch, c.name + "_rnn_vs_jmpi_joints");
+}
+
+// Spatial arms: the tool's path from above against the desired one, x_d(t)
+// of the reference at the logged instants.
+std::string WriteTrajectoryFigure(const std::string& name, const RunConfig& cfg,
+                                  const RunOutcome& out, FigureBatch* batch) {
+  const std::shared_ptr<const surfaces::Surface> surface =
+      MakeSurface(cfg.surface);
+  report::LinePlot p;
+  p.title = name + " / " + cfg.run_name + ": tool path from above";
+  p.x_label = "x [m]";
+  p.y_label = "y [m]";
+  p.equal_axes = true;
+  report::Series actual{"tool", {}, {}}, desired{"desired", {}, {}};
+  for (size_t k = 0; k < out.log.ticks.size(); k += Stride(out)) {
+    const TickRecord& r = out.log.ticks[k];
+    actual.x.push_back(r.p_W.x());
+    actual.y.push_back(r.p_W.y());
+    const control::TaskReference ref = CalcReference(
+        cfg.reference, cfg.orientation, cfg.robot_model(), *surface, r.t_s);
+    desired.x.push_back(ref.x_d[0]);
+    desired.y.push_back(ref.x_d[1]);
+  }
+  p.series = {std::move(desired), std::move(actual)};
+  return Write(p, batch, name + "_" + cfg.run_name + "_trajectory");
 }
 
 // Joint angles or speeds of one run, with the extreme limits as dashed lines.
@@ -198,6 +268,21 @@ std::vector<std::string> WriteCaseFigures(
   std::vector<std::string> paths = {WriteTauNormFigure(runs, &batch),
                                     WriteForceFigure(runs, &batch),
                                     WritePositionErrorFigure(runs, &batch)};
+  const bool orientation = std::any_of(
+      cfgs.begin(), cfgs.end(),
+      [](const RunConfig* c) { return c->orientation.enabled; });
+  if (orientation) paths.push_back(WriteOrientationErrorFigure(runs, &batch));
+  // The first RNN run and the first JMPI run, both logged, side by side.
+  std::optional<size_t> rnn, jmpi;
+  for (size_t i = 0; i < cfgs.size(); ++i) {
+    if (outs[i]->log.ticks.empty()) continue;
+    if (cfgs[i]->controller.variant == Variant::kJmpi) {
+      if (!jmpi) jmpi = i;
+    } else if (!rnn && cfgs[i]->controller.formulation.optimise) {
+      rnn = i;
+    }
+  }
+  if (rnn && jmpi) paths.push_back(WriteRnnVsJmpiFigure(runs, *rnn, *jmpi, &batch));
   for (size_t i = 0; i < cfgs.size(); ++i) {
     if (outs[i]->log.ticks.empty() || !cfgs[i]->report.run_figures) continue;
     for (bool speeds : {false, true})
@@ -205,6 +290,8 @@ std::vector<std::string> WriteCaseFigures(
           WriteJointFigure(name, *cfgs[i], *outs[i], speeds, &batch));
     if (cfgs[i]->robot.task_space == model::TaskSpace::kXY)
       paths.push_back(WritePathFigure(name, *cfgs[i], *outs[i], &batch));
+    else
+      paths.push_back(WriteTrajectoryFigure(name, *cfgs[i], *outs[i], &batch));
   }
   report::DrawPlots(dir.string(), batch.stems);
   return paths;

@@ -62,6 +62,9 @@ TEST(HtmlReportTest, FrontSummaryAndCaptions) {
             std::string::npos);
   EXPECT_NE(html.find("b: joint angles with their limits"), std::string::npos);
   EXPECT_NE(html.find("a: the arm, the tool's path"), std::string::npos);
+  // The frames under one heading per run.
+  EXPECT_NE(html.find("<h4>a</h4>"), std::string::npos);
+  EXPECT_EQ(html.find("<h4>b</h4>"), std::string::npos);  // b has no frames
 }
 
 }  // namespace
