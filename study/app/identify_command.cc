@@ -24,8 +24,13 @@ report::LinePlot MakeFitPlot(const ContactLog& log, const LawFit& fit,
                              const std::string& log_path) {
   const std::string law(model::ToString(fit.law));
   report::LinePlot plot;
-  plot.title =
-      "identify: " + law + " fit of " + fs::path(log_path).filename().string();
+  // The log's folder too: every case of a study has its own rnn.csv.
+  const fs::path path(log_path);
+  const std::string name =
+      path.has_parent_path() && path.parent_path().has_filename()
+          ? (path.parent_path().filename() / path.filename()).string()
+          : path.filename().string();
+  plot.title = "identify: " + law + " fit of " + name;
   plot.x_label = "depth [m]";
   plot.y_label = "normal force [N]";
   report::Series data{"log", {}, {}}, fitted{"fit (" + law + ")", {}, {}};
@@ -124,8 +129,8 @@ nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
               << best.message << "\n";
   }
   if (!options.quiet) {
-    std::cerr << "mfstudy identify: " << model::ToString(best.law) << ", "
-              << FormatParameters(best) << "; rms " << best.rms_N << " N over "
+    std::cerr << "mfstudy identify: " << options.log_path << ": "
+              << model::ToString(best.law) << ", " << FormatParameters(best) << "; rms " << best.rms_N << " N over "
               << best.contact_samples << " samples in contact (of "
               << best.samples << "); wrote "
               << (target / "identify.json").string() << "\n";

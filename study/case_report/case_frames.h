@@ -11,14 +11,25 @@
 
 namespace mfstudy::study {
 
+/// What every frame of a run shares, built once per run: the surface's
+/// triangles, the desired tool path over the whole run, and a camera that
+/// frames the arm over the whole run.
+struct RunSceneParts {
+  report::Scene::Mesh surface;
+  report::Scene::Polyline desired_path;
+  report::Scene::Camera camera;
+};
+RunSceneParts MakeRunSceneParts(const RunConfig& config,
+                                const RunOutcome& outcome);
+
 /// The arm on its surface at one tick: links and joints, the surface, the
-/// tool path so far and the force the tool applies (Figs. 8 and 10 style).
+/// desired path, the tool path so far and the force the tool applies
+/// (Figs. 8 and 10 style).
 report::Scene MakeRunScene(const RunConfig& config, const RunOutcome& outcome,
                            size_t tick);
 
-/// The same with the surface's triangles already built.
-report::Scene MakeRunScene(const RunConfig& config,
-                           const report::Scene::Mesh& surface,
+/// The same with the run's shared parts already built.
+report::Scene MakeRunScene(const RunConfig& config, const RunSceneParts& parts,
                            const RunOutcome& outcome, size_t tick);
 
 /// 3-D frames of each run of a case at the case's `frames_s` (or six instants
