@@ -13,7 +13,11 @@ bash scripts/deps.sh
 # float-cast-overflow is off: CGAL 5.5's OFF scanner casts a negative count to
 # an unsigned one (File_scanner_OFF.h:751) on malformed files, a defect of the
 # library found by mesh_fuzz that our code cannot reach around.
-flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=float-cast-overflow -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g"
+# Eigen's allocator as in Debian's static libceres.a (built without a
+# sanitizer): under AddressSanitizer Eigen would otherwise switch our units to
+# its hand-made aligned allocator, and the linker mixes the two (a buffer from
+# one freed by the other). glibc's and ASan's malloc align to 16 bytes.
+flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=float-cast-overflow -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
