@@ -130,7 +130,9 @@ TickRecord MakeTickRecord(const model::RobotModel& robot,
                           const model::ChainPose& sensed_pose,
                           const control::TaskState& task,
                           const control::TaskReference& ref,
-                          const TickControl& ctl, bool orientation, double t) {
+                          const TickControl& ctl, bool orientation, double t,
+                          const surfaces::Surface& surface,
+                          double link_radius_m) {
   TickRecord rec;
   rec.t_s = t;
   rec.q = s.q;
@@ -141,8 +143,12 @@ TickRecord MakeTickRecord(const model::RobotModel& robot,
   rec.depth_m = std::max(0.0, s.depth_m);
   rec.force_N = sensed.f_W.dot(s.n_W);  // the force sensor's normal reading
   rec.depth_rate_m_per_s = s.depth_m > 0 ? s.depth_rate_m_per_s : 0.0;
-  const model::ChainPose true_pose =
-      sensed.exact ? sensed_pose : model::CalcChainPose(robot, s.q);
+  // The plant's pose: the sensed one when the sensors are exact (no copy).
+  std::optional<model::ChainPose> computed;
+  if (!sensed.exact) computed = model::CalcChainPose(robot, s.q);
+  const model::ChainPose& true_pose = sensed.exact ? sensed_pose : *computed;
+  rec.link_depths_m =
+      CalcLinkDepths(robot, s.q, true_pose, surface, link_radius_m);
   const Eigen::MatrixXd J_true =
       model::CalcToolJacobian3(true_pose).topRows(robot.task_dim());
   const Eigen::VectorXd x_true =
@@ -244,11 +250,10 @@ class RunLoop {
     const TickControl ctl = controller_->Step(qp, 1.0 / cfg_.control_rate_hz);
     last_omega_ = ctl.omega;
     stats_.AddSolve(ctl);
-    TickRecord rec = MakeTickRecord(robot_, s, sensed, pose, task, ref, ctl,
-                                    cfg_.orientation.enabled, t);
-    rec.link_depths_m = CalcLinkDepths(
-        robot_, s.q, sensed.exact ? pose : model::CalcChainPose(robot_, s.q),
-        *surface_, cfg_.robot.link_radius_m);
+    TickRecord rec =
+        MakeTickRecord(robot_, s, sensed, pose, task, ref, ctl,
+                       cfg_.orientation.enabled, t, *surface_,
+                       cfg_.robot.link_radius_m);
     rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
     rec.rnn_gap_bound = std::numeric_limits<double>::quiet_NaN();
     if (certify_) Certify(tick_++, cfg_.controller, ctl, &qp, &rec, &stats_);
