@@ -175,15 +175,21 @@ void CheckOffHeader(const std::string& path, std::uintmax_t bytes) {
     }
     return std::string();
   };
+  // The keyword as a word of its own, and plain OFF only: CGAL reads a
+  // keyword up to its last letter (so "OFF" glued to other bytes passes it),
+  // and its scanners of the texture variant (STOFF) read outside their
+  // arrays (both found by mesh_fuzz). A triangle surface needs neither.
   const std::string keyword = next_token();
-  const size_t off = keyword.rfind("OFF");
-  if (off == std::string::npos || off + 3 != keyword.size()) return;  // CGAL refuses it
+  if (keyword.find("OFF") == std::string::npos) return;  // CGAL refuses it
+  if (keyword != "OFF")
+    Fail(path, "only plain ASCII OFF is read: the first word must be OFF, "
+               "not \"" + keyword.substr(0, 20) + "\" (no colour, normal, "
+               "texture or binary variants)");
   std::string token = next_token();
   if (token.rfind("BINARY", 0) == 0)
     Fail(path, "binary OFF is not supported: write the mesh as ASCII OFF, "
                "STL or PLY");
-  const bool dimension = keyword.find('n') != std::string::npos;
-  for (int k = 0; k < (dimension ? 4 : 3); ++k, token = next_token()) {
+  for (int k = 0; k < 3; ++k, token = next_token()) {
     const bool digits =
         !token.empty() && token.size() <= 18 &&
         std::all_of(token.begin(), token.end(),
@@ -215,18 +221,6 @@ bool ReadOffTriangles(const std::string& path, std::vector<Point>& points,
   for (std::size_t i = 0; i < n_vertices; ++i) {
     double x = 0, y = 0, z = 0, w = 1;
     scanner.scan_vertex(x, y, z, w);
-    if (scanner.has_normals()) {
-      double nx, ny, nz;
-      scanner.scan_normal(nx, ny, nz);
-    }
-    if (scanner.has_vcolors()) {
-      unsigned char r, g, b;
-      scanner.scan_color(r, g, b);
-    }
-    if (scanner.has_textures()) {
-      double u, v;
-      scanner.scan_texture(u, v);
-    }
     if (!in || !(w != 0)) return false;
     points.emplace_back(x / w, y / w, z / w);
   }

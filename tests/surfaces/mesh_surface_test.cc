@@ -129,6 +129,15 @@ TEST(MeshSurfaceTest, Errors) {
   const std::string binary =
       WriteTemp("binary.off", std::string("OFF\nBINARY#\n\x01\x02\xb0\x1e", 16));
   ExpectError([&] { LoadMeshSurface(binary); }, "binary OFF is not supported");
+  // CGAL reads "OFF" glued to a byte as its keyword, and then the binary
+  // header behind it (mesh_fuzz again).
+  const std::string glued = WriteTemp(
+      "glued.off", std::string("OFF\x8d\nBINARY#\n\x01\x02\xb0\x1e", 17));
+  ExpectError([&] { LoadMeshSurface(glued); }, "the first word must be OFF");
+  // Its texture variant's scanner reads outside its arrays: refused too.
+  const std::string textured = WriteTemp(
+      "textured.off", "STOFF\n3 1 0\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n");
+  ExpectError([&] { LoadMeshSurface(textured); }, "only plain ASCII OFF");
   const std::string commented = WriteTemp(
       "commented.off",
       "OFF # a comment\n# another\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
