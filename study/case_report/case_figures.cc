@@ -104,6 +104,21 @@ std::string WritePositionErrorFigure(const CaseRuns& c, FigureBatch* batch) {
   return Write(p, batch, c.name + "_position_error");
 }
 
+// The lowest lower and the highest upper bound as dashed lines over [t0, t1]:
+// only finite ones (a continuous joint has no position limit).
+void AddLimitLines(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                   double t0, double t1, report::LinePlot* p) {
+  p->dashed_tail = 0;
+  if (std::isfinite(lo.minCoeff())) {
+    p->series.push_back(Constant("lower limit", t0, t1, lo.minCoeff()));
+    ++p->dashed_tail;
+  }
+  if (std::isfinite(hi.maxCoeff())) {
+    p->series.push_back(Constant("upper limit", t0, t1, hi.maxCoeff()));
+    ++p->dashed_tail;
+  }
+}
+
 // The tool axis's angle from z_d, every run (cases with the orientation task).
 std::string WriteOrientationErrorFigure(const CaseRuns& c, FigureBatch* batch) {
   report::LinePlot p;
@@ -135,14 +150,8 @@ std::string WriteRnnVsJmpiFigure(const CaseRuns& c, size_t rnn, size_t jmpi,
   // Same colour for a joint in both runs, solid for the first, dashed after.
   p.paired_styles = n;
   const RunConfig& cfg = *c.cfgs[rnn];
-  const double t0 = a.log.ticks.front().t_s, t1 = a.log.ticks.back().t_s;
-  int limits = 0;
-  for (const double bound : {cfg.bounds.q_min.minCoeff(), cfg.bounds.q_max.maxCoeff()})
-    if (std::isfinite(bound)) {
-      p.series.push_back(Constant(limits ? "upper limit" : "lower limit", t0, t1, bound));
-      ++limits;
-    }
-  p.dashed_tail = limits;
+  AddLimitLines(cfg.bounds.q_min, cfg.bounds.q_max, a.log.ticks.front().t_s,
+                a.log.ticks.back().t_s, &p);
   return Write(p, batch, c.name + "_rnn_vs_jmpi_joints");
 }
 
@@ -189,17 +198,7 @@ std::string WriteJointFigure(const std::string& name, const RunConfig& cfg,
   }
   const Eigen::VectorXd& lo = speeds ? cfg.bounds.dq_min : cfg.bounds.q_min;
   const Eigen::VectorXd& hi = speeds ? cfg.bounds.dq_max : cfg.bounds.q_max;
-  // A continuous joint has no position limit: only finite ones are drawn.
-  int limits = 0;
-  if (std::isfinite(lo.minCoeff())) {
-    p.series.push_back(Constant("lower limit", t0, t1, lo.minCoeff()));
-    ++limits;
-  }
-  if (std::isfinite(hi.maxCoeff())) {
-    p.series.push_back(Constant("upper limit", t0, t1, hi.maxCoeff()));
-    ++limits;
-  }
-  p.dashed_tail = limits;
+  AddLimitLines(lo, hi, t0, t1, &p);
   return Write(
       p, batch,
       name + "_" + cfg.run_name + (speeds ? "_joint_speeds" : "_joints"));

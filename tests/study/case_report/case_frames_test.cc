@@ -13,19 +13,30 @@
 namespace mfstudy::study {
 namespace {
 
+// A log of `ticks` records of the arm at rest at q0, `f_W` on the tool.
+RunOutcome StillLog(const RunConfig& cfg, int ticks,
+                    const Eigen::Vector3d& f_W = Eigen::Vector3d::Zero()) {
+  const int n = cfg.robot_model().num_dofs();
+  RunOutcome out;
+  out.log.num_dofs = n;
+  for (int k = 0; k < ticks; ++k) {
+    TickRecord r;
+    r.t_s = k / cfg.control_rate_hz;
+    r.q = cfg.q0;
+    r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(n);
+    r.p_W = model::CalcChainPose(cfg.robot_model(), cfg.q0).X_WT.translation();
+    r.f_W = f_W;
+    out.log.ticks.push_back(r);
+  }
+  return out;
+}
+
 TEST(CaseFramesTest, LinkIsDrawnWhereItProjects) {
   const StudyConfig study =
       LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
   const RunConfig& cfg = testing::FindRun(study, "planar_fixed_point", "rnn");
-  RunOutcome out;
-  out.log.num_dofs = 4;
-  TickRecord r;
-  r.q = cfg.q0;
-  r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(4);
+  const RunOutcome out = StillLog(cfg, 1);
   const model::ChainPose pose = model::CalcChainPose(cfg.robot_model(), cfg.q0);
-  r.p_W = pose.X_WT.translation();
-  r.f_W.setZero();
-  out.log.ticks.push_back(r);
   const report::Scene scene = MakeRunScene(cfg, out, 0);
   report::OsMesaRenderer renderer(800, 600);
   const report::Image img = renderer.Render(scene);
@@ -57,17 +68,7 @@ TEST(CaseFramesTest, FramesAndAnimationAsTheStudyAsks) {
   const StudyConfig study =
       LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
   RunConfig cfg = testing::FindRun(study, "planar_fixed_point", "rnn");
-  RunOutcome out;
-  out.log.num_dofs = 4;
-  for (int k = 0; k < 3; ++k) {
-    TickRecord r;
-    r.t_s = 0.001 * k;
-    r.q = cfg.q0;
-    r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(4);
-    r.p_W = model::CalcChainPose(cfg.robot_model(), cfg.q0).X_WT.translation();
-    r.f_W.setZero();
-    out.log.ticks.push_back(r);
-  }
+  const RunOutcome out = StillLog(cfg, 3);
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / "mfstudy_frames_test";
   std::filesystem::remove_all(dir);
@@ -98,14 +99,8 @@ TEST(CaseFramesTest, TheForceArrowIsVisibleInContact) {
   const StudyConfig study =
       LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
   const RunConfig& cfg = testing::FindRun(study, "iiwa_set_point", "rnn");
-  RunOutcome out;
-  out.log.num_dofs = 7;
-  TickRecord r;
-  r.q = cfg.q0;
-  r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(7);
-  r.p_W = model::CalcChainPose(cfg.robot_model(), cfg.q0).X_WT.translation();
-  r.f_W = Eigen::Vector3d(0, 0, 5);  // the table pushes the tool up, 5 N
-  out.log.ticks.push_back(r);
+  // The table pushes the tool up, 5 N.
+  const RunOutcome out = StillLog(cfg, 1, Eigen::Vector3d(0, 0, 5));
   report::OsMesaRenderer renderer(800, 600);
   const report::Image img = renderer.Render(MakeRunScene(cfg, out, 0));
   int red = 0;
