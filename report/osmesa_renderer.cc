@@ -10,9 +10,12 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <stdexcept>
+
+#include "report/text_overlay.h"
 
 namespace mfstudy::report {
 namespace {
@@ -50,13 +53,89 @@ void DrawSphere(GLUquadric* q, const Eigen::Vector3d& c, double r) {
   glPopMatrix();
 }
 
+// A lit arrow from `base` along `vector`: a shaft and a cone 4 radii long.
+void DrawArrow(GLUquadric* q, const Eigen::Vector3d& base,
+               const Eigen::Vector3d& vector, double radius) {
+  const double len = vector.norm();
+  if (len < 1e-9) return;
+  const Eigen::Vector3d tip = base + vector,
+                        neck =
+                            base + vector * std::max(0.0, 1 - 4 * radius / len);
+  DrawCylinder(q, base, neck, radius, radius);
+  DrawCylinder(q, neck, tip, 2.2 * radius, 0.0);
+}
+
+// The triad's square viewport: side and margin in pixels.
+struct TriadBox {
+  int side, margin;
+};
+TriadBox CalcTriadBox(int height) {
+  return {std::max(40, height / 6), std::max(4, height / 100)};
+}
+
+// The world axes from the camera's direction, orthographic, in the
+// bottom-left corner over the scene; returns the axis tips' pixels (top row
+// 0) for their labels.
+std::array<Eigen::Vector2d, 3> DrawTriad(GLUquadric* q,
+                                         const Scene::Camera& cam, int width,
+                                         int height) {
+  const TriadBox box = CalcTriadBox(height);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(box.margin, box.margin, box.side, box.side);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glDisable(GL_SCISSOR_TEST);
+  glViewport(box.margin, box.margin, box.side, box.side);
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  constexpr double kHalf = 1.45;
+  glOrtho(-kHalf, kHalf, -kHalf, kHalf, -10, 10);
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  const Eigen::Vector3d d = (cam.eye - cam.target).normalized();
+  gluLookAt(3 * d.x(), 3 * d.y(), 3 * d.z(), 0, 0, 0, cam.up.x(), cam.up.y(),
+            cam.up.z());
+  const Rgb colors[3] = {
+      {0.85f, 0.15f, 0.15f}, {0.15f, 0.65f, 0.15f}, {0.15f, 0.3f, 0.9f}};
+  GLdouble model[16], projection[16];
+  GLint viewport[4];
+  glGetDoublev(GL_MODELVIEW_MATRIX, model);
+  glGetDoublev(GL_PROJECTION_MATRIX, projection);
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  std::array<Eigen::Vector2d, 3> tips;
+  for (int k = 0; k < 3; ++k) {
+    Color(colors[k]);
+    const Eigen::Vector3d axis = Eigen::Vector3d::Unit(k);
+    DrawArrow(q, Eigen::Vector3d::Zero(), axis, 0.07);
+    GLdouble wx, wy, wz;
+    gluProject(1.3 * axis.x(), 1.3 * axis.y(), 1.3 * axis.z(), model,
+               projection, viewport, &wx, &wy, &wz);
+    tips[k] = Eigen::Vector2d(wx, height - wy);
+  }
+  glViewport(0, 0, width, height);
+  return tips;
+}
+
 }  // namespace
+
+std::optional<Eigen::Vector2d> CalcPixel(const Scene::Camera& cam, int width,
+                                         int height,
+                                         const Eigen::Vector3d& p_W) {
+  const Eigen::Vector3d f = (cam.target - cam.eye).normalized(),
+                        r = f.cross(cam.up).normalized(), u = r.cross(f),
+                        d = p_W - cam.eye;
+  const double z = d.dot(f);
+  if (z <= 0) return std::nullopt;
+  const double focal = 0.5 * height / std::tan(cam.fov_deg * M_PI / 360.0);
+  return Eigen::Vector2d(0.5 * width + focal * d.dot(r) / z,
+                         0.5 * height - focal * d.dot(u) / z);
+}
 
 struct OsMesaRenderer::Impl {
   OSMesaContext context{nullptr};
   std::vector<unsigned char> buffer;  // RGBA, bottom row first
   int width, height;
   GLUquadric* quadric{nullptr};
+  std::optional<TextOverlay> text;  // loaded at the first text drawn
 
   Impl(int w, int h)
       : buffer(static_cast<size_t>(w) * h * 4), width(w), height(h) {
@@ -145,23 +224,29 @@ Image OsMesaRenderer::Render(const Scene& s) {
   // otherwise be inside the tool's link or the surface.
   if (!s.arrows.empty()) glClear(GL_DEPTH_BUFFER_BIT);
   for (const Scene::Arrow& a : s.arrows) {
-    const double len = a.vector.norm();
-    if (len < 1e-9) continue;
     Color(a.color);
-    const Eigen::Vector3d tip = a.base + a.vector,
-                          neck =
-                              a.base +
-                              a.vector * std::max(0.0, 1 - 4 * a.radius / len);
-    DrawCylinder(m.quadric, a.base, neck, a.radius, a.radius);
-    DrawCylinder(m.quadric, neck, tip, 2.2 * a.radius, 0.0);
+    DrawArrow(m.quadric, a.base, a.vector, a.radius);
   }
   glDisable(GL_LIGHTING);
-  for (const Scene::Polyline& l : s.lines) {
+  // Lines lie on surfaces (a path on the plane, the tool's path a hair
+  // inside it): each is pulled towards the camera by a little more depth than
+  // the one before, so it wins over the surface and the lines before it.
+  glDepthFunc(GL_LEQUAL);
+  for (size_t k = 0; k < s.lines.size(); ++k) {
+    const Scene::Polyline& l = s.lines[k];
+    glDepthRange(0, 1 - 1e-4 * static_cast<double>(k + 1));
     Color(l.color);
     glLineWidth(l.width_px);
     glBegin(GL_LINE_STRIP);
     for (const Eigen::Vector3d& p : l.points) glVertex3d(p.x(), p.y(), p.z());
     glEnd();
+  }
+  glDepthRange(0, 1);
+  glDepthFunc(GL_LESS);
+  std::array<Eigen::Vector2d, 3> triad_tips;
+  if (s.axes_triad) {
+    glEnable(GL_LIGHTING);
+    triad_tips = DrawTriad(m.quadric, s.camera, m.width, m.height);
   }
   glFinish();
   Image img;
@@ -175,6 +260,34 @@ Image OsMesaRenderer::Render(const Scene& s) {
         img.rgb[3 * (static_cast<size_t>(y) * m.width + x) + c] =
             m.buffer[4 * (static_cast<size_t>(m.height - 1 - y) * m.width + x) +
                      c];
+  if (s.texts.empty() && !s.axes_triad) return img;
+  if (!m.text) m.text.emplace();
+  const int size_px = std::max(9, static_cast<int>(0.033 * m.height + 0.5));
+  if (s.axes_triad) {
+    const char* names[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k)
+      m.text->Draw(img, names[k],
+                   static_cast<int>(triad_tips[k].x()) - size_px / 4,
+                   static_cast<int>(triad_tips[k].y()) - size_px / 2, size_px,
+                   {0.1f, 0.1f, 0.1f}, 0.0f);
+  }
+  for (const Scene::Text& t : s.texts) {
+    const int px = std::max(9, static_cast<int>(t.size * m.height + 0.5));
+    const auto [w, h] = m.text->CalcTextSize(t.text, px);
+    int x = static_cast<int>(std::lround(t.corner.x() * m.width)),
+        y = static_cast<int>(std::lround(t.corner.y() * m.height));
+    if (t.anchor_W) {
+      const std::optional<Eigen::Vector2d> at =
+          CalcPixel(s.camera, m.width, m.height, *t.anchor_W);
+      if (!at) continue;
+      x = static_cast<int>(at->x()) + px / 2;
+      y = static_cast<int>(at->y()) - h / 2;
+    } else {
+      if (t.corner.x() < 0) x += m.width - w;
+      if (t.corner.y() < 0) y += m.height - h;
+    }
+    m.text->Draw(img, t.text, x, y, px, t.color);
+  }
   return img;
 }
 
@@ -216,8 +329,8 @@ void WriteGif(const std::vector<Image>& frames, int delay_cs,
   // colour cube turned the grey plane pink).
   const int w = frames[0].width, h = frames[0].height;
   const size_t pixels = static_cast<size_t>(w) * h;
-  std::vector<GifByteType> red(pixels * frames.size()),
-      green(red.size()), blue(red.size()), index(red.size());
+  std::vector<GifByteType> red(pixels * frames.size()), green(red.size()),
+      blue(red.size()), index(red.size());
   for (size_t k = 0; k < frames.size(); ++k) {
     if (frames[k].width != w || frames[k].height != h)
       throw std::runtime_error(path + ": frames of different sizes");
@@ -258,12 +371,12 @@ void WriteGif(const std::vector<Image>& frames, int delay_cs,
     throw std::runtime_error(path + ": GIF write failed");
   // giflib creates the file owner-only (0600); readable like the PNGs.
   std::error_code ec;
-  std::filesystem::permissions(
-      path,
-      std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
-          std::filesystem::perms::group_read |
-          std::filesystem::perms::others_read,
-      ec);
+  std::filesystem::permissions(path,
+                               std::filesystem::perms::owner_read |
+                                   std::filesystem::perms::owner_write |
+                                   std::filesystem::perms::group_read |
+                                   std::filesystem::perms::others_read,
+                               ec);
 }
 
 }  // namespace mfstudy::report

@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace mfstudy::report {
@@ -43,11 +45,29 @@ struct Scene {
     double radius;
     Rgb color;
   };
+  /// Text over the image (report::TextOverlay, on a white box 75 % opaque).
+  struct Text {
+    std::string text;
+    /// Top-left corner as fractions of the image's width and height, row 0
+    /// the top; a negative fraction places the text's far side that far from
+    /// the right or bottom edge.
+    Eigen::Vector2d corner{0.01, 0.01};
+    /// If set, the text starts just right of this point's projection and
+    /// `corner` is not used.
+    std::optional<Eigen::Vector3d> anchor_W;
+    Rgb color;
+    /// Text height as a fraction of the image's height.
+    double size{0.033};
+  };
   std::vector<Capsule> capsules;
   std::vector<Sphere> spheres;
   std::vector<Mesh> meshes;
   std::vector<Polyline> lines;
   std::vector<Arrow> arrows;
+  std::vector<Text> texts;
+  /// A small triad of the world axes (x red, y green, z blue, labelled) in
+  /// the bottom-left corner, turned as the camera sees the world.
+  bool axes_triad{false};
   Rgb background{1, 1, 1};
 };
 

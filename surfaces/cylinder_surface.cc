@@ -35,7 +35,7 @@ class CylinderSurface final : public Surface {
   }
 
   // The material's cross-section in the plane of motion (a disc below z = 0).
-  DisplayMesh MakeDisplayMesh(const Eigen::Vector3d&, bool) const override {
+  DisplayMesh MakeDisplayMesh(const Eigen::AlignedBox3d&, bool) const override {
     DisplayMesh m;
     m.mesh.vertices.push_back(Eigen::Vector3d(c_.x(), c_.y(), -0.01));
     for (int i = 0; i <= kSegments; ++i) {

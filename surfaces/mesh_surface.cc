@@ -115,7 +115,7 @@ class MeshSurface final : public Surface {
   }
 
   // The whole mesh, with the vertex normals the queries interpolate.
-  DisplayMesh MakeDisplayMesh(const Eigen::Vector3d&, bool) const override {
+  DisplayMesh MakeDisplayMesh(const Eigen::AlignedBox3d&, bool) const override {
     DisplayMesh m;
     for (Mesh::Vertex_index v : mesh_.vertices()) {
       m.mesh.vertices.push_back(ToEigen(mesh_.point(v)));
@@ -182,22 +182,28 @@ void CheckOffHeader(const std::string& path, std::uintmax_t bytes) {
   const std::string keyword = next_token();
   if (keyword.find("OFF") == std::string::npos) return;  // CGAL refuses it
   if (keyword != "OFF")
-    Fail(path, "only plain ASCII OFF is read: the first word must be OFF, "
-               "not \"" + keyword.substr(0, 20) + "\" (no colour, normal, "
-               "texture or binary variants)");
+    Fail(path,
+         "only plain ASCII OFF is read: the first word must be OFF, "
+         "not \"" +
+             keyword.substr(0, 20) +
+             "\" (no colour, normal, "
+             "texture or binary variants)");
   std::string token = next_token();
   if (token.rfind("BINARY", 0) == 0)
-    Fail(path, "binary OFF is not supported: write the mesh as ASCII OFF, "
-               "STL or PLY");
+    Fail(path,
+         "binary OFF is not supported: write the mesh as ASCII OFF, "
+         "STL or PLY");
   for (int k = 0; k < 3; ++k, token = next_token()) {
-    const bool digits =
-        !token.empty() && token.size() <= 18 &&
-        std::all_of(token.begin(), token.end(),
-                    [](char c) { return c >= '0' && c <= '9'; });
+    const bool digits = !token.empty() && token.size() <= 18 &&
+                        std::all_of(token.begin(), token.end(), [](char c) {
+                          return c >= '0' && c <= '9';
+                        });
     if (!digits || std::stoull(token) > bytes)
-      Fail(path, "the OFF header's counts must be non-negative integers no "
-                 "larger than the file (" + std::to_string(bytes) +
-                 " bytes); found \"" + token.substr(0, 20) + "\"");
+      Fail(path,
+           "the OFF header's counts must be non-negative integers no "
+           "larger than the file (" +
+               std::to_string(bytes) + " bytes); found \"" +
+               token.substr(0, 20) + "\"");
   }
 }
 
@@ -273,9 +279,9 @@ TriangleMesh LoadTriangleMesh(const std::string& path) {
     const std::filesystem::path extension =
         std::filesystem::path(path).extension();
     if (extension == ".ply") CheckPlyListCounts(path);
-    read = extension == ".off" ? ReadOffTriangles(path, points, polygons)
-                               : CGAL::IO::read_polygon_soup(path, points,
-                                                             polygons);
+    read = extension == ".off"
+               ? ReadOffTriangles(path, points, polygons)
+               : CGAL::IO::read_polygon_soup(path, points, polygons);
   } catch (const std::invalid_argument&) {
     throw;
   } catch (const std::exception& e) {

@@ -42,19 +42,32 @@ class PlaneSurface final : public Surface {
     return out;
   }
 
-  DisplayMesh MakeDisplayMesh(const Eigen::Vector3d& p_W,
+  DisplayMesh MakeDisplayMesh(const Eigen::AlignedBox3d& region_W,
                               bool planar) const override {
     const Eigen::Vector3d c = point_W_;
-    if (planar) {
-      // The material below the line in the plane of motion: a strip 5 cm deep.
-      const Eigen::Vector3d t(-n_W_.y(), n_W_.x(), 0);
-      const Eigen::Vector3d corner =
-          c - 0.5 * t - 0.05 * n_W_ + Eigen::Vector3d(0, 0, -0.01);
-      return Quad(corner, 1.0 * t, 0.05 * n_W_);
+    // The region's corners in the plane's coordinates about its point,
+    // bounded, then grown by 15 % of their spread and 2 cm on every side.
+    const Eigen::Vector3d t(-n_W_.y(), n_W_.x(), 0);
+    const Eigen::Vector3d u = planar ? t.normalized() : n_W_.unitOrthogonal(),
+                          v = n_W_.cross(u);
+    Eigen::AlignedBox2d footprint;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d d =
+          region_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)) - c;
+      footprint.extend(Eigen::Vector2d(d.dot(u), d.dot(v)));
     }
-    const Eigen::Vector3d u = n_W_.unitOrthogonal(), v = n_W_.cross(u);
-    const Eigen::Vector3d foot = p_W - (p_W - c).dot(n_W_) * n_W_;
-    return Quad(foot - 0.4 * u - 0.4 * v, 0.8 * u, 0.8 * v);
+    const Eigen::Vector2d grow = (0.15 * footprint.sizes()).array() + 0.02;
+    const Eigen::Vector2d lo = footprint.min() - grow,
+                          hi = footprint.max() + grow;
+    if (planar) {
+      // The material below the line in the plane of motion: a strip 5 cm
+      // deep, just under the arm's plane.
+      const Eigen::Vector3d corner =
+          c + lo.x() * u - 0.05 * n_W_ + Eigen::Vector3d(0, 0, -0.01);
+      return Quad(corner, (hi.x() - lo.x()) * u, 0.05 * n_W_);
+    }
+    return Quad(c + lo.x() * u + lo.y() * v, (hi.x() - lo.x()) * u,
+                (hi.y() - lo.y()) * v);
   }
 
   std::vector<Eigen::Vector3d> MakePlanarTrace() const override {

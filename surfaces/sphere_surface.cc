@@ -34,7 +34,7 @@ class SphereSurface final : public Surface {
 
   // Planar arms: the section by z = 0 as a disc below the plane of motion;
   // otherwise a latitude-longitude sphere.
-  DisplayMesh MakeDisplayMesh(const Eigen::Vector3d&,
+  DisplayMesh MakeDisplayMesh(const Eigen::AlignedBox3d&,
                               bool planar) const override {
     DisplayMesh m;
     if (planar) {

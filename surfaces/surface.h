@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <memory>
 #include <string>
@@ -31,10 +32,11 @@ class Surface {
   /// Closest point, outward normal and signed distance for the point p_WQ.
   virtual SurfaceProjection Project(const Eigen::Vector3d& p_WQ) const = 0;
 
-  /// The part of the surface a 3-D frame shows around p_W (the tool at the
-  /// start); `planar`: the arm moves in the x-y plane, so the surface is shown
-  /// as its cross-section there.
-  virtual DisplayMesh MakeDisplayMesh(const Eigen::Vector3d& p_W,
+  /// The part of the surface a 3-D frame shows of a motion within
+  /// `region_W` (a plane: the region's footprint on it with a margin; a
+  /// bounded surface: all of it); `planar`: the arm moves in the x-y plane,
+  /// so the surface is shown as its cross-section there.
+  virtual DisplayMesh MakeDisplayMesh(const Eigen::AlignedBox3d& region_W,
                                       bool planar) const = 0;
 
   /// The surface's trace in the x-y plane across a planar arm's reach, as a

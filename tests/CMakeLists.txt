@@ -57,6 +57,7 @@ add_mfstudy_test(surface_test surfaces/surface_test.cc mfstudy_surfaces)
 add_mfstudy_test(html_report_test report/html_report_test.cc mfstudy_report)
 add_mfstudy_test(osmesa_renderer_test report/osmesa_renderer_test.cc mfstudy_report GIF::GIF)
 add_mfstudy_test(plot_test report/plot_test.cc mfstudy_report PNG::PNG)
+add_mfstudy_test(text_overlay_test report/text_overlay_test.cc mfstudy_report)
 add_mfstudy_test(report_browser_test report/report_browser_test.cc nlohmann_json::nlohmann_json)
 add_dependencies(report_browser_test mfstudy)
 

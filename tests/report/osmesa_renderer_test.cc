@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-
 #include <filesystem>
 #include <fstream>
 
@@ -114,6 +113,119 @@ TEST(OsMesaRendererTest, GifColoursAreTrueToTheFrames) {
   EXPECT_NE(std::filesystem::status(gif).permissions() &
                 std::filesystem::perms::others_read,
             std::filesystem::perms::none);
+}
+
+// CalcPixel, a pinhole model in plain arithmetic, predicts where GL draws:
+// the centroid of a small sphere's pixels off the view's axis.
+TEST(OsMesaRendererTest, CalcPixelIsWhereTheRendererDraws) {
+  Scene s = OneSphere();
+  s.camera.eye = Eigen::Vector3d(0.3, -2.5, 0.4);
+  s.spheres[0] = {Eigen::Vector3d(0.35, 0.1, -0.2), 0.03, {0.9f, 0.1f, 0.1f}};
+  OsMesaRenderer renderer(320, 240);
+  const Image img = renderer.Render(s);
+  double sx = 0, sy = 0;
+  int count = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const auto c = img.At(x, y);
+      if (c[0] > 100 && c[1] < 100) {
+        sx += x + 0.5;
+        sy += y + 0.5;
+        ++count;
+      }
+    }
+  ASSERT_GT(count, 10);
+  const std::optional<Eigen::Vector2d> p =
+      CalcPixel(s.camera, 320, 240, s.spheres[0].center);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_NEAR(p->x(), sx / count, 0.7);
+  EXPECT_NEAR(p->y(), sy / count, 0.7);
+  EXPECT_FALSE(CalcPixel(s.camera, 320, 240, Eigen::Vector3d(0.3, -3, 0.4))
+                   .has_value());  // behind the eye
+}
+
+// The triad sits in the bottom-left corner: red, green and blue there, and
+// only there (the rest of the image is the red sphere and white).
+TEST(OsMesaRendererTest, AxesTriadInTheCorner) {
+  Scene s = OneSphere();
+  s.spheres.clear();
+  s.camera.eye = Eigen::Vector3d(2, -2, 1.2);
+  s.axes_triad = true;
+  OsMesaRenderer renderer(400, 300);
+  const Image img = renderer.Render(s);
+  int in_corner[3] = {0, 0, 0}, elsewhere = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const auto c = img.At(x, y);
+      const int top = std::max({c[0], c[1], c[2]});
+      const int k = top == c[0] ? 0 : top == c[1] ? 1 : 2;
+      const bool coloured =
+          top > 100 && top - std::min({c[0], c[1], c[2]}) > 80;
+      if (!coloured) continue;
+      if (x < 70 && y > 230)
+        ++in_corner[k];
+      else
+        ++elsewhere;
+    }
+  for (int k = 0; k < 3; ++k) EXPECT_GT(in_corner[k], 15) << "axis " << k;
+  EXPECT_EQ(elsewhere, 0);
+}
+
+// Text is drawn where asked: in a corner, or right of an anchor's projection.
+TEST(OsMesaRendererTest, TextAtCornersAndAnchors) {
+  Scene s = OneSphere();
+  s.spheres.clear();
+  s.texts.push_back({"top left", {0.02, 0.02}, std::nullopt, {0, 0, 0}, 0.06});
+  s.texts.push_back(
+      {"bottom right", {-0.02, -0.02}, std::nullopt, {0, 0, 0}, 0.06});
+  const Eigen::Vector3d anchor(-0.4, 0, 0.1);
+  s.texts.push_back({"here", {0, 0}, anchor, {0, 0, 0}, 0.06});
+  OsMesaRenderer renderer(400, 300);
+  const Image img = renderer.Render(s);
+  auto ink = [&](int x0, int y0, int x1, int y1) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) n += img.At(x, y)[0] < 100;
+    return n;
+  };
+  EXPECT_GT(ink(0, 0, 120, 30), 30);
+  EXPECT_GT(ink(260, 270, 400, 300), 30);
+  const Eigen::Vector2d at = *CalcPixel(s.camera, 400, 300, anchor);
+  const int ax = static_cast<int>(at.x()), ay = static_cast<int>(at.y());
+  EXPECT_GT(ink(ax, ay - 10, ax + 60, ay + 10), 20);
+  EXPECT_EQ(ink(ax - 40, ay - 10, ax, ay + 10), 0);  // nothing left of it
+  int total = 0;
+  for (int y = 0; y < 300; ++y)
+    for (int x = 0; x < 400; ++x) total += img.At(x, y)[0] < 100;
+  EXPECT_EQ(total, ink(0, 0, 120, 30) + ink(260, 270, 400, 300) +
+                       ink(ax, ay - 10, ax + 60, ay + 10));
+}
+
+// A path on a surface and a second one a hair inside it: both are seen, the
+// later one on top (it used to lose the depth test to the first).
+TEST(OsMesaRendererTest, LaterLinesWinOverSurfacesAndEarlierLines) {
+  Scene s = OneSphere();
+  s.spheres.clear();
+  Scene::Mesh plane;
+  plane.vertices = {{-1, 0, -1}, {1, 0, -1}, {1, 0, 1}, {-1, 0, 1}};
+  plane.normals.assign(4, Eigen::Vector3d(0, -1, 0));
+  plane.faces = {{0, 1, 2}, {0, 2, 3}};
+  plane.color = {0.5f, 0.5f, 0.5f};
+  s.meshes.push_back(plane);
+  Scene::Polyline desired{{{-0.5, 0, 0}, {0.5, 0, 0}}, {0.1f, 0.6f, 0.2f}, 4};
+  Scene::Polyline actual{
+      {{-0.5, 1e-4, 0}, {0.5, 1e-4, 0}}, {0.1f, 0.3f, 0.9f}, 2};
+  s.lines = {desired, actual};
+  OsMesaRenderer renderer(200, 150);
+  const Image img = renderer.Render(s);
+  int green = 0, blue = 0;
+  for (int y = 65; y < 85; ++y) {
+    const auto c = img.At(100, y);
+    green += c[1] > 120 && c[0] < 60 && c[2] < 90;
+    blue += c[2] > 180 && c[0] < 60;
+  }
+  EXPECT_GE(blue, 1);
+  EXPECT_GE(green, 1);
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <vector>
@@ -88,6 +90,72 @@ TEST(PlotTest, StemIsNeverACommand) {
     EXPECT_FALSE(fs::exists(fs::path(dir) / f));
     EXPECT_FALSE(fs::exists(f));
   }
+}
+
+// Limit lines at the data's extremes are drawn inside the plot area, where
+// the 8 % margins put them, not on its border: the border found as the
+// longest dark runs, the dashed limits as partly dark rows between them.
+TEST(PlotTest, LimitLinesLieInsideThePlotArea) {
+  LinePlot plot;
+  plot.title = "limits";
+  plot.x_label = "t [s]";
+  plot.y_label = "q [rad]";
+  Series curve{"q", {}, {}};
+  for (int k = 0; k <= 100; ++k) {
+    curve.x.push_back(k / 10.0);
+    curve.y.push_back(std::sin(k / 10.0));
+  }
+  plot.series = {curve,
+                 {"lower limit", {0, 10}, {-2, -2}},
+                 {"upper limit", {0, 10}, {2, 2}}};
+  plot.dashed_tail = 2;
+  const std::string dir = ::testing::TempDir();
+  WriteLinePlot(plot, dir, "limits");
+  const Rgba img = ReadPng(dir + "/limits.png");
+  auto dark = [&](int x, int y) {
+    const auto c = img.At(x, y);
+    return std::max({c[0], c[1], c[2]}) < 110;
+  };
+  // The plot area's left and right borders: the outermost columns dark over
+  // more than half the image's height (the key's box is shorter).
+  int left = -1, right = -1;
+  for (int x = 0; x < img.width; ++x) {
+    int n = 0;
+    for (int y = 0; y < img.height; ++y) n += dark(x, y);
+    if (n > img.height / 2) {
+      if (left < 0) left = x;
+      right = x;
+    }
+  }
+  ASSERT_GT(left, 0);
+  ASSERT_GT(right, left + 200);
+  // Rows between them: the borders nearly all dark, dashed lines partly.
+  std::vector<int> border, dashed;
+  const int span = right - left - 20;
+  for (int y = 0; y < img.height; ++y) {
+    int n = 0;
+    for (int x = left + 10; x < right - 10; ++x) n += dark(x, y);
+    if (n > 0.9 * span)
+      border.push_back(y);
+    else if (n > 0.2 * span)
+      dashed.push_back(y);
+  }
+  ASSERT_GE(border.size(), 2u);
+  const int top = border.front(), bottom = border.back();
+  ASSERT_GT(bottom - top, 200);
+  // The data span [−2, 2] grows by 8 % of it on each side: the upper limit
+  // lies 0.32 / 4.64 of the height below the top border, the lower as far
+  // above the bottom one.
+  const double inset = 0.32 / 4.64 * (bottom - top);
+  int near_top = 0, near_bottom = 0;
+  for (int y : dashed) {
+    EXPECT_GT(y, top + 5);
+    EXPECT_LT(y, bottom - 5);
+    near_top += std::abs(y - (top + inset)) <= 3;
+    near_bottom += std::abs(y - (bottom - inset)) <= 3;
+  }
+  EXPECT_GE(near_top, 1);
+  EXPECT_GE(near_bottom, 1);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // Tests for report/html_report.h in a real browser: headless Chromium opens a
-// study's index.html from file://, every image must have loaded
-// (naturalWidth > 0), every local link must resolve, and a screenshot is taken.
+// study's index.html from file://; every image must have loaded
+// (naturalWidth > 0), be shown at least 600 px wide and carry a caption, the
+// summary must come before the cases, every local link must resolve, and a
+// screenshot is taken.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -55,23 +57,40 @@ TEST(ReportBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
                    (dir / "s.json").string() + " --out " + out.string() + " -q")
                       .c_str()),
       0);
-  // The page itself, plus a script that records which images failed.
+  // The page itself, plus a script that records what a reader sees once it
+  // has loaded: every image loaded and shown at least 600 px wide (its text
+  // readable), every image in a figure with a caption, the summary above the
+  // first case's section.
   std::string html = Slurp(out / "index.html");
-  const std::string probe =
-      "<script>window.addEventListener('load',()=>{const "
-      "i=[...document.images];"
-      "const "
-      "bad=i.filter(x=>!(x.complete&&x.naturalWidth>0)).map(x=>x.getAttribute('"
-      "src'));"
-      "document.body.setAttribute('data-check',bad.length?'BAD '+bad.join(' "
-      "'):'IMAGES-OK '+i.length);});"
-      "</script></body>";
+  const std::string probe = R"(<script>
+window.addEventListener('load', () => {
+  const bad = [];
+  const images = [...document.images];
+  for (const i of images) {
+    const src = i.getAttribute('src');
+    if (!(i.complete && i.naturalWidth > 0)) bad.push('unloaded:' + src);
+    if (i.getBoundingClientRect().width < 600) bad.push('narrow:' + src);
+    const f = i.closest('figure');
+    const c = f && f.querySelector('figcaption');
+    if (!c || c.textContent.trim().length < 10) bad.push('uncaptioned:' + src);
+  }
+  const summary = document.querySelector('.summary');
+  const firstCase = document.querySelector('h2[id]');
+  if (!summary || !/runs/.test(summary.textContent)) bad.push('no-summary');
+  else if (firstCase && !(summary.compareDocumentPosition(firstCase) &
+                          Node.DOCUMENT_POSITION_FOLLOWING))
+    bad.push('summary-below-cases');
+  document.body.setAttribute('data-check', bad.length ? 'BAD ' + bad.join(' ')
+                                                      : 'IMAGES-OK ' + images.length);
+});
+</script></body>)";
   html.replace(html.rfind("</body>"), 7, probe);
   std::ofstream(out / "check.html") << html;
   const std::string profile = (dir / "profile").string();
   const std::string dom =
       Capture(std::string(kChromium) + " --user-data-dir=" + profile +
-              " --virtual-time-budget=10000 --dump-dom file://" +
+              " --window-size=1400,1800 --virtual-time-budget=10000 "
+              "--dump-dom file://" +
               (out / "check.html").string() + " 2>/dev/null");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-check=\"([^\"]*)\"")))

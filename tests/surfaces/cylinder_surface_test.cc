@@ -30,7 +30,8 @@ TEST(CylinderSurfaceTest, DisplayGeometryLiesOnTheSurface) {
   ASSERT_GT(trace.size(), 10u);
   for (const Eigen::Vector3d& p : trace)
     EXPECT_NEAR(cyl->Project(p).signed_distance_m, 0.0, 1e-15);
-  const DisplayMesh d = cyl->MakeDisplayMesh(Eigen::Vector3d::Zero(), true);
+  const DisplayMesh d =
+      cyl->MakeDisplayMesh(Eigen::AlignedBox3d(Eigen::Vector3d::Zero()), true);
   ASSERT_EQ(d.normals.size(), d.mesh.vertices.size());
   for (size_t i = 1; i < d.mesh.vertices.size(); ++i)  // 0 is the centre
     EXPECT_NEAR(cyl->Project(d.mesh.vertices[i]).signed_distance_m, 0.0, 1e-15);

@@ -28,7 +28,8 @@ TEST(SphereSurfaceTest, ProjectsOntoTheSphere) {
 
 TEST(SphereSurfaceTest, DisplayGeometryLiesOnTheSphere) {
   const auto sphere = MakeSphereSurface({Eigen::Vector3d(0.5, 0, 0.1), 0.3});
-  const DisplayMesh d = sphere->MakeDisplayMesh(Eigen::Vector3d::Zero(), false);
+  const DisplayMesh d = sphere->MakeDisplayMesh(
+      Eigen::AlignedBox3d(Eigen::Vector3d::Zero()), false);
   ASSERT_EQ(d.normals.size(), d.mesh.vertices.size());
   for (const Eigen::Vector3d& v : d.mesh.vertices)
     EXPECT_NEAR(sphere->Project(v).signed_distance_m, 0.0, 1e-15);
