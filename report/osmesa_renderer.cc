@@ -219,33 +219,29 @@ Image OsMesaRenderer::Render(const Scene& s) {
     Color(sp.color);
     DrawSphere(m.quadric, sp.center, sp.radius);
   }
-  // Arrows are drawn over everything (the depth buffer cleared first, so
-  // that each arrow still hides its own back): the force at the tool would
-  // otherwise be inside the tool's link or the surface.
-  if (!s.arrows.empty()) glClear(GL_DEPTH_BUFFER_BIT);
-  for (const Scene::Arrow& a : s.arrows) {
-    Color(a.color);
-    DrawArrow(m.quadric, a.base, a.vector, a.radius);
-  }
+  // Over the scene, in this order: the lines (paths lie on or a hair inside
+  // surfaces, and on each other: each drawn over what came before), then the
+  // arrows, on a cleared depth buffer so that each still hides its own back
+  // (the force at the tool would otherwise be inside the tool's link, the
+  // surface, or under the path it came along).
   glDisable(GL_LIGHTING);
-  // Lines lie on surfaces (a path on the plane, the tool's path a hair
-  // inside it): each is pulled towards the camera by a little more depth than
-  // the one before, so it wins over the surface and the lines before it.
-  glDepthFunc(GL_LEQUAL);
-  for (size_t k = 0; k < s.lines.size(); ++k) {
-    const Scene::Polyline& l = s.lines[k];
-    glDepthRange(0, 1 - 1e-4 * static_cast<double>(k + 1));
+  glDisable(GL_DEPTH_TEST);
+  for (const Scene::Polyline& l : s.lines) {
     Color(l.color);
     glLineWidth(l.width_px);
     glBegin(GL_LINE_STRIP);
     for (const Eigen::Vector3d& p : l.points) glVertex3d(p.x(), p.y(), p.z());
     glEnd();
   }
-  glDepthRange(0, 1);
-  glDepthFunc(GL_LESS);
+  glEnable(GL_DEPTH_TEST);
+  glEnable(GL_LIGHTING);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  for (const Scene::Arrow& a : s.arrows) {
+    Color(a.color);
+    DrawArrow(m.quadric, a.base, a.vector, a.radius);
+  }
   std::array<Eigen::Vector2d, 3> triad_tips;
   if (s.axes_triad) {
-    glEnable(GL_LIGHTING);
     triad_tips = DrawTriad(m.quadric, s.camera, m.width, m.height);
   }
   glFinish();
@@ -280,8 +276,20 @@ Image OsMesaRenderer::Render(const Scene& s) {
       const std::optional<Eigen::Vector2d> at =
           CalcPixel(s.camera, m.width, m.height, *t.anchor_W);
       if (!at) continue;
-      x = static_cast<int>(at->x()) + px / 2;
-      y = static_cast<int>(at->y()) - h / 2;
+      const std::optional<Eigen::Vector2d> away =
+          t.away_from_W ? CalcPixel(s.camera, m.width, m.height, *t.away_from_W)
+                        : std::nullopt;
+      const Eigen::Vector2d d =
+          away ? Eigen::Vector2d(*at - *away) : Eigen::Vector2d(1, 0);
+      const int gap = px / 2, ax = static_cast<int>(at->x()),
+                ay = static_cast<int>(at->y());
+      if (std::abs(d.x()) >= std::abs(d.y())) {  // beside, left or right
+        x = d.x() >= 0 ? ax + gap : ax - gap - w;
+        y = ay - h / 2;
+      } else {  // above or below, centred
+        x = ax - w / 2;
+        y = d.y() > 0 ? ay + gap : ay - gap - h;
+      }
     } else {
       if (t.corner.x() < 0) x += m.width - w;
       if (t.corner.y() < 0) y += m.height - h;

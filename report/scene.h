@@ -55,6 +55,10 @@ struct Scene {
     /// If set, the text starts just right of this point's projection and
     /// `corner` is not used.
     std::optional<Eigen::Vector3d> anchor_W;
+    /// With `anchor_W`: the text sits beside the anchor on the side away
+    /// from this point's projection (an arrow's head), so that it does not
+    /// cover what joins the two.
+    std::optional<Eigen::Vector3d> away_from_W;
     Rgb color;
     /// Text height as a fraction of the image's height.
     double size{0.033};

@@ -153,27 +153,50 @@ Scene MakeRunScene(const RunConfig& cfg, const RunSceneParts& parts,
       {r.p_W + scale * r.f_W, -scale * r.f_W, planar ? 0.0025 : 0.006, kForce});
   // What the frame shows, in words: run and time top left, the force's
   // size at the arrow's tail, a key for the colours and the arrow's scale.
+  auto put = [&s](std::string text, Eigen::Vector2d corner, Rgb color,
+                  double size) {
+    Scene::Text t;
+    t.text = std::move(text);
+    t.corner = corner;
+    t.color = color;
+    t.size = size;
+    s.texts.push_back(std::move(t));
+  };
   char line[160];
+  put(cfg.case_name + " / " + cfg.run_name, {0.012, 0.012}, kText, 0.036);
   std::snprintf(line, sizeof line, "t = %.2f s", r.t_s);
-  s.texts.push_back({cfg.case_name + " / " + cfg.run_name,
-                     {0.012, 0.012},
-                     std::nullopt,
-                     kText,
-                     0.036});
-  s.texts.push_back({line, {0.012, 0.065}, std::nullopt, kText, 0.036});
+  put(line, {0.012, 0.065}, kText, 0.036);
   const double force_N = r.f_W.norm();
   if (force_N >= 0.05) {
     std::snprintf(line, sizeof line, "%.1f N", force_N);
-    s.texts.push_back({line, {0, 0}, r.p_W + scale * r.f_W, kForce, 0.033});
+    put(line, {0, 0}, kForce, 0.033);
+    s.texts.back().anchor_W = r.p_W + scale * r.f_W;  // the tail
+    s.texts.back().away_from_W = r.p_W;               // the head
   }
   std::snprintf(line, sizeof line, "force on the surface, %.0f mm per N",
                 1e3 * scale);
-  s.texts.push_back({line, {-0.012, -0.012}, std::nullopt, kForce, 0.03});
-  s.texts.push_back({"tool path", {-0.012, -0.058}, std::nullopt, kPath, 0.03});
-  s.texts.push_back(
-      {"desired path", {-0.012, -0.104}, std::nullopt, kDesired, 0.03});
+  put(line, {-0.012, -0.012}, kForce, 0.03);
+  put("tool path", {-0.012, -0.058}, kPath, 0.03);
+  put("desired path", {-0.012, -0.104}, kDesired, 0.03);
   s.axes_triad = true;
   return s;
+}
+
+std::vector<Still> CalcStills(const RunConfig& cfg, const RunOutcome& out) {
+  std::vector<Still> stills;
+  if (out.log.ticks.empty()) return stills;
+  const size_t last = out.log.ticks.size() - 1;
+  std::vector<double> times;
+  if (cfg.frame_times_s) {
+    times = *cfg.frame_times_s;
+  } else {
+    for (int k = 0; k < 6; ++k)
+      times.push_back(out.log.ticks[last].t_s * k / 5);
+  }
+  for (double t : times)
+    stills.push_back({t, std::min(last, static_cast<size_t>(std::lround(
+                                            t * cfg.control_rate_hz)))});
+  return stills;
 }
 
 std::vector<std::string> WriteCaseFrames(
@@ -189,23 +212,13 @@ std::vector<std::string> WriteCaseFrames(
     // Built once per run: the surface's triangles, the desired path, the
     // camera.
     const RunSceneParts parts = MakeRunSceneParts(cfg, out);
-    auto tick_at = [&](double t) {
-      return std::min(
-          last, static_cast<size_t>(std::lround(t * cfg.control_rate_hz)));
-    };
-    std::vector<double> times;
-    if (cfg.frame_times_s) {
-      times = *cfg.frame_times_s;
-    } else {
-      for (int k = 0; k < 6; ++k)
-        times.push_back(out.log.ticks[last].t_s * k / 5);
-    }
-    for (size_t k = 0; k < times.size(); ++k) {
+    const std::vector<Still> stills = CalcStills(cfg, out);
+    for (size_t k = 0; k < stills.size(); ++k) {
       char stem[256];
       std::snprintf(stem, sizeof stem, "%s_%s_%zu_t%.1fs.png", name.c_str(),
-                    cfg.run_name.c_str(), k, times[k]);
+                    cfg.run_name.c_str(), k, stills[k].t_s);
       report::WritePng(
-          big.Render(MakeRunScene(cfg, parts, out, tick_at(times[k]))),
+          big.Render(MakeRunScene(cfg, parts, out, stills[k].tick)),
           (dir / stem).string());
       paths.push_back(std::string("frames/") + stem);
     }

@@ -32,6 +32,16 @@ report::Scene MakeRunScene(const RunConfig& config, const RunOutcome& outcome,
 report::Scene MakeRunScene(const RunConfig& config, const RunSceneParts& parts,
                            const RunOutcome& outcome, size_t tick);
 
+/// A still of a run: the instant asked for and the tick nearest it.
+struct Still {
+  double t_s;
+  size_t tick;
+};
+/// The stills a run's frames show: the case's `frames_s`, or six instants
+/// spread over the run.
+std::vector<Still> CalcStills(const RunConfig& config,
+                              const RunOutcome& outcome);
+
 /// 3-D frames of each run of a case at the case's `frames_s` (or six instants
 /// spread over the run), frames/<case>_<run>_<i>.png, and an animated GIF per
 /// run, frames/<case>_<run>.gif. Returns paths relative to the output folder.

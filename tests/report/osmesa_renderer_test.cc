@@ -175,11 +175,18 @@ TEST(OsMesaRendererTest, AxesTriadInTheCorner) {
 TEST(OsMesaRendererTest, TextAtCornersAndAnchors) {
   Scene s = OneSphere();
   s.spheres.clear();
-  s.texts.push_back({"top left", {0.02, 0.02}, std::nullopt, {0, 0, 0}, 0.06});
-  s.texts.push_back(
-      {"bottom right", {-0.02, -0.02}, std::nullopt, {0, 0, 0}, 0.06});
+  auto put = [&s](const char* text, Eigen::Vector2d corner) {
+    Scene::Text t;
+    t.text = text;
+    t.corner = corner;
+    t.size = 0.06;
+    s.texts.push_back(t);
+  };
+  put("top left", {0.02, 0.02});
+  put("bottom right", {-0.02, -0.02});
   const Eigen::Vector3d anchor(-0.4, 0, 0.1);
-  s.texts.push_back({"here", {0, 0}, anchor, {0, 0, 0}, 0.06});
+  put("here", {0, 0});
+  s.texts.back().anchor_W = anchor;
   OsMesaRenderer renderer(400, 300);
   const Image img = renderer.Render(s);
   auto ink = [&](int x0, int y0, int x1, int y1) {
@@ -226,6 +233,56 @@ TEST(OsMesaRendererTest, LaterLinesWinOverSurfacesAndEarlierLines) {
   }
   EXPECT_GE(blue, 1);
   EXPECT_GE(green, 1);
+}
+
+// A label kept away from a point (an arrow's head): on the far side of the
+// anchor from it, left when the head is to the right, above when below.
+TEST(OsMesaRendererTest, LabelsSitAwayFromWhatTheyLabel) {
+  const Eigen::Vector3d anchor(0, 0, 0);
+  for (const Eigen::Vector3d& head :
+       {Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(0, 0, -0.3)}) {
+    Scene s = OneSphere();
+    s.spheres.clear();
+    Scene::Text t;
+    t.text = "5.0 N";
+    t.anchor_W = anchor;
+    t.away_from_W = head;
+    t.size = 0.06;
+    s.texts.push_back(t);
+    OsMesaRenderer renderer(400, 300);
+    const Image img = renderer.Render(s);
+    const Eigen::Vector2d a = *CalcPixel(s.camera, 400, 300, anchor),
+                          h = *CalcPixel(s.camera, 400, 300, head);
+    // Ink on the anchor's side of the line through it across the head's
+    // direction, none on the head's side.
+    const Eigen::Vector2d d = (h - a).normalized();
+    int toward = 0, away = 0;
+    for (int y = 0; y < 300; ++y)
+      for (int x = 0; x < 400; ++x) {
+        if (img.At(x, y)[0] >= 100) continue;
+        (d.dot(Eigen::Vector2d(x + 0.5, y + 0.5) - a) > 0 ? toward : away)++;
+      }
+    EXPECT_EQ(toward, 0) << head.transpose();
+    EXPECT_GT(away, 30) << head.transpose();
+  }
+}
+
+// The force arrow stays on top of a path that runs along it (the tool's
+// approach path lies on the arrow's line) and of the surface it points into.
+TEST(OsMesaRendererTest, ArrowsAreDrawnOverLinesAndSurfaces) {
+  Scene s = OneSphere();
+  s.spheres.clear();
+  s.capsules.push_back({{0, 0, -0.5}, {0, 0, 0.5}, 0.1, {0.9f, 0.6f, 0.2f}});
+  s.lines.push_back({{{0, 0, -0.4}, {0, 0, 0.4}}, {0.1f, 0.3f, 0.9f}, 3});
+  s.arrows.push_back({{0, 0, 0.3}, {0, 0, -0.6}, 0.015, {0.85f, 0.1f, 0.1f}});
+  OsMesaRenderer renderer(200, 150);
+  const Image img = renderer.Render(s);
+  for (double z : {0.2, 0.0, -0.1}) {
+    const Eigen::Vector2d p = *CalcPixel(s.camera, 200, 150, {0, 0, z});
+    const auto c = img.At(static_cast<int>(p.x()), static_cast<int>(p.y()));
+    EXPECT_GT(c[0], 150) << z;
+    EXPECT_LT(c[2], 80) << z;
+  }
 }
 
 }  // namespace

@@ -124,7 +124,7 @@ TEST(CaseFramesTest, TheForceArrowIsVisibleInContact) {
   };
   const int mx = static_cast<int>(mid.x()), my = static_cast<int>(mid.y());
   EXPECT_GT(red(mx - 12, my - 25, mx + 12, my + 25), 60);
-  // "5.0 N" right of the tail, in the arrow's red.
+  // "5.0 N" beyond the tail, away from the head: above the arrow, in its red.
   const auto label =
       std::find_if(scene.texts.begin(), scene.texts.end(),
                    [](const report::Scene::Text& t) { return t.anchor_W; });
@@ -133,7 +133,7 @@ TEST(CaseFramesTest, TheForceArrowIsVisibleInContact) {
   const Eigen::Vector2d tail =
       *report::CalcPixel(scene.camera, 800, 600, arrow.base);
   const int tx = static_cast<int>(tail.x()), ty = static_cast<int>(tail.y());
-  EXPECT_GT(red(tx + 5, ty - 15, tx + 80, ty + 15), 40);
+  EXPECT_GT(red(tx - 40, ty - 40, tx + 40, ty - 3), 40);
 }
 
 // A log of `ticks` instants spread over the run, the arm at rest at q0: the

@@ -5,9 +5,12 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
+#include "report/osmesa_renderer.h"
+#include "study/case_report/case_frames.h"
 #include "study/case_report/paper_comparison.h"
 #include "study/config/config.h"
 #include "study/run/metrics.h"
@@ -116,12 +119,13 @@ TEST_F(PaperStudyTest, DocumentedTablesAreTheResults) {
     const size_t a = docs.find(begin);
     const size_t b = docs.find("<!-- end results -->", a);
     if (a == std::string::npos || b == std::string::npos) {
-      ADD_FAILURE() << "docs/paper_cases.md lacks\n" << begin << expected
-                    << "<!-- end results -->";
+      ADD_FAILURE() << "docs/paper_cases.md lacks\n"
+                    << begin << expected << "<!-- end results -->";
       continue;
     }
     EXPECT_EQ(docs.substr(a + begin.size(), b - a - begin.size()), expected)
-        << name << ": docs/paper_cases.md should read\n" << expected;
+        << name << ": docs/paper_cases.md should read\n"
+        << expected;
   }
 }
 
@@ -213,16 +217,52 @@ TEST_F(PaperStudyTest, IiwaCircle) {
 // their errors over the whole run from first contact on stay within the
 // paper's figures (about 1e-3 m, 1 N and 2e-3 rad); the run is ok.
 TEST_F(PaperStudyTest, IiwaRunsKeepContactOverTheWholeRun) {
-  for (const char* key : {"iiwa_set_point/rnn", "iiwa_circle/rnn",
-                          "iiwa_set_point/rnn_noopt", "iiwa_circle/rnn_noopt"}) {
+  for (const char* key :
+       {"iiwa_set_point/rnn", "iiwa_circle/rnn", "iiwa_set_point/rnn_noopt",
+        "iiwa_circle/rnn_noopt"}) {
     const RunResult& r = Get(key);
     EXPECT_EQ(r.metrics["contact"]["losses"], 0) << key;
-    EXPECT_EQ(r.outcome.status, RunStatus::kOk) << key << ": "
-                                                << r.outcome.message;
+    EXPECT_EQ(r.outcome.status, RunStatus::kOk)
+        << key << ": " << r.outcome.message;
     EXPECT_LE(M(key, "max_position_error_since_contact_m"), 1e-3) << key;
     EXPECT_LE(M(key, "max_orientation_error_since_contact_rad"), 2e-3) << key;
     EXPECT_LE(M(key, "max_force_error_since_contact_N"), 1.0) << key;
   }
+}
+
+// In every still of every run of the paper study where the tool presses
+// (|f| ≥ 0.5 N), the force arrow is seen along its length: a red pixel
+// within 2 px of each of nine points along its projected shaft.
+TEST_F(PaperStudyTest, EveryContactFrameShowsTheForceArrow) {
+  report::OsMesaRenderer renderer(800, 600);
+  int frames = 0;
+  for (const auto& [key, r] : runs_) {
+    const RunSceneParts parts = MakeRunSceneParts(r.config, r.outcome);
+    for (const Still& still : CalcStills(r.config, r.outcome)) {
+      if (r.outcome.log.ticks[still.tick].f_W.norm() < 0.5) continue;
+      const report::Scene scene =
+          MakeRunScene(r.config, parts, r.outcome, still.tick);
+      const report::Image img = renderer.Render(scene);
+      const report::Scene::Arrow& arrow = scene.arrows.at(0);
+      ++frames;
+      for (int k = 0; k <= 8; ++k) {
+        const std::optional<Eigen::Vector2d> p = report::CalcPixel(
+            scene.camera, 800, 600, arrow.base + 0.1 * k * arrow.vector);
+        ASSERT_TRUE(p.has_value());
+        bool red = false;
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dx = -2; dx <= 2; ++dx) {
+            const int x = static_cast<int>(p->x()) + dx,
+                      y = static_cast<int>(p->y()) + dy;
+            if (x < 0 || y < 0 || x >= 800 || y >= 600) continue;
+            const std::array<int, 3> c = img.At(x, y);
+            red |= c[0] > 150 && c[1] < 80 && c[2] < 80;
+          }
+        EXPECT_TRUE(red) << key << " t = " << still.t_s << " s, point " << k;
+      }
+    }
+  }
+  EXPECT_GE(frames, 50);
 }
 
 }  // namespace
