@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <map>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -67,7 +67,8 @@ constexpr const char* kStyle =
     "font-weight:bold}\n"
     ".figs{display:flex;flex-wrap:wrap}.figs figure{width:640px;margin:4px}"
     ".figs img{width:640px;border:1px solid #ddd}"
-    ".figs figcaption{font-size:0.85em;color:#444}\n";
+    ".figs figcaption{font-size:0.85em;color:#444}\n"
+    ".wide{overflow-x:auto}\n";
 
 // The keys of holder[objects] in the study file's order, holder[order]
 // (results.json's `case_order`, a case's `run_order`): JSON objects keep none.
@@ -93,9 +94,8 @@ std::vector<std::string> RunOrder(const json& cs) {
 void WriteSummary(const json& s, std::ostream& out) {
   out << "<p><b>Against the paper:</b> <span class=\"reproduced\">"
       << Format(s["reproduced"]) << " reproduced</span>, <span "
-      << "class=\"deviates\">" << Format(s["deviates"])
-      << " deviate</span>, " << Format(s["not_comparable"])
-      << " not comparable.";
+      << "class=\"deviates\">" << Format(s["deviates"]) << " deviate</span>, "
+      << Format(s["not_comparable"]) << " not comparable.";
   for (const char* key : {"deviating", "not_comparable_figures"}) {
     if (s[key].empty()) continue;
     out << (std::string(key) == "deviating" ? " Deviating: "
@@ -188,16 +188,18 @@ void WritePaperTable(const json& rows, std::ostream& out) {
     out << "<tr><td>" << Format(row["figure"]) << "</td><td>"
         << Format(row["paper"]) << "</td><td>" << Format(row["ours"])
         << "</td><td>" << percent(row["deviation"], "%+.1f %%") << "</td><td>"
-        << percent(row["band"], "±%.0f %%") << "</td><td class=\"" << v
-        << "\">" << v << "</td><td>" << Format(row["source"])
+        << percent(row["band"], "±%.0f %%") << "</td><td class=\"" << v << "\">"
+        << v << "</td><td>" << Format(row["source"])
         << "</td><td style=\"text-align:left\">"
         << Format(row.value("note", json())) << "</td></tr>\n";
   }
   out << "</table>\n";
 }
 
-void WriteRunsTable(const json& cs, std::ostream& out) {
-  out << "<table><tr><th>run</th><th>status</th><th>steady ‖τ‖ [N m]</th>"
+void WriteRunsTable(const std::string& case_name, const json& cs,
+                    std::ostream& out) {
+  out << "<div class=\"wide\"><table><tr><th>run</th><th>status</th>"
+         "<th>steady ‖τ‖ [N m]</th>"
          "<th>mean ‖τ‖ [N m]</th><th>J<sub>τ</sub> [N m s]</th>"
          "<th>max position error [m]</th><th>max force error [N]</th>"
          "<th>same since first contact [m], [N]</th>"
@@ -213,18 +215,18 @@ void WriteRunsTable(const json& cs, std::ostream& out) {
     if (run.contains("description"))
       run_cell += "<br><small>" + Format(run["description"]) + "</small>";
     const json& contact = m.at("contact");
-    // Why a run is not ok, next to its status.
     std::string status = Format(run["status"]);
-    for (const json& reason : run.value("reasons", json::array()))
-      status += "<br><small>" + Format(reason) + "</small>";
+    if (!run.value("reasons", json::array()).empty())
+      status +=
+          " <a href=\"#" + Escape(case_name + "/" + name) + "\">(why)</a>";
     const json& v = m.at("violations");
     std::string counts;
     for (const auto& s : run.at("solver").at("status_counts").items())
       counts +=
           (counts.empty() ? "" : ", ") + s.key() + " " + Format(s.value());
     out << "<tr><td>" << run_cell << "</td><td style=\"text-align:left\">"
-        << status << "</td><td>" << Format(m["steady_tau_norm_Nm"]) << "</td><td>"
-        << Format(m["mean_tau_norm_Nm"]) << "</td><td>"
+        << status << "</td><td>" << Format(m["steady_tau_norm_Nm"])
+        << "</td><td>" << Format(m["mean_tau_norm_Nm"]) << "</td><td>"
         << Format(m["J_tau_Nms"]) << "</td><td>"
         << Format(m["max_position_error_m"]) << "</td><td>"
         << Format(m["max_force_error_N"]) << "</td><td>"
@@ -232,17 +234,29 @@ void WriteRunsTable(const json& cs, std::ostream& out) {
         << Format(m["max_force_error_since_contact_N"]) << "</td><td>"
         << Format(m["first_contact_s"]) << "</td><td>"
         << Format(contact["losses"]) << " (" << Format(contact["lost_s"])
-        << ")</td><td>"
-        << Format(v["joint_position"]) << " / " << Format(v["joint_velocity"])
-        << " / " << Format(v["joint_torque"]) << "</td><td>"
-        << Format(m.value("rnn_gap_max", json())) << "</td><td>"
+        << ")</td><td>" << Format(v["joint_position"]) << " / "
+        << Format(v["joint_velocity"]) << " / " << Format(v["joint_torque"])
+        << "</td><td>" << Format(m.value("rnn_gap_max", json())) << "</td><td>"
         << Format(m["kkt_residual_max"]) << "</td><td>"
         << Format(m["chattering"]["settled_total_variation_rad_per_s2"])
         << "</td><td>" << Escape(counts) << "</td><td>" << Format(m["wall_s"])
         << "</td><td><a href=\"" << Escape(run["csv"]) << "\">csv</a> "
         << "<a href=\"" << Escape(run["config"]) << "\">config</a></td></tr>\n";
   }
-  out << "</table>\n";
+  out << "</table></div>\n";
+  // Why a run is not ok, under the table (a wide table's cell squeezed them
+  // into a column a word wide).
+  std::string why;
+  for (const std::string& name : RunOrder(cs)) {
+    const json& run = cs.at("runs").at(name);
+    const json reasons = run.value("reasons", json::array());
+    if (reasons.empty()) continue;
+    why += "<li id=\"" + Escape(case_name + "/" + name) + "\"><b>" +
+           Escape(name) + "</b> " + Format(run["status"]) + ":<ul>";
+    for (const json& reason : reasons) why += "<li>" + Format(reason) + "</li>";
+    why += "</ul></li>\n";
+  }
+  if (!why.empty()) out << "<ul class=\"reasons\">\n" << why << "</ul>\n";
 }
 
 // The paper's figures a case is compared with ("Fig. 4" from a comparison
@@ -270,8 +284,10 @@ std::string Caption(const std::string& src, const std::string& case_name,
                     const std::string& paper) {
   const std::string file = src.substr(src.find('/') + 1);
   std::string stem = file.substr(0, file.rfind('.'));
-  if (stem.rfind(case_name + "_", 0) == 0) stem = stem.substr(case_name.size() + 1);
-  const bool gif = file.size() > 4 && file.compare(file.size() - 4, 4, ".gif") == 0;
+  if (stem.rfind(case_name + "_", 0) == 0)
+    stem = stem.substr(case_name.size() + 1);
+  const bool gif =
+      file.size() > 4 && file.compare(file.size() - 4, 4, ".gif") == 0;
   const bool frame = src.rfind("frames/", 0) == 0;
   static const std::vector<std::string> kCaseKinds = {
       "tau_norm", "force", "position_error", "orientation_error",
@@ -284,13 +300,15 @@ std::string Caption(const std::string& src, const std::string& case_name,
     if (!case_figure && (stem == r || stem.rfind(r + "_", 0) == 0) &&
         r.size() > run.size())
       run = r;
-  const std::string kind = run.empty() ? stem : stem.substr(std::min(stem.size(), run.size() + 1));
+  const std::string kind =
+      run.empty() ? stem : stem.substr(std::min(stem.size(), run.size() + 1));
   std::string text;
   if (gif) {
     text = run + ": the run, animated";
   } else if (frame) {
     const size_t t = kind.rfind("_t");
-    text = run + ": the arm, the tool's path and its force on the surface at t = " +
+    text = run +
+           ": the arm, the tool's path and its force on the surface at t = " +
            (t == std::string::npos ? kind : kind.substr(t + 2));
   } else if (kind == "tau_norm") {
     text = "‖τ‖ = ‖Jᵀ F‖ over time, every run of the case";
@@ -301,8 +319,9 @@ std::string Caption(const std::string& src, const std::string& case_name,
   } else if (kind == "orientation_error") {
     text = "Angle of the tool axis from the desired one, every run";
   } else if (kind == "rnn_vs_jmpi_joints") {
-    text = "Joint angles of the RNN run (solid) and the JMPI run (dashed), "
-           "with the limits";
+    text =
+        "Joint angles of the RNN run (solid) and the JMPI run (dashed), "
+        "with the limits";
   } else if (kind == "trajectory") {
     text = run + ": the tool's path from above against the desired path";
   } else if (kind == "joints") {
@@ -325,9 +344,10 @@ void WriteGallery(const json& images, const std::string& case_name,
   out << "<div class=\"figs\">\n";
   for (const json& f : images) {
     const std::string src = f;
-    out << "<figure><a href=\"" << Escape(src) << "\"><img src=\"" << Escape(src)
-        << "\" alt=\"" << Escape(src) << "\"></a><figcaption>"
-        << Escape(Caption(src, case_name, runs, paper)) << "</figcaption></figure>\n";
+    out << "<figure><a href=\"" << Escape(src) << "\"><img src=\""
+        << Escape(src) << "\" alt=\"" << Escape(src) << "\"></a><figcaption>"
+        << Escape(Caption(src, case_name, runs, paper))
+        << "</figcaption></figure>\n";
   }
   out << "</div>\n";
 }
@@ -378,12 +398,12 @@ void WriteExperiment(const json& e, std::ostream& out) {
 }
 
 void WriteCase(const std::string& name, const json& cs, std::ostream& out) {
-  out << "<h2 id=\"" << Escape(name) << "\">" << Escape(name) << "</h2>\n";
+  out << "<section class=\"case\" id=\"" << Escape(name) << "\">\n<h2>"
+      << Escape(name) << "</h2>\n";
   if (cs.contains("description"))
-    out << "<p class=\"description\">" << Format(cs["description"])
-        << "</p>\n";
+    out << "<p class=\"description\">" << Format(cs["description"]) << "</p>\n";
   if (cs.contains("comparison")) WritePaperTable(cs["comparison"], out);
-  WriteRunsTable(cs, out);
+  WriteRunsTable(name, cs, out);
   const std::vector<std::string> runs = RunOrder(cs);
   const std::string paper = PaperFigures(cs);
   WriteGallery(cs.value("figures", json::array()), name, runs, paper, out);
@@ -409,6 +429,7 @@ void WriteCase(const std::string& name, const json& cs, std::ostream& out) {
     }
     if (by_run.count("")) WriteGallery(by_run[""], name, runs, paper, out);
   }
+  out << "</section>\n";
 }
 
 }  // namespace
@@ -440,9 +461,9 @@ void WriteCompareHtml(const json& c, const std::string& path) {
   const json& s = c["summary"];
   out << "<p><b>" << Format(s["matched_runs"]) << "</b> runs matched by name; "
       << "<b>" << Format(s["status_changes"]) << "</b> changed status; <b>"
-      << Format(s["paper_verdict_changes"])
-      << "</b> paper verdicts changed; " << Format(s["only_in_a"])
-      << " runs only in A, " << Format(s["only_in_b"]) << " only in B.</p>\n";
+      << Format(s["paper_verdict_changes"]) << "</b> paper verdicts changed; "
+      << Format(s["only_in_a"]) << " runs only in A, " << Format(s["only_in_b"])
+      << " only in B.</p>\n";
   out << "<h2>Status</h2>\n<table><tr><th>run</th><th>A</th><th>B</th>"
          "<th>reasons in A</th><th>reasons in B</th></tr>\n";
   auto reasons = [](const json& list) {
@@ -476,7 +497,8 @@ void WriteCompareHtml(const json& c, const std::string& path) {
   }
   for (const char* side : {"only_in_a", "only_in_b"}) {
     if (c[side].empty()) continue;
-    out << "<p>Runs " << (std::string(side) == "only_in_a" ? "only in A" : "only in B")
+    out << "<p>Runs "
+        << (std::string(side) == "only_in_a" ? "only in A" : "only in B")
         << ": ";
     bool first = true;
     for (const json& n : c[side]) {

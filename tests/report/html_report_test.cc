@@ -26,9 +26,10 @@ TEST(HtmlReportTest, FrontSummaryAndCaptions) {
   const json metrics = {{"contact", json::object()},
                         {"violations", json::object()},
                         {"chattering", json::object()}};
-  const json run_ok = {{"status", "ok"},         {"reasons", json::array()},
-                       {"metrics", metrics},     {"solver", {{"status_counts", json::object()}}},
-                       {"csv", "runs/c/a.csv"},  {"config", "config/c/a.json"}};
+  const json run_ok = {
+      {"status", "ok"},        {"reasons", json::array()},
+      {"metrics", metrics},    {"solver", {{"status_counts", json::object()}}},
+      {"csv", "runs/c/a.csv"}, {"config", "config/c/a.json"}};
   json run_bad = run_ok;
   run_bad["status"] = "degraded";
   run_bad["reasons"] = {"link forearm went up to 0.1 m into the surface"};
@@ -40,8 +41,12 @@ TEST(HtmlReportTest, FrontSummaryAndCaptions) {
          {{"run_order", {"a", "b"}},
           {"runs", {{"a", run_ok}, {"b", run_bad}}},
           {"comparison",
-           {{{"figure", "x"}, {"paper", 1}, {"ours", 1}, {"deviation", 0},
-             {"band", 0.1}, {"verdict", "reproduced"},
+           {{{"figure", "x"},
+             {"paper", 1},
+             {"ours", 1},
+             {"deviation", 0},
+             {"band", 0.1},
+             {"verdict", "reproduced"},
              {"source", "Fig. 6, Sec. V-D"}}}},
           {"figures", {"figures/c_tau_norm.png", "figures/c_b_joints.png"}},
           {"frames", {"frames/c_a_0_t1.0s.png", "frames/c_a.gif"}}}}}}};
@@ -54,8 +59,19 @@ TEST(HtmlReportTest, FrontSummaryAndCaptions) {
   EXPECT_NE(html.find("<a href=\"#c\">c/b</a>: degraded (link forearm went up "
                       "to 0.1 m into the surface)"),
             std::string::npos);
+  // In the case, the status links to the reasons listed under the runs'
+  // table.
+  EXPECT_NE(html.find("degraded <a href=\"#c/b\">(why)</a>"),
+            std::string::npos);
+  const size_t why = html.find(
+      "<li id=\"c/b\"><b>b</b> degraded:<ul><li>link "
+      "forearm went up to 0.1 m into the surface</li>");
+  EXPECT_NE(why, std::string::npos);
+  EXPECT_GT(why,
+            html.find("</table>", html.find("<th>run</th><th>status</th>")));
   // The summary comes before the first case.
-  EXPECT_LT(html.find("Summary:"), html.find("<h2 id=\"c\">"));
+  EXPECT_LT(html.find("Summary:"),
+            html.find("<section class=\"case\" id=\"c\">"));
   EXPECT_EQ(Count(html, "<img "), 4u);
   EXPECT_EQ(Count(html, "<figcaption>"), 4u);
   EXPECT_NE(html.find("every run of the case (the paper: Fig. 6)"),

@@ -75,7 +75,7 @@ window.addEventListener('load', () => {
     if (!c || c.textContent.trim().length < 10) bad.push('uncaptioned:' + src);
   }
   const summary = document.querySelector('.summary');
-  const firstCase = document.querySelector('h2[id]');
+  const firstCase = document.querySelector('section.case');
   if (!summary || !/runs/.test(summary.textContent)) bad.push('no-summary');
   else if (firstCase && !(summary.compareDocumentPosition(firstCase) &
                           Node.DOCUMENT_POSITION_FOLLOWING))
