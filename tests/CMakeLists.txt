@@ -10,6 +10,10 @@ function(add_mfstudy_executable name source)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     MFSTUDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MFSTUDY_BINARY="$<TARGET_FILE:mfstudy>")
+  # A test file's own code at -O1 in Release (the code under test, in the
+  # libraries, keeps -O3): a test unit compiles 28-37 % faster
+  # (docs/benchmarks.md, "The build"), and its checks barely run faster at -O3.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
 endfunction()
 # The module is the test file's first folder (control, model, ..., study).
 function(mfstudy_module_of source out)
