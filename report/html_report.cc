@@ -214,6 +214,11 @@ void WriteRunsTable(const std::string& case_name, const json& cs,
     std::string run_cell = Escape(name);
     if (run.contains("description"))
       run_cell += "<br><small>" + Format(run["description"]) + "</small>";
+    // A swept run's values, by key path.
+    const json sweep = run.value("sweep", json::object());
+    for (const auto& item : sweep.items())
+      run_cell += "<br><small>" + Escape(item.key()) + " = " +
+                  Format(item.value()) + "</small>";
     const json& contact = m.at("contact");
     std::string status = Format(run["status"]);
     if (!run.value("reasons", json::array()).empty())

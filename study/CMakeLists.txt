@@ -5,7 +5,7 @@
 # The loader: study files, their blocks and the inputs they name.
 add_library(mfstudy_config
   config/config.cc config/experiment_spec.cc config/paper_spec.cc
-  config/surface_config.cc)
+  config/surface_config.cc config/sweep.cc)
 target_include_directories(mfstudy_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_config
   PUBLIC mfstudy_control mfstudy_model mfstudy_surfaces nlohmann_json::nlohmann_json

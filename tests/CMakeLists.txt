@@ -72,6 +72,7 @@ add_mfstudy_test(case_figures_test study/case_report/case_figures_test.cc mfstud
 add_mfstudy_test(case_frames_test study/case_report/case_frames_test.cc mfstudy_case_report)
 add_mfstudy_test(qp_certificate_test study/certify/qp_certificate_test.cc mfstudy_certify mfstudy_run mfstudy_config)
 add_mfstudy_test(config_test study/config/config_test.cc mfstudy_config)
+add_mfstudy_test(sweep_test study/config/sweep_test.cc mfstudy_config)
 add_mfstudy_test(identify_command_test study/app/identify_command_test.cc mfstudy_app)
 add_mfstudy_test(identification_study_test study/experiments/identification_study_test.cc mfstudy_experiments)
 add_mfstudy_test(identify_test study/identify/identify_test.cc mfstudy_identify)

@@ -188,6 +188,7 @@ Cases WriteRuns(const StudyConfig& study,
     WriteJson(cfg.resolved, cfg_dir / (cfg.run_name + ".json"));
     json& r = (*results)["cases"][cfg.case_name]["runs"][cfg.run_name];
     if (!cfg.run_description.empty()) r["description"] = cfg.run_description;
+    if (!cfg.sweep_values.empty()) r["sweep"] = cfg.sweep_values;
     r["status"] = ToString(out.status);
     r["message"] = out.message;
     r["reasons"] = out.reasons;

@@ -15,6 +15,7 @@
 #include "model/inverse_kinematics.h"
 #include "model/kinematics.h"
 #include "study/config/json_reader.h"
+#include "study/config/sweep.h"
 
 namespace mfstudy::study {
 namespace {
@@ -270,8 +271,8 @@ void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
   c->max_substep_s = r.NonNegative("max_substep_s", c->max_substep_s);
   ReadJmpi(r.Object("jmpi"), &c->jmpi);
   c->certify = r.Bool("certify", c->certify);
-  c->certify_exact_every_ticks = r.Integer(
-      "certify_exact_every_ticks", c->certify_exact_every_ticks, 1);
+  c->certify_exact_every_ticks =
+      r.Integer("certify_exact_every_ticks", c->certify_exact_every_ticks, 1);
   c->certify_tolerance_rad_per_s =
       r.Positive("certify_tolerance_rad_per_s", c->certify_tolerance_rad_per_s);
   c->midpoint_jacobian = r.Bool("midpoint_jacobian", c->midpoint_jacobian);
@@ -375,8 +376,8 @@ Eigen::VectorXd SolveStartPose(Reader q0, Reader orientation,
   ik.Finish();
   for (int i = 0; i < n; ++i)
     if (!(options.seed[i] >= b.q_min[i] && options.seed[i] <= b.q_max[i]))
-      ik.Fail("seed", "joint " + std::to_string(i + 1) +
-                          " is outside its limits");
+      ik.Fail("seed",
+              "joint " + std::to_string(i + 1) + " is outside its limits");
   surfaces::SurfaceProjection on;
   try {
     on = MakeSurface(cfg.surface)
@@ -488,10 +489,10 @@ json MakeOneRunStudy(const std::string& study_name, json merged,
         fs::absolute(cfg.surface.mesh_path).lexically_normal().string();
   // A start pose solved from a request is kept as the angles it gave.
   if (merged["q0"].is_object())
-    merged["q0"] = std::vector<double>(cfg.q0.data(), cfg.q0.data() + cfg.q0.size());
+    merged["q0"] =
+        std::vector<double>(cfg.q0.data(), cfg.q0.data() + cfg.q0.size());
   json run = {{"name", cfg.run_name}};
-  if (!cfg.run_description.empty())
-    run["description"] = cfg.run_description;
+  if (!cfg.run_description.empty()) run["description"] = cfg.run_description;
   merged["runs"] = json::array({run});
   return {{"study", study_name},
           {"description", "Run " + cfg.case_name + "/" + cfg.run_name +
@@ -545,37 +546,72 @@ void ReadCase(const json& c, size_t ci, const std::string& path,
   const std::vector<std::string> run_names = ReadRunNames(runs, path, cwhere);
   const std::string where = cwhere + "(" + case_name + ")";
   const std::string case_description = ReadDescription(c, path, cwhere);
+  if (c.contains("sweep") && (c.contains("paper") || c.contains("experiment")))
+    cr.Fail("sweep",
+            "a swept case has no single run to compare with the paper or to "
+            "run an experiment on");
   const PaperSpec paper =
       c.contains("paper") ? ReadPaperSpec(c["paper"], run_names, path, where)
                           : PaperSpec{};
   std::optional<ExperimentSpec> experiment;
   if (c.contains("experiment"))
     experiment = ReadExperimentSpec(c["experiment"], path, where);
+  // A sweep generates runs: each of the case's runs once per point.
+  std::vector<SweepPoint> points(1);
+  json base = defaults;
+  if (c.contains("sweep")) {
+    points = ReadSweep(c["sweep"], path, where + ".sweep");
+    // Per-run figures and frames only where the case asks for them.
+    base.merge_patch(
+        {{"frames_s", json::array()},
+         {"report", {{"run_figures", false}, {"animation", false}}}});
+  }
   // defaults, then the case, then the run: each a JSON merge patch.
   json case_patch = c;
   case_patch.erase("runs");
+  case_patch.erase("sweep");
   RejectNulls(case_patch, cr, "");
-  json base = defaults;
   base.merge_patch(case_patch);
   for (size_t ri = 0; ri < runs.size(); ++ri) {
     const std::string rwhere = cwhere + ".runs[" + std::to_string(ri) + "]";
     Reader rr(runs[ri], path, rwhere);
     json patch = runs[ri];
     patch.erase("name");
+    if (patch.contains("sweep")) rr.Fail("sweep", "belongs to the case");
     // Merge-patch semantics would silently drop a null key (a typo included).
     RejectNulls(patch, rr, "");
-    json merged = base;
-    merged.merge_patch(patch);
-    RunConfig cfg =
-        ReadRun(merged, path, where + ".runs[" + run_names[ri] + "]", inputs);
-    cfg.case_name = case_name;
-    cfg.run_name = run_names[ri];
-    cfg.case_description = case_description;
-    cfg.run_description = ReadDescription(runs[ri], path, rwhere);
-    cfg.paper = paper;
-    cfg.experiment = experiment;
-    cfg.resolved = MakeOneRunStudy(study->name, std::move(merged), cfg);
-    study->runs.push_back(std::move(cfg));
+    json run_base = base;
+    run_base.merge_patch(patch);
+    for (const SweepPoint& point : points) {
+      const std::string run_name = point.suffix.empty()
+                                       ? run_names[ri]
+                                       : run_names[ri] + "-" + point.suffix;
+      if (!internal::IsIdentifier(run_name))
+        rr.Fail("name", "the generated run name " + run_name + " " +
+                            internal::kNameRule);
+      const std::string run_where = where + ".runs[" + run_name + "]";
+      json merged = run_base;
+      std::optional<RunConfig> read;
+      try {
+        for (const auto& item : point.values.items())
+          SetKeyPath(&merged, item.key(), item.value(), path, run_where);
+        read = ReadRun(merged, path, run_where, inputs);
+      } catch (const ConfigError& e) {
+        if (point.values.empty()) throw;
+        throw ConfigError(std::string(e.what()) + " (the sweep set " +
+                          internal::Reader::Excerpt(point.values.dump()) + ")");
+      }
+      RunConfig cfg = std::move(*read);
+      cfg.case_name = case_name;
+      cfg.run_name = run_name;
+      cfg.case_description = case_description;
+      cfg.run_description = ReadDescription(runs[ri], path, rwhere);
+      cfg.paper = paper;
+      cfg.experiment = experiment;
+      cfg.sweep_values = point.values;
+      cfg.resolved = MakeOneRunStudy(study->name, std::move(merged), cfg);
+      study->runs.push_back(std::move(cfg));
+    }
   }
 }
 
@@ -584,7 +620,8 @@ json ReadDefaults(Reader* top, const std::string& path) {
   if (!top->Has("defaults")) return json::object();
   const json& d = top->Get("defaults");
   Reader dr(d, path, "defaults");
-  for (const char* key : {"name", "runs", "paper", "experiment", "description"})
+  for (const char* key :
+       {"name", "runs", "paper", "experiment", "description", "sweep"})
     if (dr.Has(key)) dr.Fail(key, "belongs to a case, not to the defaults");
   RejectNulls(d, dr, "");
   return d;

@@ -163,6 +163,9 @@ struct RunConfig {
   RunReportOptions report;
   /// The study's, the case's and the run's own `description` (may be empty).
   std::string case_description, run_description;
+  /// The values a case's `sweep` set for this run, by key path (not swept:
+  /// an empty object).
+  nlohmann::json sweep_values = nlohmann::json::object();
   /// This run as a one-run study (docs/studies.md, "Rerunning one run"):
   /// the merged case and run, input paths absolute, q0 as solved.
   nlohmann::json resolved;

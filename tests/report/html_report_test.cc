@@ -33,6 +33,7 @@ TEST(HtmlReportTest, FrontSummaryAndCaptions) {
   json run_bad = run_ok;
   run_bad["status"] = "degraded";
   run_bad["reasons"] = {"link forearm went up to 0.1 m into the surface"};
+  run_bad["sweep"] = {{"gains.k", 8}};
   const json results = {
       {"study", "s"},
       {"case_order", {"c"}},
@@ -69,6 +70,8 @@ TEST(HtmlReportTest, FrontSummaryAndCaptions) {
   EXPECT_NE(why, std::string::npos);
   EXPECT_GT(why,
             html.find("</table>", html.find("<th>run</th><th>status</th>")));
+  // A swept run's values under its name.
+  EXPECT_NE(html.find("<br><small>gains.k = 8</small>"), std::string::npos);
   // The summary comes before the first case.
   EXPECT_LT(html.find("Summary:"),
             html.find("<section class=\"case\" id=\"c\">"));
