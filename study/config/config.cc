@@ -532,6 +532,10 @@ std::string ReadDescription(const json& j, const std::string& file,
   return r.String("description", "");
 }
 
+// Runs in one study: each is validated and held in memory before any runs,
+// so a file's size cannot make the check itself take minutes.
+constexpr size_t kMaxStudyRuns = 20000;
+
 void ReadCase(const json& c, size_t ci, const std::string& path,
               const json& defaults, std::set<std::string>* case_names,
               StudyInputs* inputs, StudyConfig* study) {
@@ -566,6 +570,9 @@ void ReadCase(const json& c, size_t ci, const std::string& path,
         {{"frames_s", json::array()},
          {"report", {{"run_figures", false}, {"animation", false}}}});
   }
+  if (study->runs.size() + runs.size() * points.size() > kMaxStudyRuns)
+    cr.Fail("sweep", "the study would have more than " +
+                         std::to_string(kMaxStudyRuns) + " runs");
   // defaults, then the case, then the run: each a JSON merge patch.
   json case_patch = c;
   case_patch.erase("runs");

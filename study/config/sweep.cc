@@ -15,9 +15,9 @@ namespace {
 using internal::Reader;
 using nlohmann::json;
 
-// Runs a study may generate from one case's sweep (each holds its resolved
-// config in memory; the log of each is its own).
-constexpr size_t kMaxPoints = 100000;
+// Points of one case's sweep (each run validated and held in memory with its
+// resolved config; the study as a whole is bounded in config.cc).
+constexpr size_t kMaxPoints = 20000;
 
 // Keys that name, compare or generate runs: not sweepable.
 bool IsReservedKey(const std::string& path) {

@@ -177,7 +177,7 @@ TEST(SweepTest, EveryGeneratedRunIsValidated) {
               "}}",
           R"({"random": {"n": 2, "seed": -1, "keys": )" + std::string(uniform) +
               "}}",
-          R"({"random": {"n": 200000, "seed": 1, "keys": )" +
+          R"({"random": {"n": 20001, "seed": 1, "keys": )" +
               std::string(uniform) + "}}",
           R"({"grid": {"gains.k": [1]}, "random": {"n": 2, "seed": 1, "keys": )" +
               std::string(uniform) + "}}",
