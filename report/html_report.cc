@@ -245,7 +245,10 @@ void WriteRunsTable(const std::string& case_name, const json& cs,
         << Format(m["kkt_residual_max"]) << "</td><td>"
         << Format(m["chattering"]["settled_total_variation_rad_per_s2"])
         << "</td><td>" << Escape(counts) << "</td><td>" << Format(m["wall_s"])
-        << "</td><td><a href=\"" << Escape(run["csv"]) << "\">csv</a> "
+        << "</td><td>"
+        << (run.value("csv", json()).is_string()
+                ? "<a href=\"" + Escape(run["csv"]) + "\">csv</a> "
+                : std::string())
         << "<a href=\"" << Escape(run["config"]) << "\">config</a></td></tr>\n";
   }
   out << "</table></div>\n";

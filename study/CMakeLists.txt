@@ -27,7 +27,7 @@ add_library(mfstudy_run
   run/rnn_tick_controller.cc run/run_log.cc run/runner.cc run/sensors.cc
   run/task_state.cc run/tick_controller.cc)
 target_include_directories(mfstudy_run PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mfstudy_run PUBLIC mfstudy_config PRIVATE mfstudy_certify)
+target_link_libraries(mfstudy_run PUBLIC mfstudy_config PRIVATE mfstudy_certify ZLIB::ZLIB)
 
 # Experiments over runs (identify-then-control, identification accuracy).
 add_library(mfstudy_experiments experiments/experiments.cc)

@@ -83,7 +83,7 @@ add_mfstudy_suite(planar_fixed_point_test study/run/planar_fixed_point_test.cc m
 add_mfstudy_test(rnn_modes_test study/run/rnn_modes_test.cc mfstudy_run)
 add_mfstudy_test(link_clearance_test study/run/link_clearance_test.cc mfstudy_run)
 add_mfstudy_test(physical_checks_test study/run/physical_checks_test.cc mfstudy_run)
-add_mfstudy_test(run_log_test study/run/run_log_test.cc mfstudy_run)
+add_mfstudy_test(run_log_test study/run/run_log_test.cc mfstudy_run ZLIB::ZLIB)
 add_mfstudy_test(task_state_test study/run/task_state_test.cc mfstudy_run)
 add_mfstudy_test(sensors_test study/run/sensors_test.cc mfstudy_run)
 add_mfstudy_test(surfaces_study_test study/run/surfaces_study_test.cc mfstudy_run)

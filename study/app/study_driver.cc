@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
-#include <functional>
 #include <thread>
 #include <vector>
 
@@ -115,8 +115,9 @@ class Progress {
     if (simulated > 0 && simulated < total_s_)
       std::snprintf(eta, sizeof eta, ", ETA %.0f s",
                     wall * (total_s_ - simulated) / simulated);
-    std::fprintf(stderr, "\r\x1b[Kmfstudy: %zu/%zu runs done, %.1f of %.1f s "
-                         "simulated%s%s%s",
+    std::fprintf(stderr,
+                 "\r\x1b[Kmfstudy: %zu/%zu runs done, %.1f of %.1f s "
+                 "simulated%s%s%s",
                  done_, simulated_.size(), simulated, total_s_, eta,
                  stage_.empty() ? "" : "; ", stage_.c_str());
     std::fflush(stderr);
@@ -184,7 +185,11 @@ Cases WriteRuns(const StudyConfig& study,
     const fs::path cfg_dir = tmp / "config" / cfg.case_name;
     fs::create_directories(run_dir);
     fs::create_directories(cfg_dir);
-    WriteRunCsv(out.log, (run_dir / (cfg.run_name + ".csv")).string());
+    const std::string csv = "runs/" + cfg.case_name + "/" + cfg.run_name +
+                            (cfg.log.gzip ? ".csv.gz" : ".csv");
+    if (cfg.log.csv)
+      WriteRunCsv(out.log, (tmp / csv).string(),
+                  {cfg.log.every_ticks, cfg.log.gzip});
     WriteJson(cfg.resolved, cfg_dir / (cfg.run_name + ".json"));
     json& r = (*results)["cases"][cfg.case_name]["runs"][cfg.run_name];
     if (!cfg.run_description.empty()) r["description"] = cfg.run_description;
@@ -195,7 +200,7 @@ Cases WriteRuns(const StudyConfig& study,
     r["metrics"] = CalcRunMetrics(cfg, out);
     r["solver"] = out.solver;
     r["limit_events"] = CalcLimitEvents(cfg, out);
-    r["csv"] = "runs/" + cfg.case_name + "/" + cfg.run_name + ".csv";
+    r["csv"] = cfg.log.csv ? json(csv) : json();
     r["config"] = "config/" + cfg.case_name + "/" + cfg.run_name + ".json";
     if (!cases.runs.count(cfg.case_name)) {
       cases.order.push_back(cfg.case_name);

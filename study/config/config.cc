@@ -332,6 +332,13 @@ void ReadReportOptions(Reader r, RunReportOptions* o) {
   r.Finish();
 }
 
+void ReadLogOptions(Reader r, LogConfig* o) {
+  o->csv = r.Bool("csv", o->csv);
+  o->every_ticks = r.Integer("every_ticks", o->every_ticks, 1);
+  o->gzip = r.Bool("gzip", o->gzip);
+  r.Finish();
+}
+
 // Where the reference starts, x_d(0), in task components.
 Eigen::VectorXd CalcReferenceStart(const ReferenceConfig& ref) {
   switch (ref.type) {
@@ -461,6 +468,7 @@ RunConfig ReadRun(const json& merged, const std::string& file,
   if (r.Has("experiment")) r.Get("experiment");
   cfg.frame_times_s = ReadFrameTimes(&r, cfg.duration_s);
   ReadReportOptions(r.Object("report"), &cfg.report);
+  ReadLogOptions(r.Object("log"), &cfg.log);
   if (cfg.duration_s * cfg.control_rate_hz < 1) {
     r.Fail("duration_s", "duration_s * control_rate_hz must be >= 1 tick");
   }

@@ -134,6 +134,16 @@ struct RunReportOptions {
   bool animation{true};
 };
 
+/// Study key `log`: what a run's CSV keeps (docs/outputs.md, "Run logs").
+struct LogConfig {
+  /// false: no CSV, the run's metrics only.
+  bool csv{true};
+  /// Every k-th tick from the first, and the last tick always.
+  int every_ticks{1};
+  /// runs/<case>/<run>.csv.gz instead of .csv.
+  bool gzip{false};
+};
+
 /// One run: a case with one run's overrides applied, fully validated.
 struct RunConfig {
   std::string case_name, run_name;
@@ -161,6 +171,7 @@ struct RunConfig {
   /// What the report draws of this run beyond its case's figures (study key
   /// `report`).
   RunReportOptions report;
+  LogConfig log;
   /// The study's, the case's and the run's own `description` (may be empty).
   std::string case_description, run_description;
   /// The values a case's `sweep` set for this run, by key path (not swept:

@@ -1,5 +1,7 @@
 #include "study/run/run_log.h"
 
+#include <zlib.h>
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -35,9 +37,55 @@ bool IsFinite(const TickRecord& r) {
          r.f_W.allFinite() && r.link_depths_m.allFinite();
 }
 
-void WriteRunCsv(const RunLog& log, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
+// Where the CSV's text goes: a plain file or a gzip stream.
+class CsvSink {
+ public:
+  CsvSink(const std::string& path, bool gzip) : path_(path) {
+    if (gzip) {
+      gz_ = gzopen(path.c_str(), "wb6");  // zlib's header carries no time
+      if (!gz_) throw std::runtime_error(path + ": cannot write");
+    } else {
+      out_.open(path);
+      if (!out_) throw std::runtime_error(path + ": cannot write");
+    }
+  }
+  ~CsvSink() {
+    if (gz_) gzclose(gz_);
+  }
+  void Write(const std::string& text) {
+    if (gz_) {
+      if (!text.empty() &&
+          gzwrite(gz_, text.data(), static_cast<unsigned>(text.size())) <= 0)
+        throw std::runtime_error(path_ + ": write failed (disk full?)");
+    } else {
+      out_ << text;
+    }
+  }
+  // The last buffer is written here: checked after it.
+  void Close() {
+    if (gz_) {
+      const int rc = gzclose(gz_);
+      gz_ = nullptr;
+      if (rc != Z_OK)
+        throw std::runtime_error(path_ + ": write failed (disk full?)");
+    } else {
+      out_.close();
+      if (!out_)
+        throw std::runtime_error(path_ + ": write failed (disk full?)");
+    }
+  }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+  gzFile gz_{nullptr};
+};
+
+void WriteRunCsv(const RunLog& log, const std::string& path,
+                 const CsvOptions& options) {
+  if (options.every_ticks < 1)
+    throw std::invalid_argument("CsvOptions::every_ticks must be >= 1");
+  CsvSink out(path, options.gzip);
   const int n = log.num_dofs;
   std::string header = "t";
   for (const char* group : {"q", "w", "dq"})
@@ -52,9 +100,11 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
       "solver_status,kkt_residual,"
       "iterations,rnn_gap,rnn_gap_bound,"
       "g_max,damping,orientation_error,normal_force_error,link_depth";
-  out << header << '\n';
-  std::string line;
-  for (const TickRecord& r : log.ticks) {
+  out.Write(header + '\n');
+  std::string line, chunk;
+  for (size_t k = 0; k < log.ticks.size(); ++k) {
+    if (k % options.every_ticks != 0 && k + 1 != log.ticks.size()) continue;
+    const TickRecord& r = log.ticks[k];
     char buf[32];
     line.assign(buf, std::to_chars(buf, buf + sizeof buf, r.t_s).ptr);
     for (const Eigen::VectorXd* v : {&r.q, &r.w, &r.dq})
@@ -80,10 +130,15 @@ void WriteRunCsv(const RunLog& log, const std::string& path) {
     Put(&line, r.orientation_error_rad);
     Put(&line, r.normal_force_error_N);
     Put(&line, r.link_depths_m.size() ? r.link_depths_m.maxCoeff() : 0.0);
-    out << line << '\n';
+    chunk += line;
+    chunk += '\n';
+    if (chunk.size() > (1 << 16)) {
+      out.Write(chunk);
+      chunk.clear();
+    }
   }
-  out.close();  // the last buffer is written here: check after it
-  if (!out) throw std::runtime_error(path + ": write failed (disk full?)");
+  out.Write(chunk);
+  out.Close();
 }
 
 }  // namespace mfstudy::study

@@ -62,7 +62,17 @@ struct RunLog {
 /// only finite records: it stops at the first that is not.
 bool IsFinite(const TickRecord& r);
 
-/// Writes one header row and one row per tick (the columns: docs/outputs.md).
-void WriteRunCsv(const RunLog& log, const std::string& path);
+/// Which ticks a run's CSV keeps and how it is stored (study key `log`).
+struct CsvOptions {
+  /// Every k-th tick from the first, and the last tick always.
+  int every_ticks{1};
+  /// gzip-compressed (zlib; `pandas.read_csv` reads a `.csv.gz` as is).
+  bool gzip{false};
+};
+
+/// Writes one header row and one row per kept tick (the columns:
+/// docs/outputs.md). @throws std::runtime_error if a write fails.
+void WriteRunCsv(const RunLog& log, const std::string& path,
+                 const CsvOptions& options = {});
 
 }  // namespace mfstudy::study

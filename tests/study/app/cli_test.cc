@@ -237,9 +237,9 @@ TEST_F(CliTest, OnlyRunsTheSelectedRunsAndDescriptionsAreKept) {
             0);
   EXPECT_FALSE(fs::exists(out / "runs/planar_fixed_point/rnn.csv"));
   EXPECT_TRUE(fs::exists(out / "runs/planar_fixed_point/rnn_noopt.csv"));
-  EXPECT_EQ(RunCli("run " + s + " --only nothing --out " +
-                   (dir_ / "none").string()),
-            2);
+  EXPECT_EQ(
+      RunCli("run " + s + " --only nothing --out " + (dir_ / "none").string()),
+      2);
   EXPECT_FALSE(fs::exists(dir_ / "none"));
   ASSERT_EQ(RunCli("run " + s + " --out " + out.string() + " -q"), 0);
   std::ifstream in(out / "results.json");
@@ -253,6 +253,41 @@ TEST_F(CliTest, OnlyRunsTheSelectedRunsAndDescriptionsAreKept) {
   const std::string html(std::istreambuf_iterator<char>(page), {});
   for (const char* text : {"pressing on a plane", "with optimisation"})
     EXPECT_NE(html.find(text), std::string::npos) << text;
+}
+
+// A sweep runs as generated runs whose swept values reach results.json; a
+// run's `log` keeps every k-th tick gzip-compressed, or no CSV at all (and
+// the report then links none).
+TEST_F(CliTest, ASweepAndWhatItsLogsKeep) {
+  nlohmann::json& c = study_["cases"][0];
+  c.erase("paper");
+  c["runs"] =
+      nlohmann::json::array({{{"name", "rnn"},
+                              {"controller", {{"variant", "rnn"}}},
+                              {"log", {{"every_ticks", 10}, {"gzip", true}}}},
+                             {{"name", "quiet"},
+                              {"controller", {{"variant", "rnn"}}},
+                              {"log", {{"csv", false}}}}});
+  c["sweep"] = {{"grid", {{"gains.k", {6, 8}}}}};
+  const std::string s = Write(study_, "s.json");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli("run " + s + " --only planar_fixed_point --out " +
+                   out.string() + " -q"),
+            0);
+  std::ifstream in(out / "results.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  const auto& runs = r["cases"]["planar_fixed_point"]["runs"];
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs["rnn-g1"]["sweep"]["gains.k"], 8);
+  EXPECT_EQ(runs["rnn-g0"]["csv"], "runs/planar_fixed_point/rnn-g0.csv.gz");
+  EXPECT_TRUE(fs::exists(out / "runs/planar_fixed_point/rnn-g0.csv.gz"));
+  EXPECT_TRUE(runs["quiet-g0"]["csv"].is_null());
+  EXPECT_FALSE(fs::exists(out / "runs/planar_fixed_point/quiet-g0.csv"));
+  EXPECT_TRUE(runs["quiet-g0"].contains("metrics"));
+  std::ifstream page(out / "index.html");
+  const std::string html(std::istreambuf_iterator<char>(page), {});
+  EXPECT_EQ(html.find("quiet-g0.csv"), std::string::npos);
+  EXPECT_NE(html.find("rnn-g0.csv.gz"), std::string::npos);
 }
 
 // A URDF with a continuous joint (no position limits) runs and is reported
@@ -451,7 +486,8 @@ TEST_F(CliTest, AFailingRunFailsAloneWithAnyJobs) {
 TEST_F(CliTest, ACaseWhoseFiguresFailIsPublishedWithItsReason) {
   const fs::path bin = dir_ / "bin";
   fs::create_directories(bin);
-  std::ofstream(bin / "gnuplot") << "#!/bin/sh\necho broken gnuplot >&2\nexit 1\n";
+  std::ofstream(bin / "gnuplot")
+      << "#!/bin/sh\necho broken gnuplot >&2\nexit 1\n";
   fs::permissions(bin / "gnuplot", fs::perms::owner_all);
   const std::string study = Write(study_, "s.json");
   const fs::path out = dir_ / "out";

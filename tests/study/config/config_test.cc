@@ -153,8 +153,8 @@ TEST(ConfigTest, OneSpellingAndOneSourceOfEachRule) {
   ExpectError(j, {"controller.max_newton_iterations", "must be >= 1"});
   j = PaperStudy();
   j["cases"][0]["controller"]["certify_exact_every_ticks"] = 0;
-  ExpectError(j, {"controller.certify_exact_every_ticks",
-                  "must be an integer >= 1"});
+  ExpectError(
+      j, {"controller.certify_exact_every_ticks", "must be an integer >= 1"});
   j = PaperStudy();
   j["cases"][0]["controller"]["certify_tolerance_rad_per_s"] = -1e-7;
   ExpectError(j, {"controller.certify_tolerance_rad_per_s", "must be > 0"});
@@ -447,11 +447,28 @@ TEST(ConfigTest, FramesAndReportOptions) {
   ExpectError(j, {"report.frames", "unknown key"});
 }
 
+TEST(ConfigTest, LogOptions) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["runs"][1]["log"] = {
+      {"csv", true}, {"every_ticks", 10}, {"gzip", true}};
+  const StudyConfig s = ParseStudy(j.dump(), kStudyPath);
+  EXPECT_TRUE(s.runs[0].log.csv);
+  EXPECT_EQ(s.runs[0].log.every_ticks, 1);
+  EXPECT_FALSE(s.runs[0].log.gzip);
+  EXPECT_EQ(s.runs[1].log.every_ticks, 10);
+  EXPECT_TRUE(s.runs[1].log.gzip);
+  j["cases"][0]["runs"][1]["log"] = {{"every_ticks", 0}};
+  ExpectError(j, {"log.every_ticks", ">= 1"});
+  j["cases"][0]["runs"][1]["log"] = {{"format", "parquet"}};
+  ExpectError(j, {"log.format", "unknown key"});
+}
+
 TEST(ConfigTest, SelectRunsByCaseAndRunGlobs) {
   const StudyConfig s = LoadStudy(kStudyPath);
   auto names = [](const StudyConfig& t) {
     std::vector<std::string> out;
-    for (const RunConfig& r : t.runs) out.push_back(r.case_name + "/" + r.run_name);
+    for (const RunConfig& r : t.runs)
+      out.push_back(r.case_name + "/" + r.run_name);
     return out;
   };
   EXPECT_EQ(names(SelectRuns(s, {"planar_fixed_point"})),
@@ -467,7 +484,9 @@ TEST(ConfigTest, SelectRunsByCaseAndRunGlobs) {
   EXPECT_TRUE(testing::FindCase(part, "planar_arc").paper.empty());
   EXPECT_FALSE(testing::FindCase(part, "planar_line").paper.empty());
   EXPECT_TRUE(testing::ThrowsContaining<ConfigError>(
-      [&] { SelectRuns(s, {"planar_line", "planar_arc/rmm"}); },
+      [&] {
+        SelectRuns(s, {"planar_line", "planar_arc/rmm"});
+      },
       {"--only planar_arc/rmm", "matches no run"}));
 }
 
@@ -530,7 +549,8 @@ TEST(ConfigTest, StartPoseFromInverseKinematics) {
   const RunConfig& i = testing::FindCase(s, "iiwa_set_point");
   const model::ChainPose pose = model::CalcChainPose(i.robot_model(), i.q0);
   EXPECT_NEAR(pose.X_WT.translation().z(), i.surface.plane.point_W.z(), 1e-9);
-  EXPECT_LT((pose.X_WT.linear().col(2) + Eigen::Vector3d::UnitZ()).norm(), 1e-8);
+  EXPECT_LT((pose.X_WT.linear().col(2) + Eigen::Vector3d::UnitZ()).norm(),
+            1e-8);
   // No pose reaches a point 1 m away; a seed must keep the limits.
   j = PaperStudy();
   j["cases"][0]["q0"] = {{"ik", nlohmann::json::object()}};

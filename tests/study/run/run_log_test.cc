@@ -3,6 +3,7 @@
 #include "study/run/run_log.h"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cmath>
 #include <fstream>
@@ -94,6 +95,48 @@ TEST(RunLogTest, IsFiniteLooksAtEveryValueButTheGap) {
   TickRecord big = r;
   big.force_N = big.depth_m = 1e308;  // finite, though their sum is not
   EXPECT_TRUE(IsFinite(big));
+}
+
+// Every k-th tick and the last one; gzip holds the same bytes as the plain
+// file (read back with zlib).
+TEST(RunLogTest, EveryKthTickAndGzip) {
+  RunLog log;
+  log.num_dofs = 1;
+  for (int k = 0; k < 11; ++k) {
+    TickRecord r;
+    r.t_s = k;
+    r.q = r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(1);
+    r.p_W = r.f_W = Eigen::Vector3d::Zero();
+    r.rnn_gap = r.rnn_gap_bound = 0;
+    log.ticks.push_back(r);
+  }
+  const std::string plain = ::testing::TempDir() + "every.csv",
+                    packed = ::testing::TempDir() + "every.csv.gz";
+  WriteRunCsv(log, plain, {3, false});
+  WriteRunCsv(log, packed, {3, true});
+  std::ifstream in(plain, std::ios::binary);
+  const std::string text(std::istreambuf_iterator<char>(in), {});
+  std::vector<std::string> times;
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);  // header
+  while (std::getline(lines, line)) times.push_back(SplitCsvLine(line)[0]);
+  EXPECT_EQ(times, (std::vector<std::string>{"0", "3", "6", "9", "10"}));
+  gzFile gz = gzopen(packed.c_str(), "rb");
+  ASSERT_NE(gz, nullptr);
+  std::string unpacked;
+  char buf[4096];
+  int got;
+  while ((got = gzread(gz, buf, sizeof buf)) > 0) unpacked.append(buf, got);
+  gzclose(gz);
+  EXPECT_EQ(unpacked, text);
+  // gzip's magic bytes, and smaller than the text.
+  std::ifstream raw(packed, std::ios::binary);
+  const std::string bytes(std::istreambuf_iterator<char>(raw), {});
+  ASSERT_GE(bytes.size(), 2u);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[0]), 0x1f);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[1]), 0x8b);
+  EXPECT_LT(bytes.size(), text.size());
 }
 
 }  // namespace
