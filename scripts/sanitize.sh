@@ -16,5 +16,11 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release \
 cmake --build build-asan -j "$(nproc)"
 # Third-party libraries (Mesa's llvmpipe, urdfdom) keep allocations until exit:
 # leaks are not what this run looks for.
+# The tests' temporary files in a folder of this run's own (std's
+# temp_directory_path reads TMPDIR, GoogleTest's TempDir TEST_TMPDIR): a
+# second test run on the machine cannot clobber them.
+TMPDIR=$(mktemp -d)
+export TMPDIR TEST_TMPDIR=$TMPDIR
+trap 'rm -rf "$TMPDIR"' EXIT
 ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E qp_assembly_mutation_test

@@ -3,13 +3,23 @@
 // Helpers shared by the test suites.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
 #include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace mfstudy::testing {
+
+/// A folder for one test's files under the system's temporary folder, named
+/// by `name` and this process's id: two test runs on one machine (a CI job
+/// beside a developer's ctest) never share, nor delete, each other's files.
+inline std::filesystem::path UniqueTempDir(const std::string& name) {
+  return std::filesystem::temp_directory_path() /
+         (name + "_" + std::to_string(::getpid()));
+}
 
 /// Whether `f` throws an E whose what() contains every one of `parts`; the
 /// failure message says what was thrown instead.

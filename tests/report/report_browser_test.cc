@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "tests/test_utilities.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -40,7 +42,7 @@ const char* kChromium =
 TEST(ReportBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
   ASSERT_EQ(std::system("command -v chromium >/dev/null"), 0)
       << "Debian's chromium is needed (scripts/deps.sh installs it)";
-  const fs::path dir = fs::temp_directory_path() / "mfstudy_browser_test";
+  const fs::path dir = mfstudy::testing::UniqueTempDir("mfstudy_browser_test");
   fs::remove_all(dir);
   fs::create_directories(dir);
   nlohmann::json study = nlohmann::json::parse(

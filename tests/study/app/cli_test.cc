@@ -9,6 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/test_utilities.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -23,11 +25,10 @@ int RunCli(const std::string& args) {
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ =
-        fs::temp_directory_path() /
-        ("mfstudy_cli_" +
-         std::string(
-             ::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = mfstudy::testing::UniqueTempDir(
+        "mfstudy_cli_" +
+        std::string(
+            ::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // A short copy of the paper study, with absolute paths to the robot.

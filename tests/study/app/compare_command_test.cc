@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tests/test_utilities.h"
+
 namespace mfstudy::study {
 namespace {
 
@@ -16,23 +18,24 @@ using nlohmann::json;
 
 json Results(double tau, const char* status, const char* verdict,
              const char* extra_run) {
-  json r = {{"study", "s"},
-            {"case_order", {"c"}},
-            {"cases",
-             {{"c",
-               {{"run_order", {"rnn", extra_run}},
-                {"comparison",
-                 {{{"figure", "steady"}, {"ours", tau}, {"verdict", verdict}}}},
-                {"runs",
-                 {{"rnn",
-                   {{"status", status},
-                    {"reasons", json::array()},
-                    {"metrics",
-                     {{"steady_tau_norm_Nm", tau},
-                      {"violations", {{"joint_position", 0}}},
-                      {"wall_s", tau * 7},
-                      {"link_penetrations", json::array()}}}}},
-                  {extra_run, {{"status", "ok"}, {"metrics", json::object()}}}}}}}}}};
+  json r = {
+      {"study", "s"},
+      {"case_order", {"c"}},
+      {"cases",
+       {{"c",
+         {{"run_order", {"rnn", extra_run}},
+          {"comparison",
+           {{{"figure", "steady"}, {"ours", tau}, {"verdict", verdict}}}},
+          {"runs",
+           {{"rnn",
+             {{"status", status},
+              {"reasons", json::array()},
+              {"metrics",
+               {{"steady_tau_norm_Nm", tau},
+                {"violations", {{"joint_position", 0}}},
+                {"wall_s", tau * 7},
+                {"link_penetrations", json::array()}}}}},
+            {extra_run, {{"status", "ok"}, {"metrics", json::object()}}}}}}}}}};
   return r;
 }
 
@@ -61,19 +64,20 @@ TEST(CompareCommandTest, DifferencesStatusesAndUnmatchedRuns) {
   ASSERT_NE(joint, nullptr);
   EXPECT_FALSE((*joint)["differs"].get<bool>());
   EXPECT_NE(FindMetric(run, "link_penetrations.count"), nullptr);
-  EXPECT_EQ(FindMetric(run, "wall_s"), nullptr);  // the machine's, not the run's
+  EXPECT_EQ(FindMetric(run, "wall_s"),
+            nullptr);  // the machine's, not the run's
 }
 
 TEST(CompareCommandTest, WritesOnePageAndNeverOverAnInput) {
-  const fs::path dir = fs::temp_directory_path() / "mfstudy_compare_test";
+  const fs::path dir = testing::UniqueTempDir("mfstudy_compare_test");
   fs::remove_all(dir);
   for (const char* side : {"a", "b"}) {
     fs::create_directories(dir / side);
     std::ofstream(dir / side / "results.json")
         << Results(side[0] == 'a' ? 4.0 : 3.0, "ok", "reproduced", "x").dump();
   }
-  const json c = RunCompare({(dir / "a").string(), (dir / "b").string(),
-                             (dir / "out").string()});
+  const json c = RunCompare(
+      {(dir / "a").string(), (dir / "b").string(), (dir / "out").string()});
   EXPECT_EQ(c["summary"]["status_changes"], 0);
   EXPECT_TRUE(fs::exists(dir / "out/compare.json"));
   std::ifstream page(dir / "out/index.html");

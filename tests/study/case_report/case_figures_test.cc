@@ -41,16 +41,15 @@ TEST(CaseFiguresTest, KindsAndTheDesiredCircle) {
   const RunConfig& jmpi = testing::FindRun(study, "iiwa_circle", "jmpi");
   const RunOutcome a = StillLog(rnn, 50), b = StillLog(jmpi, 50);
   const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "mfstudy_case_figures_test";
+      testing::UniqueTempDir("mfstudy_case_figures_test");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::vector<std::string> paths =
       WriteCaseFigures("iiwa_circle", {&rnn, &jmpi}, {&a, &b}, dir);
-  for (const char* want :
-       {"figures/iiwa_circle_orientation_error.png",
-        "figures/iiwa_circle_rnn_vs_jmpi_joints.png",
-        "figures/iiwa_circle_rnn_trajectory.png",
-        "figures/iiwa_circle_jmpi_trajectory.png"}) {
+  for (const char* want : {"figures/iiwa_circle_orientation_error.png",
+                           "figures/iiwa_circle_rnn_vs_jmpi_joints.png",
+                           "figures/iiwa_circle_rnn_trajectory.png",
+                           "figures/iiwa_circle_jmpi_trajectory.png"}) {
     EXPECT_NE(std::find(paths.begin(), paths.end(), want), paths.end()) << want;
     EXPECT_GT(std::filesystem::file_size(dir / std::string(want).substr(8)),
               1000u)

@@ -74,7 +74,7 @@ TEST(CaseFramesTest, FramesAndAnimationAsTheStudyAsks) {
   RunConfig cfg = testing::FindRun(study, "planar_fixed_point", "rnn");
   const RunOutcome out = StillLog(cfg, 3);
   const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "mfstudy_frames_test";
+      testing::UniqueTempDir("mfstudy_frames_test");
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   auto count = [&](const RunConfig& c) {
