@@ -11,26 +11,17 @@
 #include <fstream>
 #include <sstream>
 
-#include "model/kinematics.h"
+#include "tests/study/case_report/still_log.h"
 #include "tests/test_utilities.h"
 
 namespace mfstudy::study {
 namespace {
 
+// The arm at rest with an orientation error growing 0.01 rad per tick.
 RunOutcome StillLog(const RunConfig& cfg, int ticks) {
-  RunOutcome out;
-  out.log.num_dofs = cfg.robot_model().num_dofs();
-  const int n = out.log.num_dofs;
-  for (int k = 0; k < ticks; ++k) {
-    TickRecord r;
-    r.t_s = k / cfg.control_rate_hz;
-    r.q = cfg.q0;
-    r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(n);
-    r.p_W = model::CalcChainPose(cfg.robot_model(), cfg.q0).X_WT.translation();
-    r.f_W.setZero();
-    r.orientation_error_rad = 0.01 * k;
-    out.log.ticks.push_back(r);
-  }
+  RunOutcome out = testing::StillLog(cfg, ticks);
+  for (int k = 0; k < ticks; ++k)
+    out.log.ticks[k].orientation_error_rad = 0.01 * k;
   return out;
 }
 

@@ -12,28 +12,13 @@
 #include <set>
 
 #include "model/kinematics.h"
+#include "tests/study/case_report/still_log.h"
 #include "tests/test_utilities.h"
 
 namespace mfstudy::study {
 namespace {
 
-// A log of `ticks` records of the arm at rest at q0, `f_W` on the tool.
-RunOutcome StillLog(const RunConfig& cfg, int ticks,
-                    const Eigen::Vector3d& f_W = Eigen::Vector3d::Zero()) {
-  const int n = cfg.robot_model().num_dofs();
-  RunOutcome out;
-  out.log.num_dofs = n;
-  for (int k = 0; k < ticks; ++k) {
-    TickRecord r;
-    r.t_s = k / cfg.control_rate_hz;
-    r.q = cfg.q0;
-    r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(n);
-    r.p_W = model::CalcChainPose(cfg.robot_model(), cfg.q0).X_WT.translation();
-    r.f_W = f_W;
-    out.log.ticks.push_back(r);
-  }
-  return out;
-}
+using testing::StillLog;
 
 TEST(CaseFramesTest, LinkIsDrawnWhereItProjects) {
   const StudyConfig study =
