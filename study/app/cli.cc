@@ -1,8 +1,10 @@
 #include "study/app/cli.h"
 
-#include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
+#include <array>
+#include <cstdlib>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -14,6 +16,7 @@
 #include "study/app/study_driver.h"
 #include "study/app/version.h"
 #include "study/config/config.h"
+#include "study/config/config_error.h"
 #include "surfaces/mesh_generators.h"
 
 namespace mfstudy::study {
@@ -22,6 +25,7 @@ namespace {
 struct RunArgs {
   std::string study_path, out_dir;
   std::vector<std::string> only;
+  std::string shard;
   int jobs{2};
   bool quiet{false};
 };
@@ -53,6 +57,10 @@ CLI::App* AddRun(CLI::App& app, RunArgs* a) {
                   "default: every run)")
       ->allow_extra_args(false)
       ->default_str("");
+  run->add_option("--shard", a->shard,
+                  "Run shard K of N (K/N, K from 1): the runs whose place in "
+                  "the study, counted from 0, is K-1 modulo N (default: a "
+                  "Slurm array task's share, else every run)");
   run->add_flag("--quiet,-q", a->quiet,
                 "One plain line per finished run, no status line (the default "
                 "when stderr is not a terminal)");
@@ -106,10 +114,56 @@ CLI::App* AddCompare(CLI::App& app, CompareArgs* a) {
   return compare;
 }
 
+// A whole non-negative decimal number of at most 9 digits, or -1.
+int ParseCount(const std::string& s) {
+  if (s.empty() || s.size() > 9 ||
+      s.find_first_not_of("0123456789") != std::string::npos)
+    return -1;
+  return std::stoi(s);
+}
+
+// The shard to run, {k, n}: --shard K/N, else a Slurm array task's place
+// in its array (SLURM_ARRAY_TASK_ID, _MIN, _STEP, _COUNT), else {0, 0}.
+std::array<int, 2> FindShard(const std::string& option) {
+  if (!option.empty()) {
+    const size_t slash = option.find('/');
+    const int k =
+        slash == std::string::npos ? -1 : ParseCount(option.substr(0, slash));
+    const int n =
+        slash == std::string::npos ? -1 : ParseCount(option.substr(slash + 1));
+    if (k < 1 || n < 1 || k > n)
+      throw ConfigError("--shard " + option +
+                        ": must be K/N, whole numbers with 1 <= K <= N");
+    return {k, n};
+  }
+  const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+  if (!id) return {0, 0};
+  auto var = [](const char* name, const char* fallback) {
+    const char* v = std::getenv(name);
+    return std::string(v ? v : fallback);
+  };
+  const int task = ParseCount(id),
+            first = ParseCount(var("SLURM_ARRAY_TASK_MIN", "")),
+            step = ParseCount(var("SLURM_ARRAY_TASK_STEP", "1")),
+            count = ParseCount(var("SLURM_ARRAY_TASK_COUNT", ""));
+  if (task < 0 || first < 0 || step < 1 || count < 1 || task < first ||
+      (task - first) % step != 0 || (task - first) / step >= count)
+    throw ConfigError("SLURM_ARRAY_TASK_ID=" + std::string(id) +
+                      " with SLURM_ARRAY_TASK_MIN, _STEP and _COUNT = " +
+                      var("SLURM_ARRAY_TASK_MIN", "(unset)") + ", " +
+                      var("SLURM_ARRAY_TASK_STEP", "(unset)") + ", " +
+                      var("SLURM_ARRAY_TASK_COUNT", "(unset)") +
+                      ": not a task of an array (give --shard K/N instead)");
+  return {(task - first) / step + 1, count};
+}
+
 int DoRun(const RunArgs& a) {
   StudyConfig study = LoadStudy(a.study_path);
   if (!a.only.empty()) study = SelectRuns(study, a.only);
+  const std::array<int, 2> shard = FindShard(a.shard);
+  if (shard[1] > 0) study = SelectShard(study, shard[0], shard[1]);
   StudyOptions options;
+  options.shard = shard;
   options.out_dir = a.out_dir.empty() ? "out/" + study.name : a.out_dir;
   options.jobs = a.jobs;
   // A status line only where someone watches it: a terminal, not --quiet.
@@ -177,7 +231,8 @@ int Main(int argc, char** argv) {
   try {
     if (identify->parsed()) return DoIdentify(identify_args);
     if (compare->parsed()) {
-      RunCompare({compare_args.a_dir, compare_args.b_dir, compare_args.out_dir});
+      RunCompare(
+          {compare_args.a_dir, compare_args.b_dir, compare_args.out_dir});
       return 0;
     }
     if (make_mesh->parsed()) return DoMakeMesh(mesh_args);

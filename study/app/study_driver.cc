@@ -282,6 +282,8 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     results["study"] = study.name;
     results["source"] = study.source_path;
     if (!study.description.empty()) results["description"] = study.description;
+    if (options.shard[1] > 0)
+      results["shard"] = {{"k", options.shard[0]}, {"n", options.shard[1]}};
     const Cases cases = WriteRuns(study, outcomes, tmp, &results);
     RunExperiments(cases, &progress, &results);
     const Clock::time_point report_start = Clock::now();

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -15,6 +16,9 @@ struct StudyOptions {
   /// On stderr, one status line rewritten in place (for a terminal);
   /// otherwise one plain line per finished run.
   bool status_line{false};
+  /// The shard this output holds, {k, n} (results.json `shard`); {0, 0}:
+  /// the whole study.
+  std::array<int, 2> shard{0, 0};
 };
 
 /// Runs every run of the study and publishes out_dir/{results.json, runs/,

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -747,6 +748,32 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
   return study;
 }
 
+namespace {
+
+// The runs `keep` (index in study order, run) accepts, in study order; a case
+// not kept whole loses its paper comparison (its figures compare runs that
+// did not all run).
+StudyConfig KeepRuns(
+    const StudyConfig& study,
+    const std::function<bool(size_t, const RunConfig&)>& keep) {
+  StudyConfig selected = study;
+  selected.runs.clear();
+  std::map<std::string, int> total, kept;
+  for (size_t i = 0; i < study.runs.size(); ++i) {
+    const RunConfig& r = study.runs[i];
+    ++total[r.case_name];
+    if (keep(i, r)) {
+      ++kept[r.case_name];
+      selected.runs.push_back(r);
+    }
+  }
+  for (RunConfig& r : selected.runs)
+    if (kept[r.case_name] < total[r.case_name]) r.paper.clear();
+  return selected;
+}
+
+}  // namespace
+
 StudyConfig SelectRuns(const StudyConfig& study,
                        const std::vector<std::string>& patterns) {
   auto matches = [](const std::string& pattern, const RunConfig& r) {
@@ -761,20 +788,24 @@ StudyConfig SelectRuns(const StudyConfig& study,
       throw ConfigError("--only " + pattern + ": matches no run of study " +
                         study.name + " (" + study.source_path + ")");
   }
-  StudyConfig selected = study;
-  selected.runs.clear();
-  std::map<std::string, int> total, kept;
-  for (const RunConfig& r : study.runs) {
-    ++total[r.case_name];
-    if (std::any_of(patterns.begin(), patterns.end(),
-                    [&](const std::string& p) { return matches(p, r); })) {
-      ++kept[r.case_name];
-      selected.runs.push_back(r);
-    }
-  }
-  for (RunConfig& r : selected.runs)
-    if (kept[r.case_name] < total[r.case_name]) r.paper.clear();
-  return selected;
+  return KeepRuns(study, [&](size_t, const RunConfig& r) {
+    return std::any_of(patterns.begin(), patterns.end(),
+                       [&](const std::string& p) { return matches(p, r); });
+  });
+}
+
+StudyConfig SelectShard(const StudyConfig& study, int k, int n) {
+  if (n < 1 || k < 1 || k > n)
+    throw ConfigError("shard " + std::to_string(k) + "/" + std::to_string(n) +
+                      ": must be K/N with 1 <= K <= N");
+  if (static_cast<size_t>(k) > study.runs.size())
+    throw ConfigError("shard " + std::to_string(k) + "/" + std::to_string(n) +
+                      ": study " + study.name + " has only " +
+                      std::to_string(study.runs.size()) +
+                      " runs, so this shard has none");
+  return KeepRuns(study, [&](size_t i, const RunConfig&) {
+    return i % static_cast<size_t>(n) == static_cast<size_t>(k - 1);
+  });
 }
 
 StudyConfig LoadStudy(const std::string& path) {

@@ -205,4 +205,11 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path);
 StudyConfig SelectRuns(const StudyConfig& study,
                        const std::vector<std::string>& patterns);
 
+/// Shard `k` of `n` (k from 1): the runs whose place i in study order has
+/// i mod n = k − 1, in study order, so the shards partition the study and
+/// each gets a share of every case. A case not in one shard whole loses its
+/// `paper` comparison. @throws ConfigError unless 1 <= k <= n and the shard
+/// has a run.
+StudyConfig SelectShard(const StudyConfig& study, int k, int n);
+
 }  // namespace mfstudy::study

@@ -15,9 +15,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int RunCli(const std::string& args) {
-  const std::string cmd =
-      std::string(MFSTUDY_BINARY) + " " + args + " >/dev/null 2>&1";
+// `env`: VAR=value assignments for the command, e.g. a Slurm task's.
+int RunCli(const std::string& args, const std::string& env = "") {
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") +
+                          std::string(MFSTUDY_BINARY) + " " + args +
+                          " >/dev/null 2>&1";
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
@@ -289,6 +291,43 @@ TEST_F(CliTest, ASweepAndWhatItsLogsKeep) {
   const std::string html(std::istreambuf_iterator<char>(page), {});
   EXPECT_EQ(html.find("quiet-g0.csv"), std::string::npos);
   EXPECT_NE(html.find("rnn-g0.csv.gz"), std::string::npos);
+}
+
+// --shard K/N and a Slurm array task's variables run the same share; a shard
+// spelled wrong or a task outside its array is exit 2 with nothing written.
+TEST_F(CliTest, ShardsFromTheOptionOrFromSlurm) {
+  const std::string s = Write(study_, "s.json");
+  auto runs_in = [](const fs::path& out) {
+    std::ifstream in(out / "results.json");
+    const nlohmann::json r = nlohmann::json::parse(in);
+    std::vector<std::string> names;
+    for (const auto& c : r["cases"].items())
+      for (const auto& run : c.value()["runs"].items())
+        names.push_back(c.key() + "/" + run.key());
+    return std::pair{names, r["shard"]};
+  };
+  ASSERT_EQ(RunCli("run " + s + " --shard 2/2 --out " + (dir_ / "a").string() +
+                   " -q"),
+            0);
+  const auto [a, a_shard] = runs_in(dir_ / "a");
+  EXPECT_EQ(a, (std::vector<std::string>{"planar_fixed_point/rnn_noopt"}));
+  EXPECT_EQ(a_shard, (nlohmann::json{{"k", 2}, {"n", 2}}));
+  // Array 10-12 step 2, task 12: the second of two.
+  ASSERT_EQ(RunCli("run " + s + " --out " + (dir_ / "b").string() + " -q",
+                   "SLURM_ARRAY_TASK_ID=12 SLURM_ARRAY_TASK_MIN=10 "
+                   "SLURM_ARRAY_TASK_STEP=2 SLURM_ARRAY_TASK_COUNT=2"),
+            0);
+  EXPECT_EQ(runs_in(dir_ / "b").first, a);
+  for (const char* bad : {"0/2", "3/2", "1/0", "a/2", "1", "1/2/3"})
+    EXPECT_EQ(RunCli("run " + s + " --shard " + std::string(bad) + " --out " +
+                     (dir_ / "bad").string()),
+              2)
+        << bad;
+  EXPECT_EQ(RunCli("run " + s + " --out " + (dir_ / "bad").string(),
+                   "SLURM_ARRAY_TASK_ID=13 SLURM_ARRAY_TASK_MIN=10 "
+                   "SLURM_ARRAY_TASK_STEP=2 SLURM_ARRAY_TASK_COUNT=2"),
+            2);
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 
 // A URDF with a continuous joint (no position limits) runs and is reported

@@ -463,6 +463,37 @@ TEST(ConfigTest, LogOptions) {
   ExpectError(j, {"log.format", "unknown key"});
 }
 
+// Shards partition the study: run i (study order) is in shard i mod n + 1
+// only, each shard in study order; a case split between shards loses its
+// paper comparison.
+TEST(ConfigTest, ShardsPartitionTheRuns) {
+  const StudyConfig s = LoadStudy(kStudyPath);
+  const int n = 3;
+  std::vector<int> seen(s.runs.size(), 0);
+  for (int k = 1; k <= n; ++k) {
+    const StudyConfig shard = SelectShard(s, k, n);
+    size_t last = 0;
+    bool first = true;
+    for (const RunConfig& r : shard.runs) {
+      size_t i = 0;
+      while (s.runs[i].case_name != r.case_name ||
+             s.runs[i].run_name != r.run_name)
+        ++i;
+      EXPECT_EQ(static_cast<int>(i % n) + 1, k) << r.run_name;
+      EXPECT_TRUE(first || i > last);
+      first = false;
+      last = i;
+      ++seen[i];
+      EXPECT_TRUE(r.paper.empty()) << r.case_name;  // every case is split
+    }
+  }
+  for (int count : seen) EXPECT_EQ(count, 1);
+  EXPECT_EQ(SelectShard(s, 1, 1).runs.size(), s.runs.size());
+  EXPECT_FALSE(SelectShard(s, 1, 1).runs[0].paper.empty());
+  for (auto [k, m] : {std::pair{0, 3}, {4, 3}, {1, 0}, {20, 20}})
+    EXPECT_THROW(SelectShard(s, k, m), ConfigError) << k << "/" << m;
+}
+
 TEST(ConfigTest, SelectRunsByCaseAndRunGlobs) {
   const StudyConfig s = LoadStudy(kStudyPath);
   auto names = [](const StudyConfig& t) {
