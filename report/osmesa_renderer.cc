@@ -115,6 +115,12 @@ std::array<Eigen::Vector2d, 3> DrawTriad(GLUquadric* q,
   return tips;
 }
 
+// A text height given as a fraction of the image's height, in pixels (9 at
+// least, so small frames stay legible).
+int CalcTextPixels(double fraction, int height) {
+  return std::max(9, static_cast<int>(fraction * height + 0.5));
+}
+
 }  // namespace
 
 std::optional<Eigen::Vector2d> CalcPixel(const Scene::Camera& cam, int width,
@@ -258,7 +264,8 @@ Image OsMesaRenderer::Render(const Scene& s) {
                      c];
   if (s.texts.empty() && !s.axes_triad) return img;
   if (!m.text) m.text.emplace();
-  const int size_px = std::max(9, static_cast<int>(0.033 * m.height + 0.5));
+  // The triad's labels at a text's default size.
+  const int size_px = CalcTextPixels(Scene::Text{}.size, m.height);
   if (s.axes_triad) {
     const char* names[3] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k)
@@ -268,7 +275,7 @@ Image OsMesaRenderer::Render(const Scene& s) {
                    {0.1f, 0.1f, 0.1f}, 0.0f);
   }
   for (const Scene::Text& t : s.texts) {
-    const int px = std::max(9, static_cast<int>(t.size * m.height + 0.5));
+    const int px = CalcTextPixels(t.size, m.height);
     const auto [w, h] = m.text->CalcTextSize(t.text, px);
     int x = static_cast<int>(std::lround(t.corner.x() * m.width)),
         y = static_cast<int>(std::lround(t.corner.y() * m.height));

@@ -166,20 +166,26 @@ std::array<int, 2> TextOverlay::CalcTextSize(const std::string& text,
 void TextOverlay::Draw(Image& img, const std::string& text, int x, int y,
                        int size_px, const Rgb& color, float box_alpha) {
   size_px = std::max(size_px, 4);
-  const auto [w, h] = CalcTextSize(text, size_px);
+  // Each glyph looked up once: its advance sizes the box, its bitmap is drawn.
+  std::vector<const Glyph*> glyphs;
+  int w = 0;
+  for (char32_t cp : DecodeUtf8(text)) {
+    glyphs.push_back(&impl_->Get(size_px, cp));
+    w += glyphs.back()->advance;
+  }
+  const auto [ascender, h] = impl_->Metrics(size_px);
   if (box_alpha > 0)
     for (int yy = y - 2; yy < y + h + 2; ++yy)
       for (int xx = x - 3; xx < x + w + 3; ++xx)
         Blend(img, xx, yy, {1, 1, 1}, box_alpha);
-  const int baseline = y + impl_->Metrics(size_px)[0];
+  const int baseline = y + ascender;
   int pen = x;
-  for (char32_t cp : DecodeUtf8(text)) {
-    const Glyph& g = impl_->Get(size_px, cp);
-    for (int r = 0; r < g.rows; ++r)
-      for (int c = 0; c < g.width; ++c)
-        Blend(img, pen + g.left + c, baseline - g.top + r, color,
-              g.coverage[static_cast<size_t>(r) * g.width + c] / 255.0f);
-    pen += g.advance;
+  for (const Glyph* g : glyphs) {
+    for (int r = 0; r < g->rows; ++r)
+      for (int c = 0; c < g->width; ++c)
+        Blend(img, pen + g->left + c, baseline - g->top + r, color,
+              g->coverage[static_cast<size_t>(r) * g->width + c] / 255.0f);
+    pen += g->advance;
   }
 }
 
