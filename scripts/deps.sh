@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ccache
   libsimbody-dev libeigen3-dev libceres-dev libcgal-dev
-  libosmesa6-dev libglu1-mesa-dev libpng-dev zlib1g-dev libfreetype-dev libfontconfig-dev
+  libosmesa6-dev libglu1-mesa-dev libpng-dev zlib1g-dev libssl-dev libfreetype-dev libfontconfig-dev
   nlohmann-json3-dev liburdfdom-dev libconsole-bridge-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox fonts-dejavu-core libgif-dev chromium jq

@@ -53,15 +53,15 @@ add_custom_target(mfstudy_version
 
 # The application: the study driver, publishing, the subcommands, main.
 add_library(mfstudy_app
-  app/cli.cc app/compare_command.cc app/identify_command.cc app/publish.cc
-  app/study_driver.cc app/version.cc)
+  app/cli.cc app/compare_command.cc app/identify_command.cc app/merge_command.cc
+  app/publish.cc app/run_cache.cc app/study_driver.cc app/version.cc)
 add_dependencies(mfstudy_app mfstudy_version)
 target_include_directories(mfstudy_app PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(mfstudy_app
   PUBLIC mfstudy_config
   PRIVATE mfstudy_case_report mfstudy_experiments mfstudy_identify mfstudy_report
-          CLI11::CLI11 Threads::Threads)
+          CLI11::CLI11 OpenSSL::Crypto Threads::Threads ZLIB::ZLIB)
 
 add_executable(mfstudy app/main.cc)
 target_link_libraries(mfstudy PRIVATE mfstudy_app)

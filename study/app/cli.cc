@@ -13,6 +13,7 @@
 #include "model/contact_law.h"
 #include "study/app/compare_command.h"
 #include "study/app/identify_command.h"
+#include "study/app/merge_command.h"
 #include "study/app/study_driver.h"
 #include "study/app/version.h"
 #include "study/config/config.h"
@@ -26,6 +27,13 @@ struct RunArgs {
   std::string study_path, out_dir;
   std::vector<std::string> only;
   std::string shard;
+  int jobs{2};
+  bool quiet{false}, force{false};
+};
+
+struct MergeArgs {
+  std::vector<std::string> dirs;
+  std::string out_dir;
   int jobs{2};
   bool quiet{false};
 };
@@ -61,10 +69,24 @@ CLI::App* AddRun(CLI::App& app, RunArgs* a) {
                   "Run shard K of N (K/N, K from 1): the runs whose place in "
                   "the study, counted from 0, is K-1 modulo N (default: a "
                   "Slurm array task's share, else every run)");
+  run->add_flag("--force", a->force,
+                "Simulate every run again, also those the output's run cache "
+                "already holds");
   run->add_flag("--quiet,-q", a->quiet,
                 "One plain line per finished run, no status line (the default "
                 "when stderr is not a terminal)");
   return run;
+}
+
+CLI::App* AddMerge(CLI::App& app, MergeArgs* a) {
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Combine the outputs of a study's shards into one output");
+  merge->add_option("dirs", a->dirs, "The shards' output folders")->required();
+  merge->add_option("--out", a->out_dir, "Output folder")->required();
+  merge->add_option("--jobs,-j", a->jobs, "Cases reported in parallel")
+      ->check(CLI::Range(1, 64));
+  merge->add_flag("--quiet,-q", a->quiet, "No status line");
+  return merge;
 }
 
 CLI::App* AddMakeMesh(CLI::App& app, MakeMeshArgs* a) {
@@ -157,27 +179,47 @@ std::array<int, 2> FindShard(const std::string& option) {
   return {(task - first) / step + 1, count};
 }
 
-int DoRun(const RunArgs& a) {
-  StudyConfig study = LoadStudy(a.study_path);
-  if (!a.only.empty()) study = SelectRuns(study, a.only);
-  const std::array<int, 2> shard = FindShard(a.shard);
-  if (shard[1] > 0) study = SelectShard(study, shard[0], shard[1]);
-  StudyOptions options;
-  options.shard = shard;
-  options.out_dir = a.out_dir.empty() ? "out/" + study.name : a.out_dir;
-  options.jobs = a.jobs;
-  // A status line only where someone watches it: a terminal, not --quiet.
-  options.status_line = !a.quiet && isatty(STDERR_FILENO);
-  const nlohmann::json results = RunStudy(study, options);
+// Runs failed, plus cases whose report could not be drawn.
+int CountFailed(const nlohmann::json& results) {
   int failed = 0;
   for (const auto& c : results["cases"].items()) {
     failed += c.value().contains("report_error");
     for (const auto& r : c.value()["runs"].items())
       failed += r.value()["status"] == "failed";
   }
+  return failed;
+}
+
+int DoRun(const RunArgs& a) {
+  const StudyConfig full = LoadStudy(a.study_path);
+  StudyConfig study = a.only.empty() ? full : SelectRuns(full, a.only);
+  const std::array<int, 2> shard = FindShard(a.shard);
+  if (shard[1] > 0) study = SelectShard(study, shard[0], shard[1]);
+  StudyOptions options;
+  SetStudyIdentity(full, a.only, &options);
+  options.shard = shard;
+  options.force = a.force;
+  options.out_dir = a.out_dir.empty() ? "out/" + study.name : a.out_dir;
+  options.jobs = a.jobs;
+  // A status line only where someone watches it: a terminal, not --quiet.
+  options.status_line = !a.quiet && isatty(STDERR_FILENO);
+  const int failed = CountFailed(RunStudy(study, options));
   std::cerr << "mfstudy: " << study.runs.size() << " runs, " << failed
             << " failed; the report: " << options.out_dir << "/index.html\n";
   return failed > 0 ? 1 : 0;  // the others are published all the same
+}
+
+int DoMerge(const MergeArgs& a) {
+  const nlohmann::json results =
+      RunMerge({a.dirs, a.out_dir, a.jobs, !a.quiet && isatty(STDERR_FILENO)});
+  const int failed = CountFailed(results);
+  size_t runs = 0;
+  for (const auto& c : results["cases"].items())
+    runs += c.value()["runs"].size();
+  std::cerr << "mfstudy: merged " << a.dirs.size() << " outputs, " << runs
+            << " runs, " << failed << " failed; the report: " << a.out_dir
+            << "/index.html\n";
+  return failed > 0 ? 1 : 0;
 }
 
 int DoIdentify(const IdentifyArgs& a) {
@@ -217,6 +259,8 @@ int Main(int argc, char** argv) {
   CLI::App* identify = AddIdentify(app, &identify_args);
   CompareArgs compare_args;
   CLI::App* compare = AddCompare(app, &compare_args);
+  MergeArgs merge_args;
+  CLI::App* merge = AddMerge(app, &merge_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -236,6 +280,7 @@ int Main(int argc, char** argv) {
       return 0;
     }
     if (make_mesh->parsed()) return DoMakeMesh(mesh_args);
+    if (merge->parsed()) return DoMerge(merge_args);
     if (run->parsed()) return DoRun(run_args);
     return 2;  // unreachable: one subcommand was parsed
   } catch (const std::exception& e) {

@@ -17,38 +17,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-[[noreturn]] void Fail(const fs::path& file, const std::string& rule) {
-  throw std::invalid_argument(file.string() + ": " + rule);
-}
-
-json ReadResults(const fs::path& dir) {
-  const fs::path file = dir / "results.json";
-  std::ifstream in(file);
-  if (!in) Fail(file, "cannot open (is this an mfstudy output folder?)");
-  json j;
-  // Deeper documents are no results.json, and freeing one recurses into it.
-  constexpr int kMaxDepth = 32;
-  const json::parser_callback_t bounded = [&](int depth, json::parse_event_t,
-                                              json&) {
-    if (depth > kMaxDepth)
-      Fail(file, "JSON nested deeper than " + std::to_string(kMaxDepth) +
-                     " levels: not a study's results");
-    return true;
-  };
-  try {
-    j = json::parse(in, bounded);
-  } catch (const json::exception& e) {
-    Fail(file, std::string("not valid JSON: ") + e.what());
-  }
-  if (!j.is_object() || !j.contains("cases") || !j["cases"].is_object())
-    Fail(file, "has no \"cases\" object: not a study's results");
-  for (const auto& c : j["cases"].items())
-    if (!c.value().is_object() || !c.value().contains("runs") ||
-        !c.value()["runs"].is_object())
-      Fail(file, "case \"" + c.key() + "\" has no \"runs\" object");
-  return j;
-}
-
 // Numeric leaves under `prefix`, keys dotted; arrays by their length. Wall
 // times are the machine's, not the run's: left out.
 void FlattenNumbers(const json& j, const std::string& prefix,
@@ -93,9 +61,14 @@ json CompareMetrics(const json& a, const json& b) {
   for (const auto& [k, v] : fb) keys.insert(k);
   json rows = json::array();
   for (const std::string& k : keys) {
-    const json va = fa.count(k) ? fa[k] : json(), vb = fb.count(k) ? fb[k] : json();
-    json row = {{"metric", k}, {"a", va}, {"b", vb}, {"delta", nullptr},
-                {"relative", nullptr}, {"differs", va != vb}};
+    const json va = fa.count(k) ? fa[k] : json(),
+               vb = fb.count(k) ? fb[k] : json();
+    json row = {{"metric", k},
+                {"a", va},
+                {"b", vb},
+                {"delta", nullptr},
+                {"relative", nullptr},
+                {"differs", va != vb}};
     if (va.is_number() && vb.is_number()) {
       const double x = va.get<double>(), y = vb.get<double>();
       row["delta"] = y - x;
@@ -148,11 +121,15 @@ json CompareResults(const json& a, const json& b) {
         continue;
       }
       const json& rb = b["cases"][c]["runs"][r];
-      const json sa = ra.value("status", json()), sb = rb.value("status", json());
+      const json sa = ra.value("status", json()),
+                 sb = rb.value("status", json());
       status_changes += sa != sb;
       ++matched;
       out["runs"].push_back(
-          {{"case", c}, {"run", r}, {"status_a", sa}, {"status_b", sb},
+          {{"case", c},
+           {"run", r},
+           {"status_a", sa},
+           {"status_b", sb},
            {"status_changed", sa != sb},
            {"reasons_a", ra.value("reasons", json::array())},
            {"reasons_b", rb.value("reasons", json::array())},
@@ -187,7 +164,7 @@ json RunCompare(const CompareCommandOptions& options) {
   if (target == a || target == b)
     throw std::invalid_argument("--out " + target.string() +
                                 ": is one of the outputs compared");
-  json comparison = CompareResults(ReadResults(a), ReadResults(b));
+  json comparison = CompareResults(ReadOutputResults(a), ReadOutputResults(b));
   comparison["a"]["dir"] = a.string();
   comparison["b"]["dir"] = b.string();
   CheckOutputTarget(target);

@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -59,6 +60,23 @@ void CheckOutputTarget(const fs::path& target) {
       kOutputMarker + "); it is left as it is: name another folder");
 }
 
+namespace {
+
+void WriteMarker(const fs::path& dir) {
+  std::ofstream marker(dir / kOutputMarker);
+  marker << "mfstudy output\n";
+  marker.close();
+  if (!marker)
+    throw std::runtime_error((dir / kOutputMarker).string() + ": cannot write");
+}
+
+}  // namespace
+
+void MarkOutputFolder(const fs::path& target) {
+  fs::create_directories(target);
+  if (!fs::exists(target / kOutputMarker)) WriteMarker(target);
+}
+
 fs::path MakeStagingDirectory(const fs::path& target) {
   fs::create_directories(target.parent_path());
   RemoveStaleSiblings(target, "tmp");
@@ -73,14 +91,7 @@ fs::path MakeStagingDirectory(const fs::path& target) {
 
 void PublishDirectory(const fs::path& staged, const fs::path& target) {
   CheckOutputTarget(target);
-  {
-    std::ofstream marker(staged / kOutputMarker);
-    marker << "mfstudy output\n";
-    marker.close();
-    if (!marker)
-      throw std::runtime_error((staged / kOutputMarker).string() +
-                               ": cannot write");
-  }
+  WriteMarker(staged);
   if (!fs::exists(target)) {
     fs::rename(staged, target);
     return;
@@ -95,6 +106,44 @@ void PublishDirectory(const fs::path& staged, const fs::path& target) {
         "cannot put " + staged.string() + " in place of " + target.string());
   }
   fs::remove_all(staged);
+}
+
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void Fail(const fs::path& file, const std::string& rule) {
+  throw std::invalid_argument(file.string() + ": " + rule);
+}
+
+}  // namespace
+
+json ReadOutputResults(const fs::path& dir) {
+  const fs::path file = dir / "results.json";
+  std::ifstream in(file);
+  if (!in) Fail(file, "cannot open (is this an mfstudy output folder?)");
+  json j;
+  // Deeper documents are no results.json, and freeing one recurses into it.
+  constexpr int kMaxDepth = 32;
+  const json::parser_callback_t bounded = [&](int depth, json::parse_event_t,
+                                              json&) {
+    if (depth > kMaxDepth)
+      Fail(file, "JSON nested deeper than " + std::to_string(kMaxDepth) +
+                     " levels: not a study's results");
+    return true;
+  };
+  try {
+    j = json::parse(in, bounded);
+  } catch (const json::exception& e) {
+    Fail(file, std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("cases") || !j["cases"].is_object())
+    Fail(file, "has no \"cases\" object: not a study's results");
+  for (const auto& c : j["cases"].items())
+    if (!c.value().is_object() || !c.value().contains("runs") ||
+        !c.value()["runs"].is_object())
+      Fail(file, "case \"" + c.key() + "\" has no \"runs\" object");
+  return j;
 }
 
 }  // namespace mfstudy::study

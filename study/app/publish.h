@@ -1,12 +1,16 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 namespace mfstudy::study {
 
 /// The file that marks a folder as an mfstudy output: `--out` replaces such a
 /// folder (or an empty one, or nothing) and refuses anything else.
 inline constexpr const char* kOutputMarker = ".mfstudy-output";
+
+/// The output's run cache, out_dir/.cache (run_cache.h).
+inline constexpr const char* kCacheFolder = ".cache";
 
 /// `--out` as given, made absolute, with "." and trailing slashes resolved
 /// ("out/" and "out" name the same folder).
@@ -18,6 +22,11 @@ std::filesystem::path ResolveOutputPath(const std::filesystem::path& out);
 ///         nothing of the user's is ever replaced.
 void CheckOutputTarget(const std::filesystem::path& target);
 
+/// Makes `target` (checked by CheckOutputTarget) an mfstudy output, creating
+/// it if absent, so that a study's run cache can grow in it before the rest
+/// is published.
+void MarkOutputFolder(const std::filesystem::path& target);
+
 /// A fresh hidden sibling of `target` (".<name>.tmp.<pid>") to assemble the
 /// output in; staging folders of dead processes are removed first.
 std::filesystem::path MakeStagingDirectory(const std::filesystem::path& target);
@@ -28,5 +37,10 @@ std::filesystem::path MakeStagingDirectory(const std::filesystem::path& target);
 /// Checks the target again first (CheckOutputTarget).
 void PublishDirectory(const std::filesystem::path& staged,
                       const std::filesystem::path& target);
+
+/// DIR/results.json of an output folder, checked to be a study's results
+/// (a "cases" object of objects with "runs" objects, nesting bounded).
+/// @throws std::invalid_argument naming the file and what is wrong.
+nlohmann::json ReadOutputResults(const std::filesystem::path& dir);
 
 }  // namespace mfstudy::study

@@ -3,17 +3,22 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <thread>
 #include <vector>
 
 #include "report/html_report.h"
 #include "study/app/publish.h"
+#include "study/app/run_cache.h"
+#include "study/app/version.h"
 #include "study/case_report/case_figures.h"
 #include "study/case_report/case_frames.h"
 #include "study/case_report/paper_comparison.h"
@@ -77,6 +82,13 @@ class Progress {
     if (status_line_) Draw();
   }
 
+  // Run i was found in the run cache: done, without a line of its own.
+  void FromCache(size_t i, const RunConfig& cfg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    simulated_[i] = cfg.duration_s;
+    ++done_;
+  }
+
   // A step after the runs (an experiment, the report).
   void Stage(const std::string& text) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -136,36 +148,82 @@ class Progress {
 };
 
 // body(0), …, body(count − 1) on a pool of `jobs` threads (the calling one
-// among them); each body writes only its own results.
+// among them); each body writes only its own results. The first exception a
+// body throws stops the pool from taking more work and is rethrown here.
 void ParallelFor(size_t count, int jobs,
                  const std::function<void(size_t)>& body) {
   std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
   auto worker = [&] {
-    for (size_t i = next++; i < count; i = next++) body(i);
+    for (size_t i = next++; i < count; i = next++) {
+      try {
+        body(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = count;
+      }
+    }
   };
   const int threads = std::max(1, std::min<int>(jobs, static_cast<int>(count)));
   std::vector<std::thread> pool;
   for (int j = 1; j < threads; ++j) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
-// Every run on a pool of `jobs` threads, in file order of the results.
-std::vector<RunOutcome> SimulateAll(const StudyConfig& study, int jobs,
-                                    Progress* progress) {
-  std::vector<RunOutcome> outcomes(study.runs.size());
-  ParallelFor(study.runs.size(), jobs, [&](size_t i) {
+// Each run's cache entry: found in a cache (unless `force`) or simulated
+// now and stored, on a pool of `jobs` threads. A run's log is on disk, not
+// in memory, once it is stored.
+std::vector<fs::path> FindOrSimulate(const StudyConfig& study,
+                                     const std::vector<std::string>& hashes,
+                                     const RunCache& cache,
+                                     const StudyOptions& options,
+                                     Progress* progress) {
+  std::vector<fs::path> entries(study.runs.size());
+  std::vector<size_t> to_simulate, missing;
+  for (size_t i = 0; i < study.runs.size(); ++i) {
+    const std::optional<fs::path> found =
+        options.force ? std::nullopt : cache.Find(hashes[i]);
+    if (found) {
+      entries[i] = *found;
+      progress->FromCache(i, study.runs[i]);
+    } else {
+      to_simulate.push_back(i);
+    }
+  }
+  if (!options.simulate && !to_simulate.empty()) {
+    std::string names;
+    for (size_t k = 0; k < to_simulate.size() && k < 10; ++k)
+      names += (k ? ", " : "") + study.runs[to_simulate[k]].case_name + "/" +
+               study.runs[to_simulate[k]].run_name;
+    if (to_simulate.size() > 10) names += ", …";
+    throw std::invalid_argument(std::to_string(to_simulate.size()) + " of " +
+                                std::to_string(study.runs.size()) +
+                                " runs are in none of the outputs given (" +
+                                names + ")");
+  }
+  if (entries.size() > to_simulate.size())
+    progress->Stage(std::to_string(entries.size() - to_simulate.size()) +
+                    " of " + std::to_string(entries.size()) +
+                    " runs from the run cache, " +
+                    std::to_string(to_simulate.size()) + " to simulate");
+  ParallelFor(to_simulate.size(), options.jobs, [&](size_t k) {
+    const size_t i = to_simulate[k];
     const RunConfig& cfg = study.runs[i];
-    outcomes[i] = SimulateRun(cfg, progress->ForRun(i));
-    progress->Finished(i, cfg, outcomes[i]);
+    const RunOutcome out = SimulateRun(cfg, progress->ForRun(i));
+    entries[i] = cache.Store(hashes[i], cfg, out);
+    progress->Finished(i, cfg, out);
   });
-  return outcomes;
+  return entries;
 }
 
 // The runs of each case, in file order.
 struct CaseRuns {
   std::vector<const RunConfig*> configs;
-  std::vector<const RunOutcome*> outcomes;
+  std::vector<fs::path> entries;
 };
 
 struct Cases {
@@ -173,34 +231,36 @@ struct Cases {
   std::map<std::string, CaseRuns> runs;
 };
 
-// Writes each run's CSV and resolved config and its entry of results.json.
+// Each run's entry of results.json, its resolved config and its CSV (a link
+// to the cache's), and the cache entries the output keeps: this study's.
 Cases WriteRuns(const StudyConfig& study,
-                const std::vector<RunOutcome>& outcomes, const fs::path& tmp,
+                const std::vector<std::string>& hashes,
+                const std::vector<fs::path>& entries, const fs::path& tmp,
                 json* results) {
   Cases cases;
   for (size_t i = 0; i < study.runs.size(); ++i) {
     const RunConfig& cfg = study.runs[i];
-    const RunOutcome& out = outcomes[i];
+    const json entry = ReadCacheEntry(entries[i]);
     const fs::path run_dir = tmp / "runs" / cfg.case_name;
     const fs::path cfg_dir = tmp / "config" / cfg.case_name;
     fs::create_directories(run_dir);
     fs::create_directories(cfg_dir);
-    const std::string csv = "runs/" + cfg.case_name + "/" + cfg.run_name +
-                            (cfg.log.gzip ? ".csv.gz" : ".csv");
-    if (cfg.log.csv)
-      WriteRunCsv(out.log, (tmp / csv).string(),
-                  {cfg.log.every_ticks, cfg.log.gzip});
+    json csv;
+    if (entry["csv"].is_string()) {
+      const std::string file = entry["csv"];
+      csv = "runs/" + cfg.case_name + "/" + cfg.run_name +
+            file.substr(file.find('.'));
+      LinkOrCopy(entries[i] / file, tmp / csv.get<std::string>());
+    }
     WriteJson(cfg.resolved, cfg_dir / (cfg.run_name + ".json"));
     json& r = (*results)["cases"][cfg.case_name]["runs"][cfg.run_name];
     if (!cfg.run_description.empty()) r["description"] = cfg.run_description;
     if (!cfg.sweep_values.empty()) r["sweep"] = cfg.sweep_values;
-    r["status"] = ToString(out.status);
-    r["message"] = out.message;
-    r["reasons"] = out.reasons;
-    r["metrics"] = CalcRunMetrics(cfg, out);
-    r["solver"] = out.solver;
-    r["limit_events"] = CalcLimitEvents(cfg, out);
-    r["csv"] = cfg.log.csv ? json(csv) : json();
+    for (const char* key :
+         {"status", "message", "reasons", "metrics", "solver", "limit_events"})
+      r[key] = entry.at(key);
+    r["hash"] = hashes[i];
+    r["csv"] = csv;
     r["config"] = "config/" + cfg.case_name + "/" + cfg.run_name + ".json";
     if (!cases.runs.count(cfg.case_name)) {
       cases.order.push_back(cfg.case_name);
@@ -209,16 +269,41 @@ Cases WriteRuns(const StudyConfig& study,
             cfg.case_description;
     }
     cases.runs[cfg.case_name].configs.push_back(&cfg);
-    cases.runs[cfg.case_name].outcomes.push_back(&out);
+    cases.runs[cfg.case_name].entries.push_back(entries[i]);
   }
   return cases;
 }
 
-// Each case's experiment, on its first run's config.
+// The published output's cache: the entries of its runs (wherever they were
+// found) and the other entries of the output's own cache that belong to the
+// study file (`keep`: runs left out by --only or --shard stay cached); the
+// rest (changed configs or inputs, another version) goes with the old output.
+void KeepCache(const std::vector<std::string>& hashes,
+               const std::vector<fs::path>& entries, const RunCache& cache,
+               const std::set<std::string>& keep, const fs::path& tmp) {
+  std::map<std::string, fs::path> kept;
+  for (size_t i = 0; i < hashes.size(); ++i) kept[hashes[i]] = entries[i];
+  std::error_code ec;
+  if (fs::is_directory(cache.dir(), ec))
+    for (const auto& e : fs::directory_iterator(cache.dir())) {
+      const std::string name = e.path().filename().string();
+      if (keep.count(name) && !kept.count(name) && cache.Find(name))
+        kept[name] = e.path();
+    }
+  for (const auto& [hash, dir] : kept) {
+    const fs::path to = tmp / ".cache" / hash;
+    fs::create_directories(to);
+    for (const auto& file : fs::directory_iterator(dir))
+      LinkOrCopy(file.path(), to / file.path().filename());
+  }
+}
+
+// Each case's experiment, on the case's first run in the study file (an
+// output without that run, a shard say, has none; merge runs it).
 void RunExperiments(const Cases& cases, Progress* progress, json* results) {
   for (const std::string& name : cases.order) {
     const RunConfig& first = *cases.runs.at(name).configs.front();
-    if (!first.experiment) continue;
+    if (!first.experiment || !first.case_first) continue;
     progress->Stage(name + ": experiment \"" +
                     std::string(ToString(first.experiment->type)) + "\"");
     (*results)["cases"][name]["experiment"] =
@@ -226,9 +311,10 @@ void RunExperiments(const Cases& cases, Progress* progress, json* results) {
   }
 }
 
-// Figures, frames and the paper comparison of each case; the cases' figures
-// and frames on a pool of `jobs` threads (each case its own gnuplot process
-// and rendering contexts).
+// Figures, frames and the paper comparison of each case, drawn from the runs'
+// cache entries (so a run read back draws what it drew when it ran); the
+// cases on a pool of `jobs` threads (each case its own gnuplot process and
+// rendering contexts, its runs' logs in memory while it is drawn).
 void WriteCaseReports(const Cases& cases, const fs::path& tmp, int jobs,
                       json* results) {
   fs::create_directories(tmp / "frames");
@@ -239,10 +325,15 @@ void WriteCaseReports(const Cases& cases, const fs::path& tmp, int jobs,
     // A case whose figures cannot be drawn keeps its runs; the error is kept
     // with it and the study's exit code says so.
     try {
+      std::vector<RunOutcome> outcomes;
+      for (const fs::path& entry : runs.entries)
+        outcomes.push_back(ReadCachedOutcome(entry));
+      std::vector<const RunOutcome*> outs;
+      for (const RunOutcome& o : outcomes) outs.push_back(&o);
       reports[i]["figures"] =
-          WriteCaseFigures(name, runs.configs, runs.outcomes, tmp / "figures");
+          WriteCaseFigures(name, runs.configs, outs, tmp / "figures");
       reports[i]["frames"] =
-          WriteCaseFrames(name, runs.configs, runs.outcomes, tmp / "frames");
+          WriteCaseFrames(name, runs.configs, outs, tmp / "frames");
     } catch (const std::runtime_error& e) {
       reports[i] = {{"report_error", e.what()}};
     }
@@ -268,23 +359,48 @@ void WriteCaseReports(const Cases& cases, const fs::path& tmp, int jobs,
 
 }  // namespace
 
+void SetStudyIdentity(const StudyConfig& full,
+                      const std::vector<std::string>& selection,
+                      StudyOptions* options) {
+  RunHasher hasher(VersionString());
+  options->study_hash = hasher.CalcStudyHash(full);
+  options->selection = selection;
+  options->keep.clear();
+  for (const RunConfig& run : full.runs)
+    options->keep.insert(hasher.CalcRunHash(run));
+}
+
 json RunStudy(const StudyConfig& study, const StudyOptions& options) {
   const Clock::time_point start = Clock::now();
   const fs::path target = ResolveOutputPath(options.out_dir);
   CheckOutputTarget(target);  // before hours of simulation, not after
-  const fs::path tmp = MakeStagingDirectory(target);
-  fs::create_directories(tmp / "figures");
+  RunHasher hasher(VersionString());
+  std::vector<std::string> hashes;
+  for (const RunConfig& run : study.runs)
+    hashes.push_back(hasher.CalcRunHash(run));
+  std::vector<fs::path> also;
+  for (const std::string& dir : options.cache_sources)
+    also.push_back(ResolveOutputPath(dir) / kCacheFolder);
+  const RunCache cache(target / kCacheFolder, also);
   Progress progress(study, options.status_line);
+  fs::path tmp;
   try {
-    const std::vector<RunOutcome> outcomes =
-        SimulateAll(study, options.jobs, &progress);
+    if (options.simulate) MarkOutputFolder(target);  // where the cache grows
+    const std::vector<fs::path> entries =
+        FindOrSimulate(study, hashes, cache, options, &progress);
+    tmp = MakeStagingDirectory(target);
+    fs::create_directories(tmp / "figures");
     json results;
     results["study"] = study.name;
     results["source"] = study.source_path;
+    results["version"] = VersionString();
+    results["study_hash"] = options.study_hash;
+    results["selection"] = options.selection;
     if (!study.description.empty()) results["description"] = study.description;
     if (options.shard[1] > 0)
       results["shard"] = {{"k", options.shard[0]}, {"n", options.shard[1]}};
-    const Cases cases = WriteRuns(study, outcomes, tmp, &results);
+    const Cases cases = WriteRuns(study, hashes, entries, tmp, &results);
+    KeepCache(hashes, entries, cache, options.keep, tmp);
     RunExperiments(cases, &progress, &results);
     const Clock::time_point report_start = Clock::now();
     progress.Stage("writing the report (figures, frames, index.html)");
@@ -299,7 +415,7 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
   } catch (...) {
     progress.Close();
     std::error_code ec;
-    fs::remove_all(tmp, ec);
+    if (!tmp.empty()) fs::remove_all(tmp, ec);
     throw;
   }
 }

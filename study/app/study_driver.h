@@ -2,7 +2,9 @@
 
 #include <array>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "study/config/config.h"
 
@@ -19,13 +21,34 @@ struct StudyOptions {
   /// The shard this output holds, {k, n} (results.json `shard`); {0, 0}:
   /// the whole study.
   std::array<int, 2> shard{0, 0};
+  /// Rerun every run, also those the run cache holds.
+  bool force{false};
+  /// false: every run must come from a cache (merge); none is simulated.
+  bool simulate{true};
+  /// Outputs whose run caches are read besides out_dir's own (merge: the
+  /// shards).
+  std::vector<std::string> cache_sources;
+  /// Who the study is (SetStudyIdentity): results.json `study_hash` and
+  /// `selection`, and the hashes of every run of the study file, whose cache
+  /// entries out_dir keeps when --only or --shard left them out.
+  std::string study_hash;
+  std::vector<std::string> selection;
+  std::set<std::string> keep;
 };
 
+/// Fills options' study_hash, selection and keep from the whole study file
+/// (before --only and --shard) and the --only patterns.
+void SetStudyIdentity(const StudyConfig& full,
+                      const std::vector<std::string>& selection,
+                      StudyOptions* options);
+
 /// Runs every run of the study and publishes out_dir/{results.json, runs/,
-/// config/, figures/, frames/, index.html}. Everything is written into a
-/// temporary sibling folder first and put in place atomically, so an
-/// interrupted study never leaves a half-written out_dir. Returns
-/// results.json's content.
+/// config/, figures/, frames/, index.html, .cache/}. Each finished run is
+/// kept at once in out_dir/.cache (run_cache.h), and a run found there is not
+/// simulated again (unless `force`): a study interrupted at any point resumes
+/// where it stopped. The rest is written into a temporary sibling folder
+/// first and put in place atomically, so out_dir never holds a half-written
+/// report. Returns results.json's content.
 /// @throws std::invalid_argument before anything runs if out_dir exists and
 ///         is neither empty nor an earlier mfstudy output (publish.h).
 nlohmann::json RunStudy(const StudyConfig& study, const StudyOptions& options);

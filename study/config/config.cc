@@ -624,6 +624,7 @@ void ReadCase(const json& c, size_t ci, const std::string& path,
       cfg.run_description = ReadDescription(runs[ri], path, rwhere);
       cfg.paper = paper;
       cfg.experiment = experiment;
+      cfg.case_first = ri == 0 && &point == &points.front();
       cfg.sweep_values = point.values;
       cfg.resolved = MakeOneRunStudy(study->name, std::move(merged), cfg);
       study->runs.push_back(std::move(cfg));

@@ -172,6 +172,9 @@ struct RunConfig {
   /// `report`).
   RunReportOptions report;
   LogConfig log;
+  /// Whether this is its case's first run in the study file: the case's
+  /// `experiment` runs on it, in the output that holds it.
+  bool case_first{false};
   /// The study's, the case's and the run's own `description` (may be empty).
   std::string case_description, run_description;
   /// The values a case's `sweep` set for this run, by key path (not swept:

@@ -4,7 +4,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace mfstudy::study {
@@ -139,6 +141,140 @@ void WriteRunCsv(const RunLog& log, const std::string& path,
   }
   out.Write(chunk);
   out.Close();
+}
+
+namespace {
+
+using nlohmann::json;
+
+// The log's fields, each read and written through one accessor, so the
+// encoder and the decoder cannot disagree on a field.
+using Scalar = double TickRecord::*;
+constexpr std::pair<const char*, Scalar> kScalars[] = {
+    {"t_s", &TickRecord::t_s},
+    {"depth_m", &TickRecord::depth_m},
+    {"force_N", &TickRecord::force_N},
+    {"force_desired_N", &TickRecord::force_desired_N},
+    {"depth_rate_m_per_s", &TickRecord::depth_rate_m_per_s},
+    {"position_error_m", &TickRecord::position_error_m},
+    {"force_error_N", &TickRecord::force_error_N},
+    {"normal_force_error_N", &TickRecord::normal_force_error_N},
+    {"tau_norm_Nm", &TickRecord::tau_norm_Nm},
+    {"orientation_error_rad", &TickRecord::orientation_error_rad},
+    {"kkt_residual", &TickRecord::kkt_residual},
+    {"rnn_gap", &TickRecord::rnn_gap},
+    {"rnn_gap_bound", &TickRecord::rnn_gap_bound},
+    {"g_max", &TickRecord::g_max},
+    {"damping", &TickRecord::damping},
+};
+using Vector = Eigen::VectorXd TickRecord::*;
+constexpr std::pair<const char*, Vector> kVectors[] = {
+    {"q", &TickRecord::q},
+    {"w", &TickRecord::w},
+    {"dq", &TickRecord::dq},
+    {"tau", &TickRecord::tau},
+    {"motor", &TickRecord::motor},
+    {"link_depths_m", &TickRecord::link_depths_m},
+};
+using Vector3 = Eigen::Vector3d TickRecord::*;
+constexpr std::pair<const char*, Vector3> kVector3s[] = {
+    {"p_W", &TickRecord::p_W}, {"f_W", &TickRecord::f_W}};
+
+json::binary_t Bytes(const std::vector<double>& values) {
+  std::vector<std::uint8_t> bytes(values.size() * sizeof(double));
+  if (!values.empty()) std::memcpy(bytes.data(), values.data(), bytes.size());
+  return json::binary_t(std::move(bytes));
+}
+
+std::vector<double> Doubles(const json& column, size_t count) {
+  if (!column.is_binary() ||
+      column.get_binary().size() != count * sizeof(double))
+    throw std::runtime_error("run log: a column has the wrong size");
+  std::vector<double> values(count);
+  if (count) std::memcpy(values.data(), column.get_binary().data(), count * 8);
+  return values;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> EncodeRunLog(const RunLog& log) {
+  const size_t n = log.ticks.size();
+  json j = {{"format", "mfstudy run log 1"},
+            {"num_dofs", log.num_dofs},
+            {"ticks", n}};
+  std::vector<double> column;
+  for (const auto& [name, field] : kScalars) {
+    column.clear();
+    for (const TickRecord& r : log.ticks) column.push_back(r.*field);
+    j[name] = Bytes(column);
+  }
+  for (const auto& [name, field] : kVector3s) {
+    column.clear();
+    for (const TickRecord& r : log.ticks)
+      column.insert(column.end(), (r.*field).data(), (r.*field).data() + 3);
+    j[name] = Bytes(column);
+  }
+  for (const auto& [name, field] : kVectors) {
+    const Eigen::Index size = n ? (log.ticks[0].*field).size() : 0;
+    column.clear();
+    for (const TickRecord& r : log.ticks) {
+      if ((r.*field).size() != size)
+        throw std::invalid_argument(std::string("run log: ") + name +
+                                    " changes size between ticks");
+      column.insert(column.end(), (r.*field).data(), (r.*field).data() + size);
+    }
+    j[std::string(name) + "_size"] = size;
+    j[name] = Bytes(column);
+  }
+  column.clear();
+  std::vector<double> iterations;
+  for (const TickRecord& r : log.ticks) {
+    column.push_back(static_cast<double>(r.solver_status));
+    iterations.push_back(r.iterations);
+  }
+  j["solver_status"] = Bytes(column);
+  j["iterations"] = Bytes(iterations);
+  return json::to_msgpack(j);
+}
+
+RunLog DecodeRunLog(const std::vector<std::uint8_t>& bytes) {
+  try {
+    const json j = json::from_msgpack(bytes);
+    if (j.value("format", "") != "mfstudy run log 1")
+      throw std::runtime_error("run log: not an mfstudy run log");
+    RunLog log;
+    log.num_dofs = j.at("num_dofs").get<int>();
+    const size_t n = j.at("ticks").get<size_t>();
+    log.ticks.resize(n);
+    for (const auto& [name, field] : kScalars) {
+      const std::vector<double> v = Doubles(j.at(name), n);
+      for (size_t k = 0; k < n; ++k) log.ticks[k].*field = v[k];
+    }
+    for (const auto& [name, field] : kVector3s) {
+      const std::vector<double> v = Doubles(j.at(name), 3 * n);
+      for (size_t k = 0; k < n; ++k)
+        log.ticks[k].*field = Eigen::Map<const Eigen::Vector3d>(&v[3 * k]);
+    }
+    for (const auto& [name, field] : kVectors) {
+      const size_t size = j.at(std::string(name) + "_size").get<size_t>();
+      const std::vector<double> v = Doubles(j.at(name), size * n);
+      for (size_t k = 0; k < n; ++k)
+        log.ticks[k].*field = Eigen::Map<const Eigen::VectorXd>(
+            v.data() + size * k, static_cast<Eigen::Index>(size));
+    }
+    const std::vector<double> status = Doubles(j.at("solver_status"), n),
+                              iterations = Doubles(j.at("iterations"), n);
+    for (size_t k = 0; k < n; ++k) {
+      if (!(status[k] >= 0 && status[k] < control::kNumSolveStatus))
+        throw std::runtime_error("run log: a solver status is out of range");
+      log.ticks[k].solver_status =
+          static_cast<control::SolveStatus>(static_cast<int>(status[k]));
+      log.ticks[k].iterations = static_cast<int>(iterations[k]);
+    }
+    return log;
+  } catch (const json::exception& e) {
+    throw std::runtime_error(std::string("run log: ") + e.what());
+  }
 }
 
 }  // namespace mfstudy::study

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -74,5 +75,14 @@ struct CsvOptions {
 /// docs/outputs.md). @throws std::runtime_error if a write fails.
 void WriteRunCsv(const RunLog& log, const std::string& path,
                  const CsvOptions& options = {});
+
+/// The whole log, every value bit for bit, as MessagePack (nlohmann_json):
+/// one binary column of native doubles per field, so a run read back from the
+/// run cache draws the same figures as the run that made it.
+std::vector<std::uint8_t> EncodeRunLog(const RunLog& log);
+
+/// The log EncodeRunLog encoded. @throws std::runtime_error if `bytes` are
+/// not such a log (a damaged cache entry).
+RunLog DecodeRunLog(const std::vector<std::uint8_t>& bytes);
 
 }  // namespace mfstudy::study

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string_view>
 
 namespace mfstudy::study {
@@ -16,5 +17,8 @@ namespace mfstudy::study {
 enum class RunStatus { kOk, kDegraded, kFailed };
 
 std::string_view ToString(RunStatus status);
+
+/// The status ToString names, or nullopt.
+std::optional<RunStatus> ParseRunStatus(std::string_view name);
 
 }  // namespace mfstudy::study

@@ -14,8 +14,8 @@
 #include "model/kinematics.h"
 #include "model/plant.h"
 #include "study/certify/qp_certificate.h"
-#include "study/run/metrics.h"
 #include "study/run/link_clearance.h"
+#include "study/run/metrics.h"
 #include "study/run/reference.h"
 #include "study/run/sensors.h"
 #include "study/run/task_state.h"
@@ -91,15 +91,17 @@ void Certify(long tick, const ControllerConfig& cc, const TickControl& ctl,
              control::VelocityQp* qp, TickRecord* rec, SolverStats* stats) {
   control::RepairBounds(qp);
   const double tol = cc.certify_tolerance_rad_per_s;
-  const control::PrimalDualCertificate cert = control::CalcPrimalDualCertificate(
-      *qp, ctl.omega, ctl.lambda1, ctl.lambda2, tol);
+  const control::PrimalDualCertificate cert =
+      control::CalcPrimalDualCertificate(*qp, ctl.omega, ctl.lambda1,
+                                         ctl.lambda2, tol);
   // A bound exists where the moved constraints stay within the tolerance.
   const bool has_bound =
       cert.constraint_move <= tol && std::isfinite(cert.distance_bound);
   if (has_bound) rec->rnn_gap_bound = cert.distance_bound;
-  stats->gap_bound_max = std::max(
-      stats->gap_bound_max,
-      has_bound ? cert.distance_bound : std::numeric_limits<double>::infinity());
+  stats->gap_bound_max =
+      std::max(stats->gap_bound_max,
+               has_bound ? cert.distance_bound
+                         : std::numeric_limits<double>::infinity());
   const bool passed = has_bound && cert.distance_bound <= tol;
   stats->bound_failed += !passed;
   const bool claims_optimum = ctl.status != control::SolveStatus::kSampled;
@@ -124,15 +126,12 @@ void Certify(long tick, const ControllerConfig& cc, const TickControl& ctl,
 
 // One CSV row: the plant's truth, not the sensed values, and the errors
 // against the reference.
-TickRecord MakeTickRecord(const model::RobotModel& robot,
-                          const model::PlantSample& s,
-                          const SensedState& sensed,
-                          const model::ChainPose& sensed_pose,
-                          const control::TaskState& task,
-                          const control::TaskReference& ref,
-                          const TickControl& ctl, bool orientation, double t,
-                          const surfaces::Surface& surface,
-                          double link_radius_m) {
+TickRecord MakeTickRecord(
+    const model::RobotModel& robot, const model::PlantSample& s,
+    const SensedState& sensed, const model::ChainPose& sensed_pose,
+    const control::TaskState& task, const control::TaskReference& ref,
+    const TickControl& ctl, bool orientation, double t,
+    const surfaces::Surface& surface, double link_radius_m) {
   TickRecord rec;
   rec.t_s = t;
   rec.q = s.q;
@@ -209,6 +208,12 @@ std::string_view ToString(RunStatus status) {
   return "unknown";
 }
 
+std::optional<RunStatus> ParseRunStatus(std::string_view name) {
+  for (RunStatus s : {RunStatus::kOk, RunStatus::kDegraded, RunStatus::kFailed})
+    if (ToString(s) == name) return s;
+  return std::nullopt;
+}
+
 namespace {
 
 // A run in progress: the structure of the run (config, robot, surface, plant)
@@ -250,10 +255,9 @@ class RunLoop {
     const TickControl ctl = controller_->Step(qp, 1.0 / cfg_.control_rate_hz);
     last_omega_ = ctl.omega;
     stats_.AddSolve(ctl);
-    TickRecord rec =
-        MakeTickRecord(robot_, s, sensed, pose, task, ref, ctl,
-                       cfg_.orientation.enabled, t, *surface_,
-                       cfg_.robot.link_radius_m);
+    TickRecord rec = MakeTickRecord(robot_, s, sensed, pose, task, ref, ctl,
+                                    cfg_.orientation.enabled, t, *surface_,
+                                    cfg_.robot.link_radius_m);
     rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
     rec.rnn_gap_bound = std::numeric_limits<double>::quiet_NaN();
     if (certify_) Certify(tick_++, cfg_.controller, ctl, &qp, &rec, &stats_);

@@ -1,13 +1,16 @@
 // Tests for the mfstudy CLI (study/study_driver.h): exit codes, outputs, and
 // that a failed run leaves the previous output folder as it was.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "tests/test_utilities.h"
 
@@ -330,6 +333,181 @@ TEST_F(CliTest, ShardsFromTheOptionOrFromSlurm) {
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 
+// results.json without what differs between equal studies: wall times.
+nlohmann::json WithoutWallTimes(nlohmann::json j) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end();) {
+      const std::string& key = it.key();
+      if (key.size() >= 6 && key.compare(key.size() - 6, 6, "wall_s") == 0) {
+        it = j.erase(it);
+      } else {
+        *it = WithoutWallTimes(*it);
+        ++it;
+      }
+    }
+  } else if (j.is_array()) {
+    for (auto& v : j) v = WithoutWallTimes(v);
+  }
+  return j;
+}
+
+nlohmann::json ReadResults(const fs::path& out) {
+  std::ifstream in(out / "results.json");
+  return nlohmann::json::parse(in);
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Every file of the two outputs' runs/, figures/ and frames/ byte for byte.
+void ExpectSameFiles(const fs::path& a, const fs::path& b) {
+  size_t files = 0;
+  for (const char* sub : {"runs", "figures", "frames", "config"})
+    for (const auto& e : fs::recursive_directory_iterator(a / sub)) {
+      if (!e.is_regular_file()) continue;
+      const fs::path rel = fs::relative(e.path(), a);
+      EXPECT_TRUE(fs::exists(b / rel)) << rel;
+      EXPECT_TRUE(Slurp(e.path()) == Slurp(b / rel)) << rel;
+      ++files;
+    }
+  EXPECT_GT(files, 10u);
+}
+
+// How many runs a -q study simulated: one "… in X s wall" line each.
+int CountSimulated(const std::string& text) {
+  int n = 0;
+  for (size_t at = 0; (at = text.find(" s wall", at)) != std::string::npos;
+       ++at)
+    ++n;
+  return n;
+}
+
+// A study killed after its first run resumes from the run cache: the run
+// is not simulated again and the output equals an uninterrupted one's.
+TEST_F(CliTest, AnInterruptedStudyResumesToTheSameResults) {
+  nlohmann::json& c = study_["cases"][0];
+  c["runs"].push_back({{"name", "rnn_slow"}, {"gains", {{"k", 6}}}});
+  c["runs"][1]["duration_s"] = 4.0;  // ~1 s of work each: killed in them
+  c["runs"][2]["duration_s"] = 4.0;
+  const std::string s = Write(study_, "s.json");
+  const fs::path whole = dir_ / "whole", resumed = dir_ / "resumed";
+  ASSERT_EQ(RunCli("run " + s + " --out " + whole.string() + " -q -j 1"), 0);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    freopen("/dev/null", "w", stderr);
+    execl(MFSTUDY_BINARY, MFSTUDY_BINARY, "run", s.c_str(), "--out",
+          resumed.c_str(), "-q", "-j", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  auto entries = [&] {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(resumed / ".cache", ec))
+      n += fs::exists(e.path() / "entry.json");
+    return n;
+  };
+  for (int i = 0; i < 3000 && entries() == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the study ended before it was killed";
+  EXPECT_EQ(entries(), 1);
+  EXPECT_FALSE(fs::exists(resumed / "results.json"));
+  const auto [text, rc] =
+      RunCliOutput("run " + s + " --out " + resumed.string() + " -q -j 1");
+  ASSERT_EQ(rc, 0) << text;
+  EXPECT_NE(text.find("1 of 3 runs from the run cache, 2 to simulate"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(CountSimulated(text), 2) << text;
+  EXPECT_EQ(WithoutWallTimes(ReadResults(resumed)),
+            WithoutWallTimes(ReadResults(whole)));
+  ExpectSameFiles(whole, resumed);
+}
+
+// A run is simulated again when its config, an input file it reads or
+// --force says so, and only then; runs left out by --only stay cached.
+TEST_F(CliTest, TheRunCacheRerunsWhatChanged) {
+  const fs::path urdf = dir_ / "arm.urdf";
+  fs::copy_file(std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf",
+                urdf);
+  study_["cases"].push_back(study_["cases"][0]);
+  study_["cases"][1]["name"] = "copy";
+  study_["cases"][1].erase("paper");
+  study_["cases"][1]["robot"]["urdf"] = urdf.string();
+  const std::string s = Write(study_, "s.json");
+  const fs::path out = dir_ / "out";
+  auto simulated = [&](const std::string& extra) {
+    const auto [text, rc] =
+        RunCliOutput("run " + s + " --out " + out.string() + " -q " + extra);
+    EXPECT_EQ(rc, 0) << text;
+    return CountSimulated(text);
+  };
+  EXPECT_EQ(simulated(""), 4);
+  EXPECT_EQ(simulated(""), 0);
+  std::ofstream(urdf, std::ios::app) << "<!-- edited -->\n";
+  EXPECT_EQ(simulated(""), 2);  // the case that reads it
+  study_["cases"][0]["runs"][0]["gains"]["k"] = 7;
+  Write(study_, "s.json");
+  EXPECT_EQ(simulated(""), 1);
+  EXPECT_EQ(simulated("--only copy"), 0);
+  EXPECT_EQ(simulated(""), 0);  // --only kept the others' entries
+  EXPECT_EQ(simulated("--force"), 4);
+  const nlohmann::json r = ReadResults(out);
+  const std::string hash = r["cases"]["copy"]["runs"]["rnn"]["hash"];
+  EXPECT_EQ(hash.size(), 64u);
+  EXPECT_TRUE(fs::exists(out / ".cache" / hash / "entry.json"));
+}
+
+// Shards merged equal the whole study; merge refuses an incomplete or mixed
+// set of shards, and an --out that is one of them, with exit 2.
+TEST_F(CliTest, MergedShardsEqualTheWholeStudy) {
+  study_["cases"].push_back(study_["cases"][0]);
+  study_["cases"][1]["name"] = "second";
+  study_["cases"][1]["gains"]["k"] = 6;
+  const std::string s = Write(study_, "s.json");
+  const fs::path whole = dir_ / "whole", merged = dir_ / "merged";
+  ASSERT_EQ(RunCli("run " + s + " --out " + whole.string() + " -q"), 0);
+  std::string shards;
+  for (int k = 1; k <= 3; ++k) {
+    const fs::path d = dir_ / ("shard" + std::to_string(k));
+    ASSERT_EQ(RunCli("run " + s + " --shard " + std::to_string(k) +
+                     "/3 --out " + d.string() + " -q"),
+              0);
+    shards += " " + d.string();
+  }
+  const auto [text, rc] =
+      RunCliOutput("merge" + shards + " --out " + merged.string() + " -q");
+  ASSERT_EQ(rc, 0) << text;
+  EXPECT_EQ(CountSimulated(text), 0) << text;
+  EXPECT_EQ(WithoutWallTimes(ReadResults(merged)),
+            WithoutWallTimes(ReadResults(whole)));
+  ExpectSameFiles(whole, merged);
+  const std::string s1 = (dir_ / "shard1").string(),
+                    s2 = (dir_ / "shard2").string();
+  const fs::path bad = dir_ / "bad";
+  EXPECT_EQ(RunCli("merge " + s1 + " " + s2 + " --out " + bad.string()), 2);
+  EXPECT_EQ(RunCli("merge" + shards + " " + s1 + " --out " + bad.string()), 2);
+  EXPECT_EQ(RunCli("merge" + shards + " --out " + s1), 2);
+  EXPECT_EQ(RunCli("merge" + shards + " " + whole.string() + " --out " +
+                   bad.string()),
+            2);
+  study_["cases"][1]["gains"]["k"] = 7;  // the study changed: a stale shard
+  const std::string other = Write(study_, "other.json");
+  const fs::path o1 = dir_ / "o1";
+  ASSERT_EQ(
+      RunCli("run " + other + " --shard 1/3 --out " + o1.string() + " -q"), 0);
+  EXPECT_EQ(RunCli("merge " + o1.string() + " " + s2 + " " +
+                   (dir_ / "shard3").string() + " --out " + bad.string()),
+            2);
+  Write(study_, "s.json");
+  EXPECT_EQ(RunCli("merge" + shards + " --out " + bad.string()), 2);
+  EXPECT_FALSE(fs::exists(bad));
+}
+
 // A URDF with a continuous joint (no position limits) runs and is reported
 // like any other: no infinite limit reaches a figure or results.json.
 TEST_F(CliTest, AContinuousJointRunsAndIsReported) {
@@ -466,9 +644,10 @@ TEST_F(CliTest, FullDiskIsAnErrorAndPublishesNothing) {
   const fs::path out = dir_ / "out";
   ASSERT_EQ(RunCli("run " + study + " --out " + out.string() + " -q"), 0);
   const auto stamp = fs::last_write_time(out / "results.json");
-  EXPECT_EQ(
-      RunCliOnAFullDisk("run " + study + " --out " + out.string() + " -q", 64),
-      1);
+  // --force: the runs are written again (the run cache holds them).
+  EXPECT_EQ(RunCliOnAFullDisk(
+                "run " + study + " --out " + out.string() + " -q --force", 64),
+            1);
   EXPECT_EQ(fs::last_write_time(out / "results.json"), stamp);
   // identify: a small identify.json, a figure cut short.
   std::string log = "t,depth,force,depth_rate\n";

@@ -139,5 +139,68 @@ TEST(RunLogTest, EveryKthTickAndGzip) {
   EXPECT_LT(bytes.size(), text.size());
 }
 
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The run cache's encoding gives the log back bit for bit: the CSV written
+// from the decoded log (every field, shortest round-trip text) equals the
+// original's, and the fields the CSV summarises or leaves empty (each link's
+// depth, NaN gaps) come back too. Damaged bytes are an error, not a log.
+TEST(RunLogTest, EncodedLogsDecodeBitForBit) {
+  RunLog log;
+  log.num_dofs = 3;
+  std::uint64_t state = 12345;
+  auto next = [&state] {  // values of every magnitude and sign
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return std::ldexp(static_cast<double>(state >> 11), -53) *
+           std::pow(10.0, static_cast<int>(state % 13) - 6) *
+           ((state >> 3) % 2 ? 1 : -1);
+  };
+  auto vec = [&](int n) {
+    Eigen::VectorXd v(n);
+    for (int i = 0; i < n; ++i) v[i] = next();
+    return v;
+  };
+  for (int k = 0; k < 257; ++k) {
+    TickRecord r;
+    r.t_s = 1e-3 * k;
+    r.q = vec(3), r.w = vec(3), r.dq = vec(3), r.tau = vec(3), r.motor = vec(3);
+    r.p_W = vec(3), r.f_W = vec(3);
+    r.link_depths_m = vec(2);
+    for (double* v :
+         {&r.depth_m, &r.force_N, &r.force_desired_N, &r.depth_rate_m_per_s,
+          &r.position_error_m, &r.force_error_N, &r.normal_force_error_N,
+          &r.tau_norm_Nm, &r.orientation_error_rad, &r.kkt_residual, &r.rnn_gap,
+          &r.rnn_gap_bound, &r.g_max, &r.damping})
+      *v = next();
+    if (k % 3 == 0) r.rnn_gap = std::numeric_limits<double>::quiet_NaN();
+    r.solver_status =
+        static_cast<control::SolveStatus>(k % control::kNumSolveStatus);
+    r.iterations = 7 * k;
+    log.ticks.push_back(r);
+  }
+  const RunLog back = DecodeRunLog(EncodeRunLog(log));
+  ASSERT_EQ(back.num_dofs, 3);
+  ASSERT_EQ(back.ticks.size(), log.ticks.size());
+  const std::string a = ::testing::TempDir() + "encoded_a.csv",
+                    b = ::testing::TempDir() + "encoded_b.csv";
+  WriteRunCsv(log, a);
+  WriteRunCsv(back, b);
+  EXPECT_GT(ReadFile(a).size(), 257u * 40 * 10);
+  EXPECT_EQ(ReadFile(a), ReadFile(b));
+  for (size_t k = 0; k < log.ticks.size(); ++k) {
+    EXPECT_EQ(back.ticks[k].link_depths_m, log.ticks[k].link_depths_m);
+    EXPECT_EQ(std::isnan(back.ticks[k].rnn_gap), k % 3 == 0);
+    EXPECT_EQ(back.ticks[k].iterations, 7 * static_cast<int>(k));
+  }
+  EXPECT_TRUE(DecodeRunLog(EncodeRunLog(RunLog{})).ticks.empty());
+  std::vector<std::uint8_t> bytes = EncodeRunLog(log);
+  bytes.resize(bytes.size() / 2);
+  EXPECT_THROW(DecodeRunLog(bytes), std::runtime_error);
+  EXPECT_THROW(DecodeRunLog({1, 2, 3}), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace mfstudy::study

@@ -1,0 +1,227 @@
+#include "study/app/run_cache.h"
+
+#include <openssl/evp.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <system_error>
+
+#include "study/run/metrics.h"
+
+namespace mfstudy::study {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// SHA-256 (OpenSSL's EVP interface), fed piece by piece.
+class Sha256 {
+ public:
+  Sha256() : ctx_(EVP_MD_CTX_new(), EVP_MD_CTX_free) {
+    if (!ctx_ || EVP_DigestInit_ex(ctx_.get(), EVP_sha256(), nullptr) != 1)
+      throw std::runtime_error("SHA-256: OpenSSL cannot start a digest");
+  }
+  void Add(const void* data, size_t size) {
+    if (EVP_DigestUpdate(ctx_.get(), data, size) != 1)
+      throw std::runtime_error("SHA-256: OpenSSL digest failed");
+  }
+  // Each piece with its length first, so ("ab","c") and ("a","bc") differ.
+  void AddPiece(const std::string& s) {
+    const std::string size = std::to_string(s.size()) + ":";
+    Add(size.data(), size.size());
+    Add(s.data(), s.size());
+  }
+  std::string Hex() {
+    unsigned char md[EVP_MAX_MD_SIZE];
+    unsigned int size = 0;
+    if (EVP_DigestFinal_ex(ctx_.get(), md, &size) != 1)
+      throw std::runtime_error("SHA-256: OpenSSL digest failed");
+    static const char kHex[] = "0123456789abcdef";
+    std::string hex;
+    for (unsigned int i = 0; i < size; ++i) {
+      hex += kHex[md[i] >> 4];
+      hex += kHex[md[i] & 15];
+    }
+    return hex;
+  }
+
+ private:
+  std::unique_ptr<EVP_MD_CTX, void (*)(EVP_MD_CTX*)> ctx_;
+};
+
+std::string DigestFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read (to hash the run)");
+  Sha256 sha;
+  std::vector<char> buffer(1 << 16);
+  while (in.read(buffer.data(), buffer.size()) || in.gcount() > 0)
+    sha.Add(buffer.data(), static_cast<size_t>(in.gcount()));
+  if (in.bad()) throw std::runtime_error(path + ": read failed");
+  return sha.Hex();
+}
+
+void WriteGzip(const std::vector<std::uint8_t>& bytes, const fs::path& path) {
+  // Level 1: the log's doubles barely compress further, and this is on the
+  // run's path.
+  gzFile gz = gzopen(path.c_str(), "wb1");
+  if (!gz) throw std::runtime_error(path.string() + ": cannot write");
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const unsigned chunk =
+        static_cast<unsigned>(std::min<size_t>(bytes.size() - done, 1 << 24));
+    if (gzwrite(gz, bytes.data() + done, chunk) <= 0) {
+      gzclose(gz);
+      throw std::runtime_error(path.string() + ": write failed (disk full?)");
+    }
+    done += chunk;
+  }
+  if (gzclose(gz) != Z_OK)
+    throw std::runtime_error(path.string() + ": write failed (disk full?)");
+}
+
+std::vector<std::uint8_t> ReadGzip(const fs::path& path) {
+  gzFile gz = gzopen(path.c_str(), "rb");
+  if (!gz) throw std::runtime_error(path.string() + ": cannot read");
+  std::vector<std::uint8_t> bytes;
+  std::vector<std::uint8_t> buffer(1 << 20);
+  int got;
+  while ((got = gzread(gz, buffer.data(),
+                       static_cast<unsigned>(buffer.size()))) > 0)
+    bytes.insert(bytes.end(), buffer.begin(), buffer.begin() + got);
+  const bool failed = got < 0;
+  gzclose(gz);
+  if (failed) throw std::runtime_error(path.string() + ": damaged gzip");
+  return bytes;
+}
+
+void WriteJsonFile(const json& j, const fs::path& path) {
+  std::ofstream out(path);
+  out << j.dump(2) << '\n';
+  out.close();
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+}  // namespace
+
+std::string RunHasher::CalcRunHash(const RunConfig& run) {
+  Sha256 sha;
+  sha.AddPiece("mfstudy run");
+  sha.AddPiece(version_);
+  sha.AddPiece(run.resolved.dump());
+  std::vector<std::string> inputs = {run.robot.urdf_path};
+  if (run.surface.type == SurfaceType::kMesh)
+    inputs.push_back(run.surface.mesh_path);
+  for (const std::string& path : inputs) {
+    auto it = file_digests_.find(path);
+    if (it == file_digests_.end())
+      it = file_digests_.emplace(path, DigestFile(path)).first;
+    sha.AddPiece(it->second);
+  }
+  return sha.Hex();
+}
+
+std::string RunHasher::CalcStudyHash(const StudyConfig& study) {
+  Sha256 sha;
+  sha.AddPiece("mfstudy study");
+  sha.AddPiece(study.name);
+  for (const RunConfig& run : study.runs) sha.AddPiece(CalcRunHash(run));
+  return sha.Hex();
+}
+
+std::optional<fs::path> RunCache::Find(const std::string& hash) const {
+  std::vector<fs::path> dirs = {dir_};
+  dirs.insert(dirs.end(), also_.begin(), also_.end());
+  for (const fs::path& d : dirs) {
+    std::error_code ec;
+    if (fs::is_regular_file(d / hash / "entry.json", ec)) return d / hash;
+  }
+  return std::nullopt;
+}
+
+fs::path RunCache::Store(const std::string& hash, const RunConfig& cfg,
+                         const RunOutcome& out) const {
+  fs::create_directories(dir_);
+  // Unique per process and run: two runs never share a hash in one study.
+  const fs::path tmp = dir_ / ("." + hash + ".tmp." + std::to_string(getpid()));
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  try {
+    return Publish(hash, cfg, out, tmp);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+fs::path RunCache::Publish(const std::string& hash, const RunConfig& cfg,
+                           const RunOutcome& out, const fs::path& tmp) const {
+  json csv;
+  if (cfg.log.csv) {
+    csv = cfg.log.gzip ? "run.csv.gz" : "run.csv";
+    WriteRunCsv(out.log, (tmp / csv.get<std::string>()).string(),
+                {cfg.log.every_ticks, cfg.log.gzip});
+  }
+  WriteGzip(EncodeRunLog(out.log), tmp / "log.msgpack.gz");
+  const json entry = {{"hash", hash},
+                      {"case", cfg.case_name},
+                      {"run", cfg.run_name},
+                      {"status", ToString(out.status)},
+                      {"message", out.message},
+                      {"reasons", out.reasons},
+                      {"metrics", CalcRunMetrics(cfg, out)},
+                      {"solver", out.solver},
+                      {"limit_events", CalcLimitEvents(cfg, out)},
+                      {"wall_s", out.wall_s},
+                      {"csv", csv}};
+  WriteJsonFile(entry, tmp / "entry.json");
+  const fs::path final_dir = dir_ / hash;
+  fs::remove_all(final_dir);  // --force: the older entry of the same hash
+  fs::rename(tmp, final_dir);
+  return final_dir;
+}
+
+json ReadCacheEntry(const fs::path& entry_dir) {
+  std::ifstream in(entry_dir / "entry.json");
+  if (!in)
+    throw std::runtime_error((entry_dir / "entry.json").string() +
+                             ": cannot read");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::runtime_error((entry_dir / "entry.json").string() +
+                             ": damaged (" + e.what() + ")");
+  }
+}
+
+RunOutcome ReadCachedOutcome(const fs::path& entry_dir) {
+  const json entry = ReadCacheEntry(entry_dir);
+  RunOutcome out;
+  try {
+    const std::optional<RunStatus> status =
+        ParseRunStatus(entry.at("status").get<std::string>());
+    if (!status) throw std::runtime_error("unknown status");
+    out.status = *status;
+    out.message = entry.at("message").get<std::string>();
+    out.reasons = entry.at("reasons").get<std::vector<std::string>>();
+    out.solver = entry.at("solver");
+    out.wall_s =
+        entry.at("wall_s").is_number() ? entry.at("wall_s").get<double>() : 0.0;
+  } catch (const std::exception& e) {
+    throw std::runtime_error((entry_dir / "entry.json").string() +
+                             ": damaged (" + e.what() + ")");
+  }
+  out.log = DecodeRunLog(ReadGzip(entry_dir / "log.msgpack.gz"));
+  return out;
+}
+
+void LinkOrCopy(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::create_hard_link(from, to, ec);
+  if (ec) fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+}
+
+}  // namespace mfstudy::study

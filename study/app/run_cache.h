@@ -1,0 +1,79 @@
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "study/config/config.h"
+#include "study/run/runner.h"
+
+namespace mfstudy::study {
+
+/// A run's identity and a study's (docs/studies.md, "Resume and the run
+/// cache"): SHA-256, in hex, of the program's version, the run's resolved
+/// config (its one-run study: every key, input paths absolute) and the bytes
+/// of every file the run reads (the URDF, a mesh). Any change to one of them
+/// gives another hash; nothing else does.
+class RunHasher {
+ public:
+  explicit RunHasher(std::string version) : version_(std::move(version)) {}
+  std::string CalcRunHash(const RunConfig& run);
+  /// Of the study's name and its runs' hashes in study order.
+  std::string CalcStudyHash(const StudyConfig& study);
+
+ private:
+  std::string version_;
+  /// Each input file is read once: path → digest of its bytes.
+  std::map<std::string, std::string> file_digests_;
+};
+
+/// Finished runs kept by hash, one folder each, <cache>/<hash>/:
+///   entry.json       the run's results entry (status, reasons, metrics, …);
+///   log.msgpack.gz   its whole log (EncodeRunLog), which the report draws;
+///   run.csv[.gz]     its CSV as the study's `log` asks (none for csv false).
+/// A folder appears complete or not at all (assembled under another name,
+/// then renamed), so a study killed at any point leaves only whole entries.
+class RunCache {
+ public:
+  /// `dir` is written to and read; `also` are read too (merge: the shards'
+  /// caches).
+  explicit RunCache(std::filesystem::path dir,
+                    std::vector<std::filesystem::path> also = {})
+      : dir_(std::move(dir)), also_(std::move(also)) {}
+
+  /// The folder of a complete entry for `hash` in any of the caches.
+  std::optional<std::filesystem::path> Find(const std::string& hash) const;
+
+  /// Writes a finished run's entry (replacing an older one of the same hash)
+  /// and returns its folder. @throws std::runtime_error if a write fails.
+  std::filesystem::path Store(const std::string& hash, const RunConfig& config,
+                              const RunOutcome& outcome) const;
+
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  // Writes the entry into `tmp` and renames it into place.
+  std::filesystem::path Publish(const std::string& hash,
+                                const RunConfig& config,
+                                const RunOutcome& outcome,
+                                const std::filesystem::path& tmp) const;
+  std::filesystem::path dir_;
+  std::vector<std::filesystem::path> also_;
+};
+
+/// entry.json of an entry's folder. @throws std::runtime_error if unreadable.
+nlohmann::json ReadCacheEntry(const std::filesystem::path& entry_dir);
+
+/// The run as the report needs it: status, message, reasons, solver, wall
+/// time and the whole log. @throws std::runtime_error on a damaged entry.
+RunOutcome ReadCachedOutcome(const std::filesystem::path& entry_dir);
+
+/// A hard link to `from` at `to`, or a copy where a link cannot be made
+/// (another file system). @throws std::filesystem::filesystem_error.
+void LinkOrCopy(const std::filesystem::path& from,
+                const std::filesystem::path& to);
+
+}  // namespace mfstudy::study
