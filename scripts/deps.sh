@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev liburdfdom-dev libconsole-bridge-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox fonts-dejavu-core libgif-dev chromium jq
+  slurm-wlm slurm-client munge parallel
   clang libclang-rt-14-dev
 )
 

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds the whole project and its tests with AddressSanitizer and
 # UndefinedBehaviorSanitizer (g++) into build-asan/ and runs every test under
-# them (the mutation test, which builds its own mutants, aside).
+# them (the mutation test, which builds its own mutants, and the sharded-study
+# script tests, which test orchestration and would stand up a cluster again,
+# aside).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
@@ -23,4 +25,4 @@ TMPDIR=$(mktemp -d)
 export TMPDIR TEST_TMPDIR=$TMPDIR
 trap 'rm -rf "$TMPDIR"' EXIT
 ASAN_OPTIONS=detect_leaks=0 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E qp_assembly_mutation_test
+  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E '^(qp_assembly_mutation_test|parallel_study_test|slurm_study_test)$'

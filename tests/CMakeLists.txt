@@ -88,6 +88,16 @@ add_mfstudy_test(task_state_test study/run/task_state_test.cc mfstudy_run)
 add_mfstudy_test(sensors_test study/run/sensors_test.cc mfstudy_run)
 add_mfstudy_test(surfaces_study_test study/run/surfaces_study_test.cc mfstudy_run)
 
+# The shipped scripts that run a study in shards on GNU parallel and on a
+# one-node Slurm cluster each test stands up and stops (root and the packages
+# needed, else skipped: exit 77). One cluster at a time.
+foreach(script parallel_study slurm_study)
+  add_test(NAME ${script}_test
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/${script}_test.sh $<TARGET_FILE:mfstudy>)
+  set_tests_properties(${script}_test PROPERTIES LABELS scripts SKIP_RETURN_CODE 77
+                       RESOURCE_LOCK slurm_cluster TIMEOUT 600)
+endforeach()
+
 # Benchmarks: built with the tests, run by scripts/bench.sh (never by ctest).
 find_package(benchmark REQUIRED)
 add_executable(controller_bench bench/controller_bench.cc)
