@@ -110,11 +110,15 @@ void WriteSummary(const json& s, std::ostream& out) {
   out << "</p>\n";
 }
 
+// The runs not ok listed on the front page; a large sweep's others are
+// listed in its case.
+constexpr int kMaxListedOnFront = 50;
+
 // The study at a glance: cases and runs by status, and each run that is not
 // ok with its reasons, linked to its case.
 void WriteFront(const json& results, std::ostream& out) {
   std::map<std::string, int> by_status;
-  int runs = 0;
+  int runs = 0, listed = 0;
   std::string not_ok;
   const std::vector<std::string> cases = CaseOrder(results);
   for (const std::string& c : cases) {
@@ -125,6 +129,7 @@ void WriteFront(const json& results, std::ostream& out) {
       ++by_status[status];
       ++runs;
       if (status == "ok") continue;
+      if (++listed > kMaxListedOnFront) continue;
       not_ok += "<li><a href=\"#" + Escape(c) + "\">" + Escape(c + "/" + r) +
                 "</a>: " + Escape(status);
       std::string why;
@@ -143,7 +148,12 @@ void WriteFront(const json& results, std::ostream& out) {
   }
   out << ".</p>\n";
   if (!not_ok.empty())
-    out << "<p>Not <code>ok</code>:</p><ul>" << not_ok << "</ul>\n";
+    out << "<p>Not <code>ok</code>:</p><ul>" << not_ok
+        << (listed > kMaxListedOnFront
+                ? "<li>… and " + std::to_string(listed - kMaxListedOnFront) +
+                      " more: see each case</li>"
+                : "")
+        << "</ul>\n";
   out << "</div>\n";
 }
 
@@ -405,13 +415,95 @@ void WriteExperiment(const json& e, std::ostream& out) {
   out << "</table>\n";
 }
 
+// A swept case as a whole (results.json `sweep_summary`): per run of the
+// study file how many of its generated runs kept every limit, stayed within
+// the force and position bands and kept contact; the torque reduction; the
+// runs that are not ok, each with its reasons and a link to its config (a
+// one-run study that reruns it alone); the sweep's figures.
+void WriteSweep(const std::string& case_name, const json& cs,
+                std::ostream& out) {
+  const json& s = cs["sweep_summary"];
+  out << "<h3>The sweep</h3>\n<p>" << Format(s["runs"]) << " runs over";
+  for (const json& key : s.value("keys", json::array()))
+    out << " <code>" << Format(key) << "</code>";
+  const json& counts = s["status_counts"];
+  out << ": " << Format(counts.value("ok", json(0))) << " ok, "
+      << Format(counts.value("degraded", json(0))) << " degraded, "
+      << Format(counts.value("failed", json(0))) << " failed.</p>\n";
+  out << "<table><tr><th>run</th><th>runs</th><th>ok</th>"
+         "<th>kept every joint limit</th><th>force error within band</th>"
+         "<th>position error within band</th><th>kept contact</th>"
+         "<th>failed</th></tr>\n";
+  for (const json& g : s.value("groups", json::array())) {
+    out << "<tr><td>" << Format(g["run"]) << "</td><td>" << Format(g["runs"])
+        << "</td><td>" << Format(g["ok"]) << "</td><td>"
+        << Format(g["within_limits"]) << "</td><td>"
+        << Format(g["force_within_band"]) << " (≤ " << Format(g["force_band_N"])
+        << " N)</td><td>" << Format(g["position_within_band"]) << " (≤ "
+        << Format(g["position_band_m"]) << " m)</td><td>"
+        << Format(g["kept_contact"]) << "</td><td>" << Format(g["failed"])
+        << "</td></tr>\n";
+  }
+  out << "</table>\n";
+  for (const json& g : s.value("groups", json::array())) {
+    const json exceptions = g.value("limit_exceptions", json::array());
+    if (exceptions.empty()) continue;
+    out << "<p>" << Format(g["run"]) << ": runs past a joint limit:";
+    for (const json& r : exceptions)
+      out << " <a href=\"#" << Escape(case_name + "/" + r.get<std::string>())
+          << "\">" << Format(r) << "</a>";
+    out << "</p>\n";
+  }
+  const json& t = s["torque_reduction"];
+  if (t.value("pairs", 0) > 0)
+    out << "<p>Torque reduction 1 − J<sub>τ</sub>/J<sub>τ, no τ term</sub> "
+           "over "
+        << Format(t["pairs"]) << " pairs of runs with the same swept values: "
+        << "median " << Format(t["median"]) << ", from " << Format(t["min"])
+        << " to " << Format(t["max"]) << ".</p>\n";
+  const json failing = s.value("failing", json::array());
+  if (!failing.empty()) {
+    out << "<details" << (failing.size() <= 20 ? " open" : "") << "><summary>"
+        << failing.size()
+        << " runs not ok (each config reruns its run alone)</summary><ul>\n";
+    for (const json& f : failing) {
+      out << "<li><a href=\"" << Escape(f.value("config", "")) << "\"><code>"
+          << Format(f["run"]) << "</code></a> " << Format(f["status"]);
+      std::string why;
+      for (const json& reason : f.value("reasons", json::array()))
+        why += (why.empty() ? "" : "; ") + Format(reason);
+      if (why.empty() && !f.value("message", "").empty())
+        why = Format(f["message"]);
+      if (!why.empty()) out << ": " << why;
+      out << "</li>\n";
+    }
+    out << "</ul></details>\n";
+  }
+  out << "<div class=\"figs\">\n";
+  for (const json& f : cs.value("sweep_figures", json::array())) {
+    const std::string src = f.value("src", "");
+    out << "<figure><a href=\"" << Escape(src) << "\"><img src=\""
+        << Escape(src) << "\" alt=\"" << Escape(src)
+        << "\" loading=\"lazy\"></a><figcaption>" << Format(f["caption"])
+        << "</figcaption></figure>\n";
+  }
+  out << "</div>\n";
+}
+
 void WriteCase(const std::string& name, const json& cs, std::ostream& out) {
   out << "<section class=\"case\" id=\"" << Escape(name) << "\">\n<h2>"
       << Escape(name) << "</h2>\n";
   if (cs.contains("description"))
     out << "<p class=\"description\">" << Format(cs["description"]) << "</p>\n";
   if (cs.contains("comparison")) WritePaperTable(cs["comparison"], out);
+  if (cs.contains("sweep_summary")) WriteSweep(name, cs, out);
+  // A large sweep's table of every run is there to look things up in.
+  const bool folded = cs.at("runs").size() > 12;
+  if (folded)
+    out << "<details><summary>Every run (" << cs.at("runs").size()
+        << ")</summary>\n";
   WriteRunsTable(name, cs, out);
+  if (folded) out << "</details>\n";
   const std::vector<std::string> runs = RunOrder(cs);
   const std::string paper = PaperFigures(cs);
   WriteGallery(cs.value("figures", json::array()), name, runs, paper, out);

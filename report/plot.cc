@@ -11,6 +11,15 @@
 #include <stdexcept>
 
 namespace mfstudy::report {
+std::string PlainText(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (std::string("_^{}@&~").find(c) != std::string::npos) out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 namespace {
 
 // gnuplot string literal in single quotes: a quote is doubled.
@@ -18,17 +27,6 @@ std::string Quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
-}
-
-// Plain text inside an enhanced-mode string: '_', '^', '{', '}', '@', '&', '~'
-// are markup.
-std::string Plain(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (std::string("_^{}@&~").find(c) != std::string::npos) out += '\\';
-    out += c;
-  }
-  return out;
 }
 
 // A file of the plot's folder as gnuplot must see it: "./" first, so that a
@@ -114,7 +112,7 @@ void WritePlotFiles(const LinePlot& plot, const std::string& dir,
     gp << "reset\nset terminal pngcairo size " << plot.width_px << ","
        << plot.height_px << " enhanced font 'DejaVu Sans,15' linewidth 1.5\n"
        << "set output " << Local(stem + ".png") << "\n"
-       << "set title " << Quote(Plain(plot.title)) << "\n"
+       << "set title " << Quote(PlainText(plot.title)) << "\n"
        << "set xlabel " << Quote(plot.x_label) << "\n"
        << "set ylabel " << Quote(plot.y_label) << "\n"
        << "set grid lc rgb '#dddddd'\n"
@@ -128,20 +126,24 @@ void WritePlotFiles(const LinePlot& plot, const std::string& dir,
        << "set style line 6 lc rgb '#8c564b' lw 2\n"
        << "set style line 7 lc rgb '#e377c2' lw 2\n"
        << "set style line 8 lc rgb '#17becf' lw 2\n"
+       << (plot.log_x ? "set logscale x\nset format x '10^{%L}'\n" : "")
        << (plot.log_y ? "set logscale y\nset format y '10^{%L}'\n" : "")
        << (plot.equal_axes ? "set size ratio -1\n" : "");
     if (plot.axes_range.size() == 4) {
       gp << "set xrange [" << plot.axes_range[0] << ":" << plot.axes_range[1]
-         << "]\nset yrange [" << plot.axes_range[2] << ":"
-         << plot.axes_range[3] << "]\n";
+         << "]\nset yrange [" << plot.axes_range[2] << ":" << plot.axes_range[3]
+         << "]\n";
+    } else if (!plot.point_colors.empty()) {
+      // A scatter: axes out to the next tick, no dot on the border.
+      gp << "set autoscale\n";
     } else if (plot.fixed_axes.size() != 4) {
       // The data's own range with a margin above and below, so that a curve
       // or a limit line at the extreme is not drawn on the border.
       gp << "set autoscale xfix\nset autoscale yfix\n"
-         << (plot.log_y ? ""
-             : plot.equal_axes
-                 ? "set offsets graph 0.05, graph 0.05, graph 0.08, graph 0.08\n"
-                 : "set offsets 0, 0, graph 0.08, graph 0.08\n");
+         << (plot.log_y || plot.log_x ? ""
+             : plot.equal_axes ? "set offsets graph 0.05, graph 0.05, graph "
+                                 "0.08, graph 0.08\n"
+                               : "set offsets 0, 0, graph 0.08, graph 0.08\n");
     }
     if (plot.fixed_axes.size() == 4) {
       gp << "set lmargin at screen 0.1\nset rmargin at screen 0.9\n"
@@ -164,11 +166,14 @@ void WritePlotFiles(const LinePlot& plot, const std::string& dir,
         style = "lines ls " + std::to_string(pair % 8 + 1) +
                 (k >= plot.paired_styles ? " dt 2" : " dt 1");
       }
-      if (dots) style = "points pt 7 ps 0.4 lc rgb '#7f7f7f'";
+      if (dots)
+        style = i < plot.point_colors.size()
+                    ? "points pt 7 ps 0.6 lc rgb " + Quote(plot.point_colors[i])
+                    : "points pt 7 ps 0.4 lc rgb '#7f7f7f'";
       if (limit) style = "lines lc rgb '#000000' lw 1 dt 2";
       gp << (i ? ", \\\n    " : " ") << Local(stem + ".dat") << " index " << i
          << " using 1:2 with " << style << " title "
-         << Quote(Plain(plot.series[i].label));
+         << Quote(PlainText(plot.series[i].label));
     }
     gp << "\n";
     gp.close();

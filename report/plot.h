@@ -25,6 +25,9 @@ struct LinePlot {
   /// N > 0: series i and i + N share a colour, the second group dashed (two
   /// runs' joints in one figure).
   int paired_styles{0};
+  /// Per series drawn as dots: its colour ("#rrggbb"; default grey).
+  std::vector<std::string> point_colors;
+  bool log_x{false};
   bool log_y{false};
   bool equal_axes{false};  ///< 1 m is as long on both axes (paths)
   /// Fixed axes [x0, x1] × [y0, y1] and a plot area from 10 % to 90 % of the
@@ -36,6 +39,10 @@ struct LinePlot {
   std::vector<double> axes_range;
   int width_px{900}, height_px{560};
 };
+
+/// Plain text for an enhanced-text label (x_label, y_label): gnuplot's
+/// markup characters '_', '^', '{', '}', '@', '&', '~' escaped.
+std::string PlainText(const std::string& text);
 
 /// Writes DIR/STEM.dat and DIR/STEM.gp, a script that draws DIR/STEM.png on
 /// its own (`gnuplot STEM.gp` in DIR), without running gnuplot.

@@ -22,6 +22,7 @@
 #include "study/case_report/case_figures.h"
 #include "study/case_report/case_frames.h"
 #include "study/case_report/paper_comparison.h"
+#include "study/case_report/sweep_report.h"
 #include "study/experiments/experiments.h"
 #include "study/run/metrics.h"
 #include "study/run/runner.h"
@@ -311,29 +312,80 @@ void RunExperiments(const Cases& cases, Progress* progress, json* results) {
   }
 }
 
+// A swept case with more runs than this shows them as a sweep (figures of
+// metrics against swept values) rather than as curves, one per run.
+constexpr size_t kMaxOverlaidRuns = 12;
+// The runs of a large sweep that are not ok and get their own figures.
+constexpr size_t kDetailedFailingRuns = 5;
+
+// The runs of a case the report draws from their logs, and how.
+struct DetailRuns {
+  std::vector<RunConfig> configs;  // copies: a failing run's figures asked for
+  std::vector<fs::path> entries;
+  bool overlays{true};
+};
+
+// Every run, unless the case is a large sweep: then the runs that ask for
+// figures, frames or an animation, and the first few that are not ok.
+DetailRuns SelectDetailRuns(const CaseRuns& runs, const json& case_runs,
+                            bool swept) {
+  DetailRuns d;
+  const size_t n = runs.configs.size();
+  d.overlays = !swept || n <= kMaxOverlaidRuns;
+  size_t failing = 0;
+  for (size_t i = 0; i < n; ++i) {
+    RunConfig cfg = *runs.configs[i];
+    const bool asks = cfg.report.run_figures || cfg.report.animation ||
+                      !cfg.frame_times_s || !cfg.frame_times_s->empty();
+    const bool not_ok = case_runs.at(cfg.run_name).value("status", "") != "ok";
+    if (!d.overlays && !asks) {
+      if (!not_ok || failing >= kDetailedFailingRuns) continue;
+      ++failing;
+      cfg.report.run_figures = true;
+    }
+    d.configs.push_back(std::move(cfg));
+    d.entries.push_back(runs.entries[i]);
+  }
+  return d;
+}
+
 // Figures, frames and the paper comparison of each case, drawn from the runs'
-// cache entries (so a run read back draws what it drew when it ran); the
-// cases on a pool of `jobs` threads (each case its own gnuplot process and
-// rendering contexts, its runs' logs in memory while it is drawn).
+// cache entries (so a run read back draws what it drew when it ran); a swept
+// case's summary and figures from its runs' results; the cases on a pool of
+// `jobs` threads (each case its own gnuplot process and rendering contexts,
+// the logs it draws in memory while it is drawn).
 void WriteCaseReports(const Cases& cases, const fs::path& tmp, int jobs,
                       json* results) {
   fs::create_directories(tmp / "frames");
   std::vector<json> reports(cases.order.size());
+  const json& all = *results;  // read only while the pool runs
   ParallelFor(cases.order.size(), jobs, [&](size_t i) {
     const std::string& name = cases.order[i];
     const CaseRuns& runs = cases.runs.at(name);
+    const json& case_runs = all.at("cases").at(name).at("runs");
+    const bool swept = IsSwept(runs.configs);
     // A case whose figures cannot be drawn keeps its runs; the error is kept
     // with it and the study's exit code says so.
     try {
+      if (swept) {
+        reports[i]["sweep_summary"] = SummarizeSweep(runs.configs, case_runs);
+        reports[i]["sweep_figures"] =
+            WriteSweepFigures(name, runs.configs, case_runs,
+                              reports[i]["sweep_summary"], tmp / "figures");
+      }
+      const DetailRuns detail = SelectDetailRuns(runs, case_runs, swept);
       std::vector<RunOutcome> outcomes;
-      for (const fs::path& entry : runs.entries)
+      for (const fs::path& entry : detail.entries)
         outcomes.push_back(ReadCachedOutcome(entry));
+      std::vector<const RunConfig*> cfgs;
       std::vector<const RunOutcome*> outs;
-      for (const RunOutcome& o : outcomes) outs.push_back(&o);
+      for (size_t k = 0; k < outcomes.size(); ++k) {
+        cfgs.push_back(&detail.configs[k]);
+        outs.push_back(&outcomes[k]);
+      }
       reports[i]["figures"] =
-          WriteCaseFigures(name, runs.configs, outs, tmp / "figures");
-      reports[i]["frames"] =
-          WriteCaseFrames(name, runs.configs, outs, tmp / "frames");
+          WriteCaseFigures(name, cfgs, outs, tmp / "figures", detail.overlays);
+      reports[i]["frames"] = WriteCaseFrames(name, cfgs, outs, tmp / "frames");
     } catch (const std::runtime_error& e) {
       reports[i] = {{"report_error", e.what()}};
     }

@@ -125,7 +125,8 @@ std::string WriteOrientationErrorFigure(const CaseRuns& c, FigureBatch* batch) {
   p.title = c.name + ": orientation error of the tool axis";
   p.x_label = "t [s]";
   p.y_label = "orientation error [rad]";
-  p.series = c.Each([](const TickRecord& r) { return r.orientation_error_rad; });
+  p.series =
+      c.Each([](const TickRecord& r) { return r.orientation_error_rad; });
   return Write(p, batch, c.name + "_orientation_error");
 }
 
@@ -141,12 +142,11 @@ std::string WriteRnnVsJmpiFigure(const CaseRuns& c, size_t rnn, size_t jmpi,
             c.cfgs[jmpi]->run_name;
   p.x_label = "t [s]";
   p.y_label = "{/Symbol q} [rad]";
-  for (const auto& [run, out] :
-       {std::pair{rnn, &a}, std::pair{jmpi, &b}})
+  for (const auto& [run, out] : {std::pair{rnn, &a}, std::pair{jmpi, &b}})
     for (int j = 0; j < n; ++j)
-      p.series.push_back(TimeSeries(
-          c.cfgs[run]->run_name + " joint " + std::to_string(j + 1), *out,
-          [=](const TickRecord& r) { return r.q[j]; }));
+      p.series.push_back(
+          TimeSeries(c.cfgs[run]->run_name + " joint " + std::to_string(j + 1),
+                     *out, [=](const TickRecord& r) { return r.q[j]; }));
   // Same colour for a joint in both runs, solid for the first, dashed after.
   p.paired_styles = n;
   const RunConfig& cfg = *c.cfgs[rnn];
@@ -256,21 +256,18 @@ std::string WritePathFigure(const std::string& name, const RunConfig& cfg,
   return Write(p, batch, name + "_" + cfg.run_name + "_path");
 }
 
-}  // namespace
-
-std::vector<std::string> WriteCaseFigures(
-    const std::string& name, const std::vector<const RunConfig*>& cfgs,
-    const std::vector<const RunOutcome*>& outs, const fs::path& dir) {
-  const CaseRuns runs{name, cfgs, outs};
-  if (!runs.FirstLogged()) return {};  // no run of the case has a log
-  FigureBatch batch{dir, {}};
-  std::vector<std::string> paths = {WriteTauNormFigure(runs, &batch),
-                                    WriteForceFigure(runs, &batch),
-                                    WritePositionErrorFigure(runs, &batch)};
-  const bool orientation = std::any_of(
-      cfgs.begin(), cfgs.end(),
-      [](const RunConfig* c) { return c->orientation.enabled; });
-  if (orientation) paths.push_back(WriteOrientationErrorFigure(runs, &batch));
+// The figures every run of the case shares.
+std::vector<std::string> WriteOverlayFigures(const CaseRuns& runs,
+                                             FigureBatch* batch) {
+  const auto& cfgs = runs.cfgs;
+  const auto& outs = runs.outs;
+  std::vector<std::string> paths = {WriteTauNormFigure(runs, batch),
+                                    WriteForceFigure(runs, batch),
+                                    WritePositionErrorFigure(runs, batch)};
+  const bool orientation =
+      std::any_of(cfgs.begin(), cfgs.end(),
+                  [](const RunConfig* c) { return c->orientation.enabled; });
+  if (orientation) paths.push_back(WriteOrientationErrorFigure(runs, batch));
   // The first RNN run and the first JMPI run, both logged, side by side.
   std::optional<size_t> rnn, jmpi;
   for (size_t i = 0; i < cfgs.size(); ++i) {
@@ -281,7 +278,22 @@ std::vector<std::string> WriteCaseFigures(
       rnn = i;
     }
   }
-  if (rnn && jmpi) paths.push_back(WriteRnnVsJmpiFigure(runs, *rnn, *jmpi, &batch));
+  if (rnn && jmpi)
+    paths.push_back(WriteRnnVsJmpiFigure(runs, *rnn, *jmpi, batch));
+  return paths;
+}
+
+}  // namespace
+
+std::vector<std::string> WriteCaseFigures(
+    const std::string& name, const std::vector<const RunConfig*>& cfgs,
+    const std::vector<const RunOutcome*>& outs, const fs::path& dir,
+    bool overlays) {
+  const CaseRuns runs{name, cfgs, outs};
+  if (!runs.FirstLogged()) return {};  // no run of the case has a log
+  FigureBatch batch{dir, {}};
+  std::vector<std::string> paths;
+  if (overlays) paths = WriteOverlayFigures(runs, &batch);
   for (size_t i = 0; i < cfgs.size(); ++i) {
     if (outs[i]->log.ticks.empty() || !cfgs[i]->report.run_figures) continue;
     for (bool speeds : {false, true})

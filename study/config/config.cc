@@ -330,6 +330,8 @@ std::optional<std::vector<double>> ReadFrameTimes(Reader* r,
 void ReadReportOptions(Reader r, RunReportOptions* o) {
   o->run_figures = r.Bool("run_figures", o->run_figures);
   o->animation = r.Bool("animation", o->animation);
+  o->force_band_N = r.Positive("force_band_N", o->force_band_N);
+  o->position_band_m = r.Positive("position_band_m", o->position_band_m);
   r.Finish();
 }
 
@@ -620,6 +622,7 @@ void ReadCase(const json& c, size_t ci, const std::string& path,
       RunConfig cfg = std::move(*read);
       cfg.case_name = case_name;
       cfg.run_name = run_name;
+      cfg.study_run_name = run_names[ri];
       cfg.case_description = case_description;
       cfg.run_description = ReadDescription(runs[ri], path, rwhere);
       cfg.paper = paper;

@@ -132,6 +132,11 @@ struct RunReportOptions {
   bool run_figures{true};
   /// The GIF of this run.
   bool animation{true};
+  /// The bands a sweep's summary counts runs within (docs/report.md,
+  /// "Sweeps"): the largest normal force error [N] and position error [m]
+  /// after settle_s.
+  double force_band_N{0.5};
+  double position_band_m{0.005};
 };
 
 /// Study key `log`: what a run's CSV keeps (docs/outputs.md, "Run logs").
@@ -147,6 +152,8 @@ struct LogConfig {
 /// One run: a case with one run's overrides applied, fully validated.
 struct RunConfig {
   std::string case_name, run_name;
+  /// The run's name in the study file: run_name without a sweep's suffix.
+  std::string study_run_name;
   RobotConfig robot;
   SurfaceConfig surface;
   ReferenceConfig reference;

@@ -508,6 +508,45 @@ TEST_F(CliTest, MergedShardsEqualTheWholeStudy) {
   EXPECT_FALSE(fs::exists(bad));
 }
 
+// A sweep of more than twelve runs is reported as a sweep: its summary and
+// figures, no curve per run, and figures of its own for the first five runs
+// that are not ok only; the page folds the table of every run.
+TEST_F(CliTest, ALargeSweepIsReportedAsASweep) {
+  nlohmann::json& c = study_["cases"][0];
+  c.erase("paper");
+  c["sweep"] = {{"grid", {{"gains.k", {2, 3, 4, 5, 6, 7, 8}}}}};
+  const std::string s = Write(study_, "s.json");
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(RunCli("run " + s + " --out " + out.string() + " -q"), 0);
+  const nlohmann::json r = ReadResults(out);
+  const nlohmann::json& cs = r["cases"]["planar_fixed_point"];
+  ASSERT_EQ(cs["runs"].size(), 14u);
+  const nlohmann::json& sum = cs["sweep_summary"];
+  EXPECT_EQ(sum["runs"], 14);
+  int not_ok = 0;
+  for (const auto& run : cs["runs"].items())
+    not_ok += run.value()["status"] != "ok";
+  ASSERT_GT(not_ok, 5) << "the test needs more than five runs not ok";
+  EXPECT_EQ(sum["failing"].size(), static_cast<size_t>(not_ok));
+  EXPECT_EQ(sum["torque_reduction"]["pairs"].get<int>() > 0, true);
+  EXPECT_GE(cs["sweep_figures"].size(), 6u);
+  int detailed = 0;
+  for (const nlohmann::json& f : cs["figures"]) {
+    const std::string src = f;
+    EXPECT_EQ(src.find("tau_norm"), std::string::npos) << src;
+    detailed +=
+        src.size() > 11 && src.compare(src.size() - 11, 11, "_joints.png") == 0;
+  }
+  EXPECT_EQ(detailed, 5);
+  for (const nlohmann::json& f : cs["sweep_figures"])
+    EXPECT_TRUE(fs::exists(out / f["src"].get<std::string>())) << f["src"];
+  const std::string html = Slurp(out / "index.html");
+  for (const char* text :
+       {"<h3>The sweep</h3>", "<details><summary>Every run (14)",
+        "runs not ok (each config reruns its run alone)"})
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+}
+
 // A URDF with a continuous joint (no position limits) runs and is reported
 // like any other: no infinite limit reaches a figure or results.json.
 TEST_F(CliTest, AContinuousJointRunsAndIsReported) {

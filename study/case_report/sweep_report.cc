@@ -1,0 +1,305 @@
+#include "study/case_report/sweep_report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "report/plot.h"
+
+namespace mfstudy::study {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::optional<double> Number(const json& v) {
+  if (v.is_number()) return v.get<double>();
+  return std::nullopt;
+}
+
+// The metrics a sweep's figures show, from a run's results entry.
+struct Measure {
+  const char* key;
+  const char* label;  // gnuplot enhanced text
+  const char* caption;
+  bool log;
+};
+const Measure kForce = {"max_normal_force_error_N",
+                        "max normal force error after settle [N]",
+                        "largest normal force error after settle_s", true};
+const Measure kPosition = {"max_position_error_m",
+                           "max position error after settle [m]",
+                           "largest position error after settle_s", true};
+const Measure kReduction = {
+    "torque_reduction",
+    "torque reduction 1 - J_{/Symbol t}/J_{/Symbol t,no opt}",
+    "torque reduction against the run without the "
+    "τ term",
+    false};
+
+bool IsRnnWithTerm(const RunConfig& c) {
+  return c.controller.variant != Variant::kJmpi &&
+         c.controller.formulation.optimise;
+}
+bool IsRnnWithoutTerm(const RunConfig& c) {
+  return c.controller.variant != Variant::kJmpi &&
+         !c.controller.formulation.optimise;
+}
+
+// The study file's runs of the case in order, each with its generated runs.
+std::vector<std::pair<std::string, std::vector<const RunConfig*>>> Groups(
+    const std::vector<const RunConfig*>& configs) {
+  std::vector<std::pair<std::string, std::vector<const RunConfig*>>> groups;
+  for (const RunConfig* c : configs) {
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) {
+      return g.first == c->study_run_name;
+    });
+    if (it == groups.end()) {
+      groups.push_back({c->study_run_name, {}});
+      it = groups.end() - 1;
+    }
+    it->second.push_back(c);
+  }
+  return groups;
+}
+
+// Torque reductions by the name of the run with the τ term: the first group
+// with the term against the first without it, runs paired by swept values.
+std::map<std::string, double> CalcReductions(
+    const std::vector<const RunConfig*>& configs, const json& runs) {
+  const auto groups = Groups(configs);
+  const std::vector<const RunConfig*>* with = nullptr;
+  const std::vector<const RunConfig*>* without = nullptr;
+  for (const auto& [name, members] : groups) {
+    if (!with && IsRnnWithTerm(*members.front())) with = &members;
+    if (!without && IsRnnWithoutTerm(*members.front())) without = &members;
+  }
+  std::map<std::string, double> reductions;
+  if (!with || !without) return reductions;
+  std::map<std::string, const RunConfig*> by_values;
+  for (const RunConfig* c : *without) by_values[c->sweep_values.dump()] = c;
+  for (const RunConfig* c : *with) {
+    const auto partner = by_values.find(c->sweep_values.dump());
+    if (partner == by_values.end()) continue;
+    const std::optional<double> a =
+        Number(runs.at(c->run_name)["metrics"]["J_tau_Nms"]);
+    const std::optional<double> b =
+        Number(runs.at(partner->second->run_name)["metrics"]["J_tau_Nms"]);
+    if (a && b && *b > 0) reductions[c->run_name] = 1.0 - *a / *b;
+  }
+  return reductions;
+}
+
+int LimitTicks(const json& metrics) {
+  int ticks = 0;
+  for (const char* k : {"joint_position", "joint_velocity", "joint_torque"})
+    ticks += metrics["violations"].value(k, 0);
+  return ticks;
+}
+
+// The value a figure shows for one run (nullopt: none, e.g. never settled).
+std::optional<double> ValueOf(const Measure& m, const RunConfig& c,
+                              const json& runs,
+                              const std::map<std::string, double>& reductions) {
+  if (std::string(m.key) == kReduction.key) {
+    const auto it = reductions.find(c.run_name);
+    if (it == reductions.end()) return std::nullopt;
+    return it->second;
+  }
+  const std::optional<double> v = Number(runs.at(c.run_name)["metrics"][m.key]);
+  if (v && m.log && !(*v > 0)) return std::nullopt;  // no place on a log axis
+  return v;
+}
+
+// y = fraction of the values ≤ x: the whole distribution, no bins to choose.
+report::Series Ecdf(const std::string& label, std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  report::Series s;
+  s.label = label;
+  for (size_t i = 0; i < values.size(); ++i) {
+    s.x.push_back(values[i]);
+    s.y.push_back(static_cast<double>(i + 1) / values.size());
+  }
+  return s;
+}
+
+// A file-name-safe form of a key path ("plant.stiffness_N_per_m").
+std::string Stem(const std::string& key) {
+  std::string s;
+  for (char ch : key)
+    s += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+  return s;
+}
+
+}  // namespace
+
+bool IsSwept(const std::vector<const RunConfig*>& configs) {
+  return std::any_of(configs.begin(), configs.end(), [](const RunConfig* c) {
+    return !c->sweep_values.empty();
+  });
+}
+
+json SummarizeSweep(const std::vector<const RunConfig*>& configs,
+                    const json& runs) {
+  json summary;
+  std::set<std::string> keys;
+  json status_counts = {{"ok", 0}, {"degraded", 0}, {"failed", 0}};
+  json failing = json::array();
+  for (const RunConfig* c : configs) {
+    for (const auto& item : c->sweep_values.items()) keys.insert(item.key());
+    const json& r = runs.at(c->run_name);
+    const std::string status = r.value("status", "failed");
+    status_counts[status] = status_counts.value(status, 0) + 1;
+    if (status != "ok")
+      failing.push_back({{"run", c->run_name},
+                         {"status", status},
+                         {"reasons", r.value("reasons", json::array())},
+                         {"message", r.value("message", "")},
+                         {"config", r.value("config", "")}});
+  }
+  summary["runs"] = configs.size();
+  summary["status_counts"] = status_counts;
+  summary["keys"] = keys;
+  json groups = json::array();
+  for (const auto& [name, members] : Groups(configs)) {
+    int ok = 0, failed = 0, within = 0, force = 0, position = 0, contact = 0;
+    json exceptions = json::array();
+    for (const RunConfig* c : members) {
+      const json& r = runs.at(c->run_name);
+      const json& m = r["metrics"];
+      ok += r["status"] == "ok";
+      failed += r["status"] == "failed";
+      if (LimitTicks(m) == 0) {
+        ++within;
+      } else {
+        exceptions.push_back(c->run_name);
+      }
+      const std::optional<double> f = Number(m["max_normal_force_error_N"]),
+                                  p = Number(m["max_position_error_m"]);
+      force += f && *f <= c->report.force_band_N;
+      position += p && *p <= c->report.position_band_m;
+      contact += !m["first_contact_s"].is_null() &&
+                 m["contact"].value("losses", 1) == 0;
+    }
+    groups.push_back(
+        {{"run", name},
+         {"runs", members.size()},
+         {"ok", ok},
+         {"failed", failed},
+         {"within_limits", within},
+         {"limit_exceptions", exceptions},
+         {"force_within_band", force},
+         {"position_within_band", position},
+         {"kept_contact", contact},
+         {"force_band_N", members.front()->report.force_band_N},
+         {"position_band_m", members.front()->report.position_band_m}});
+  }
+  summary["groups"] = groups;
+  const std::map<std::string, double> reductions =
+      CalcReductions(configs, runs);
+  json reduction = {{"pairs", reductions.size()}};
+  if (!reductions.empty()) {
+    std::vector<double> v;
+    for (const auto& [run, value] : reductions) v.push_back(value);
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    reduction["min"] = v.front();
+    reduction["max"] = v.back();
+    reduction["median"] = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    reduction["by_run"] = reductions;
+  }
+  summary["torque_reduction"] = reduction;
+  summary["failing"] = failing;
+  return summary;
+}
+
+json WriteSweepFigures(const std::string& case_name,
+                       const std::vector<const RunConfig*>& configs,
+                       const json& runs, const json& summary,
+                       const fs::path& dir) {
+  const std::map<std::string, double> reductions =
+      CalcReductions(configs, runs);
+  const auto groups = Groups(configs);
+  json figures = json::array();
+  std::vector<std::string> stems;
+  auto write = [&](const report::LinePlot& plot, const std::string& stem,
+                   const std::string& caption) {
+    for (const report::Series& s : plot.series)
+      if (s.x.empty()) return;  // gnuplot refuses an empty data block
+    if (plot.series.empty()) return;
+    report::WritePlotFiles(plot, dir.string(), stem);
+    stems.push_back(stem);
+    figures.push_back(
+        {{"src", "figures/" + stem + ".png"}, {"caption", caption}});
+  };
+  const std::vector<Measure> measures = {kForce, kPosition, kReduction};
+  for (const Measure& m : measures) {
+    report::LinePlot p;
+    p.title = case_name + ": the sweep";
+    p.x_label = m.label;
+    p.y_label = "fraction of runs";
+    p.log_x = m.log;
+    for (const auto& [name, members] : groups) {
+      std::vector<double> values;
+      for (const RunConfig* c : members)
+        if (const auto v = ValueOf(m, *c, runs, reductions))
+          values.push_back(*v);
+      if (!values.empty()) p.series.push_back(Ecdf(name, values));
+    }
+    write(p, case_name + "_sweep_" + m.key + "_cdf",
+          std::string("Distribution of the ") + m.caption +
+              " over the sweep (empirical CDF), per run of the study file");
+  }
+  for (const std::string key : summary["keys"]) {
+    // Only keys whose every value is a number have an axis.
+    bool numeric = true, positive = true;
+    double lo = INFINITY, hi = -INFINITY;
+    for (const RunConfig* c : configs) {
+      const json v = c->sweep_values.value(key, json());
+      if (!v.is_number()) {
+        numeric = false;
+        break;
+      }
+      const double x = v.get<double>();
+      positive = positive && x > 0;
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    if (!numeric) continue;
+    for (const Measure& m : measures) {
+      report::LinePlot p;
+      p.title = case_name + ": the sweep";
+      p.x_label = report::PlainText(key);
+      p.y_label = m.label;
+      p.log_x = positive && hi > 20 * lo;  // a range over decades
+      p.log_y = m.log;
+      const std::pair<const char*, const char*> kStatusColors[] = {
+          {"ok", "#2ca02c"}, {"degraded", "#ff7f0e"}, {"failed", "#d62728"}};
+      for (const auto& [status, color] : kStatusColors) {
+        report::Series s;
+        s.label = status;
+        for (const RunConfig* c : configs) {
+          if (runs.at(c->run_name).value("status", "") != status) continue;
+          const auto v = ValueOf(m, *c, runs, reductions);
+          if (!v) continue;
+          s.x.push_back(c->sweep_values[key].get<double>());
+          s.y.push_back(*v);
+        }
+        if (!s.x.empty()) {
+          p.series.push_back(std::move(s));
+          p.points.push_back(true);
+          p.point_colors.push_back(color);
+        }
+      }
+      write(p, case_name + "_sweep_" + m.key + "_vs_" + Stem(key),
+            std::string("The ") + m.caption + " of each run against " + key +
+                ", by status");
+    }
+  }
+  report::DrawPlots(dir.string(), stems);
+  return figures;
+}
+
+}  // namespace mfstudy::study

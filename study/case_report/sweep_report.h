@@ -1,0 +1,44 @@
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "study/config/config.h"
+
+namespace mfstudy::study {
+
+/// Whether a case is swept (any of its runs carries swept values).
+bool IsSwept(const std::vector<const RunConfig*>& configs);
+
+/// A swept case as a whole, from its runs' results entries alone
+/// (results.json `cases.C.sweep_summary`; the rules: docs/report.md,
+/// "Sweeps"):
+///   `runs`, `status_counts`, `keys` (the swept key paths);
+///   `groups`: per run of the study file (its generated runs together):
+///     `runs`, `ok`, `failed`, `within_limits` (no tick past a joint's
+///     position, speed or torque bound), `force_within_band` and
+///     `position_within_band` (largest normal force and position error after
+///     settle_s within the run's `report.force_band_N` and
+///     `report.position_band_m`), `kept_contact` (touched and never lost it),
+///     `limit_exceptions` (the runs that broke a limit);
+///   `torque_reduction`: 1 − J_τ(with the τ term)/J_τ(without) over pairs of
+///     RNN runs with and without it that share their swept values: `pairs`,
+///     `min`, `median`, `max`, `by_run` (keyed by the run with the term);
+///   `failing`: every run not ok, with its status, reasons and config.
+nlohmann::json SummarizeSweep(const std::vector<const RunConfig*>& configs,
+                              const nlohmann::json& runs);
+
+/// The sweep's figures, drawn by one gnuplot: for each group the
+/// distribution (empirical CDF) of the force and position errors and of the
+/// torque reduction, and each of them against each numeric swept key, dots
+/// coloured by status. Returns [{"src": "figures/…png", "caption": …}].
+/// @throws std::runtime_error if a figure cannot be drawn.
+nlohmann::json WriteSweepFigures(const std::string& case_name,
+                                 const std::vector<const RunConfig*>& configs,
+                                 const nlohmann::json& runs,
+                                 const nlohmann::json& summary,
+                                 const std::filesystem::path& figures_dir);
+
+}  // namespace mfstudy::study

@@ -1,0 +1,158 @@
+// Tests for study/case_report/sweep_report.h: a sweep's summary counted by
+// hand from hand-written results, the torque reduction's pairs and median,
+// and which figures a sweep gets.
+#include "study/case_report/sweep_report.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "tests/test_utilities.h"
+
+namespace mfstudy::study {
+namespace {
+
+using nlohmann::json;
+
+RunConfig Run(const std::string& base, const std::string& suffix, bool optimise,
+              json values) {
+  RunConfig c;
+  c.case_name = "c";
+  c.study_run_name = base;
+  c.run_name = base + "-" + suffix;
+  c.controller.variant = optimise ? Variant::kRnn : Variant::kRnnNoOpt;
+  c.controller.formulation.optimise = optimise;
+  c.sweep_values = std::move(values);
+  return c;
+}
+
+json Result(const std::string& status, double force_error,
+            double position_error, double j_tau, int losses, int limit_ticks) {
+  return {{"status", status},
+          {"reasons", status == "ok" ? json::array() : json::array({"why"})},
+          {"message", ""},
+          {"config", "config/c/x.json"},
+          {"metrics",
+           {{"max_normal_force_error_N", force_error},
+            {"max_position_error_m", position_error},
+            {"J_tau_Nms", j_tau},
+            {"first_contact_s", 0.5},
+            {"contact", {{"losses", losses}}},
+            {"violations",
+             {{"joint_position", limit_ticks},
+              {"joint_velocity", 0},
+              {"joint_torque", 0}}}}}};
+}
+
+struct Sweep {
+  std::vector<RunConfig> configs;
+  json runs;
+  std::vector<const RunConfig*> pointers() const {
+    std::vector<const RunConfig*> p;
+    for (const RunConfig& c : configs) p.push_back(&c);
+    return p;
+  }
+};
+
+// Three samples of k_f, each run with and without the τ term.
+Sweep MakeSweep() {
+  Sweep s;
+  const double kf[] = {100, 1000, 10000};
+  for (int i = 0; i < 3; ++i) {
+    const std::string suffix = "r" + std::to_string(i);
+    s.configs.push_back(Run("rnn", suffix, true, {{"plant.k", kf[i]}}));
+    s.configs.push_back(Run("noopt", suffix, false, {{"plant.k", kf[i]}}));
+  }
+  s.configs[2].report.force_band_N = 0.05;  // rnn-r1's own, tighter band
+  // rnn: J_τ 8, 9, 3; noopt: 10, 10, 4 → reductions 0.2, 0.1, 0.25.
+  s.runs["rnn-r0"] = Result("ok", 0.1, 0.001, 8, 0, 0);
+  s.runs["rnn-r1"] = Result("ok", 0.1, 0.001, 9, 0, 0);  // outside 0.05 N
+  s.runs["rnn-r2"] = Result("degraded", 2.0, 0.01, 3, 1, 4);
+  s.runs["noopt-r0"] = Result("ok", 0.2, 0.002, 10, 0, 0);
+  s.runs["noopt-r1"] = Result("failed", 0.3, 0.02, 10, 0, 0);
+  s.runs["noopt-r2"] = Result("ok", 0.4, 0.004, 4, 0, 0);
+  return s;
+}
+
+TEST(SweepReportTest, SummaryCountsEachRunByItsOwnBands) {
+  const Sweep s = MakeSweep();
+  ASSERT_TRUE(IsSwept(s.pointers()));
+  const json sum = SummarizeSweep(s.pointers(), s.runs);
+  EXPECT_EQ(sum["runs"], 6);
+  EXPECT_EQ(sum["keys"], json::array({"plant.k"}));
+  EXPECT_EQ(sum["status_counts"],
+            (json{{"ok", 4}, {"degraded", 1}, {"failed", 1}}));
+  ASSERT_EQ(sum["groups"].size(), 2u);
+  const json& rnn = sum["groups"][0];
+  EXPECT_EQ(rnn["run"], "rnn");
+  EXPECT_EQ(rnn["runs"], 3);
+  EXPECT_EQ(rnn["ok"], 2);
+  EXPECT_EQ(rnn["within_limits"], 2);
+  EXPECT_EQ(rnn["limit_exceptions"], json::array({"rnn-r2"}));
+  EXPECT_EQ(rnn["force_within_band"], 1);  // r0; r1 has 0.05 N, r2 2 N
+  EXPECT_EQ(rnn["position_within_band"], 2);
+  EXPECT_EQ(rnn["kept_contact"], 2);
+  const json& noopt = sum["groups"][1];
+  EXPECT_EQ(noopt["failed"], 1);
+  EXPECT_EQ(noopt["force_within_band"], 3);
+  EXPECT_EQ(noopt["position_within_band"], 2);  // 0.02 m is outside 5 mm
+  const json& t = sum["torque_reduction"];
+  EXPECT_EQ(t["pairs"], 3);
+  EXPECT_NEAR(t["min"].get<double>(), 0.1, 1e-12);
+  EXPECT_NEAR(t["median"].get<double>(), 0.2, 1e-12);
+  EXPECT_NEAR(t["max"].get<double>(), 0.25, 1e-12);
+  EXPECT_NEAR(t["by_run"]["rnn-r2"].get<double>(), 0.25, 1e-12);
+  std::vector<std::string> failing;
+  for (const json& f : sum["failing"]) failing.push_back(f["run"]);
+  // In study order.
+  EXPECT_EQ(failing, (std::vector<std::string>{"noopt-r1", "rnn-r2"}));
+  EXPECT_EQ(sum["failing"][1]["reasons"], json::array({"why"}));
+}
+
+// Runs pair by their swept values, not by their order or names.
+TEST(SweepReportTest, PairsShareSweptValues) {
+  Sweep s = MakeSweep();
+  std::swap(s.configs[1].sweep_values, s.configs[3].sweep_values);
+  const json t = SummarizeSweep(s.pointers(), s.runs)["torque_reduction"];
+  EXPECT_EQ(t["pairs"], 3);
+  // rnn-r0 (k 100) now pairs with noopt-r1 (J_τ 10): 0.2; rnn-r1 (k 1000)
+  // with noopt-r0 (10): 0.1.
+  EXPECT_NEAR(t["by_run"]["rnn-r0"].get<double>(), 0.2, 1e-12);
+  EXPECT_NEAR(t["by_run"]["rnn-r1"].get<double>(), 0.1, 1e-12);
+  for (RunConfig& c : s.configs) c.controller.formulation.optimise = true;
+  EXPECT_EQ(SummarizeSweep(s.pointers(), s.runs)["torque_reduction"]["pairs"],
+            0);
+}
+
+// Distributions for the three measures, and each against a numeric key; a
+// key of strings has no axis.
+TEST(SweepReportTest, FiguresForNumericKeys) {
+  Sweep s = MakeSweep();
+  for (size_t i = 0; i < s.configs.size(); ++i)
+    s.configs[i].sweep_values["surface.type"] = i / 2 ? "plane" : "cylinder";
+  const json sum = SummarizeSweep(s.pointers(), s.runs);
+  const std::filesystem::path dir =
+      testing::UniqueTempDir("mfstudy_sweep_report_test");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const json figures = WriteSweepFigures("c", s.pointers(), s.runs, sum, dir);
+  std::vector<std::string> srcs;
+  for (const json& f : figures) {
+    srcs.push_back(f["src"]);
+    EXPECT_FALSE(f["caption"].get<std::string>().empty());
+    EXPECT_TRUE(
+        std::filesystem::exists(dir / f["src"].get<std::string>().substr(8)))
+        << f["src"];
+  }
+  EXPECT_EQ(srcs, (std::vector<std::string>{
+                      "figures/c_sweep_max_normal_force_error_N_cdf.png",
+                      "figures/c_sweep_max_position_error_m_cdf.png",
+                      "figures/c_sweep_torque_reduction_cdf.png",
+                      "figures/c_sweep_max_normal_force_error_N_vs_plant_k.png",
+                      "figures/c_sweep_max_position_error_m_vs_plant_k.png",
+                      "figures/c_sweep_torque_reduction_vs_plant_k.png"}));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace mfstudy::study
