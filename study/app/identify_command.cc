@@ -130,9 +130,9 @@ nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
   }
   if (!options.quiet) {
     std::cerr << "mfstudy identify: " << options.log_path << ": "
-              << model::ToString(best.law) << ", " << FormatParameters(best) << "; rms " << best.rms_N << " N over "
-              << best.contact_samples << " samples in contact (of "
-              << best.samples << "); wrote "
+              << model::ToString(best.law) << ", " << FormatParameters(best)
+              << "; rms " << best.rms_N << " N over " << best.contact_samples
+              << " samples in contact (of " << best.samples << "); wrote "
               << (target / "identify.json").string() << "\n";
   }
   return out;

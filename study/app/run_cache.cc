@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "study/case_report/sweep_report.h"
 #include "study/run/metrics.h"
 
 namespace mfstudy::study {
@@ -165,7 +166,10 @@ fs::path RunCache::Publish(const std::string& hash, const RunConfig& cfg,
     WriteRunCsv(out.log, (tmp / csv.get<std::string>()).string(),
                 {cfg.log.every_ticks, cfg.log.gzip});
   }
-  WriteGzip(EncodeRunLog(out.log), tmp / "log.msgpack.gz");
+  // The report reads no log of a large sweep's runs (unless one asks):
+  // keeping them would be most of the output's size.
+  const bool keep_log = ReportReadsLog(cfg);
+  if (keep_log) WriteGzip(EncodeRunLog(out.log), tmp / "log.msgpack.gz");
   const json entry = {{"hash", hash},
                       {"case", cfg.case_name},
                       {"run", cfg.run_name},
@@ -176,7 +180,8 @@ fs::path RunCache::Publish(const std::string& hash, const RunConfig& cfg,
                       {"solver", out.solver},
                       {"limit_events", CalcLimitEvents(cfg, out)},
                       {"wall_s", out.wall_s},
-                      {"csv", csv}};
+                      {"csv", csv},
+                      {"log", keep_log}};
   WriteJsonFile(entry, tmp / "entry.json");
   const fs::path final_dir = dir_ / hash;
   fs::remove_all(final_dir);  // --force: the older entry of the same hash
@@ -214,7 +219,8 @@ RunOutcome ReadCachedOutcome(const fs::path& entry_dir) {
     throw std::runtime_error((entry_dir / "entry.json").string() +
                              ": damaged (" + e.what() + ")");
   }
-  out.log = DecodeRunLog(ReadGzip(entry_dir / "log.msgpack.gz"));
+  if (entry.value("log", true))
+    out.log = DecodeRunLog(ReadGzip(entry_dir / "log.msgpack.gz"));
   return out;
 }
 

@@ -32,7 +32,8 @@ class RunHasher {
 
 /// Finished runs kept by hash, one folder each, <cache>/<hash>/:
 ///   entry.json       the run's results entry (status, reasons, metrics, …);
-///   log.msgpack.gz   its whole log (EncodeRunLog), which the report draws;
+///   log.msgpack.gz   its whole log (EncodeRunLog), which the report draws
+///                    (only for the runs the report reads: ReportReadsLog);
 ///   run.csv[.gz]     its CSV as the study's `log` asks (none for csv false).
 /// A folder appears complete or not at all (assembled under another name,
 /// then renamed), so a study killed at any point leaves only whole entries.

@@ -312,38 +312,21 @@ void RunExperiments(const Cases& cases, Progress* progress, json* results) {
   }
 }
 
-// A swept case with more runs than this shows them as a sweep (figures of
-// metrics against swept values) rather than as curves, one per run.
-constexpr size_t kMaxOverlaidRuns = 12;
-// The runs of a large sweep that are not ok and get their own figures.
-constexpr size_t kDetailedFailingRuns = 5;
-
-// The runs of a case the report draws from their logs, and how.
+// The runs of a case the report draws from their logs (ReportReadsLog): all,
+// unless the case is a large sweep; and whether the case's figures overlay
+// them.
 struct DetailRuns {
-  std::vector<RunConfig> configs;  // copies: a failing run's figures asked for
+  std::vector<const RunConfig*> configs;
   std::vector<fs::path> entries;
   bool overlays{true};
 };
 
-// Every run, unless the case is a large sweep: then the runs that ask for
-// figures, frames or an animation, and the first few that are not ok.
-DetailRuns SelectDetailRuns(const CaseRuns& runs, const json& case_runs,
-                            bool swept) {
+DetailRuns SelectDetailRuns(const CaseRuns& runs) {
   DetailRuns d;
-  const size_t n = runs.configs.size();
-  d.overlays = !swept || n <= kMaxOverlaidRuns;
-  size_t failing = 0;
-  for (size_t i = 0; i < n; ++i) {
-    RunConfig cfg = *runs.configs[i];
-    const bool asks = cfg.report.run_figures || cfg.report.animation ||
-                      !cfg.frame_times_s || !cfg.frame_times_s->empty();
-    const bool not_ok = case_runs.at(cfg.run_name).value("status", "") != "ok";
-    if (!d.overlays && !asks) {
-      if (!not_ok || failing >= kDetailedFailingRuns) continue;
-      ++failing;
-      cfg.report.run_figures = true;
-    }
-    d.configs.push_back(std::move(cfg));
+  for (size_t i = 0; i < runs.configs.size(); ++i) {
+    if (InLargeSweep(*runs.configs[i])) d.overlays = false;
+    if (!ReportReadsLog(*runs.configs[i])) continue;
+    d.configs.push_back(runs.configs[i]);
     d.entries.push_back(runs.entries[i]);
   }
   return d;
@@ -373,16 +356,13 @@ void WriteCaseReports(const Cases& cases, const fs::path& tmp, int jobs,
             WriteSweepFigures(name, runs.configs, case_runs,
                               reports[i]["sweep_summary"], tmp / "figures");
       }
-      const DetailRuns detail = SelectDetailRuns(runs, case_runs, swept);
+      const DetailRuns detail = SelectDetailRuns(runs);
       std::vector<RunOutcome> outcomes;
       for (const fs::path& entry : detail.entries)
         outcomes.push_back(ReadCachedOutcome(entry));
-      std::vector<const RunConfig*> cfgs;
+      const std::vector<const RunConfig*>& cfgs = detail.configs;
       std::vector<const RunOutcome*> outs;
-      for (size_t k = 0; k < outcomes.size(); ++k) {
-        cfgs.push_back(&detail.configs[k]);
-        outs.push_back(&outcomes[k]);
-      }
+      for (const RunOutcome& o : outcomes) outs.push_back(&o);
       reports[i]["figures"] =
           WriteCaseFigures(name, cfgs, outs, tmp / "figures", detail.overlays);
       reports[i]["frames"] = WriteCaseFrames(name, cfgs, outs, tmp / "frames");

@@ -141,6 +141,15 @@ bool IsSwept(const std::vector<const RunConfig*>& configs) {
   });
 }
 
+bool InLargeSweep(const RunConfig& c) {
+  return !c.sweep_values.empty() && c.case_runs > kMaxOverlaidRuns;
+}
+
+bool ReportReadsLog(const RunConfig& c) {
+  return !InLargeSweep(c) || c.report.run_figures || c.report.animation ||
+         !c.frame_times_s || !c.frame_times_s->empty();
+}
+
 json SummarizeSweep(const std::vector<const RunConfig*>& configs,
                     const json& runs) {
   json summary;

@@ -9,8 +9,21 @@
 
 namespace mfstudy::study {
 
+/// A swept case with more runs than this in the study file is a large
+/// sweep: shown by its metrics (the summary and figures below), not by a
+/// curve per run.
+inline constexpr int kMaxOverlaidRuns = 12;
+
 /// Whether a case is swept (any of its runs carries swept values).
 bool IsSwept(const std::vector<const RunConfig*>& configs);
+
+/// Whether the run belongs to a large sweep (above).
+bool InLargeSweep(const RunConfig& config);
+
+/// Whether the report reads the run's log: every run but a large sweep's,
+/// whose runs are read only if they ask for their own figures, frames or
+/// animation. The run cache keeps the log of these runs only.
+bool ReportReadsLog(const RunConfig& config);
 
 /// A swept case as a whole, from its runs' results entries alone
 /// (results.json `cases.C.sweep_summary`; the rules: docs/report.md,

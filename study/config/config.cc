@@ -749,6 +749,9 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
   for (size_t ci = 0; ci < cases.size(); ++ci)
     ReadCase(cases[ci], ci, path, defaults, &case_names, &inputs, &study);
   CheckFileStems(study);
+  std::map<std::string, int> case_runs;
+  for (const RunConfig& r : study.runs) ++case_runs[r.case_name];
+  for (RunConfig& r : study.runs) r.case_runs = case_runs[r.case_name];
   return study;
 }
 

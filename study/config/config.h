@@ -182,6 +182,9 @@ struct RunConfig {
   /// Whether this is its case's first run in the study file: the case's
   /// `experiment` runs on it, in the output that holds it.
   bool case_first{false};
+  /// How many runs its case has in the study file (a sweep's generated runs
+  /// counted), whatever --only or --shard keep.
+  int case_runs{1};
   /// The study's, the case's and the run's own `description` (may be empty).
   std::string case_description, run_description;
   /// The values a case's `sweep` set for this run, by key path (not swept:

@@ -509,12 +509,13 @@ TEST_F(CliTest, MergedShardsEqualTheWholeStudy) {
 }
 
 // A sweep of more than twelve runs is reported as a sweep: its summary and
-// figures, no curve per run, and figures of its own for the first five runs
-// that are not ok only; the page folds the table of every run.
+// figures, no curve per run, and figures of its own (and a log kept) only
+// for a run that asks; the page folds the table of every run.
 TEST_F(CliTest, ALargeSweepIsReportedAsASweep) {
   nlohmann::json& c = study_["cases"][0];
   c.erase("paper");
   c["sweep"] = {{"grid", {{"gains.k", {2, 3, 4, 5, 6, 7, 8}}}}};
+  c["runs"][0]["report"] = {{"run_figures", true}};  // the rnn-g… runs ask
   const std::string s = Write(study_, "s.json");
   const fs::path out = dir_ / "out";
   ASSERT_EQ(RunCli("run " + s + " --out " + out.string() + " -q"), 0);
@@ -526,7 +527,7 @@ TEST_F(CliTest, ALargeSweepIsReportedAsASweep) {
   int not_ok = 0;
   for (const auto& run : cs["runs"].items())
     not_ok += run.value()["status"] != "ok";
-  ASSERT_GT(not_ok, 5) << "the test needs more than five runs not ok";
+  ASSERT_GT(not_ok, 0) << "the test needs runs that are not ok";
   EXPECT_EQ(sum["failing"].size(), static_cast<size_t>(not_ok));
   EXPECT_EQ(sum["torque_reduction"]["pairs"].get<int>() > 0, true);
   EXPECT_GE(cs["sweep_figures"].size(), 6u);
@@ -534,10 +535,18 @@ TEST_F(CliTest, ALargeSweepIsReportedAsASweep) {
   for (const nlohmann::json& f : cs["figures"]) {
     const std::string src = f;
     EXPECT_EQ(src.find("tau_norm"), std::string::npos) << src;
+    EXPECT_EQ(src.find("rnn_noopt"), std::string::npos) << src;
     detailed +=
         src.size() > 11 && src.compare(src.size() - 11, 11, "_joints.png") == 0;
   }
-  EXPECT_EQ(detailed, 5);
+  EXPECT_EQ(detailed, 7);  // rnn-g0 … rnn-g6
+  for (const auto& run : cs["runs"].items()) {
+    const fs::path entry =
+        out / ".cache" / run.value()["hash"].get<std::string>();
+    EXPECT_EQ(fs::exists(entry / "log.msgpack.gz"),
+              run.key().rfind("rnn_noopt", 0) != 0)
+        << run.key();
+  }
   for (const nlohmann::json& f : cs["sweep_figures"])
     EXPECT_TRUE(fs::exists(out / f["src"].get<std::string>())) << f["src"];
   const std::string html = Slurp(out / "index.html");
