@@ -445,14 +445,35 @@ void WriteSweep(const std::string& case_name, const json& cs,
         << "</td></tr>\n";
   }
   out << "</table>\n";
+  // Each run past a joint bound with the rule that explains it, the
+  // unexplained ones open.
   for (const json& g : s.value("groups", json::array())) {
     const json exceptions = g.value("limit_exceptions", json::array());
     if (exceptions.empty()) continue;
-    out << "<p>" << Format(g["run"]) << ": runs past a joint limit:";
-    for (const json& r : exceptions)
-      out << " <a href=\"#" << Escape(case_name + "/" + r.get<std::string>())
-          << "\">" << Format(r) << "</a>";
-    out << "</p>\n";
+    out << "<p>" << Format(g["run"]) << ": " << exceptions.size()
+        << " runs past a joint bound:";
+    for (const auto& item :
+         g.value("limit_exceptions_by_explanation", json::object()).items())
+      if (item.value().get<int>() > 0)
+        out << " " << Format(item.value()) << " " << Escape(item.key());
+    out << ".</p>\n";
+    for (const bool unexplained : {true, false}) {
+      std::string list;
+      size_t n = 0;
+      for (const json& e : exceptions) {
+        if ((e.value("explanation", "") == "unexplained") != unexplained)
+          continue;
+        ++n;
+        const std::string run = e.value("run", "");
+        list += "<li><a href=\"#" + Escape(case_name + "/" + run) + "\">" +
+                Escape(run) + "</a> (" + Escape(e.value("explanation", "")) +
+                "): " + Escape(e.value("detail", "")) + "</li>\n";
+      }
+      if (n == 0) continue;
+      out << "<details" << (unexplained ? " open" : "") << "><summary>" << n
+          << (unexplained ? " unexplained" : " explained") << "</summary><ul>\n"
+          << list << "</ul></details>\n";
+    }
   }
   const json& t = s["torque_reduction"];
   if (t.value("pairs", 0) > 0)

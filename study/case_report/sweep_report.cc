@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 #include <set>
@@ -92,6 +93,82 @@ std::map<std::string, double> CalcReductions(
   return reductions;
 }
 
+// The largest amount by which the run's joint angles left their bounds
+// [rad], from its limit events.
+double MaxPositionOvershoot(const RunConfig& c, const json& r) {
+  double worst = 0;
+  for (const json& e : r.value("limit_events", json::array())) {
+    if (e.value("kind", "") != "exceeded") continue;
+    const std::string bound = e.value("bound", "");
+    const int j = e.value("joint", 0) - 1;
+    const std::optional<double> x = Number(e.value("extreme", json()));
+    if (!x || j < 0 || j >= c.bounds.q_max.size()) continue;
+    if (bound == "q_max") worst = std::max(worst, *x - c.bounds.q_max[j]);
+    if (bound == "q_min") worst = std::max(worst, c.bounds.q_min[j] - *x);
+  }
+  return worst;
+}
+
+// Why a run left a joint bound, by the first rule that holds (docs/report.md,
+// "Sweeps"): {"run", "explanation", "detail"}.
+json ExplainLimitException(const RunConfig& c, const json& r) {
+  const json v =
+      r.value("metrics", json::object()).value("violations", json::object());
+  const int position = v.value("joint_position", 0),
+            speed = v.value("joint_velocity", 0),
+            torque = v.value("joint_torque", 0);
+  const int infeasible = r.value("solver", json::object())
+                             .value("status_counts", json::object())
+                             .value("infeasible", 0);
+  const SensorConfig& sn = c.sensors;
+  const model::ContactParams& law = c.plant.contact;
+  const double encoder_error = 4 * sn.encoder_noise_rad +
+                               std::abs(sn.encoder_bias_rad) +
+                               sn.encoder_quantization_rad;
+  const double overshoot = MaxPositionOvershoot(c, r);
+  char detail[400];
+  json e = {{"run", c.run_name}};
+  if (infeasible > 0) {
+    std::snprintf(detail, sizeof detail,
+                  "the QP had no feasible point on %d ticks (the least-squares "
+                  "command is used there)",
+                  infeasible);
+    e["explanation"] = "infeasible";
+  } else if (speed == 0 && torque == 0 && overshoot > 0 &&
+             overshoot <= encoder_error) {
+    std::snprintf(detail, sizeof detail,
+                  "angles past their bounds by at most %.3g rad, within the "
+                  "encoders' error %.3g rad (4 sigma + bias + quantum): the "
+                  "bounds hold on the angles the controller reads",
+                  overshoot, encoder_error);
+    e["explanation"] = "encoder_error";
+  } else if (position == 0 && speed == 0 &&
+             (law.friction_coefficient > 0 || sn.force_noise_N > 0 ||
+              sn.force_bias_N != 0 || law.law != model::ContactLaw::kLinear ||
+              c.controller.k_f_N_per_m != law.stiffness_N_per_m)) {
+    std::snprintf(detail, sizeof detail,
+                  "the contact torque past its bound on %d ticks: the "
+                  "controller bounds the torque of its own contact model "
+                  "(normal force k_f depth, no friction), and the plant's "
+                  "force differs (friction %.2g, force noise %.2g N, bias "
+                  "%.2g N, k_f estimate/k_f %.3g, law %s)",
+                  torque, law.friction_coefficient, sn.force_noise_N,
+                  sn.force_bias_N,
+                  c.controller.k_f_N_per_m / law.stiffness_N_per_m,
+                  std::string(model::ToString(law.law)).c_str());
+    e["explanation"] = "force_model";
+  } else {
+    std::snprintf(detail, sizeof detail,
+                  "%d ticks past an angle bound (by up to %.3g rad), %d past a "
+                  "speed bound, %d past a torque bound, with every tick "
+                  "feasible",
+                  position, overshoot, speed, torque);
+    e["explanation"] = "unexplained";
+  }
+  e["detail"] = detail;
+  return e;
+}
+
 int LimitTicks(const json& metrics) {
   int ticks = 0;
   for (const char* k : {"joint_position", "joint_velocity", "joint_torque"})
@@ -175,6 +252,10 @@ json SummarizeSweep(const std::vector<const RunConfig*>& configs,
   for (const auto& [name, members] : Groups(configs)) {
     int ok = 0, failed = 0, within = 0, force = 0, position = 0, contact = 0;
     json exceptions = json::array();
+    json explained = {{"infeasible", 0},
+                      {"encoder_error", 0},
+                      {"force_model", 0},
+                      {"unexplained", 0}};
     for (const RunConfig* c : members) {
       const json& r = runs.at(c->run_name);
       const json& m = r["metrics"];
@@ -183,7 +264,9 @@ json SummarizeSweep(const std::vector<const RunConfig*>& configs,
       if (LimitTicks(m) == 0) {
         ++within;
       } else {
-        exceptions.push_back(c->run_name);
+        exceptions.push_back(ExplainLimitException(*c, r));
+        const std::string why = exceptions.back()["explanation"];
+        explained[why] = explained[why].get<int>() + 1;
       }
       const std::optional<double> f = Number(m["max_normal_force_error_N"]),
                                   p = Number(m["max_position_error_m"]);
@@ -199,6 +282,7 @@ json SummarizeSweep(const std::vector<const RunConfig*>& configs,
          {"failed", failed},
          {"within_limits", within},
          {"limit_exceptions", exceptions},
+         {"limit_exceptions_by_explanation", explained},
          {"force_within_band", force},
          {"position_within_band", position},
          {"kept_contact", contact},

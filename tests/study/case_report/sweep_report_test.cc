@@ -14,8 +14,8 @@ namespace {
 
 using nlohmann::json;
 
-RunConfig Run(const std::string& base, const std::string& suffix, bool optimise,
-              json values) {
+RunConfig MakeRun(const std::string& base, const std::string& suffix,
+                  bool optimise, json values) {
   RunConfig c;
   c.case_name = "c";
   c.study_run_name = base;
@@ -60,8 +60,8 @@ Sweep MakeSweep() {
   const double kf[] = {100, 1000, 10000};
   for (int i = 0; i < 3; ++i) {
     const std::string suffix = "r" + std::to_string(i);
-    s.configs.push_back(Run("rnn", suffix, true, {{"plant.k", kf[i]}}));
-    s.configs.push_back(Run("noopt", suffix, false, {{"plant.k", kf[i]}}));
+    s.configs.push_back(MakeRun("rnn", suffix, true, {{"plant.k", kf[i]}}));
+    s.configs.push_back(MakeRun("noopt", suffix, false, {{"plant.k", kf[i]}}));
   }
   s.configs[2].report.force_band_N = 0.05;  // rnn-r1's own, tighter band
   // rnn: J_τ 8, 9, 3; noopt: 10, 10, 4 → reductions 0.2, 0.1, 0.25.
@@ -88,7 +88,10 @@ TEST(SweepReportTest, SummaryCountsEachRunByItsOwnBands) {
   EXPECT_EQ(rnn["runs"], 3);
   EXPECT_EQ(rnn["ok"], 2);
   EXPECT_EQ(rnn["within_limits"], 2);
-  EXPECT_EQ(rnn["limit_exceptions"], json::array({"rnn-r2"}));
+  ASSERT_EQ(rnn["limit_exceptions"].size(), 1u);
+  EXPECT_EQ(rnn["limit_exceptions"][0]["run"], "rnn-r2");
+  EXPECT_EQ(rnn["limit_exceptions"][0]["explanation"], "unexplained");
+  EXPECT_EQ(rnn["limit_exceptions_by_explanation"]["unexplained"], 1);
   EXPECT_EQ(rnn["force_within_band"], 1);  // r0; r1 has 0.05 N, r2 2 N
   EXPECT_EQ(rnn["position_within_band"], 2);
   EXPECT_EQ(rnn["kept_contact"], 2);
@@ -107,6 +110,46 @@ TEST(SweepReportTest, SummaryCountsEachRunByItsOwnBands) {
   // In study order.
   EXPECT_EQ(failing, (std::vector<std::string>{"noopt-r1", "rnn-r2"}));
   EXPECT_EQ(sum["failing"][1]["reasons"], json::array({"why"}));
+}
+
+// A run past a joint bound is explained by the first rule that holds: the
+// QP was infeasible; only angles, by no more than the encoders' error; only
+// the contact torque, with a plant whose force the controller's model does
+// not predict; else it is unexplained.
+TEST(SweepReportTest, LimitExceptionsAreExplainedByRule) {
+  auto explain = [](const RunConfig& c, const json& r) {
+    const json runs = {{c.run_name, r}};
+    return SummarizeSweep({&c}, runs)["groups"][0]["limit_exceptions"][0];
+  };
+  RunConfig c = MakeRun("rnn", "r0", true, {{"k", 1}});
+  c.bounds.q_min = Eigen::VectorXd::Constant(2, -1);
+  c.bounds.q_max = Eigen::VectorXd::Constant(2, 1);
+  c.plant.contact.law = model::ContactLaw::kLinear;
+  c.plant.contact.stiffness_N_per_m = c.controller.k_f_N_per_m = 1000;
+  json angles = Result("degraded", 0.1, 0.001, 1, 0, 3);
+  angles["limit_events"] = {{{"joint", 2},
+                             {"bound", "q_max"},
+                             {"kind", "exceeded"},
+                             {"extreme", 1 + 3e-5}}};
+  EXPECT_EQ(explain(c, angles)["explanation"], "unexplained");
+  c.sensors.encoder_noise_rad = 1e-5;  // 4 sigma = 4e-5 ≥ 3e-5
+  EXPECT_EQ(explain(c, angles)["explanation"], "encoder_error");
+  c.sensors.encoder_noise_rad = 0.5e-5;  // 2e-5 < 3e-5
+  EXPECT_EQ(explain(c, angles)["explanation"], "unexplained");
+  c.sensors.encoder_bias_rad = -1e-5;  // 2e-5 + 1e-5 ≥ 3e-5
+  EXPECT_EQ(explain(c, angles)["explanation"], "encoder_error");
+  json torque = Result("degraded", 0.1, 0.001, 1, 0, 0);
+  torque["metrics"]["violations"]["joint_torque"] = 7;
+  EXPECT_EQ(explain(c, torque)["explanation"], "unexplained");
+  c.plant.contact.friction_coefficient = 0.3;
+  EXPECT_EQ(explain(c, torque)["explanation"], "force_model");
+  c.plant.contact.friction_coefficient = 0;
+  c.controller.k_f_N_per_m = 2000;
+  EXPECT_EQ(explain(c, torque)["explanation"], "force_model");
+  torque["solver"] = {{"status_counts", {{"infeasible", 4}}}};
+  EXPECT_EQ(explain(c, torque)["explanation"], "infeasible");
+  EXPECT_NE(explain(c, torque)["detail"].get<std::string>().find("4 ticks"),
+            std::string::npos);
 }
 
 // Runs pair by their swept values, not by their order or names.
