@@ -6,9 +6,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "model/kinematics.h"
+#include "study/config/surface_config.h"
 #include "tests/test_utilities.h"
 
 namespace mfstudy::study {
@@ -591,6 +593,33 @@ TEST(ConfigTest, StartPoseFromInverseKinematics) {
   ExpectError(j, {"q0.ik.seed", "joint 1 is outside its limits"});
   j["cases"][0]["q0"] = {{"ikk", nlohmann::json::object()}};
   ExpectError(j, {"q0.ikk", "unknown key"});
+}
+
+// The shipped robustness study: at least 1000 random scenarios over both
+// robots, each run with and without the torque term (the pairs its torque
+// reduction needs), every start pose solved on its surface, no CSV kept.
+TEST(ConfigTest, TheRobustnessStudyLoads) {
+  const StudyConfig s = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) +
+                                  "/data/studies/robustness.json");
+  std::set<std::string> robots, samples;
+  int with = 0, without = 0;
+  for (const RunConfig& r : s.runs) {
+    robots.insert(std::filesystem::path(r.robot.urdf_path).filename().string());
+    ASSERT_FALSE(r.sweep_values.empty()) << r.run_name;
+    samples.insert(r.case_name + r.run_name.substr(r.run_name.rfind('-')));
+    (r.controller.formulation.optimise ? with : without) += 1;
+    EXPECT_FALSE(r.log.csv);
+    const Eigen::VectorXd tool = model::CalcToolPosition(r.robot_model(), r.q0);
+    const Eigen::Vector3d p = tool.size() == 3
+                                  ? Eigen::Vector3d(tool)
+                                  : Eigen::Vector3d(tool[0], tool[1], 0.0);
+    EXPECT_LT(std::abs(MakeSurface(r.surface)->Project(p).signed_distance_m),
+              1e-8)
+        << r.case_name << "/" << r.run_name;
+  }
+  EXPECT_GE(samples.size(), 1000u);
+  EXPECT_EQ(with, without);
+  EXPECT_EQ(robots, (std::set<std::string>{"iiwa7.urdf", "planar4.urdf"}));
 }
 
 }  // namespace
