@@ -452,8 +452,10 @@ void WriteSweep(const std::string& case_name, const json& cs,
     if (exceptions.empty()) continue;
     out << "<p>" << Format(g["run"]) << ": " << exceptions.size()
         << " runs past a joint bound:";
-    for (const auto& item :
-         g.value("limit_exceptions_by_explanation", json::object()).items())
+    // Held in a local: items() of a temporary would dangle.
+    const json by_explanation =
+        g.value("limit_exceptions_by_explanation", json::object());
+    for (const auto& item : by_explanation.items())
       if (item.value().get<int>() > 0)
         out << " " << Format(item.value()) << " " << Escape(item.key());
     out << ".</p>\n";

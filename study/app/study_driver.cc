@@ -366,7 +366,7 @@ void WriteCaseReports(const Cases& cases, const fs::path& tmp, int jobs,
       reports[i]["figures"] =
           WriteCaseFigures(name, cfgs, outs, tmp / "figures", detail.overlays);
       reports[i]["frames"] = WriteCaseFrames(name, cfgs, outs, tmp / "frames");
-    } catch (const std::runtime_error& e) {
+    } catch (const std::exception& e) {  // a write, gnuplot, a JSON value
       reports[i] = {{"report_error", e.what()}};
     }
   });

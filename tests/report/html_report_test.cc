@@ -86,5 +86,62 @@ TEST(HtmlReportTest, FrontSummaryAndCaptions) {
   EXPECT_EQ(html.find("<h4>b</h4>"), std::string::npos);  // b has no frames
 }
 
+// A swept case's summary on the page: the groups' counts, each run past a
+// joint bound under its explanation (the unexplained open), the torque
+// reduction, the runs not ok linking to their configs, the sweep's figures
+// with their captions.
+TEST(HtmlReportTest, ASweepsSummary) {
+  const json metrics = {{"contact", json::object()},
+                        {"violations", json::object()},
+                        {"chattering", json::object()}};
+  const json run = {{"status", "degraded"},
+                    {"reasons", {"why"}},
+                    {"metrics", metrics},
+                    {"solver", {{"status_counts", json::object()}}},
+                    {"config", "config/c/rnn-r0.json"}};
+  const json summary = json::parse(R"({
+    "runs": 2, "keys": ["gains.k"],
+    "status_counts": {"ok": 0, "degraded": 2, "failed": 0},
+    "groups": [{"run": "rnn", "runs": 2, "ok": 0, "failed": 0,
+                "within_limits": 0, "force_within_band": 1,
+                "position_within_band": 2, "kept_contact": 2,
+                "force_band_N": 0.5, "position_band_m": 0.005,
+                "limit_exceptions": [
+                  {"run": "rnn-r0", "explanation": "encoder_error",
+                   "detail": "angles past their bounds by at most 1e-05 rad"},
+                  {"run": "rnn-r1", "explanation": "unexplained",
+                   "detail": "3 ticks past an angle bound"}],
+                "limit_exceptions_by_explanation":
+                  {"encoder_error": 1, "force_model": 0, "infeasible": 0,
+                   "unexplained": 1}}],
+    "torque_reduction": {"pairs": 2, "min": 0.1, "median": 0.15, "max": 0.2},
+    "failing": [{"run": "rnn-r0", "status": "degraded", "reasons": ["why"],
+                 "message": "", "config": "config/c/rnn-r0.json"}]})");
+  const json results = {{"study", "s"},
+                        {"case_order", {"c"}},
+                        {"cases",
+                         {{"c",
+                           {{"run_order", {"rnn-r0", "rnn-r1"}},
+                            {"runs", {{"rnn-r0", run}, {"rnn-r1", run}}},
+                            {"sweep_summary", summary},
+                            {"sweep_figures",
+                             {{{"src", "figures/c_sweep_x_cdf.png"},
+                               {"caption", "Distribution of x"}}}}}}}}};
+  const std::string path = ::testing::TempDir() + "html_report_sweep.html";
+  WriteIndexHtml(results, path);
+  std::ifstream in(path);
+  const std::string html(std::istreambuf_iterator<char>(in), {});
+  for (const char* text :
+       {"<h3>The sweep</h3>", "2 runs over <code>gains.k</code>",
+        "rnn: 2 runs past a joint bound: 1 encoder_error 1 unexplained.",
+        "<details open><summary>1 unexplained</summary>",
+        "<details><summary>1 explained</summary>",
+        "3 ticks past an angle bound", "median 0.15, from 0.1 to 0.2",
+        "<a href=\"config/c/rnn-r0.json\"><code>rnn-r0</code></a> degraded: "
+        "why",
+        "<figcaption>Distribution of x</figcaption>"})
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace mfstudy::report

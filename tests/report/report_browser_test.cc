@@ -39,32 +39,41 @@ const char* kChromium =
     "--disable-background-networking "
     "--disable-component-update --disable-sync --no-first-run";
 
-TEST(ReportBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
-  ASSERT_EQ(std::system("command -v chromium >/dev/null"), 0)
-      << "Debian's chromium is needed (scripts/deps.sh installs it)";
-  const fs::path dir = mfstudy::testing::UniqueTempDir("mfstudy_browser_test");
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+// A short copy of the paper study's first case, run into dir/out.
+fs::path RunStudy(const fs::path& dir, const nlohmann::json& sweep) {
   nlohmann::json study = nlohmann::json::parse(
       Slurp(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json"));
   study["cases"] = nlohmann::json::array({study["cases"][0]});
-  study["cases"][0]["robot"]["urdf"] =
+  nlohmann::json& c = study["cases"][0];
+  c["robot"]["urdf"] =
       std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf";
-  study["cases"][0]["duration_s"] = 1.0;
-  study["cases"][0]["settle_s"] = 0.5;
+  c["duration_s"] = 1.0;
+  c["settle_s"] = 0.5;
+  if (!sweep.is_null()) {
+    c.erase("paper");
+    c["sweep"] = sweep;
+  }
   std::ofstream(dir / "s.json") << study.dump();
   const fs::path out = dir / "out";
-  ASSERT_EQ(
+  EXPECT_EQ(
       std::system((std::string(MFSTUDY_BINARY) + " run " +
                    (dir / "s.json").string() + " --out " + out.string() + " -q")
                       .c_str()),
       0);
+  return out;
+}
+
+// What a reader of out/index.html sees in Chromium; returns the images.
+int CheckPage(const fs::path& dir, const fs::path& out) {
   // The page itself, plus a script that records what a reader sees once it
   // has loaded: every image loaded and shown at least 600 px wide (its text
   // readable), every image in a figure with a caption, the summary above the
   // first case's section.
   std::string html = Slurp(out / "index.html");
+  // Lazily loaded images (a sweep's many figures) are loaded at once here,
+  // so that the load event waits for them too.
   const std::string probe = R"(<script>
+for (const i of document.images) i.loading = 'eager';
 window.addEventListener('load', () => {
   const bad = [];
   const images = [...document.images];
@@ -95,11 +104,12 @@ window.addEventListener('load', () => {
               "--dump-dom file://" +
               (out / "check.html").string() + " 2>/dev/null");
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-check=\"([^\"]*)\"")))
-      << dom.substr(0, 500);
+  if (!std::regex_search(dom, m, std::regex("data-check=\"([^\"]*)\""))) {
+    ADD_FAILURE() << dom.substr(0, 500);
+    return 0;
+  }
   EXPECT_EQ(m[1].str().rfind("IMAGES-OK", 0), 0u) << m[1];
   const int images = std::stoi(m[1].str().substr(10));
-  EXPECT_GE(images, 10);  // figures, frames and animations of one case
   // Local links resolve (relative, inside the output folder).
   const std::string page = Slurp(out / "index.html");
   const std::regex link("(?:href|src)=\"([^\"#][^\"]*)\"");
@@ -118,8 +128,45 @@ window.addEventListener('load', () => {
                " --window-size=1400,1800 --screenshot=" + shot.string() +
                " file://" + (out / "index.html").string() + " >/dev/null 2>&1")
                   .c_str());
-  ASSERT_TRUE(fs::exists(shot));
-  EXPECT_GT(fs::file_size(shot), 10000u);
+  EXPECT_TRUE(fs::exists(shot));
+  EXPECT_GT(fs::exists(shot) ? fs::file_size(shot) : 0, 10000u);
+  return images;
+}
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = mfstudy::testing::UniqueTempDir(name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(ReportBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
+  ASSERT_EQ(std::system("command -v chromium >/dev/null"), 0)
+      << "Debian's chromium is needed (scripts/deps.sh installs it)";
+  const fs::path dir = FreshDir("mfstudy_browser_test");
+  const fs::path out = RunStudy(dir, nlohmann::json());
+  // Figures, frames and animations of one case.
+  EXPECT_GE(CheckPage(dir, out), 10);
+}
+
+// A large sweep's page: its summary, its figures (lazily loaded), every run
+// in a folded table, its runs not ok with links to their configs.
+TEST(ReportBrowserTest, ALargeSweepsPage) {
+  ASSERT_EQ(std::system("command -v chromium >/dev/null"), 0);
+  const fs::path dir = FreshDir("mfstudy_browser_sweep_test");
+  const fs::path out = RunStudy(
+      dir,
+      {{"random",
+        {{"n", 10},
+         {"seed", 4},
+         {"keys",
+          {{"gains.k", {{"uniform", {2, 12}}}},
+           {"plant.stiffness_N_per_m", {{"log_uniform", {300, 30000}}}}}}}}});
+  // Three distributions, three measures against each of two keys.
+  EXPECT_EQ(CheckPage(dir, out), 9);
+  const std::string page = Slurp(out / "index.html");
+  EXPECT_NE(page.find("<h3>The sweep</h3>"), std::string::npos);
+  EXPECT_NE(page.find("<details><summary>Every run (20)"), std::string::npos);
 }
 
 }  // namespace
