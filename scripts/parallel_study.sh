@@ -11,21 +11,7 @@
 # mfstudy on PATH, else build/bin/mfstudy); JOBS the shards run at once
 # (default: the number of CPUs).
 set -euo pipefail
-if (($# < 3 || $# > 4)); then
-  sed -n '2,13p' "$0" >&2
-  exit 2
-fi
-here=$(cd "$(dirname "$0")" && pwd)
-study=$(realpath "$1")
-out=$(realpath -m "$2")
-n=$3
-shards=$(realpath -m "${4:-$out.shards}")
-if ! [[ $n =~ ^[1-9][0-9]{0,5}$ ]]; then
-  echo "parallel_study.sh: N must be a whole number >= 1, not '$n'" >&2
-  exit 2
-fi
-mfstudy=${MFSTUDY:-$(command -v mfstudy || echo "$here/../build/bin/mfstudy")}
-mkdir -p "$shards"
+source "$(dirname "$0")/sharded_args.sh" "2,13p" "$@"
 # -q quotes the command's words: paths reach mfstudy as they are. A shard with
 # a failed run exits 1 but is published; merge refuses a missing shard.
 parallel --will-cite -q -j "${JOBS:-$(nproc)}" \

@@ -11,22 +11,7 @@
 # CPUs per task) through its own environment variables: SBATCH_PARTITION,
 # SBATCH_TIMELIMIT, SLURM_CPUS_PER_TASK, ... Prints the two job ids.
 set -euo pipefail
-if (($# < 3 || $# > 4)); then
-  sed -n '2,13p' "$0" >&2
-  exit 2
-fi
-here=$(cd "$(dirname "$0")" && pwd)
-study=$(realpath "$1")
-out=$(realpath -m "$2")
-n=$3
-shards=$(realpath -m "${4:-$out.shards}")
-if ! [[ $n =~ ^[1-9][0-9]{0,5}$ ]]; then
-  echo "slurm_study.sh: N must be a whole number >= 1, not '$n'" >&2
-  exit 2
-fi
-mfstudy=${MFSTUDY:-$(command -v mfstudy || echo "$here/../build/bin/mfstudy")}
-mfstudy=$(realpath "$mfstudy")
-mkdir -p "$shards"
+source "$(dirname "$0")/sharded_args.sh" "2,12p" "$@"
 array=$(sbatch --parsable --array="1-$n" -o "$shards/slurm-%A_%a.log" \
   "$here/slurm/shard.sbatch" "$mfstudy" "$study" "$shards")
 array=${array%%;*}  # "id;cluster" on a federated cluster

@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <system_error>
 
@@ -137,7 +138,12 @@ std::optional<fs::path> RunCache::Find(const std::string& hash) const {
   dirs.insert(dirs.end(), also_.begin(), also_.end());
   for (const fs::path& d : dirs) {
     std::error_code ec;
-    if (fs::is_regular_file(d / hash / "entry.json", ec)) return d / hash;
+    if (!fs::is_regular_file(d / hash / "entry.json", ec)) continue;
+    try {
+      ReadCacheEntry(d / hash);  // a damaged entry is no entry: rerun it
+      return d / hash;
+    } catch (const std::runtime_error&) {
+    }
   }
   return std::nullopt;
 }
@@ -190,16 +196,38 @@ fs::path RunCache::Publish(const std::string& hash, const RunConfig& cfg,
 }
 
 json ReadCacheEntry(const fs::path& entry_dir) {
-  std::ifstream in(entry_dir / "entry.json");
-  if (!in)
-    throw std::runtime_error((entry_dir / "entry.json").string() +
-                             ": cannot read");
+  const fs::path file = entry_dir / "entry.json";
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": cannot read");
+  json entry;
   try {
-    return json::parse(in);
+    // An entry is flat but for its metrics: deeper is no entry.
+    constexpr int kMaxDepth = 16;
+    entry = json::parse(in, [&](int depth, json::parse_event_t, json&) {
+      if (depth > kMaxDepth)
+        throw std::runtime_error(file.string() + ": nested too deep");
+      return true;
+    });
   } catch (const json::exception& e) {
-    throw std::runtime_error((entry_dir / "entry.json").string() +
-                             ": damaged (" + e.what() + ")");
+    throw std::runtime_error(file.string() + ": damaged (" + e.what() + ")");
   }
+  // A cache read from another output (merge) is checked like any input: the
+  // entry is the folder's, and its CSV one of the two names Store writes.
+  const json csv = entry.is_object() ? entry.value("csv", json()) : json();
+  if (!entry.is_object() ||
+      entry.value("hash", "") != entry_dir.filename().string() ||
+      !(csv.is_null() || csv == "run.csv" || csv == "run.csv.gz"))
+    throw std::runtime_error(file.string() +
+                             ": not an entry of this run cache");
+  return entry;
+}
+
+bool IsCacheFile(const fs::directory_entry& file) {
+  static const std::set<std::string> kNames = {"entry.json", "log.msgpack.gz",
+                                               "run.csv", "run.csv.gz"};
+  std::error_code ec;
+  return file.is_regular_file(ec) && !file.is_symlink(ec) &&
+         kNames.count(file.path().filename().string()) > 0;
 }
 
 RunOutcome ReadCachedOutcome(const fs::path& entry_dir) {

@@ -45,7 +45,8 @@ class RunCache {
                     std::vector<std::filesystem::path> also = {})
       : dir_(std::move(dir)), also_(std::move(also)) {}
 
-  /// The folder of a complete entry for `hash` in any of the caches.
+  /// The folder of a complete entry for `hash` in any of the caches (one
+  /// whose entry.json ReadCacheEntry refuses is not one).
   std::optional<std::filesystem::path> Find(const std::string& hash) const;
 
   /// Writes a finished run's entry (replacing an older one of the same hash)
@@ -65,8 +66,14 @@ class RunCache {
   std::vector<std::filesystem::path> also_;
 };
 
-/// entry.json of an entry's folder. @throws std::runtime_error if unreadable.
+/// entry.json of an entry's folder, checked to be that folder's (its hash
+/// the folder's name, its CSV run.csv, run.csv.gz or none).
+/// @throws std::runtime_error if unreadable or not such an entry.
 nlohmann::json ReadCacheEntry(const std::filesystem::path& entry_dir);
+
+/// Whether a file of an entry's folder is one Store writes (a regular file,
+/// not a link, of one of its names): the only files copied from a cache.
+bool IsCacheFile(const std::filesystem::directory_entry& file);
 
 /// The run as the report needs it: status, message, reasons, solver, wall
 /// time and the whole log. @throws std::runtime_error on a damaged entry.

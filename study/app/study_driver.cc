@@ -295,7 +295,8 @@ void KeepCache(const std::vector<std::string>& hashes,
     const fs::path to = tmp / ".cache" / hash;
     fs::create_directories(to);
     for (const auto& file : fs::directory_iterator(dir))
-      LinkOrCopy(file.path(), to / file.path().filename());
+      if (IsCacheFile(file))
+        LinkOrCopy(file.path(), to / file.path().filename());
   }
 }
 

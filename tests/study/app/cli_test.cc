@@ -459,7 +459,16 @@ TEST_F(CliTest, TheRunCacheRerunsWhatChanged) {
   const nlohmann::json r = ReadResults(out);
   const std::string hash = r["cases"]["copy"]["runs"]["rnn"]["hash"];
   EXPECT_EQ(hash.size(), 64u);
-  EXPECT_TRUE(fs::exists(out / ".cache" / hash / "entry.json"));
+  ASSERT_TRUE(fs::exists(out / ".cache" / hash / "entry.json"));
+  // A damaged entry, or one naming a file outside its folder, is no entry.
+  std::ofstream(out / ".cache" / hash / "entry.json") << "{\"hash\": 1";
+  EXPECT_EQ(simulated(""), 1);
+  nlohmann::json entry =
+      nlohmann::json::parse(Slurp(out / ".cache" / hash / "entry.json"));
+  entry["csv"] = "run.csv/../../../../escaped.csv";
+  std::ofstream(out / ".cache" / hash / "entry.json") << entry.dump();
+  EXPECT_EQ(simulated(""), 1);
+  EXPECT_FALSE(fs::exists(dir_ / "escaped.csv"));
 }
 
 // Shards merged equal the whole study; merge refuses an incomplete or mixed
