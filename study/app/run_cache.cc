@@ -2,7 +2,6 @@
 
 #include <openssl/evp.h>
 #include <unistd.h>
-#include <zlib.h>
 
 #include <fstream>
 #include <memory>
@@ -11,7 +10,6 @@
 #include <system_error>
 
 #include "study/case_report/sweep_report.h"
-#include "study/run/metrics.h"
 
 namespace mfstudy::study {
 namespace {
@@ -65,40 +63,6 @@ std::string DigestFile(const std::string& path) {
   return sha.Hex();
 }
 
-void WriteGzip(const std::vector<std::uint8_t>& bytes, const fs::path& path) {
-  // Level 1: the log's doubles barely compress further, and this is on the
-  // run's path.
-  gzFile gz = gzopen(path.c_str(), "wb1");
-  if (!gz) throw std::runtime_error(path.string() + ": cannot write");
-  size_t done = 0;
-  while (done < bytes.size()) {
-    const unsigned chunk =
-        static_cast<unsigned>(std::min<size_t>(bytes.size() - done, 1 << 24));
-    if (gzwrite(gz, bytes.data() + done, chunk) <= 0) {
-      gzclose(gz);
-      throw std::runtime_error(path.string() + ": write failed (disk full?)");
-    }
-    done += chunk;
-  }
-  if (gzclose(gz) != Z_OK)
-    throw std::runtime_error(path.string() + ": write failed (disk full?)");
-}
-
-std::vector<std::uint8_t> ReadGzip(const fs::path& path) {
-  gzFile gz = gzopen(path.c_str(), "rb");
-  if (!gz) throw std::runtime_error(path.string() + ": cannot read");
-  std::vector<std::uint8_t> bytes;
-  std::vector<std::uint8_t> buffer(1 << 20);
-  int got;
-  while ((got = gzread(gz, buffer.data(),
-                       static_cast<unsigned>(buffer.size()))) > 0)
-    bytes.insert(bytes.end(), buffer.begin(), buffer.begin() + got);
-  const bool failed = got < 0;
-  gzclose(gz);
-  if (failed) throw std::runtime_error(path.string() + ": damaged gzip");
-  return bytes;
-}
-
 void WriteJsonFile(const json& j, const fs::path& path) {
   std::ofstream out(path);
   out << j.dump(2) << '\n';
@@ -148,50 +112,71 @@ std::optional<fs::path> RunCache::Find(const std::string& hash) const {
   return std::nullopt;
 }
 
-fs::path RunCache::Store(const std::string& hash, const RunConfig& cfg,
-                         const RunOutcome& out) const {
-  fs::create_directories(dir_);
-  // Unique per process and run: two runs never share a hash in one study.
-  const fs::path tmp = dir_ / ("." + hash + ".tmp." + std::to_string(getpid()));
-  fs::remove_all(tmp);
-  fs::create_directories(tmp);
-  try {
-    return Publish(hash, cfg, out, tmp);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    throw;
-  }
+std::unique_ptr<PendingEntry> RunCache::Begin(const std::string& hash,
+                                              const RunConfig& cfg) const {
+  return std::make_unique<PendingEntry>(dir_, hash, cfg);
 }
 
-fs::path RunCache::Publish(const std::string& hash, const RunConfig& cfg,
-                           const RunOutcome& out, const fs::path& tmp) const {
-  json csv;
-  if (cfg.log.csv) {
-    csv = cfg.log.gzip ? "run.csv.gz" : "run.csv";
-    WriteRunCsv(out.log, (tmp / csv.get<std::string>()).string(),
-                {cfg.log.every_ticks, cfg.log.gzip});
-  }
+PendingEntry::PendingEntry(fs::path dir, std::string hash, const RunConfig& cfg)
+    : dir_(std::move(dir)), hash_(std::move(hash)), config_(cfg) {
+  fs::create_directories(dir_);
+  // Unique per process and run: two runs never share a hash in one study.
+  tmp_ = dir_ / ("." + hash_ + ".tmp." + std::to_string(getpid()));
+  fs::remove_all(tmp_);
+  fs::create_directories(tmp_);
+  if (cfg.log.csv)
+    csv_.emplace((tmp_ / (cfg.log.gzip ? "run.csv.gz" : "run.csv")).string(),
+                 cfg.robot_model().num_dofs(),
+                 CsvOptions{cfg.log.every_ticks, cfg.log.gzip});
   // The report reads no log of a large sweep's runs (unless one asks):
   // keeping them would be most of the output's size.
-  const bool keep_log = ReportReadsLog(cfg);
-  if (keep_log) WriteGzip(EncodeRunLog(out.log), tmp / "log.msgpack.gz");
-  const json entry = {{"hash", hash},
-                      {"case", cfg.case_name},
-                      {"run", cfg.run_name},
+  if (ReportReadsLog(cfg))
+    log_.emplace((tmp_ / "log.msgpack.gz").string(),
+                 cfg.robot_model().num_dofs());
+}
+
+PendingEntry::~PendingEntry() {
+  if (committed_) return;
+  csv_.reset();  // close the files before their folder goes
+  log_.reset();
+  std::error_code ec;
+  fs::remove_all(tmp_, ec);
+}
+
+void PendingEntry::Add(const TickRecord& r) {
+  if (csv_) csv_->Add(r);
+  if (log_) log_->Add(r);
+}
+
+void PendingEntry::Discard() {
+  if (csv_) csv_->Discard();
+  if (log_) log_->Discard();
+}
+
+fs::path PendingEntry::Commit(const RunOutcome& out) {
+  json csv;
+  if (csv_) {
+    csv_->Close();
+    csv = config_.log.gzip ? "run.csv.gz" : "run.csv";
+  }
+  if (log_) log_->Close();
+  const json entry = {{"hash", hash_},
+                      {"case", config_.case_name},
+                      {"run", config_.run_name},
                       {"status", ToString(out.status)},
                       {"message", out.message},
                       {"reasons", out.reasons},
-                      {"metrics", CalcRunMetrics(cfg, out)},
+                      {"metrics", out.metrics},
                       {"solver", out.solver},
-                      {"limit_events", CalcLimitEvents(cfg, out)},
+                      {"limit_events", out.limit_events},
                       {"wall_s", out.wall_s},
                       {"csv", csv},
-                      {"log", keep_log}};
-  WriteJsonFile(entry, tmp / "entry.json");
-  const fs::path final_dir = dir_ / hash;
+                      {"log", log_.has_value()}};
+  WriteJsonFile(entry, tmp_ / "entry.json");
+  const fs::path final_dir = dir_ / hash_;
   fs::remove_all(final_dir);  // --force: the older entry of the same hash
-  fs::rename(tmp, final_dir);
+  fs::rename(tmp_, final_dir);
+  committed_ = true;
   return final_dir;
 }
 
@@ -248,7 +233,7 @@ RunOutcome ReadCachedOutcome(const fs::path& entry_dir) {
                              ": damaged (" + e.what() + ")");
   }
   if (entry.value("log", true))
-    out.log = DecodeRunLog(ReadGzip(entry_dir / "log.msgpack.gz"));
+    out.log = ReadRunLogFile((entry_dir / "log.msgpack.gz").string());
   return out;
 }
 

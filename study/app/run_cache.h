@@ -2,12 +2,14 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "study/config/config.h"
+#include "study/run/run_log.h"
 #include "study/run/runner.h"
 
 namespace mfstudy::study {
@@ -32,7 +34,7 @@ class RunHasher {
 
 /// Finished runs kept by hash, one folder each, <cache>/<hash>/:
 ///   entry.json       the run's results entry (status, reasons, metrics, …);
-///   log.msgpack.gz   its whole log (EncodeRunLog), which the report draws
+///   log.msgpack.gz   its whole log (RunLogFileWriter), which the report draws
 ///                    (only for the runs the report reads: ReportReadsLog);
 ///   run.csv[.gz]     its CSV as the study's `log` asks (none for csv false).
 /// A folder appears complete or not at all (assembled under another name,
@@ -49,21 +51,42 @@ class RunCache {
   /// whose entry.json ReadCacheEntry refuses is not one).
   std::optional<std::filesystem::path> Find(const std::string& hash) const;
 
-  /// Writes a finished run's entry (replacing an older one of the same hash)
-  /// and returns its folder. @throws std::runtime_error if a write fails.
-  std::filesystem::path Store(const std::string& hash, const RunConfig& config,
-                              const RunOutcome& outcome) const;
+  /// A run's entry to write while it runs (PendingEntry).
+  /// @throws std::runtime_error if its folder or files cannot be made.
+  std::unique_ptr<class PendingEntry> Begin(const std::string& hash,
+                                            const RunConfig& config) const;
 
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
-  // Writes the entry into `tmp` and renames it into place.
-  std::filesystem::path Publish(const std::string& hash,
-                                const RunConfig& config,
-                                const RunOutcome& outcome,
-                                const std::filesystem::path& tmp) const;
   std::filesystem::path dir_;
   std::vector<std::filesystem::path> also_;
+};
+
+/// A run's entry being written as the run goes (the run's TickSink): its CSV
+/// as the study's `log` asks and, when the report reads it (ReportReadsLog),
+/// its whole log, into a hidden folder of the cache that Commit completes
+/// and renames into place (replacing an older entry of the same hash). A
+/// pending entry destroyed uncommitted removes its folder.
+/// @throws std::runtime_error if a write fails.
+class PendingEntry : public TickSink {
+ public:
+  PendingEntry(std::filesystem::path dir, std::string hash,
+               const RunConfig& config);
+  ~PendingEntry() override;
+  void Add(const TickRecord& record) override;
+  void Discard() override;
+  /// Writes entry.json from the finished run's outcome and puts the folder
+  /// in place; returns it.
+  std::filesystem::path Commit(const RunOutcome& outcome);
+
+ private:
+  std::filesystem::path dir_, tmp_;
+  std::string hash_;
+  const RunConfig& config_;
+  std::optional<RunCsvWriter> csv_;
+  std::optional<RunLogFileWriter> log_;
+  bool committed_{false};
 };
 
 /// entry.json of an entry's folder, checked to be that folder's (its hash

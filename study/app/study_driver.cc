@@ -214,8 +214,11 @@ std::vector<fs::path> FindOrSimulate(const StudyConfig& study,
   ParallelFor(to_simulate.size(), options.jobs, [&](size_t k) {
     const size_t i = to_simulate[k];
     const RunConfig& cfg = study.runs[i];
-    const RunOutcome out = SimulateRun(cfg, progress->ForRun(i));
-    entries[i] = cache.Store(hashes[i], cfg, out);
+    // The run's CSV and log go to its cache entry as it runs.
+    const std::unique_ptr<PendingEntry> entry = cache.Begin(hashes[i], cfg);
+    const RunOutcome out =
+        StreamRun(cfg, entry.get(), ReportReadsLog(cfg), progress->ForRun(i));
+    entries[i] = entry->Commit(out);
     progress->Finished(i, cfg, out);
   });
   return entries;

@@ -1,9 +1,11 @@
 #include "study/run/metrics.h"
 
 #include <algorithm>
-#include <map>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <optional>
 
 namespace mfstudy::study {
 namespace {
@@ -11,108 +13,39 @@ namespace {
 // "Steady" is the last 10 % of the run.
 constexpr double kSteadyFraction = 0.9;
 
+// A run lists at most this many limit events.
+constexpr size_t kMaxLimitEvents = 200;
+
+// Each link that went more than kLinkTolerance_m into the surface: its
+// deepest reach, its ticks and when it first did.
+constexpr double kLinkTolerance_m = 1e-3;
+
 // One kind of joint bound: q, the plant's θ̇, or the contact torque τ.
 struct BoundChannel {
   const char* key;   // in results.json's `violations`
   const char* name;  // in a reason
   const char* unit;
+  const char* lo_name;  // in a limit event
+  const char* hi_name;
   Eigen::VectorXd TickRecord::*value;
   const Eigen::VectorXd control::JointBounds::*lo;
   const Eigen::VectorXd control::JointBounds::*hi;
 };
 const BoundChannel kBoundChannels[] = {
-    {"joint_position", "joint position", "rad", &TickRecord::q,
-     &control::JointBounds::q_min, &control::JointBounds::q_max},
-    {"joint_velocity", "joint velocity", "rad/s", &TickRecord::dq,
-     &control::JointBounds::dq_min, &control::JointBounds::dq_max},
-    {"joint_torque", "joint torque", "N m", &TickRecord::tau,
-     &control::JointBounds::tau_min, &control::JointBounds::tau_max}};
+    {"joint_position", "joint position", "rad", "q_min", "q_max",
+     &TickRecord::q, &control::JointBounds::q_min,
+     &control::JointBounds::q_max},
+    {"joint_velocity", "joint velocity", "rad/s", "dq_min", "dq_max",
+     &TickRecord::dq, &control::JointBounds::dq_min,
+     &control::JointBounds::dq_max},
+    {"joint_torque", "joint torque", "N m", "tau_min", "tau_max",
+     &TickRecord::tau, &control::JointBounds::tau_min,
+     &control::JointBounds::tau_max}};
 
-// Ticks where some joint was beyond a bound of `ch` by more than
-// kViolationTolerance, and by how much at most.
-struct Violation {
-  long ticks = 0;
-  double worst = 0;
-};
-Violation FindViolation(const BoundChannel& ch, const control::JointBounds& b,
-                        const std::vector<TickRecord>& ticks) {
-  Violation out;
-  for (const TickRecord& r : ticks) {
-    const Eigen::VectorXd& v = r.*ch.value;
-    const double over = std::max((v - b.*ch.hi).maxCoeff(),
-                                 (b.*ch.lo - v).maxCoeff());
-    if (over > kViolationTolerance) {
-      ++out.ticks;
-      out.worst = std::max(out.worst, over);
-    }
-  }
-  return out;
-}
-
-nlohmann::json CountViolations(const control::JointBounds& b,
-                               const std::vector<TickRecord>& ticks) {
-  nlohmann::json counts;
-  for (const BoundChannel& ch : kBoundChannels)
-    counts[ch.key] = FindViolation(ch, b, ticks).ticks;
-  return counts;
-}
-
-// ‖τ‖ over the run: its mean over the last 10 %, its mean, its integral.
-void AddTorqueMetrics(const RunConfig& cfg,
-                      const std::vector<TickRecord>& ticks, nlohmann::json* m) {
-  double j_tau = 0.0, sum_tau = 0.0, steady_sum = 0.0;
-  long steady_count = 0;
-  for (size_t k = 0; k < ticks.size(); ++k) {
-    const TickRecord& r = ticks[k];
-    sum_tau += r.tau_norm_Nm;
-    if (k > 0) {
-      const TickRecord& prev = ticks[k - 1];
-      j_tau += 0.5 * (r.tau_norm_Nm + prev.tau_norm_Nm) * (r.t_s - prev.t_s);
-    }
-    if (r.t_s >= kSteadyFraction * cfg.duration_s) {
-      steady_sum += r.tau_norm_Nm;
-      ++steady_count;
-    }
-  }
-  (*m)["steady_tau_norm_Nm"] = steady_count ? steady_sum / steady_count : 0.0;
-  (*m)["mean_tau_norm_Nm"] = ticks.empty() ? 0.0 : sum_tau / ticks.size();
-  (*m)["J_tau_Nms"] = j_tau;
-}
-
-// The errors' maxima twice: for t ≥ settle_s (the paper's steady state) and
-// over the whole run from the first tick in contact on.
-void AddErrorMetrics(const RunConfig& cfg, const std::vector<TickRecord>& ticks,
-                     nlohmann::json* m) {
-  struct Maxima {
-    double position = 0, force = 0, normal_force = 0, orientation = 0;
-    void Add(const TickRecord& r) {
-      position = std::max(position, r.position_error_m);
-      force = std::max(force, r.force_error_N);
-      normal_force = std::max(normal_force, r.normal_force_error_N);
-      orientation = std::max(orientation, r.orientation_error_rad);
-    }
-  } settled, since_contact;
-  bool touched = false;
-  for (const TickRecord& r : ticks) {
-    touched = touched || r.depth_m > 0;
-    if (r.t_s >= cfg.settle_s) settled.Add(r);
-    if (touched) since_contact.Add(r);
-  }
-  (*m)["max_position_error_m"] = settled.position;
-  (*m)["max_force_error_N"] = settled.force;
-  (*m)["max_normal_force_error_N"] = settled.normal_force;
-  if (cfg.orientation.enabled)
-    (*m)["max_orientation_error_rad"] = settled.orientation;
-  const nlohmann::json none;  // never touched: no maximum since contact
-  auto since = [&](double v) { return touched ? nlohmann::json(v) : none; };
-  (*m)["max_position_error_since_contact_m"] = since(since_contact.position);
-  (*m)["max_force_error_since_contact_N"] = since(since_contact.force);
-  (*m)["max_normal_force_error_since_contact_N"] =
-      since(since_contact.normal_force);
-  if (cfg.orientation.enabled) {
-    (*m)["max_orientation_error_since_contact_rad"] =
-        since(since_contact.orientation);
-  }
+std::string Format(const char* format, double a, double b = 0, double c = 0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
 }
 
 nlohmann::json ToJson(const ContactSummary& c) {
@@ -127,91 +60,135 @@ nlohmann::json ToJson(const ContactSummary& c) {
           {"first_loss_s", time_or_null(c.first_loss_s)}};
 }
 
-std::string Format(const char* format, double a, double b = 0, double c = 0) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, format, a, b, c);
-  return buf;
-}
-
-// Chattering: total variation of the command, over the run and after
-// settle_s, and how often a joint's command reverses direction after
-// settle_s.
-nlohmann::json CalcChattering(const RunConfig& cfg,
-                              const std::vector<TickRecord>& ticks) {
-  const double t_end = ticks.empty() ? 0.0 : ticks.back().t_s;
-  double tv = 0.0, tv_settled = 0.0;
-  long reversals = 0;
-  for (size_t k = 1; k < ticks.size(); ++k) {
-    const TickRecord& r = ticks[k];
-    const TickRecord& prev = ticks[k - 1];
-    const double step = (r.w - prev.w).lpNorm<1>();
-    tv += step;
-    if (r.t_s > cfg.settle_s) {
-      tv_settled += step;
-      if (k > 1) {
-        const Eigen::ArrayXd d1 = (r.w - prev.w).array(),
-                             d0 = (prev.w - ticks[k - 2].w).array();
-        // A reversal counts only above round-off (1e-9 rad/s per tick).
-        reversals +=
-            ((d1 * d0 < 0) && (d1.abs() > 1e-9) && (d0.abs() > 1e-9)).count();
-      }
-    }
-  }
-  const double settled_s = std::max(1e-12, t_end - cfg.settle_s);
-  return {{"total_variation_rad_per_s2", t_end > 0 ? tv / t_end : 0.0},
-          {"settled_total_variation_rad_per_s2", tv_settled / settled_s},
-          {"settled_reversals_per_s", reversals / settled_s}};
-}
-
-}  // namespace
-
-ContactSummary CalcContactSummary(const std::vector<TickRecord>& ticks) {
-  ContactSummary c;
-  if (ticks.empty()) return c;
-  c.initial_depth_m = ticks.front().depth_m;
-  const double dt =
-      ticks.size() > 1 ? ticks[1].t_s - ticks[0].t_s : 0.0;  // one tick
-  double loss_start = -1;
-  auto end_loss = [&](double t_end) {
-    const double length = t_end - loss_start;
-    c.lost_s += length;
-    c.longest_loss_s = std::max(c.longest_loss_s, length);
-    loss_start = -1;
-  };
-  for (const TickRecord& r : ticks) {
+// Contact tick by tick (ContactSummary's rules).
+class ContactTracker {
+ public:
+  void Add(const TickRecord& r) {
+    if (count_ == 0) c_.initial_depth_m = r.depth_m;
+    if (count_ == 1) dt_ = r.t_s - t_first_;  // one tick
+    if (count_ == 0) t_first_ = r.t_s;
+    ++count_;
+    t_last_ = r.t_s;
     const bool in_contact = r.depth_m > 0;
-    if (c.first_contact_s < 0) {
-      if (in_contact) c.first_contact_s = r.t_s;
-      continue;
+    if (c_.first_contact_s < 0) {
+      if (in_contact) c_.first_contact_s = r.t_s;
+      return;
     }
-    if (!in_contact && loss_start < 0) {
-      loss_start = r.t_s;
-      ++c.losses;
-      if (c.first_loss_s < 0) c.first_loss_s = r.t_s;
-    } else if (in_contact && loss_start >= 0) {
-      end_loss(r.t_s);
+    if (!in_contact && loss_start_ < 0) {
+      loss_start_ = r.t_s;
+      ++c_.losses;
+      if (c_.first_loss_s < 0) c_.first_loss_s = r.t_s;
+    } else if (in_contact && loss_start_ >= 0) {
+      EndLoss(&c_, r.t_s);
     }
   }
-  if (loss_start >= 0) end_loss(ticks.back().t_s + dt);
-  return c;
-}
+  // A loss still open at the end lasts to one tick after the last.
+  ContactSummary Summary() const {
+    ContactSummary c = c_;
+    if (loss_start_ >= 0) {
+      ContactTracker copy = *this;
+      copy.EndLoss(&c, t_last_ + dt_);
+    }
+    return c;
+  }
 
-// Each link that went more than kLinkTolerance_m into the surface: its
-// deepest reach, its ticks and when it first did.
+ private:
+  void EndLoss(ContactSummary* c, double t_end) {
+    const double length = t_end - loss_start_;
+    c->lost_s += length;
+    c->longest_loss_s = std::max(c->longest_loss_s, length);
+    loss_start_ = -1;
+  }
+  ContactSummary c_;
+  size_t count_{0};
+  double t_first_{0}, t_last_{0}, dt_{0};
+  double loss_start_{-1};
+};
+
+// Ticks where some joint was beyond a bound by more than kViolationTolerance,
+// and by how much at most.
+struct Violation {
+  long ticks = 0;
+  double worst = 0;
+};
+
 struct LinkPenetration {
   std::string link;
   double max_depth_m = 0, first_s = 0;
   long ticks = 0;
 };
-constexpr double kLinkTolerance_m = 1e-3;
 
-std::vector<LinkPenetration> FindLinkPenetrations(
-    const RunConfig& cfg, const std::vector<TickRecord>& ticks) {
-  const std::vector<model::LinkCapsule>& capsules =
-      cfg.robot_model().link_capsules();
-  std::map<std::string, LinkPenetration> by_link;
-  std::vector<std::string> order;
-  for (const TickRecord& r : ticks) {
+// One joint's side of one bound kind (q_max of joint 3, say): its events.
+// 0: inside, 1: at the bound (within 1e-6), 2: beyond it by more than 1e-9.
+struct BoundSide {
+  int current{0};
+  double t0{0}, extreme{0};
+  std::vector<nlohmann::json> events;  // at most kMaxLimitEvents
+};
+
+}  // namespace
+
+struct RunAnalysis::State {
+  explicit State(const RunConfig& config) : cfg(config) {
+    for (size_t c = 0; c < 3; ++c)
+      sides[c].resize(2 * (cfg.bounds.*kBoundChannels[c].lo).size());
+  }
+  const RunConfig& cfg;
+  size_t count{0};
+  std::optional<TickRecord> first, last, before_last;
+  ContactTracker contact;
+  // ‖τ‖: its sum, its integral, its sum over the steady part.
+  double sum_tau{0}, j_tau{0}, steady_sum{0};
+  long steady_count{0};
+  // The errors' maxima for t ≥ settle_s and since the first contact.
+  struct Maxima {
+    double position = 0, force = 0, normal_force = 0, orientation = 0;
+    void Add(const TickRecord& r) {
+      position = std::max(position, r.position_error_m);
+      force = std::max(force, r.force_error_N);
+      normal_force = std::max(normal_force, r.normal_force_error_N);
+      orientation = std::max(orientation, r.orientation_error_rad);
+    }
+  } settled, since_contact;
+  bool touched{false};
+  std::array<Violation, 3> violations;
+  std::map<std::string, LinkPenetration> links;
+  std::vector<std::string> link_order;
+  // Chattering: total variation of ω, over the run and after settle_s, and
+  // reversals of a joint's command after settle_s.
+  double tv{0}, tv_settled{0};
+  long reversals{0};
+  std::array<std::vector<BoundSide>, 3> sides;
+
+  void AddTorque(const TickRecord& r) {
+    sum_tau += r.tau_norm_Nm;
+    if (last)
+      j_tau += 0.5 * (r.tau_norm_Nm + last->tau_norm_Nm) * (r.t_s - last->t_s);
+    if (r.t_s >= kSteadyFraction * cfg.duration_s) {
+      steady_sum += r.tau_norm_Nm;
+      ++steady_count;
+    }
+  }
+  void AddErrors(const TickRecord& r) {
+    touched = touched || r.depth_m > 0;
+    if (r.t_s >= cfg.settle_s) settled.Add(r);
+    if (touched) since_contact.Add(r);
+  }
+  void AddViolations(const TickRecord& r) {
+    for (size_t c = 0; c < 3; ++c) {
+      const BoundChannel& ch = kBoundChannels[c];
+      const Eigen::VectorXd& v = r.*ch.value;
+      const double over = std::max((v - cfg.bounds.*ch.hi).maxCoeff(),
+                                   (cfg.bounds.*ch.lo - v).maxCoeff());
+      if (over > kViolationTolerance) {
+        ++violations[c].ticks;
+        violations[c].worst = std::max(violations[c].worst, over);
+      }
+    }
+  }
+  void AddLinks(const TickRecord& r) {
+    const std::vector<model::LinkCapsule>& capsules =
+        cfg.robot_model().link_capsules();
     // A link with several shapes counts a tick once, at its deepest.
     std::map<std::string, double> deepest;
     for (Eigen::Index i = 0; i < r.link_depths_m.size(); ++i) {
@@ -220,29 +197,107 @@ std::vector<LinkPenetration> FindLinkPenetrations(
       d = std::max(d, r.link_depths_m[i]);
     }
     for (const auto& [name, depth] : deepest) {
-      auto [it, fresh] = by_link.try_emplace(name);
+      auto [it, fresh] = links.try_emplace(name);
       LinkPenetration& p = it->second;
       if (fresh) {
         p.link = name;
         p.first_s = r.t_s;
-        order.push_back(name);
+        link_order.push_back(name);
       }
       ++p.ticks;
       p.max_depth_m = std::max(p.max_depth_m, depth);
     }
   }
-  std::vector<LinkPenetration> out;
-  for (const std::string& name : order) out.push_back(by_link[name]);
-  return out;
+  void AddChattering(const TickRecord& r) {
+    if (!last) return;
+    const double step = (r.w - last->w).lpNorm<1>();
+    tv += step;
+    if (r.t_s > cfg.settle_s) {
+      tv_settled += step;
+      if (before_last) {
+        const Eigen::ArrayXd d1 = (r.w - last->w).array(),
+                             d0 = (last->w - before_last->w).array();
+        // A reversal counts only above round-off (1e-9 rad/s per tick).
+        reversals +=
+            ((d1 * d0 < 0) && (d1.abs() > 1e-9) && (d0.abs() > 1e-9)).count();
+      }
+    }
+  }
+  // Each joint's bound sides: an event when the state changes, ended at the
+  // last tick in it.
+  void AddLimitEvents(const TickRecord* r) {
+    for (size_t c = 0; c < 3; ++c) {
+      const BoundChannel& ch = kBoundChannels[c];
+      for (size_t k = 0; k < sides[c].size(); ++k) {
+        const int i = static_cast<int>(k / 2), side = static_cast<int>(k % 2);
+        const double bound =
+            side == 0 ? (cfg.bounds.*ch.lo)[i] : (cfg.bounds.*ch.hi)[i];
+        const double sign = side == 0 ? -1.0 : 1.0;  // beyond: sign·(v − b) > 0
+        BoundSide& b = sides[c][k];
+        int s = 0;
+        double v = 0;
+        if (r) {
+          v = (r->*ch.value)[i];
+          const double over = sign * (v - bound);
+          s = over > 1e-9 ? 2 : (over > -1e-6 ? 1 : 0);
+        }
+        if (s != b.current) {
+          if (b.current != 0 && b.events.size() < kMaxLimitEvents)
+            b.events.push_back(
+                {{"joint", i + 1},
+                 {"bound", side == 0 ? ch.lo_name : ch.hi_name},
+                 {"kind", b.current == 2 ? "exceeded" : "reached"},
+                 {"t_start_s", b.t0},
+                 {"t_end_s", last->t_s},
+                 {"extreme", b.extreme}});
+          b.current = s;
+          if (r) {
+            b.t0 = r->t_s;
+            b.extreme = v;
+          }
+        }
+        if (r && b.current != 0)
+          b.extreme =
+              sign > 0 ? std::max(b.extreme, v) : std::min(b.extreme, v);
+      }
+    }
+  }
+};
+
+RunAnalysis::RunAnalysis(const RunConfig& config)
+    : state_(std::make_unique<State>(config)) {}
+RunAnalysis::~RunAnalysis() = default;
+RunAnalysis::RunAnalysis(RunAnalysis&&) noexcept = default;
+RunAnalysis& RunAnalysis::operator=(RunAnalysis&&) noexcept = default;
+
+void RunAnalysis::Add(const TickRecord& r) {
+  State& s = *state_;
+  if (!s.first) s.first = r;
+  s.contact.Add(r);
+  s.AddTorque(r);
+  s.AddErrors(r);
+  s.AddViolations(r);
+  s.AddLinks(r);
+  s.AddChattering(r);
+  s.AddLimitEvents(&r);
+  s.before_last = std::move(s.last);
+  s.last = r;
+  ++s.count;
 }
 
-std::vector<std::string> FindPhysicalReasons(
-    const RunConfig& cfg, const std::vector<TickRecord>& ticks) {
+size_t RunAnalysis::ticks() const { return state_->count; }
+
+ContactSummary RunAnalysis::contact() const {
+  return state_->contact.Summary();
+}
+
+std::vector<std::string> RunAnalysis::physical_reasons() const {
+  const State& s = *state_;
   std::vector<std::string> reasons;
-  if (ticks.empty()) return reasons;
-  const ContactSummary c = CalcContactSummary(ticks);
+  if (s.count == 0) return reasons;
+  const ContactSummary c = contact();
   if (c.first_contact_s < 0) reasons.push_back("never touched the surface");
-  const TickRecord& start = ticks.front();
+  const TickRecord& start = *s.first;
   const double start_force_N = start.f_W.norm();
   const double allowed_N = 2 * std::abs(start.force_desired_N) + 1.0;
   if (start.depth_m > 0 && start_force_N > allowed_N) {
@@ -253,115 +308,125 @@ std::vector<std::string> FindPhysicalReasons(
   }
   if (c.losses > 0) {
     reasons.push_back(
-        "lost contact " + std::to_string(c.losses) + " time(s) after the first" +
+        "lost contact " + std::to_string(c.losses) +
+        " time(s) after the first" +
         Format(" contact, %.6g s in all (longest %.6g s, first at t = %.6g s)",
                c.lost_s, c.longest_loss_s, c.first_loss_s));
   }
-  for (const LinkPenetration& p : FindLinkPenetrations(cfg, ticks)) {
+  for (const std::string& name : s.link_order) {
+    const LinkPenetration& p = s.links.at(name);
     reasons.push_back(
         "link " + p.link +
         Format(" went up to %.3g m into the surface on ", p.max_depth_m) +
-        std::to_string(p.ticks) + Format(" ticks (first at t = %.6g s)", p.first_s));
+        std::to_string(p.ticks) +
+        Format(" ticks (first at t = %.6g s)", p.first_s));
   }
-  for (const BoundChannel& ch : kBoundChannels) {
-    const Violation v = FindViolation(ch, cfg.bounds, ticks);
+  for (size_t k = 0; k < 3; ++k) {
+    const Violation& v = s.violations[k];
     if (v.ticks > 0) {
-      reasons.push_back(std::string(ch.name) + " beyond its bounds on " +
-                        std::to_string(v.ticks) +
-                        Format(" ticks, by up to %.3g ", v.worst) + ch.unit);
+      reasons.push_back(std::string(kBoundChannels[k].name) +
+                        " beyond its bounds on " + std::to_string(v.ticks) +
+                        Format(" ticks, by up to %.3g ", v.worst) +
+                        kBoundChannels[k].unit);
     }
   }
   return reasons;
 }
 
-nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
-  const std::vector<TickRecord>& ticks = out.log.ticks;
+nlohmann::json RunAnalysis::metrics(const nlohmann::json& solver,
+                                    double wall_s) const {
+  const State& s = *state_;
+  const RunConfig& cfg = s.cfg;
   nlohmann::json m;
-  AddTorqueMetrics(cfg, ticks, &m);
-  AddErrorMetrics(cfg, ticks, &m);
-  const ContactSummary contact = CalcContactSummary(ticks);
-  m["first_contact_s"] = contact.first_contact_s >= 0
-                             ? nlohmann::json(contact.first_contact_s)
+  m["steady_tau_norm_Nm"] =
+      s.steady_count ? s.steady_sum / s.steady_count : 0.0;
+  m["mean_tau_norm_Nm"] = s.count == 0 ? 0.0 : s.sum_tau / s.count;
+  m["J_tau_Nms"] = s.j_tau;
+  m["max_position_error_m"] = s.settled.position;
+  m["max_force_error_N"] = s.settled.force;
+  m["max_normal_force_error_N"] = s.settled.normal_force;
+  if (cfg.orientation.enabled)
+    m["max_orientation_error_rad"] = s.settled.orientation;
+  const nlohmann::json none;  // never touched: no maximum since contact
+  auto since = [&](double v) { return s.touched ? nlohmann::json(v) : none; };
+  m["max_position_error_since_contact_m"] = since(s.since_contact.position);
+  m["max_force_error_since_contact_N"] = since(s.since_contact.force);
+  m["max_normal_force_error_since_contact_N"] =
+      since(s.since_contact.normal_force);
+  if (cfg.orientation.enabled)
+    m["max_orientation_error_since_contact_rad"] =
+        since(s.since_contact.orientation);
+  const ContactSummary c = contact();
+  m["first_contact_s"] = c.first_contact_s >= 0
+                             ? nlohmann::json(c.first_contact_s)
                              : nlohmann::json();
-  m["contact"] = ToJson(contact);
-  m["violations"] = CountViolations(cfg.bounds, ticks);
+  m["contact"] = ToJson(c);
+  nlohmann::json counts;
+  for (size_t k = 0; k < 3; ++k)
+    counts[kBoundChannels[k].key] = s.violations[k].ticks;
+  m["violations"] = counts;
   nlohmann::json links = nlohmann::json::array();
-  for (const LinkPenetration& p : FindLinkPenetrations(cfg, ticks))
+  for (const std::string& name : s.link_order) {
+    const LinkPenetration& p = s.links.at(name);
     links.push_back({{"link", p.link},
                      {"max_depth_m", p.max_depth_m},
                      {"ticks", p.ticks},
                      {"first_s", p.first_s}});
+  }
   m["link_penetrations"] = links;
-  m["chattering"] = CalcChattering(cfg, ticks);
+  const double t_end = s.last ? s.last->t_s : 0.0;
+  const double settled_s = std::max(1e-12, t_end - cfg.settle_s);
+  m["chattering"] = {
+      {"total_variation_rad_per_s2", t_end > 0 ? s.tv / t_end : 0.0},
+      {"settled_total_variation_rad_per_s2", s.tv_settled / settled_s},
+      {"settled_reversals_per_s", s.reversals / settled_s}};
   for (const char* key : {"rnn_gap_max", "rnn_gap_bound_max"})
-    if (out.solver.contains(key)) m[key] = out.solver[key];
-  m["kkt_residual_max"] = out.solver.value("kkt_residual_max", 0.0);
-  m["simulated_s"] = ticks.empty() ? 0.0 : ticks.back().t_s;
-  m["wall_s"] = out.wall_s;
+    if (solver.contains(key)) m[key] = solver[key];
+  m["kkt_residual_max"] = solver.value("kkt_residual_max", 0.0);
+  m["simulated_s"] = t_end;
+  m["wall_s"] = wall_s;
   return m;
 }
 
-nlohmann::json CalcLimitEvents(const RunConfig& cfg, const RunOutcome& out) {
+nlohmann::json RunAnalysis::limit_events() const {
+  // The events still open end at the last tick: close them on a copy.
+  State s_copy_sides = State(state_->cfg);
+  s_copy_sides.sides = state_->sides;
+  s_copy_sides.last = state_->last;
   nlohmann::json events = nlohmann::json::array();
-  const auto& ticks = out.log.ticks;
-  if (ticks.empty()) return events;
-  const int n = out.log.num_dofs;
-  const control::JointBounds& b = cfg.bounds;
-  struct Channel {
-    const char* lo_name;
-    const char* hi_name;
-    const Eigen::VectorXd* lo;
-    const Eigen::VectorXd* hi;
-    int which;  // 0 q, 1 dq, 2 tau
-  };
-  const Channel channels[] = {
-      {"q_min", "q_max", &b.q_min, &b.q_max, 0},
-      {"dq_min", "dq_max", &b.dq_min, &b.dq_max, 1},
-      {"tau_min", "tau_max", &b.tau_min, &b.tau_max, 2}};
-  auto value = [&](const TickRecord& r, int which, int i) {
-    return which == 0 ? r.q[i] : which == 1 ? r.dq[i] : r.tau[i];
-  };
-  for (const Channel& ch : channels) {
-    for (int i = 0; i < n; ++i) {
-      for (int side = 0; side < 2; ++side) {
-        const double bound = side == 0 ? (*ch.lo)[i] : (*ch.hi)[i];
-        const double sign =
-            side == 0 ? -1.0 : 1.0;  // beyond = sign·(v − bound) > 0
-        // 0: inside, 1: at the bound (within 1e-6), 2: beyond it by more than
-        // 1e-9.
-        auto state = [&](double v) {
-          const double over = sign * (v - bound);
-          return over > 1e-9 ? 2 : (over > -1e-6 ? 1 : 0);
-        };
-        int current = 0;
-        double t0 = 0, extreme = 0;
-        for (size_t k = 0; k <= ticks.size(); ++k) {
-          const int s =
-              k < ticks.size() ? state(value(ticks[k], ch.which, i)) : 0;
-          if (s != current) {
-            if (current != 0 && events.size() < 200) {
-              events.push_back({{"joint", i + 1},
-                                {"bound", side == 0 ? ch.lo_name : ch.hi_name},
-                                {"kind", current == 2 ? "exceeded" : "reached"},
-                                {"t_start_s", t0},
-                                {"t_end_s", ticks[k - 1].t_s},
-                                {"extreme", extreme}});
-            }
-            current = s;
-            if (k < ticks.size()) {
-              t0 = ticks[k].t_s;
-              extreme = value(ticks[k], ch.which, i);
-            }
-          }
-          if (k < ticks.size() && current != 0) {
-            const double v = value(ticks[k], ch.which, i);
-            extreme = sign > 0 ? std::max(extreme, v) : std::min(extreme, v);
-          }
-        }
-      }
-    }
-  }
+  if (state_->count == 0) return events;
+  s_copy_sides.AddLimitEvents(nullptr);
+  // In the order of the channels, joints and sides, each side's in time.
+  for (size_t c = 0; c < 3; ++c)
+    for (const BoundSide& b : s_copy_sides.sides[c])
+      for (const nlohmann::json& e : b.events)
+        if (events.size() < kMaxLimitEvents) events.push_back(e);
   return events;
+}
+
+ContactSummary CalcContactSummary(const std::vector<TickRecord>& ticks) {
+  ContactTracker t;
+  for (const TickRecord& r : ticks) t.Add(r);
+  return t.Summary();
+}
+
+std::vector<std::string> FindPhysicalReasons(
+    const RunConfig& cfg, const std::vector<TickRecord>& ticks) {
+  RunAnalysis a(cfg);
+  for (const TickRecord& r : ticks) a.Add(r);
+  return a.physical_reasons();
+}
+
+nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
+  RunAnalysis a(cfg);
+  for (const TickRecord& r : out.log.ticks) a.Add(r);
+  return a.metrics(out.solver, out.wall_s);
+}
+
+nlohmann::json CalcLimitEvents(const RunConfig& cfg, const RunOutcome& out) {
+  RunAnalysis a(cfg);
+  for (const TickRecord& r : out.log.ticks) a.Add(r);
+  return a.limit_events();
 }
 
 }  // namespace mfstudy::study

@@ -1,6 +1,9 @@
 #pragma once
 
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "study/config/config.h"
 #include "study/run/runner.h"
@@ -22,6 +25,35 @@ struct ContactSummary {
   double first_loss_s{-1};
 };
 
+/// A run's contact summary, reasons, metrics and limit events, computed tick
+/// by tick as the run goes, so that nothing of the run needs to stay in
+/// memory: Add every logged record in order, then read. The functions below
+/// replay a whole log through one.
+class RunAnalysis {
+ public:
+  explicit RunAnalysis(const RunConfig& config);
+  ~RunAnalysis();
+  RunAnalysis(RunAnalysis&&) noexcept;
+  RunAnalysis& operator=(RunAnalysis&&) noexcept;
+
+  void Add(const TickRecord& record);
+
+  /// Records added.
+  size_t ticks() const;
+  ContactSummary contact() const;
+  /// FindPhysicalReasons of the records added.
+  std::vector<std::string> physical_reasons() const;
+  /// CalcRunMetrics of the records added, with the run's solver statistics
+  /// and wall time.
+  nlohmann::json metrics(const nlohmann::json& solver, double wall_s) const;
+  /// CalcLimitEvents of the records added.
+  nlohmann::json limit_events() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 ContactSummary CalcContactSummary(const std::vector<TickRecord>& ticks);
 
 /// A value beyond a joint bound by more than this is a violation.
@@ -33,8 +65,8 @@ constexpr double kViolationTolerance = 1e-9;
 /// about as asked is a start in contact, not a mistake); it lost contact
 /// after the first; or it left a joint bound by more than
 /// kViolationTolerance. Empty when none holds.
-std::vector<std::string> FindPhysicalReasons(const RunConfig& config,
-                                             const std::vector<TickRecord>& ticks);
+std::vector<std::string> FindPhysicalReasons(
+    const RunConfig& config, const std::vector<TickRecord>& ticks);
 
 /// The metrics of a run from its log (documented in docs/outputs.md).
 nlohmann::json CalcRunMetrics(const RunConfig& config,

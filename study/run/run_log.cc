@@ -83,12 +83,9 @@ class CsvSink {
   gzFile gz_{nullptr};
 };
 
-void WriteRunCsv(const RunLog& log, const std::string& path,
-                 const CsvOptions& options) {
-  if (options.every_ticks < 1)
-    throw std::invalid_argument("CsvOptions::every_ticks must be >= 1");
-  CsvSink out(path, options.gzip);
-  const int n = log.num_dofs;
+namespace {
+
+std::string CsvHeader(int n) {
   std::string header = "t";
   for (const char* group : {"q", "w", "dq"})
     for (int i = 1; i <= n; ++i)
@@ -102,45 +99,91 @@ void WriteRunCsv(const RunLog& log, const std::string& path,
       "solver_status,kkt_residual,"
       "iterations,rnn_gap,rnn_gap_bound,"
       "g_max,damping,orientation_error,normal_force_error,link_depth";
-  out.Write(header + '\n');
-  std::string line, chunk;
-  for (size_t k = 0; k < log.ticks.size(); ++k) {
-    if (k % options.every_ticks != 0 && k + 1 != log.ticks.size()) continue;
-    const TickRecord& r = log.ticks[k];
-    char buf[32];
-    line.assign(buf, std::to_chars(buf, buf + sizeof buf, r.t_s).ptr);
-    for (const Eigen::VectorXd* v : {&r.q, &r.w, &r.dq})
-      for (int i = 0; i < n; ++i) Put(&line, (*v)[i]);
-    for (int i = 0; i < 3; ++i) Put(&line, r.p_W[i]);
-    for (int i = 0; i < 3; ++i) Put(&line, r.f_W[i]);
-    Put(&line, r.depth_m);
-    for (const Eigen::VectorXd* v : {&r.tau, &r.motor})
-      for (int i = 0; i < n; ++i) Put(&line, (*v)[i]);
-    Put(&line, r.force_N);
-    Put(&line, r.force_desired_N);
-    Put(&line, r.depth_rate_m_per_s);
-    Put(&line, r.position_error_m);
-    Put(&line, r.force_error_N);
-    Put(&line, r.tau_norm_Nm);
-    line += "," + std::string(control::ToString(r.solver_status));
-    Put(&line, r.kkt_residual);
-    line += "," + std::to_string(r.iterations);
-    Put(&line, r.rnn_gap);
-    Put(&line, r.rnn_gap_bound);
-    Put(&line, r.g_max);
-    Put(&line, r.damping);
-    Put(&line, r.orientation_error_rad);
-    Put(&line, r.normal_force_error_N);
-    Put(&line, r.link_depths_m.size() ? r.link_depths_m.maxCoeff() : 0.0);
-    chunk += line;
-    chunk += '\n';
-    if (chunk.size() > (1 << 16)) {
-      out.Write(chunk);
-      chunk.clear();
-    }
+  return header + '\n';
+}
+
+void AppendCsvRow(const TickRecord& r, int n, std::string* chunk) {
+  std::string line;
+  char buf[32];
+  line.assign(buf, std::to_chars(buf, buf + sizeof buf, r.t_s).ptr);
+  for (const Eigen::VectorXd* v : {&r.q, &r.w, &r.dq})
+    for (int i = 0; i < n; ++i) Put(&line, (*v)[i]);
+  for (int i = 0; i < 3; ++i) Put(&line, r.p_W[i]);
+  for (int i = 0; i < 3; ++i) Put(&line, r.f_W[i]);
+  Put(&line, r.depth_m);
+  for (const Eigen::VectorXd* v : {&r.tau, &r.motor})
+    for (int i = 0; i < n; ++i) Put(&line, (*v)[i]);
+  Put(&line, r.force_N);
+  Put(&line, r.force_desired_N);
+  Put(&line, r.depth_rate_m_per_s);
+  Put(&line, r.position_error_m);
+  Put(&line, r.force_error_N);
+  Put(&line, r.tau_norm_Nm);
+  line += "," + std::string(control::ToString(r.solver_status));
+  Put(&line, r.kkt_residual);
+  line += "," + std::to_string(r.iterations);
+  Put(&line, r.rnn_gap);
+  Put(&line, r.rnn_gap_bound);
+  Put(&line, r.g_max);
+  Put(&line, r.damping);
+  Put(&line, r.orientation_error_rad);
+  Put(&line, r.normal_force_error_N);
+  Put(&line, r.link_depths_m.size() ? r.link_depths_m.maxCoeff() : 0.0);
+  *chunk += line;
+  *chunk += '\n';
+}
+
+}  // namespace
+
+RunCsvWriter::RunCsvWriter(std::string path, int num_dofs,
+                           const CsvOptions& options)
+    : path_(std::move(path)), num_dofs_(num_dofs), options_(options) {
+  if (options.every_ticks < 1)
+    throw std::invalid_argument("CsvOptions::every_ticks must be >= 1");
+  Open();
+}
+
+RunCsvWriter::~RunCsvWriter() = default;
+
+void RunCsvWriter::Open() {
+  sink_.reset();  // a stream of the same path is closed first
+  sink_ = std::make_unique<CsvSink>(path_, options_.gzip);
+  sink_->Write(CsvHeader(num_dofs_));
+  chunk_.clear();
+  count_ = 0;
+  held_.reset();
+}
+
+void RunCsvWriter::Add(const TickRecord& r) {
+  // Every k-th tick is written; the others are held until the next, so that
+  // the last tick is always written (at Close).
+  if (count_++ % options_.every_ticks != 0) {
+    held_ = r;
+    return;
   }
-  out.Write(chunk);
-  out.Close();
+  held_.reset();
+  AppendCsvRow(r, num_dofs_, &chunk_);
+  if (chunk_.size() > (1 << 16)) {
+    sink_->Write(chunk_);
+    chunk_.clear();
+  }
+}
+
+void RunCsvWriter::Discard() { Open(); }
+
+void RunCsvWriter::Close() {
+  if (held_) AppendCsvRow(*held_, num_dofs_, &chunk_);
+  held_.reset();
+  sink_->Write(chunk_);
+  chunk_.clear();
+  sink_->Close();
+}
+
+void WriteRunCsv(const RunLog& log, const std::string& path,
+                 const CsvOptions& options) {
+  RunCsvWriter writer(path, log.num_dofs, options);
+  for (const TickRecord& r : log.ticks) writer.Add(r);
+  writer.Close();
 }
 
 namespace {
@@ -275,6 +318,96 @@ RunLog DecodeRunLog(const std::vector<std::uint8_t>& bytes) {
   } catch (const json::exception& e) {
     throw std::runtime_error(std::string("run log: ") + e.what());
   }
+}
+
+namespace {
+
+// A chunk of the log file: its size in 8 bytes (little-endian), then an
+// EncodeRunLog of its ticks.
+void WriteChunk(gzFile gz, const RunLog& chunk, const std::string& path) {
+  const std::vector<std::uint8_t> bytes = EncodeRunLog(chunk);
+  std::uint8_t size[8];
+  for (int i = 0; i < 8; ++i)
+    size[i] = static_cast<std::uint8_t>(bytes.size() >> (8 * i));
+  if (gzwrite(gz, size, 8) != 8 ||
+      (!bytes.empty() &&
+       gzwrite(gz, bytes.data(), static_cast<unsigned>(bytes.size())) <= 0))
+    throw std::runtime_error(path + ": write failed (disk full?)");
+}
+
+}  // namespace
+
+RunLogFileWriter::RunLogFileWriter(std::string path, int num_dofs)
+    : path_(std::move(path)) {
+  chunk_.num_dofs = num_dofs;
+  Open();
+}
+
+RunLogFileWriter::~RunLogFileWriter() {
+  if (gz_) gzclose(gz_);
+}
+
+void RunLogFileWriter::Open() {
+  if (gz_) gzclose(gz_);
+  // Level 1: the log's doubles barely compress further, and this is on the
+  // run's path.
+  gz_ = gzopen(path_.c_str(), "wb1");
+  if (!gz_) throw std::runtime_error(path_ + ": cannot write");
+  chunk_.ticks.clear();
+}
+
+void RunLogFileWriter::Add(const TickRecord& r) {
+  chunk_.ticks.push_back(r);
+  if (chunk_.ticks.size() >= kTicksPerChunk) {
+    WriteChunk(gz_, chunk_, path_);
+    chunk_.ticks.clear();
+  }
+}
+
+void RunLogFileWriter::Discard() { Open(); }
+
+void RunLogFileWriter::Close() {
+  // Also an empty log has a chunk: its number of joints.
+  WriteChunk(gz_, chunk_, path_);
+  chunk_.ticks.clear();
+  const int rc = gzclose(gz_);
+  gz_ = nullptr;
+  if (rc != Z_OK)
+    throw std::runtime_error(path_ + ": write failed (disk full?)");
+}
+
+RunLog ReadRunLogFile(const std::string& path) {
+  gzFile gz = gzopen(path.c_str(), "rb");
+  if (!gz) throw std::runtime_error(path + ": cannot read");
+  RunLog log;
+  bool first = true;
+  try {
+    for (;;) {
+      std::uint8_t size_bytes[8];
+      const int got = gzread(gz, size_bytes, 8);
+      if (got == 0) break;
+      if (got != 8) throw std::runtime_error(path + ": damaged run log");
+      std::uint64_t size = 0;
+      for (int i = 0; i < 8; ++i)
+        size |= static_cast<std::uint64_t>(size_bytes[i]) << (8 * i);
+      if (size > (std::uint64_t{1} << 31))
+        throw std::runtime_error(path + ": damaged run log");
+      std::vector<std::uint8_t> bytes(size);
+      if (size > 0 && gzread(gz, bytes.data(), static_cast<unsigned>(size)) !=
+                          static_cast<int>(size))
+        throw std::runtime_error(path + ": damaged run log");
+      RunLog chunk = DecodeRunLog(bytes);
+      if (first) log.num_dofs = chunk.num_dofs;
+      first = false;
+      for (TickRecord& r : chunk.ticks) log.ticks.push_back(std::move(r));
+    }
+  } catch (...) {
+    gzclose(gz);
+    throw;
+  }
+  gzclose(gz);
+  if (first) throw std::runtime_error(path + ": damaged run log");
+  return log;
 }
 
 }  // namespace mfstudy::study

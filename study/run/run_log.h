@@ -2,10 +2,14 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "control/rnn_solver.h"
+
+struct gzFile_s;  // zlib's, whose header stays out of this one
 
 namespace mfstudy::study {
 
@@ -71,10 +75,63 @@ struct CsvOptions {
   bool gzip{false};
 };
 
-/// Writes one header row and one row per kept tick (the columns:
-/// docs/outputs.md). @throws std::runtime_error if a write fails.
+class CsvSink;
+
+/// A run's CSV written tick by tick as the run goes: one header row, then a
+/// row per kept tick (the columns: docs/outputs.md); the last tick is always
+/// kept. @throws std::runtime_error if a write fails (at Add or Close).
+class RunCsvWriter {
+ public:
+  RunCsvWriter(std::string path, int num_dofs, const CsvOptions& options);
+  ~RunCsvWriter();
+  void Add(const TickRecord& record);
+  /// Starts the file again, empty but for its header.
+  void Discard();
+  /// Writes what is held and checks the file.
+  void Close();
+
+ private:
+  void Open();
+  std::string path_;
+  int num_dofs_;
+  CsvOptions options_;
+  std::unique_ptr<CsvSink> sink_;
+  std::string chunk_;
+  size_t count_{0};
+  /// The last tick, while it is not one of every k-th.
+  std::optional<TickRecord> held_;
+};
+
+/// Writes a whole log with a RunCsvWriter.
 void WriteRunCsv(const RunLog& log, const std::string& path,
                  const CsvOptions& options = {});
+
+/// A run's whole log written as the run goes, for the report to read back
+/// (ReadRunLogFile): gzip (level 1) of chunks of up to kTicksPerChunk ticks,
+/// each its size in 8 bytes and an EncodeRunLog. At most one chunk is in
+/// memory. @throws std::runtime_error if a write fails.
+class RunLogFileWriter {
+ public:
+  static constexpr size_t kTicksPerChunk = 4096;
+  RunLogFileWriter(std::string path, int num_dofs);
+  ~RunLogFileWriter();
+  RunLogFileWriter(const RunLogFileWriter&) = delete;
+  RunLogFileWriter& operator=(const RunLogFileWriter&) = delete;
+  void Add(const TickRecord& record);
+  /// Starts the file again, empty.
+  void Discard();
+  void Close();
+
+ private:
+  void Open();
+  std::string path_;
+  gzFile_s* gz_{nullptr};  // zlib's gzFile
+  RunLog chunk_;
+};
+
+/// The log a RunLogFileWriter wrote. @throws std::runtime_error if the file
+/// cannot be read or is not such a log.
+RunLog ReadRunLogFile(const std::string& path);
 
 /// The whole log, every value bit for bit, as MessagePack (nlohmann_json):
 /// one binary column of native doubles per field, so a run read back from the

@@ -3,6 +3,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -234,7 +236,7 @@ class RunLoop {
 
   // One control tick at time t, logged: sense, reference, task state, QP,
   // solve, record, certify.
-  TickControl Tick(double t, RunLog* log) {
+  TickControl Tick(double t, const std::function<void(TickRecord&&)>& log) {
     const model::PlantSample s = sim_.Sample();
     const SensedState sensed = Sense(s, cfg_.sensors, &rng_);
     const model::ChainPose pose = model::CalcChainPose(robot_, sensed.q);
@@ -268,7 +270,7 @@ class RunLoop {
                        (ctl.omega.array() > qp.w_max.array()))
                           .any();
     finite_ = IsFinite(rec);
-    if (finite_) log->ticks.push_back(std::move(rec));
+    if (finite_) log(std::move(rec));
     return ctl;
   }
 
@@ -336,17 +338,43 @@ void FailAtStart(const std::string& why, RunOutcome* out) {
   out->solver = {{"ticks", 0}, {"status_counts", nlohmann::json::object()}};
 }
 
+// A sink that failed (a full disk): it fails the study's output, not the
+// run, so it passes the run's own error handling.
+struct SinkError {
+  std::exception_ptr error;
+};
+
+// Where a run's records go: its analysis, always; the outcome's log, when
+// it is kept; a sink, when there is one.
+struct LogTarget {
+  bool keep{true};
+  bool read_later{true};
+  TickSink* sink{nullptr};
+};
+
 RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
-                    const QpObserver& observe_qp, RunOutcome out) {
+                    const QpObserver& observe_qp, const LogTarget& target,
+                    RunAnalysis* analysis, RunOutcome out) {
   RunLoop loop(cfg, observe_qp);
   const double dt = 1.0 / cfg.control_rate_hz;
   const long num_ticks = std::lround(cfg.duration_s * cfg.control_rate_hz);
-  CheckLogSize(cfg, num_ticks);
-  out.log.ticks.reserve(num_ticks + 1);
+  if (target.keep || target.read_later) CheckLogSize(cfg, num_ticks);
+  if (target.keep) out.log.ticks.reserve(num_ticks + 1);
+  const std::function<void(TickRecord &&)> log = [&](TickRecord&& r) {
+    analysis->Add(r);
+    if (target.sink) {
+      try {
+        target.sink->Add(r);
+      } catch (...) {  // the output's failure, not the run's
+        throw SinkError{std::current_exception()};
+      }
+    }
+    if (target.keep) out.log.ticks.push_back(std::move(r));
+  };
   bool failed = false;
   for (long k = 0; k <= num_ticks; ++k) {
     const double t = k * dt;
-    const TickControl ctl = loop.Tick(t, &out.log);
+    const TickControl ctl = loop.Tick(t, log);
     if (!loop.finite()) {
       failed = true;
       out.message = At(t) +
@@ -369,11 +397,36 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
   }
   if (!failed) {
     out.reasons = FindReasons(loop.stats());
-    for (std::string& reason : FindPhysicalReasons(cfg, out.log.ticks))
+    for (std::string& reason : analysis->physical_reasons())
       out.reasons.push_back(std::move(reason));
     out.status = out.reasons.empty() ? RunStatus::kOk : RunStatus::kDegraded;
   }
-  out.solver = loop.SolverJson(out.log.ticks.size());
+  out.solver = loop.SolverJson(analysis->ticks());
+  return out;
+}
+
+RunOutcome Run(const RunConfig& cfg, const ProgressFn& progress,
+               const QpObserver& observe_qp, const LogTarget& target) {
+  const auto start = std::chrono::steady_clock::now();
+  RunOutcome out;
+  out.message.clear();
+  out.log.num_dofs = cfg.robot_model().num_dofs();
+  RunAnalysis analysis(cfg);
+  try {
+    out =
+        Simulate(cfg, progress, observe_qp, target, &analysis, std::move(out));
+  } catch (const SinkError& e) {
+    std::rethrow_exception(e.error);
+  } catch (const std::exception& e) {
+    FailAtStart(e.what(), &out);
+    analysis = RunAnalysis(cfg);  // a run that threw keeps no log
+    if (target.sink) target.sink->Discard();
+  }
+  out.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  out.metrics = analysis.metrics(out.solver, out.wall_s);
+  out.limit_events = analysis.limit_events();
   return out;
 }
 
@@ -381,19 +434,12 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
 
 RunOutcome SimulateRun(const RunConfig& cfg, const ProgressFn& progress,
                        const QpObserver& observe_qp) {
-  const auto start = std::chrono::steady_clock::now();
-  RunOutcome out;
-  out.message.clear();
-  out.log.num_dofs = cfg.robot_model().num_dofs();
-  try {
-    out = Simulate(cfg, progress, observe_qp, std::move(out));
-  } catch (const std::exception& e) {
-    FailAtStart(e.what(), &out);
-  }
-  out.wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
-  return out;
+  return Run(cfg, progress, observe_qp, {});
+}
+
+RunOutcome StreamRun(const RunConfig& cfg, TickSink* sink, bool log_read_later,
+                     const ProgressFn& progress) {
+  return Run(cfg, progress, {}, {false, log_read_later, sink});
 }
 
 }  // namespace mfstudy::study

@@ -23,6 +23,18 @@ struct RunOutcome {
   /// Tick counts per solver status, KKT residual max, iterations, certificate.
   nlohmann::json solver;
   double wall_s{};
+  /// The run's metrics and limit events (metrics.h), computed as it went.
+  nlohmann::json metrics, limit_events;
+};
+
+/// Receives a run's tick records as they are logged: files written while the
+/// run goes, so that the run holds none of its log in memory.
+class TickSink {
+ public:
+  virtual ~TickSink() = default;
+  virtual void Add(const TickRecord& record) = 0;
+  /// Forgets every record so far: the run failed and keeps no log.
+  virtual void Discard() = 0;
 };
 
 /// Progress callback: (simulated time, duration) in seconds.
@@ -36,8 +48,17 @@ using QpObserver = std::function<void(const control::VelocityQp&)>;
 /// control rate, every tick logged. Never throws: a run that cannot start
 /// (the plant refuses the model, the log would not fit in memory) or stops
 /// is `failed` with the reason, so it fails that run only.
-RunOutcome SimulateRun(const RunConfig& config,
-                       const ProgressFn& progress = {},
+RunOutcome SimulateRun(const RunConfig& config, const ProgressFn& progress = {},
                        const QpObserver& observe_qp = {});
+
+/// The same with every record sent to `sink` as it is logged instead of kept
+/// (the outcome's log is empty): memory flat in the run's duration.
+/// `log_read_later`: the log will be read back whole (for the report), so a
+/// run whose log would not fit in memory fails before it starts, as with
+/// SimulateRun.
+/// @throws what the sink throws (a write that failed): the output fails, not
+///         the run.
+RunOutcome StreamRun(const RunConfig& config, TickSink* sink,
+                     bool log_read_later, const ProgressFn& progress = {});
 
 }  // namespace mfstudy::study

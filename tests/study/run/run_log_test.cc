@@ -202,5 +202,63 @@ TEST(RunLogTest, EncodedLogsDecodeBitForBit) {
   EXPECT_THROW(DecodeRunLog({1, 2, 3}), std::runtime_error);
 }
 
+// The log file a run writes as it goes reads back as the log, over several
+// chunks and for an empty log; Discard starts it again; a damaged file is an
+// error. The CSV writer's Discard keeps only the header; the last tick is
+// kept whatever every_ticks.
+TEST(RunLogTest, LogFilesAndCsvsWrittenAsTheRunGoes) {
+  RunLog log;
+  log.num_dofs = 2;
+  for (int k = 0;
+       k < 2 * static_cast<int>(RunLogFileWriter::kTicksPerChunk) + 5; ++k) {
+    TickRecord r;
+    r.t_s = 1e-3 * k;
+    r.q = r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Constant(2, 0.5 * k);
+    r.p_W = r.f_W = Eigen::Vector3d::Constant(-k);
+    r.link_depths_m = Eigen::VectorXd::Constant(1, 1e-6 * k);
+    r.rnn_gap = std::numeric_limits<double>::quiet_NaN();
+    log.ticks.push_back(r);
+  }
+  const std::string file = ::testing::TempDir() + "streamed.log.gz";
+  {
+    RunLogFileWriter w(file, 2);
+    for (int k = 0; k < 10; ++k) w.Add(log.ticks[k]);
+    w.Discard();
+    for (const TickRecord& r : log.ticks) w.Add(r);
+    w.Close();
+  }
+  const RunLog back = ReadRunLogFile(file);
+  EXPECT_EQ(back.num_dofs, 2);
+  ASSERT_EQ(back.ticks.size(), log.ticks.size());
+  const std::string a = ::testing::TempDir() + "streamed_a.csv",
+                    b = ::testing::TempDir() + "streamed_b.csv";
+  WriteRunCsv(log, a);
+  WriteRunCsv(back, b);
+  EXPECT_EQ(ReadFile(a), ReadFile(b));
+  {
+    RunLogFileWriter w(file, 3);
+    w.Close();
+  }
+  EXPECT_EQ(ReadRunLogFile(file).num_dofs, 3);
+  EXPECT_TRUE(ReadRunLogFile(file).ticks.empty());
+  std::ofstream(file) << "not a log";
+  EXPECT_THROW(ReadRunLogFile(file), std::runtime_error);
+  // CSV: a discarded start, then every 4th tick of 10 and the last.
+  const std::string csv = ::testing::TempDir() + "streamed.csv";
+  RunCsvWriter w(csv, 2, {4, false});
+  w.Add(log.ticks[100]);
+  w.Discard();
+  for (int k = 0; k < 10; ++k) w.Add(log.ticks[k]);
+  w.Close();
+  std::istringstream lines(ReadFile(csv));
+  std::string line;
+  std::vector<std::string> times;
+  std::getline(lines, line);  // header
+  while (std::getline(lines, line)) times.push_back(SplitCsvLine(line)[0]);
+  EXPECT_EQ(times,
+            (std::vector<std::string>{"0", "0.004", "0.008",
+                                      "0.009000000000000001"}));  // 9 * 1e-3
+}
+
 }  // namespace
 }  // namespace mfstudy::study

@@ -1,0 +1,108 @@
+// Tests for study/run/runner.h's streamed runs: StreamRun sends every record
+// to its sink and keeps none, gives the outcome SimulateRun gives, and holds
+// memory flat in the run's duration (measured as peak memory of child
+// processes, against SimulateRun's, which grows with it).
+#include "study/run/runner.h"
+
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "study/config/config.h"
+#include "study/run/metrics.h"
+#include "tests/test_utilities.h"
+
+namespace mfstudy::study {
+namespace {
+
+RunConfig FixedPoint(double duration_s) {
+  const StudyConfig study =
+      LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
+  RunConfig cfg = testing::FindRun(study, "planar_fixed_point", "rnn");
+  cfg.duration_s = duration_s;
+  cfg.settle_s = 0.5 * duration_s;
+  cfg.controller.certify = false;  // the exact solver's heap is not the log's
+  return cfg;
+}
+
+struct CountingSink : TickSink {
+  void Add(const TickRecord& r) override {
+    ++added;
+    last_t = r.t_s;
+  }
+  void Discard() override { ++discarded; }
+  size_t added{0}, discarded{0};
+  double last_t{-1};
+};
+
+nlohmann::json WithoutWall(nlohmann::json m) {
+  m.erase("wall_s");
+  return m;
+}
+
+TEST(RunnerTest, AStreamedRunIsTheSameRunWithoutItsLog) {
+  const RunConfig cfg = FixedPoint(0.7);
+  const RunOutcome kept = SimulateRun(cfg);
+  CountingSink sink;
+  const RunOutcome streamed = StreamRun(cfg, &sink, false);
+  ASSERT_GT(kept.log.ticks.size(), 600u);
+  EXPECT_EQ(sink.added, kept.log.ticks.size());
+  EXPECT_EQ(sink.last_t, kept.log.ticks.back().t_s);
+  EXPECT_EQ(sink.discarded, 0u);
+  EXPECT_TRUE(streamed.log.ticks.empty());
+  EXPECT_EQ(streamed.status, kept.status);
+  EXPECT_EQ(streamed.reasons, kept.reasons);
+  EXPECT_EQ(streamed.solver, kept.solver);
+  // The metrics computed as the run went equal those of its whole log.
+  EXPECT_EQ(WithoutWall(streamed.metrics), WithoutWall(kept.metrics));
+  EXPECT_EQ(WithoutWall(CalcRunMetrics(cfg, kept)), WithoutWall(kept.metrics));
+  EXPECT_EQ(streamed.limit_events, CalcLimitEvents(cfg, kept));
+}
+
+// A sink that fails (a full disk) fails the caller, not the run.
+TEST(RunnerTest, ASinkThatFailsThrows) {
+  struct Failing : TickSink {
+    void Add(const TickRecord&) override {
+      throw std::runtime_error("disk full");
+    }
+    void Discard() override {}
+  } sink;
+  EXPECT_THROW(StreamRun(FixedPoint(0.1), &sink, false), std::runtime_error);
+}
+
+// Peak memory [KB] of a child process that runs the study's run.
+long PeakKbOfAChildRunning(double duration_s, bool streamed) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const RunConfig cfg = FixedPoint(duration_s);
+    CountingSink sink;
+    const RunOutcome out =
+        streamed ? StreamRun(cfg, &sink, false) : SimulateRun(cfg);
+    _exit(out.status == RunStatus::kFailed ? 1 : 0);
+  }
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  return usage.ru_maxrss;
+}
+
+// Ten times longer: a kept log grows by about 0.7 kB a tick (here 6000
+// ticks more, above 3 MB); a streamed run's memory stays within 1 MB.
+TEST(RunnerTest, AStreamedRunsMemoryIsFlatInItsDuration) {
+  const long kept_short = PeakKbOfAChildRunning(1.0, false),
+             kept_long = PeakKbOfAChildRunning(10.0, false);
+  const long streamed_short = PeakKbOfAChildRunning(1.0, true),
+             streamed_long = PeakKbOfAChildRunning(10.0, true);
+  EXPECT_GT(kept_long - kept_short, 3000) << "the measure sees a log grow";
+  EXPECT_LT(streamed_long - streamed_short, 1000);
+  std::printf("kept %ld -> %ld KB, streamed %ld -> %ld KB\n", kept_short,
+              kept_long, streamed_short, streamed_long);
+}
+
+}  // namespace
+}  // namespace mfstudy::study
