@@ -135,7 +135,17 @@ struct RunAnalysis::State {
   }
   const RunConfig& cfg;
   size_t count{0};
-  std::optional<TickRecord> first, last, before_last;
+  // What later ticks need of earlier ones: the first tick's start, the last
+  // tick's time, ‖τ‖ and command, the one before's command.
+  struct Start {
+    double depth_m, force_N, force_desired_N;
+  };
+  std::optional<Start> first;
+  struct Previous {
+    double t_s, tau_norm_Nm;
+  };
+  std::optional<Previous> last;
+  Eigen::VectorXd last_w, before_last_w;
   ContactTracker contact;
   // ‖τ‖: its sum, its integral, its sum over the steady part.
   double sum_tau{0}, j_tau{0}, steady_sum{0};
@@ -209,14 +219,14 @@ struct RunAnalysis::State {
     }
   }
   void AddChattering(const TickRecord& r) {
-    if (!last) return;
-    const double step = (r.w - last->w).lpNorm<1>();
+    if (count == 0) return;
+    const double step = (r.w - last_w).lpNorm<1>();
     tv += step;
     if (r.t_s > cfg.settle_s) {
       tv_settled += step;
-      if (before_last) {
-        const Eigen::ArrayXd d1 = (r.w - last->w).array(),
-                             d0 = (last->w - before_last->w).array();
+      if (count > 1) {
+        const Eigen::ArrayXd d1 = (r.w - last_w).array(),
+                             d0 = (last_w - before_last_w).array();
         // A reversal counts only above round-off (1e-9 rad/s per tick).
         reversals +=
             ((d1 * d0 < 0) && (d1.abs() > 1e-9) && (d0.abs() > 1e-9)).count();
@@ -272,7 +282,7 @@ RunAnalysis& RunAnalysis::operator=(RunAnalysis&&) noexcept = default;
 
 void RunAnalysis::Add(const TickRecord& r) {
   State& s = *state_;
-  if (!s.first) s.first = r;
+  if (!s.first) s.first = State::Start{r.depth_m, r.f_W.norm(), r.force_desired_N};
   s.contact.Add(r);
   s.AddTorque(r);
   s.AddErrors(r);
@@ -280,8 +290,9 @@ void RunAnalysis::Add(const TickRecord& r) {
   s.AddLinks(r);
   s.AddChattering(r);
   s.AddLimitEvents(&r);
-  s.before_last = std::move(s.last);
-  s.last = r;
+  s.last = State::Previous{r.t_s, r.tau_norm_Nm};
+  s.before_last_w.swap(s.last_w);  // no allocation once both are sized
+  s.last_w = r.w;
   ++s.count;
 }
 
@@ -297,8 +308,8 @@ std::vector<std::string> RunAnalysis::physical_reasons() const {
   if (s.count == 0) return reasons;
   const ContactSummary c = contact();
   if (c.first_contact_s < 0) reasons.push_back("never touched the surface");
-  const TickRecord& start = *s.first;
-  const double start_force_N = start.f_W.norm();
+  const State::Start& start = *s.first;
+  const double start_force_N = start.force_N;
   const double allowed_N = 2 * std::abs(start.force_desired_N) + 1.0;
   if (start.depth_m > 0 && start_force_N > allowed_N) {
     reasons.push_back(

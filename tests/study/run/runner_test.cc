@@ -94,6 +94,11 @@ long PeakKbOfAChildRunning(double duration_s, bool streamed) {
 // Ten times longer: a kept log grows by about 0.7 kB a tick (here 6000
 // ticks more, above 3 MB); a streamed run's memory stays within 1 MB.
 TEST(RunnerTest, AStreamedRunsMemoryIsFlatInItsDuration) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer keeps freed memory in quarantine: peak memory then
+  // grows with every allocation, freed or not.
+  GTEST_SKIP() << "peak memory is not the program's under AddressSanitizer";
+#endif
   const long kept_short = PeakKbOfAChildRunning(1.0, false),
              kept_long = PeakKbOfAChildRunning(10.0, false);
   const long streamed_short = PeakKbOfAChildRunning(1.0, true),
