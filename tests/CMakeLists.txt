@@ -36,9 +36,12 @@ function(add_mfstudy_suite name source)
 endfunction()
 
 # One line per test file, by module, alphabetically; LABELS name the module.
+add_mfstudy_test(adaptive_kf_estimator_test control/adaptive_kf_estimator_test.cc mfstudy_control)
 add_mfstudy_test(jmpi_controller_test control/jmpi_controller_test.cc mfstudy_control)
+add_mfstudy_test(kalman_kf_estimator_test control/kalman_kf_estimator_test.cc mfstudy_control)
 add_mfstudy_test(motion_force_qp_test control/motion_force_qp_test.cc mfstudy_control)
 add_mfstudy_test(primal_dual_certificate_test control/primal_dual_certificate_test.cc mfstudy_control)
+add_mfstudy_test(rls_kf_estimator_test control/rls_kf_estimator_test.cc mfstudy_control)
 add_mfstudy_test(rnn_solver_test control/rnn_solver_test.cc mfstudy_control)
 # A test of the tests: every mutant of the QP assembly must fail motion_force_qp_test.
 get_target_property(mfstudy_eigen_include Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)

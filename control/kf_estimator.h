@@ -1,0 +1,58 @@
+#pragma once
+
+// Online estimators of the contact stiffness k_f (issue L; docs/identify.md,
+// "Online estimators"): each reads, tick by tick, what the controller reads
+// (the tool's depth into the surface, its rate, the sensed normal force)
+// and estimates the linear law F = k_f·depth + offset, with the uncertainty
+// it claims. One estimator per file, behind KfEstimator. Eigen only.
+
+#include <string_view>
+
+namespace mfstudy::control {
+
+/// One tick of contact as the controller sees it.
+struct ContactSample {
+  double depth_m{};
+  double depth_rate_m_per_s{};
+  double force_N{};
+};
+
+enum class EstimatorStatus {
+  /// No sample in contact yet: the estimate is the prior.
+  kPrior,
+  /// Samples in contact taken; the data determine both parameters.
+  kTracking,
+  /// The recent samples cannot tell k_f from the offset (the depth barely
+  /// changes): the estimate fits them, but k_f alone is not determined.
+  kNotExciting,
+};
+
+std::string_view ToString(EstimatorStatus status);
+
+/// An estimate, its claimed standard deviation (NaN where the estimator
+/// claims none) and how it stands.
+struct KfEstimate {
+  double k_f_N_per_m{};
+  double offset_N{};
+  double k_f_sd_N_per_m{};
+  EstimatorStatus status{EstimatorStatus::kPrior};
+};
+
+/// What every estimator starts from.
+struct KfPrior {
+  double k_f_N_per_m{1000};
+  /// The prior's standard deviations.
+  double k_f_sd_N_per_m{1000};
+  double offset_sd_N{1};
+};
+
+class KfEstimator {
+ public:
+  virtual ~KfEstimator() = default;
+  /// Takes one tick's sample and returns the estimate after it; a sample out
+  /// of contact (depth ≤ 0) tells nothing of k_f and leaves it as it was.
+  virtual const KfEstimate& Update(const ContactSample& sample) = 0;
+  virtual const KfEstimate& estimate() const = 0;
+};
+
+}  // namespace mfstudy::control

@@ -1,0 +1,39 @@
+#pragma once
+
+// A synthetic linear contact for the estimators' tests: F = k d + b + noise,
+// the depth d = d₀ (1 + a sin(2π f t)) (a = 0: constant), seeded.
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "control/kf_estimator.h"
+
+namespace mfstudy::testing {
+
+struct SyntheticContact {
+  double k_N_per_m{2000}, offset_N{0.3};
+  double depth_m{2e-3}, depth_amplitude{0.5}, frequency_hz{2};
+  double noise_sd_N{0};
+  double dt_s{1e-3};
+  unsigned seed{1};
+
+  std::vector<control::ContactSample> Make(int ticks,
+                                           int first_tick = 0) const {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    std::vector<control::ContactSample> out;
+    for (int i = first_tick; i < first_tick + ticks; ++i) {
+      const double t = i * dt_s;
+      const double w = 2 * M_PI * frequency_hz;
+      control::ContactSample s;
+      s.depth_m = depth_m * (1 + depth_amplitude * std::sin(w * t));
+      s.depth_rate_m_per_s = depth_m * depth_amplitude * w * std::cos(w * t);
+      s.force_N = k_N_per_m * s.depth_m + offset_N + noise_sd_N * noise(rng);
+      out.push_back(s);
+    }
+    return out;
+  }
+};
+
+}  // namespace mfstudy::testing
