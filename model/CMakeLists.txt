@@ -1,6 +1,7 @@
-# The contact laws: no dependency, shared by the plant and identification.
+# The contact laws: Eigen only, shared by the plant and identification.
 add_library(mfstudy_contact_law contact_law.cc)
 target_include_directories(mfstudy_contact_law PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mfstudy_contact_law PUBLIC Eigen3::Eigen)
 
 add_library(mfstudy_model robot_model.cc kinematics.cc plant.cc)
 target_include_directories(mfstudy_model PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,8 @@
 #include "model/contact_law.h"
 
+#include <algorithm>
+#include <limits>
+
 namespace mfstudy::model {
 
 std::string_view ToString(ContactLaw law) {
@@ -47,6 +50,25 @@ bool ContactParams::IsValid(std::string* error) const {
   // that forces and the controller's division by k_f stay finite.
   if (!(stiffness_N_per_m >= 1) || !(stiffness_N_per_m <= 1e12))
     return fail("stiffness_N_per_m: must be >= 1 and <= 1e12");
+  double t = -std::numeric_limits<double>::infinity();
+  for (const StiffnessChange& c : stiffness_schedule) {
+    if (!(c.stiffness_N_per_m >= 1) || !(c.stiffness_N_per_m <= 1e12))
+      return fail(
+          "stiffness_schedule: stiffness_N_per_m must be >= 1 and <= 1e12");
+    if (!(c.t_s >= 0) || !std::isfinite(c.t_s) || !(c.t_s >= t))
+      return fail("stiffness_schedule: t_s must be finite, >= 0 and in order");
+    if (!(c.ramp_s >= 0) || !std::isfinite(c.ramp_s))
+      return fail("stiffness_schedule: ramp_s must be >= 0 and finite");
+    t = c.t_s;
+  }
+  for (const StiffnessRegion& r : stiffness_regions) {
+    if (!(r.stiffness_N_per_m >= 1) || !(r.stiffness_N_per_m <= 1e12))
+      return fail(
+          "stiffness_regions: stiffness_N_per_m must be >= 1 and <= 1e12");
+    if (!r.min_W.allFinite() || !r.max_W.allFinite() ||
+        !(r.min_W.array() <= r.max_W.array()).all())
+      return fail("stiffness_regions: min_m must be <= max_m, finite");
+  }
   if (!(damping_Ns_per_m >= 0) || !(damping_Ns_per_m <= 1e9))
     return fail("damping_Ns_per_m: must be >= 0 and <= 1e9");
   if (!(exponent > 0) || !std::isfinite(exponent))
@@ -59,9 +81,25 @@ bool ContactParams::IsValid(std::string* error) const {
   return true;
 }
 
-double CalcNormalForce(const ContactParams& p, double depth, double rate) {
-  return CalcLawForce(p.law, p.stiffness_N_per_m, p.damping_Ns_per_m,
-                      p.exponent, depth, rate);
+double CalcStiffness(const ContactParams& p, double t_s,
+                     const Eigen::Vector3d& p_W) {
+  for (const StiffnessRegion& r : p.stiffness_regions)
+    if ((p_W.array() >= r.min_W.array()).all() &&
+        (p_W.array() <= r.max_W.array()).all())
+      return r.stiffness_N_per_m;
+  double k = p.stiffness_N_per_m;
+  for (const StiffnessChange& c : p.stiffness_schedule) {
+    if (t_s < c.t_s) break;
+    const double done =
+        c.ramp_s > 0 ? std::min(1.0, (t_s - c.t_s) / c.ramp_s) : 1.0;
+    k += done * (c.stiffness_N_per_m - k);
+  }
+  return k;
+}
+
+double CalcNormalForce(const ContactParams& p, double k, double depth,
+                       double rate) {
+  return CalcLawForce(p.law, k, p.damping_Ns_per_m, p.exponent, depth, rate);
 }
 
 }  // namespace mfstudy::model

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <Eigen/Core>
+#include <vector>
+
 // The contact laws of the penalty contact, in one place: the plant computes
 // its force with them and `mfstudy identify` fits them (the same expression,
 // templated on the scalar so that Ceres can differentiate it).
@@ -66,9 +69,31 @@ T CalcLawForce(ContactLaw law, const T& k, const T& c, const T& n,
 /// The penalty contact's parameters, with optional regularised Coulomb
 /// friction F_t = −μ F_n v_t / √(|v_t|² + v_ε²), v_t the tool's sliding
 /// velocity (smooth below v_ε, so the integrator sees a smooth force).
+/// From `t_s` on, the stiffness moves to `stiffness_N_per_m`, linearly over
+/// `ramp_s` (0: a step).
+struct StiffnessChange {
+  double t_s{};
+  double stiffness_N_per_m{};
+  double ramp_s{0};
+};
+
+/// Inside the world box [min_W, max_W] the material has its own stiffness
+/// (a soft pad on a hard table, two materials along a path).
+struct StiffnessRegion {
+  Eigen::Vector3d min_W{Eigen::Vector3d::Zero()},
+      max_W{Eigen::Vector3d::Zero()};
+  double stiffness_N_per_m{};
+};
+
 struct ContactParams {
   ContactLaw law{ContactLaw::kKelvinVoigt};
+  /// The stiffness at t = 0 outside every region.
   double stiffness_N_per_m{1000.0};
+  /// Changes in time, in order of t_s, each from the stiffness before it.
+  std::vector<StiffnessChange> stiffness_schedule;
+  /// The first region containing the contact point sets the stiffness there,
+  /// whatever the schedule.
+  std::vector<StiffnessRegion> stiffness_regions;
   double damping_Ns_per_m{0.0};
   /// n of Hunt–Crossley.
   double exponent{1.5};
@@ -82,8 +107,13 @@ struct ContactParams {
   bool IsValid(std::string* error) const;
 };
 
-/// The normal force of the parameters' law at depth δ [m] and rate δ̇ [m/s].
-double CalcNormalForce(const ContactParams& params, double depth_m,
-                       double depth_rate_m_per_s);
+/// The stiffness at time t of the material at the contact point p_W.
+double CalcStiffness(const ContactParams& params, double t_s,
+                     const Eigen::Vector3d& p_W);
+
+/// The normal force of the parameters' law at depth δ [m] and rate δ̇ [m/s],
+/// with stiffness k.
+double CalcNormalForce(const ContactParams& params, double stiffness_N_per_m,
+                       double depth_m, double depth_rate_m_per_s);
 
 }  // namespace mfstudy::model

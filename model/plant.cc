@@ -40,6 +40,7 @@ struct ContactReading {
   Vec3 normal{0, 0, 1};
   Real depth{0};
   Real depth_rate{0};
+  Real stiffness{0};
 };
 
 // Penalty contact on the tool point, evaluated whenever Simbody asks for
@@ -63,7 +64,9 @@ class ContactForce : public Force::Custom::Implementation {
     if (r.depth <= 0) return r;
     const Vec3 v = body_.findStationVelocityInGround(s, station_);
     r.depth_rate = -dot(r.normal, v);
-    const Real fn = CalcNormalForce(params_, r.depth, r.depth_rate);
+    r.stiffness = CalcStiffness(params_, s.getTime(), ToEigen(p));
+    const Real fn =
+        CalcNormalForce(params_, r.stiffness, r.depth, r.depth_rate);
     r.force = fn * r.normal;
     if (params_.friction_coefficient > 0) {
       const Vec3 v_t = v - dot(v, r.normal) * r.normal;
@@ -82,17 +85,18 @@ class ContactForce : public Force::Custom::Implementation {
   }
 
   Real calcPotentialEnergy(const State& s) const override {
-    const Real d = Read(s).depth;
-    if (d <= 0) return 0;
+    const ContactReading r = Read(s);
+    if (r.depth <= 0) return 0;
     const double n =
         params_.law == ContactLaw::kHuntCrossley ? params_.exponent : 1.0;
-    return params_.stiffness_N_per_m * std::pow(d, n + 1) / (n + 1);
+    return r.stiffness * std::pow(r.depth, n + 1) / (n + 1);
   }
 
   bool dependsOnlyOnPositions() const override {
     return (params_.law == ContactLaw::kLinear ||
             params_.damping_Ns_per_m == 0) &&
-           params_.friction_coefficient == 0;
+           params_.friction_coefficient == 0 &&
+           params_.stiffness_schedule.empty();  // else on time too
   }
 
  private:
@@ -284,7 +288,8 @@ const PlantOptions& Plant::options() const { return impl_->options; }
   return out;
 }
 
-::Eigen::Vector3d Plant::CalcSimbodyToolPosition(const ::Eigen::VectorXd& q) const {
+::Eigen::Vector3d Plant::CalcSimbodyToolPosition(
+    const ::Eigen::VectorXd& q) const {
   const State s = impl_->MakeState(q);
   return ToEigen(
       impl_->tool_body().findStationLocationInGround(s, impl_->tool_station));
@@ -315,7 +320,8 @@ struct PlantRun::Impl {
     omega = ::Eigen::VectorXd::Zero(q0.size());
     if (prescribed) {
       if (s.getNQ() != q0.size())
-        throw std::logic_error("PlantRun: a prescribed plant has one q per joint");
+        throw std::logic_error(
+            "PlantRun: a prescribed plant has one q per joint");
       state = s;
       p.system.realize(state, Stage::Dynamics);
       return;
@@ -349,8 +355,8 @@ PlantSample PlantRun::Sample() const {
     Vector tau;
     p.matter.calcResidualForceIgnoringConstraints(
         s, p.system.getMobilityForces(s, Stage::Dynamics),
-        p.system.getRigidBodyForces(s, Stage::Dynamics),
-        Vector(s.getNU(), 0.0), tau);
+        p.system.getRigidBodyForces(s, Stage::Dynamics), Vector(s.getNU(), 0.0),
+        tau);
     out.motor_Nm = ToEigen(tau);
   }
   const MobilizedBody& body = p.tool_body();
@@ -364,6 +370,7 @@ PlantSample PlantRun::Sample() const {
   out.n_W = ToEigen(Vec3(c.normal));
   out.depth_m = c.depth;
   out.depth_rate_m_per_s = c.depth_rate;
+  out.stiffness_N_per_m = c.stiffness;
   return out;
 }
 
@@ -389,7 +396,8 @@ void PlantRun::AdvanceTo(double t_s) {
   if (impl_->prescribed) {
     State& s = impl_->state;
     const double dt = t_s - s.getTime();
-    if (!(dt >= 0)) throw std::runtime_error("PlantRun::AdvanceTo: time runs back");
+    if (!(dt >= 0))
+      throw std::runtime_error("PlantRun::AdvanceTo: time runs back");
     Vector& q = s.updQ();  // one angle per pin joint, q̇ = u
     for (int i = 0; i < q.size(); ++i) q[i] += impl_->omega[i] * dt;
     s.setTime(t_s);  // u stays as SetCommand set it

@@ -51,6 +51,8 @@ struct PlantSample {
   Eigen::Vector3d n_W;          ///< outward surface normal at the closest point
   double depth_m{};             ///< penetration δ (> 0 in contact)
   double depth_rate_m_per_s{};  ///< δ̇
+  /// The material's stiffness at the contact point now (0 out of contact).
+  double stiffness_N_per_m{};
 };
 
 /// The Simbody multibody plant of a robot pressing on a surface. Immutable

@@ -219,8 +219,10 @@ void WriteRunsTable(const std::string& case_name, const json& cs,
          "<th>settled TV of ω [rad/s²]</th><th>solver ticks</th>"
          "<th>wall [s]</th><th>files</th></tr>\n";
   for (const std::string& name : RunOrder(cs)) {
-    const json& run = cs.at("runs").at(name);
-    const json& m = run.at("metrics");
+    // Copies: a key a hand-made results.json lacks reads as null (the
+    // const operator[] of nlohmann::json must not be given a missing key).
+    json run = cs.at("runs").at(name);
+    json m = run.at("metrics");
     std::string run_cell = Escape(name);
     if (run.contains("description"))
       run_cell += "<br><small>" + Format(run["description"]) + "</small>";
@@ -229,12 +231,12 @@ void WriteRunsTable(const std::string& case_name, const json& cs,
     for (const auto& item : sweep.items())
       run_cell += "<br><small>" + Escape(item.key()) + " = " +
                   Format(item.value()) + "</small>";
-    const json& contact = m.at("contact");
+    json contact = m.at("contact");
     std::string status = Format(run["status"]);
     if (!run.value("reasons", json::array()).empty())
       status +=
           " <a href=\"#" + Escape(case_name + "/" + name) + "\">(why)</a>";
-    const json& v = m.at("violations");
+    json v = m.at("violations");
     std::string counts;
     for (const auto& s : run.at("solver").at("status_counts").items())
       counts +=
@@ -266,7 +268,7 @@ void WriteRunsTable(const std::string& case_name, const json& cs,
   // into a column a word wide).
   std::string why;
   for (const std::string& name : RunOrder(cs)) {
-    const json& run = cs.at("runs").at(name);
+    json run = cs.at("runs").at(name);  // a copy, as above
     const json reasons = run.value("reasons", json::array());
     if (reasons.empty()) continue;
     why += "<li id=\"" + Escape(case_name + "/" + name) + "\"><b>" +
@@ -422,11 +424,12 @@ void WriteExperiment(const json& e, std::ostream& out) {
 // one-run study that reruns it alone); the sweep's figures.
 void WriteSweep(const std::string& case_name, const json& cs,
                 std::ostream& out) {
-  const json& s = cs["sweep_summary"];
+  // Copies, as in WriteRunsTable: a missing key reads as null.
+  json s = cs.at("sweep_summary");
   out << "<h3>The sweep</h3>\n<p>" << Format(s["runs"]) << " runs over";
   for (const json& key : s.value("keys", json::array()))
     out << " <code>" << Format(key) << "</code>";
-  const json& counts = s["status_counts"];
+  json counts = s["status_counts"];
   out << ": " << Format(counts.value("ok", json(0))) << " ok, "
       << Format(counts.value("degraded", json(0))) << " degraded, "
       << Format(counts.value("failed", json(0))) << " failed.</p>\n";
@@ -434,7 +437,7 @@ void WriteSweep(const std::string& case_name, const json& cs,
          "<th>kept every joint limit</th><th>force error within band</th>"
          "<th>position error within band</th><th>kept contact</th>"
          "<th>failed</th></tr>\n";
-  for (const json& g : s.value("groups", json::array())) {
+  for (json g : s.value("groups", json::array())) {
     out << "<tr><td>" << Format(g["run"]) << "</td><td>" << Format(g["runs"])
         << "</td><td>" << Format(g["ok"]) << "</td><td>"
         << Format(g["within_limits"]) << "</td><td>"
@@ -447,7 +450,7 @@ void WriteSweep(const std::string& case_name, const json& cs,
   out << "</table>\n";
   // Each run past a joint bound with the rule that explains it, the
   // unexplained ones open.
-  for (const json& g : s.value("groups", json::array())) {
+  for (json g : s.value("groups", json::array())) {
     const json exceptions = g.value("limit_exceptions", json::array());
     if (exceptions.empty()) continue;
     out << "<p>" << Format(g["run"]) << ": " << exceptions.size()
@@ -477,7 +480,7 @@ void WriteSweep(const std::string& case_name, const json& cs,
           << list << "</ul></details>\n";
     }
   }
-  const json& t = s["torque_reduction"];
+  json t = s["torque_reduction"];
   if (t.value("pairs", 0) > 0)
     out << "<p>Torque reduction 1 − J<sub>τ</sub>/J<sub>τ, no τ term</sub> "
            "over "
@@ -489,7 +492,7 @@ void WriteSweep(const std::string& case_name, const json& cs,
     out << "<details" << (failing.size() <= 20 ? " open" : "") << "><summary>"
         << failing.size()
         << " runs not ok (each config reruns its run alone)</summary><ul>\n";
-    for (const json& f : failing) {
+    for (json f : failing) {
       out << "<li><a href=\"" << Escape(f.value("config", "")) << "\"><code>"
           << Format(f["run"]) << "</code></a> " << Format(f["status"]);
       std::string why;
@@ -503,7 +506,7 @@ void WriteSweep(const std::string& case_name, const json& cs,
     out << "</ul></details>\n";
   }
   out << "<div class=\"figs\">\n";
-  for (const json& f : cs.value("sweep_figures", json::array())) {
+  for (json f : cs.value("sweep_figures", json::array())) {
     const std::string src = f.value("src", "");
     out << "<figure><a href=\"" << Escape(src) << "\"><img src=\""
         << Escape(src) << "\" alt=\"" << Escape(src)

@@ -218,6 +218,45 @@ void ReadLimits(Reader r, const model::RobotModel& robot,
   r.Require(b->IsValid(&error), error);
 }
 
+// `stiffness_schedule` ([{t_s, stiffness_N_per_m, ramp_s}]) and
+// `stiffness_regions` ([{min_m, max_m, stiffness_N_per_m}]) of a plant.
+void ReadStiffnessChanges(Reader* r, model::ContactParams* c) {
+  constexpr size_t kMaxEntries = 1000;
+  auto entries = [&](const char* key) {
+    const json& a = r->Get(key);
+    if (!a.is_array() || a.size() > kMaxEntries)
+      r->Fail(key, "must be an array of at most " +
+                       std::to_string(kMaxEntries) + " objects");
+    return &a;
+  };
+  if (r->Has("stiffness_schedule")) {
+    const json& a = *entries("stiffness_schedule");
+    for (size_t i = 0; i < a.size(); ++i) {
+      Reader e(a[i], r->file(),
+               r->Path("stiffness_schedule") + "[" + std::to_string(i) + "]");
+      model::StiffnessChange change;
+      change.t_s = e.NonNegative("t_s");
+      change.stiffness_N_per_m = e.Positive("stiffness_N_per_m");
+      change.ramp_s = e.NonNegative("ramp_s", 0.0);
+      e.Finish();
+      c->stiffness_schedule.push_back(change);
+    }
+  }
+  if (r->Has("stiffness_regions")) {
+    const json& a = *entries("stiffness_regions");
+    for (size_t i = 0; i < a.size(); ++i) {
+      Reader e(a[i], r->file(),
+               r->Path("stiffness_regions") + "[" + std::to_string(i) + "]");
+      model::StiffnessRegion region;
+      region.min_W = e.Vector("min_m", 3);
+      region.max_W = e.Vector("max_m", 3);
+      region.stiffness_N_per_m = e.Positive("stiffness_N_per_m");
+      e.Finish();
+      c->stiffness_regions.push_back(region);
+    }
+  }
+}
+
 void ReadPlant(Reader r, int n, model::PlantOptions* p) {
   p->tracking = r.Enum("tracking", p->tracking, kTrackings);
   p->contact.law = r.Enum("contact_law", p->contact.law, model::kContactLaws);
@@ -230,6 +269,7 @@ void ReadPlant(Reader r, int n, model::PlantOptions* p) {
   p->contact.friction_regularization_m_per_s =
       r.Number("friction_regularization_m_per_s",
                p->contact.friction_regularization_m_per_s);
+  ReadStiffnessChanges(&r, &p->contact);
   p->gravity_W = r.Vector("gravity_m_per_s2", 3, p->gravity_W);
   p->servo_gain_per_s = r.Number("servo_gain_per_s", p->servo_gain_per_s);
   // A study's servo is limited unless it says otherwise, far above any arm.

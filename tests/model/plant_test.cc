@@ -116,7 +116,8 @@ TEST(PlantTest, ContactForceFollowsEachLaw) {
       const PlantSample s = run.Sample();
       ASSERT_GT(s.depth_m, 0);
       const double fn =
-          CalcNormalForce(options.contact, s.depth_m, s.depth_rate_m_per_s);
+          CalcNormalForce(options.contact, options.contact.stiffness_N_per_m,
+                          s.depth_m, s.depth_rate_m_per_s);
       EXPECT_NEAR(s.f_W.dot(s.n_W), fn, 1e-9)
           << static_cast<int>(law) << " t = " << t;
       // Coulomb: the tangential part opposes the sliding velocity, |F_t| = μ
@@ -135,10 +136,10 @@ TEST(PlantTest, ContactForceFollowsEachLaw) {
   hc.stiffness_N_per_m = 2e5;
   hc.damping_Ns_per_m = 30.0;
   hc.exponent = 1.5;
-  EXPECT_NEAR(CalcNormalForce(hc, 1e-3, 0.1),
+  EXPECT_NEAR(CalcNormalForce(hc, hc.stiffness_N_per_m, 1e-3, 0.1),
               2e5 * std::pow(1e-3, 1.5) + 30.0 * std::pow(1e-3, 1.5) * 0.1,
               1e-12);
-  EXPECT_EQ(CalcNormalForce(hc, -1e-3, 0.1), 0.0);
+  EXPECT_EQ(CalcNormalForce(hc, hc.stiffness_N_per_m, -1e-3, 0.1), 0.0);
 }
 
 TEST(PlantTest, ServoFollowsSpeedCommand) {

@@ -404,8 +404,10 @@ TEST_F(CliTest, AnInterruptedStudyResumesToTheSameResults) {
   auto entries = [&] {
     int n = 0;
     std::error_code ec;
+    // Entries in place only: a hidden folder is one being written.
     for (const auto& e : fs::directory_iterator(resumed / ".cache", ec))
-      n += fs::exists(e.path() / "entry.json");
+      n += e.path().filename().string()[0] != '.' &&
+           fs::exists(e.path() / "entry.json");
     return n;
   };
   for (int i = 0; i < 3000 && entries() == 0; ++i)
