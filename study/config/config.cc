@@ -36,6 +36,9 @@ constexpr std::array<control::Formulation, 2> kFormulations = {
     control::Formulation::kConditioned, control::Formulation::kLiteral};
 constexpr std::array<model::Tracking, 2> kTrackings = {
     model::Tracking::kPrescribed, model::Tracking::kServo};
+constexpr std::array<KfEstimatorType, 3> kKfEstimatorTypes = {
+    KfEstimatorType::kRls, KfEstimatorType::kKalman,
+    KfEstimatorType::kAdaptive};
 constexpr std::array<model::TaskSpace, 2> kTaskSpaces = {
     model::TaskSpace::kXY, model::TaskSpace::kXYZ};
 
@@ -291,6 +294,45 @@ void ReadJmpi(Reader r, control::JmpiParams* p) {
   r.Finish();
 }
 
+// `controller.k_f_estimator`: the type and its options, each bounded.
+KfEstimatorConfig ReadKfEstimator(Reader r, double prior_k_f) {
+  KfEstimatorConfig e;
+  e.type = r.Enum("type", std::nullopt, kKfEstimatorTypes);
+  e.prior.k_f_N_per_m = prior_k_f;
+  e.prior.k_f_sd_N_per_m = r.Positive("prior_sd_N_per_m", prior_k_f);
+  e.prior.offset_sd_N = r.Positive("offset_sd_N", e.prior.offset_sd_N);
+  auto only_for = [&](const char* key, KfEstimatorType type) {
+    if (r.Has(key) && e.type != type)
+      r.Fail(key, "belongs to type \"" + std::string(ToString(type)) + "\"");
+  };
+  for (const char* key : {"forgetting"}) only_for(key, KfEstimatorType::kRls);
+  for (const char* key : {"k_f_walk_N_per_m_per_sqrt_s",
+                          "offset_walk_N_per_sqrt_s", "force_sd_N"})
+    only_for(key, KfEstimatorType::kKalman);
+  for (const char* key : {"gain_k_per_s", "gain_offset_per_s", "depth_scale_m"})
+    only_for(key, KfEstimatorType::kAdaptive);
+  e.rls.forgetting = r.Positive("forgetting", e.rls.forgetting);
+  if (e.rls.forgetting > 1) r.Fail("forgetting", "must be in (0, 1]");
+  e.kalman.k_f_walk_N_per_m_per_sqrt_s =
+      r.NonNegative("k_f_walk_N_per_m_per_sqrt_s", 0.1 * prior_k_f);
+  e.kalman.offset_walk_N_per_sqrt_s = r.NonNegative(
+      "offset_walk_N_per_sqrt_s", e.kalman.offset_walk_N_per_sqrt_s);
+  e.kalman.force_sd_N = r.Positive("force_sd_N", e.kalman.force_sd_N);
+  e.adaptive.gain_k_per_s = r.Positive("gain_k_per_s", e.adaptive.gain_k_per_s);
+  e.adaptive.gain_offset_per_s =
+      r.Positive("gain_offset_per_s", e.adaptive.gain_offset_per_s);
+  e.adaptive.depth_scale_m =
+      r.Positive("depth_scale_m", e.adaptive.depth_scale_m);
+  for (const auto& [key, v] :
+       {std::pair<const char*, double>{"prior_sd_N_per_m",
+                                       e.prior.k_f_sd_N_per_m},
+        {"k_f_walk_N_per_m_per_sqrt_s", e.kalman.k_f_walk_N_per_m_per_sqrt_s},
+        {"gain_k_per_s", e.adaptive.gain_k_per_s}})
+    if (v > 1e12) r.Fail(key, "must be <= 1e12");
+  r.Finish();
+  return e;
+}
+
 void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
   std::string error;
   c->variant = r.Enum("variant", c->variant, kVariants);
@@ -324,6 +366,9 @@ void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
   c->k_f_N_per_m = r.Positive("k_f_N_per_m", plant_k_f);
   if (!(c->k_f_N_per_m >= 1 && c->k_f_N_per_m <= 1e12))
     r.Fail("k_f_N_per_m", "must be >= 1 and <= 1e12");
+  if (r.Has("k_f_estimator"))
+    c->k_f_estimator =
+        ReadKfEstimator(r.Object("k_f_estimator"), c->k_f_N_per_m);
   r.Finish();
 }
 
@@ -724,6 +769,18 @@ std::string_view ToString(Variant variant) {
       return "rnn_noopt";
     case Variant::kJmpi:
       return "jmpi";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(KfEstimatorType type) {
+  switch (type) {
+    case KfEstimatorType::kRls:
+      return "rls";
+    case KfEstimatorType::kKalman:
+      return "kalman";
+    case KfEstimatorType::kAdaptive:
+      return "adaptive";
   }
   return "unknown";
 }

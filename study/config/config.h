@@ -13,8 +13,11 @@
 #include <string_view>
 #include <vector>
 
+#include "control/adaptive_kf_estimator.h"
 #include "control/jmpi_controller.h"
+#include "control/kalman_kf_estimator.h"
 #include "control/motion_force_qp.h"
+#include "control/rls_kf_estimator.h"
 #include "control/rnn_solver.h"
 #include "model/plant.h"
 #include "model/robot_model.h"
@@ -89,6 +92,21 @@ enum class RnnMode {
 };
 std::string_view ToString(RnnMode mode);
 
+/// Study key `controller.k_f_estimator` (docs/identify.md, "Online
+/// estimators"): which online estimator gives the controller k̂_f(t).
+enum class KfEstimatorType { kRls, kKalman, kAdaptive };
+std::string_view ToString(KfEstimatorType type);
+
+struct KfEstimatorConfig {
+  KfEstimatorType type{KfEstimatorType::kRls};
+  /// The prior's k_f is the controller's k_f_N_per_m.
+  control::KfPrior prior;
+  control::RlsOptions rls;
+  /// dt_s: one control tick (set by the run).
+  control::KalmanOptions kalman;
+  control::AdaptiveOptions adaptive;
+};
+
 struct ControllerConfig {
   Variant variant{Variant::kRnn};
   /// JMPI always gets the conditioned rows (it pseudo-inverts them).
@@ -110,8 +128,12 @@ struct ControllerConfig {
   double certify_tolerance_rad_per_s{1e-7};
   /// ε of (23) [s].
   double eps_s{0.005};
-  /// The controller's k̂_f [N/m] (defaults to the plant's).
+  /// The controller's k̂_f [N/m] (defaults to the plant's); with an
+  /// estimator, the estimator's prior.
   double k_f_N_per_m{};
+  /// An online estimator of k_f whose estimate the controller uses every
+  /// tick (none: k̂_f stays k_f_N_per_m).
+  std::optional<KfEstimatorConfig> k_f_estimator;
   /// Task Jacobians at the middle of the tick the command is held for,
   /// θ + ½ Δt ω_prev, instead of at its start (docs/controller.md: why).
   bool midpoint_jacobian{true};

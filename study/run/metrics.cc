@@ -13,6 +13,10 @@ namespace {
 // "Steady" is the last 10 % of the run.
 constexpr double kSteadyFraction = 0.9;
 
+// k̂_f is within this fraction of the material's stiffness to count as
+// converged.
+constexpr double kKfBand = 0.05;
+
 // A run lists at most this many limit events.
 constexpr size_t kMaxLimitEvents = 200;
 
@@ -169,6 +173,30 @@ struct RunAnalysis::State {
   double tv{0}, tv_settled{0};
   long reversals{0};
   std::array<std::vector<BoundSide>, 3> sides;
+  // k̂_f against the material's stiffness over the ticks in contact.
+  struct KfTracking {
+    bool any{false};
+    double last_hat{0}, last_true{0};
+    std::optional<double> within_since;
+    long sd_ticks{0}, sd_covered{0};
+  } kf;
+
+  void AddKf(const TickRecord& r) {
+    if (!(r.k_f_true_N_per_m > 0)) return;
+    kf.any = true;
+    kf.last_hat = r.k_f_hat_N_per_m;
+    kf.last_true = r.k_f_true_N_per_m;
+    const double error = std::abs(r.k_f_hat_N_per_m - r.k_f_true_N_per_m);
+    if (error > kKfBand * r.k_f_true_N_per_m) {
+      kf.within_since.reset();
+    } else if (!kf.within_since) {
+      kf.within_since = r.t_s;
+    }
+    if (std::isfinite(r.k_f_hat_sd_N_per_m)) {
+      ++kf.sd_ticks;
+      kf.sd_covered += error <= 2 * r.k_f_hat_sd_N_per_m;
+    }
+  }
 
   void AddTorque(const TickRecord& r) {
     sum_tau += r.tau_norm_Nm;
@@ -282,7 +310,8 @@ RunAnalysis& RunAnalysis::operator=(RunAnalysis&&) noexcept = default;
 
 void RunAnalysis::Add(const TickRecord& r) {
   State& s = *state_;
-  if (!s.first) s.first = State::Start{r.depth_m, r.f_W.norm(), r.force_desired_N};
+  if (!s.first)
+    s.first = State::Start{r.depth_m, r.f_W.norm(), r.force_desired_N};
   s.contact.Add(r);
   s.AddTorque(r);
   s.AddErrors(r);
@@ -290,6 +319,7 @@ void RunAnalysis::Add(const TickRecord& r) {
   s.AddLinks(r);
   s.AddChattering(r);
   s.AddLimitEvents(&r);
+  s.AddKf(r);
   s.last = State::Previous{r.t_s, r.tau_norm_Nm};
   s.before_last_w.swap(s.last_w);  // no allocation once both are sized
   s.last_w = r.w;
@@ -394,6 +424,21 @@ nlohmann::json RunAnalysis::metrics(const nlohmann::json& solver,
   for (const char* key : {"rnn_gap_max", "rnn_gap_bound_max"})
     if (solver.contains(key)) m[key] = solver[key];
   m["kkt_residual_max"] = solver.value("kkt_residual_max", 0.0);
+  const nlohmann::json none_yet;
+  m["k_f_estimate"] = {
+      {"final_N_per_m", s.kf.any ? nlohmann::json(s.kf.last_hat) : none_yet},
+      {"final_true_N_per_m",
+       s.kf.any ? nlohmann::json(s.kf.last_true) : none_yet},
+      {"final_relative_error",
+       s.kf.any ? nlohmann::json(std::abs(s.kf.last_hat - s.kf.last_true) /
+                                 s.kf.last_true)
+                : none_yet},
+      {"within_5pct_since_s",
+       s.kf.within_since ? nlohmann::json(*s.kf.within_since) : none_yet},
+      {"within_2sd_fraction",
+       s.kf.sd_ticks > 0 ? nlohmann::json(static_cast<double>(s.kf.sd_covered) /
+                                          s.kf.sd_ticks)
+                         : none_yet}};
   m["simulated_s"] = t_end;
   m["wall_s"] = wall_s;
   return m;

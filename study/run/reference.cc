@@ -61,7 +61,8 @@ control::TaskReference CalcSurfacePath(const ReferenceConfig& ref,
 // The tool's force on the surface when it presses with force_N along the
 // inward normal at the point of the surface closest to x (task components;
 // + 0.0 turns the −0 of a zero component into 0).
-Eigen::VectorXd CalcPressingForce(double force_N, const model::RobotModel& robot,
+Eigen::VectorXd CalcPressingForce(double force_N,
+                                  const model::RobotModel& robot,
                                   const surfaces::Surface& surface,
                                   const Eigen::VectorXd& x) {
   const Eigen::Vector3d n = surface.Project(model::TaskToWorld(robot, x)).n_W;
@@ -74,7 +75,8 @@ control::TaskReference CalcFixedPoint(const ReferenceConfig& ref,
                                       double t) {
   const Eigen::Index m = ref.x_d.size();
   const double a = ref.force_amplitude, w = ref.force_omega_rad_per_s;
-  const Eigen::VectorXd F = CalcPressingForce(ref.force_N, robot, surface, ref.x_d);
+  const Eigen::VectorXd F =
+      CalcPressingForce(ref.force_N, robot, surface, ref.x_d);
   control::TaskReference r;
   r.x_d = ref.x_d;
   r.xdot_d = Eigen::VectorXd::Zero(m);

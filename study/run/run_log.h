@@ -52,6 +52,12 @@ struct TickRecord {
   double g_max{};
   /// JMPI's λ² (0 for the RNN).
   double damping{};
+  /// The k̂_f the controller used this tick [N/m], the deviation its
+  /// estimator claims (NaN without an estimator or a claim), and the
+  /// material's true stiffness at the contact point (0 out of contact).
+  double k_f_hat_N_per_m{};
+  double k_f_hat_sd_N_per_m{};
+  double k_f_true_N_per_m{};
   /// How deep each capsule of RobotModel::link_capsules() (the tool's body
   /// apart) reaches into the surface [m], 0 where it is clear.
   Eigen::VectorXd link_depths_m;
@@ -62,8 +68,9 @@ struct RunLog {
   std::vector<TickRecord> ticks;
 };
 
-/// Whether every value of the record is finite, rnn_gap and rnn_gap_bound
-/// apart (NaN where they do not exist; the CSV writes an empty field). A run logs
+/// Whether every value of the record is finite, rnn_gap, rnn_gap_bound and
+/// k_f_hat_sd_N_per_m apart (NaN where they do not exist; the CSV writes an
+/// empty field). A run logs
 /// only finite records: it stops at the first that is not.
 bool IsFinite(const TickRecord& r);
 

@@ -1,5 +1,6 @@
 #include "study/run/runner.h"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -175,6 +176,25 @@ TickRecord MakeTickRecord(
 
 std::string At(double t) { return "t = " + std::to_string(t) + " s: "; }
 
+// The run's online estimator of k_f, or null (k̂_f fixed).
+std::unique_ptr<control::KfEstimator> MakeKfEstimator(const RunConfig& cfg) {
+  if (!cfg.controller.k_f_estimator) return nullptr;
+  KfEstimatorConfig e = *cfg.controller.k_f_estimator;
+  const double dt = 1.0 / cfg.control_rate_hz;
+  switch (e.type) {
+    case KfEstimatorType::kRls:
+      return std::make_unique<control::RlsKfEstimator>(e.prior, e.rls);
+    case KfEstimatorType::kKalman:
+      e.kalman.dt_s = dt;
+      return std::make_unique<control::KalmanKfEstimator>(e.prior, e.kalman);
+    case KfEstimatorType::kAdaptive:
+      e.adaptive.dt_s = dt;
+      return std::make_unique<control::AdaptiveKfEstimator>(e.prior,
+                                                            e.adaptive);
+  }
+  return nullptr;
+}
+
 // A tick solved as its controller solves: the equilibrium, a network read
 // mid-flow (what the sampled and continuous modes are), or a closed-form
 // command. Such runs are judged on contact and limits (FindPhysicalReasons).
@@ -232,6 +252,7 @@ class RunLoop {
         sim_(plant_, cfg.q0),
         controller_(MakeTickController(cfg.controller, robot_.num_dofs())),
         certify_(cfg.controller.certify && controller_->certifiable()),
+        estimator_(MakeKfEstimator(cfg)),
         rng_(cfg.seed) {}  // every draw of the run comes from its seed
 
   // One control tick at time t, logged: sense, reference, task state, QP,
@@ -250,9 +271,10 @@ class RunLoop {
     if (cfg_.controller.midpoint_jacobian && last_omega_.size() > 0)
       UseMidpointJacobians(robot_, last_omega_, 1.0 / cfg_.control_rate_hz,
                            &task);
-    control::VelocityQp qp = control::MakeVelocityQp(
-        task, ref, cfg_.gains, cfg_.bounds, cfg_.controller.k_f_N_per_m,
-        cfg_.controller.formulation);
+    const control::KfEstimate k_f = EstimateKf(sensed, pose);
+    control::VelocityQp qp =
+        control::MakeVelocityQp(task, ref, cfg_.gains, cfg_.bounds,
+                                k_f.k_f_N_per_m, cfg_.controller.formulation);
     if (observe_qp_) observe_qp_(qp);
     const TickControl ctl = controller_->Step(qp, 1.0 / cfg_.control_rate_hz);
     last_omega_ = ctl.omega;
@@ -260,6 +282,9 @@ class RunLoop {
     TickRecord rec = MakeTickRecord(robot_, s, sensed, pose, task, ref, ctl,
                                     cfg_.orientation.enabled, t, *surface_,
                                     cfg_.robot.link_radius_m);
+    rec.k_f_hat_N_per_m = k_f.k_f_N_per_m;
+    rec.k_f_hat_sd_N_per_m = k_f.k_f_sd_N_per_m;
+    rec.k_f_true_N_per_m = s.depth_m > 0 ? s.stiffness_N_per_m : 0.0;
     rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
     rec.rnn_gap_bound = std::numeric_limits<double>::quiet_NaN();
     if (certify_) Certify(tick_++, cfg_.controller, ctl, &qp, &rec, &stats_);
@@ -272,6 +297,28 @@ class RunLoop {
     finite_ = IsFinite(rec);
     if (finite_) log(std::move(rec));
     return ctl;
+  }
+
+  // The k̂_f for this tick's QP: the configured value, or the estimator's
+  // after it read what the controller reads (the depth of the sensed tool
+  // point in the controller's surface, its rate since the last tick, the
+  // sensed normal force), kept within the values a study may give.
+  control::KfEstimate EstimateKf(const SensedState& sensed,
+                                 const model::ChainPose& pose) {
+    if (!estimator_)
+      return {cfg_.controller.k_f_N_per_m, 0,
+              std::numeric_limits<double>::quiet_NaN(),
+              control::EstimatorStatus::kPrior};
+    const surfaces::SurfaceProjection proj =
+        surface_->Project(pose.X_WT.translation());
+    const double depth = -proj.signed_distance_m;
+    const double dt = 1.0 / cfg_.control_rate_hz;
+    const double rate = last_depth_ ? (depth - *last_depth_) / dt : 0.0;
+    last_depth_ = depth;
+    control::KfEstimate e =
+        estimator_->Update({depth, rate, sensed.f_W.dot(proj.n_W)});
+    e.k_f_N_per_m = std::clamp(e.k_f_N_per_m, 1.0, 1e12);
+    return e;
   }
 
   // Whether the last tick's record was finite (it was logged only then).
@@ -302,6 +349,8 @@ class RunLoop {
   model::PlantRun sim_;
   const std::unique_ptr<TickController> controller_;
   const bool certify_;
+  const std::unique_ptr<control::KfEstimator> estimator_;
+  std::optional<double> last_depth_;
   std::mt19937_64 rng_;
   SolverStats stats_;
   bool finite_{true};

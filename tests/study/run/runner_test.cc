@@ -109,5 +109,43 @@ TEST(RunnerTest, AStreamedRunsMemoryIsFlatInItsDuration) {
               kept_long, streamed_short, streamed_long);
 }
 
+// An online estimator's k̂_f is what the controller uses: on a surface that
+// stiffens threefold at 2 s, RLS's estimate follows the material's stiffness
+// (logged every tick) to within 5 % within 1.5 s and stays there, where the
+// fixed k̂_f
+// stays at its prior.
+TEST(RunnerTest, AnEstimatorGivesTheControllerItsEstimate) {
+  RunConfig cfg = FixedPoint(4.0);
+  cfg.reference.force_N = 2;
+  cfg.plant.contact.stiffness_N_per_m = 1000;
+  cfg.plant.contact.stiffness_schedule = {{2.0, 3000, 0}};
+  const RunOutcome fixed = SimulateRun(cfg);
+  cfg.controller.k_f_estimator = KfEstimatorConfig{};
+  cfg.controller.k_f_estimator->prior = {1000, 1000, 1};
+  cfg.controller.k_f_estimator->rls.forgetting = 0.995;
+  const RunOutcome rls = SimulateRun(cfg);
+  ASSERT_NE(rls.status, RunStatus::kFailed) << rls.message;
+  for (const TickRecord& r : fixed.log.ticks)
+    ASSERT_EQ(r.k_f_hat_N_per_m, 1000);
+  bool stepped = false;
+  for (const TickRecord& r : rls.log.ticks) {
+    if (!(r.depth_m > 0)) continue;
+    EXPECT_EQ(r.k_f_true_N_per_m, r.t_s < 2.0 ? 1000 : 3000) << r.t_s;
+    stepped = stepped || r.t_s >= 2.0;
+  }
+  ASSERT_TRUE(stepped);
+  const nlohmann::json& k = rls.metrics["k_f_estimate"];
+  EXPECT_NEAR(k["final_N_per_m"].get<double>(), 3000, 150);
+  EXPECT_EQ(k["final_true_N_per_m"], 3000);
+  ASSERT_TRUE(k["within_5pct_since_s"].is_number()) << k;
+  EXPECT_GT(k["within_5pct_since_s"].get<double>(), 2.0);
+  EXPECT_LT(k["within_5pct_since_s"].get<double>(), 3.5);
+  EXPECT_TRUE(k["within_2sd_fraction"].is_number());
+  EXPECT_TRUE(fixed.metrics["k_f_estimate"]["within_5pct_since_s"].is_null());
+  EXPECT_NEAR(
+      fixed.metrics["k_f_estimate"]["final_relative_error"].get<double>(),
+      2.0 / 3.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace mfstudy::study
