@@ -622,5 +622,48 @@ TEST(ConfigTest, TheRobustnessStudyLoads) {
   EXPECT_EQ(robots, (std::set<std::string>{"iiwa7.urdf", "planar4.urdf"}));
 }
 
+// controller.k_f_estimator and the plant's stiffness schedule and regions:
+// read with their defaults, refused (naming key and rule) when wrong.
+TEST(ConfigTest, OnlineEstimatorsAndChangingStiffness) {
+  nlohmann::json j = PaperStudy();
+  nlohmann::json& c = j["cases"][0];
+  c["controller"]["k_f_estimator"] = {{"type", "kalman"}, {"force_sd_N", 0.1}};
+  c["plant"]["stiffness_schedule"] = {
+      {{"t_s", 1}, {"stiffness_N_per_m", 3000}, {"ramp_s", 0.5}}};
+  c["plant"]["stiffness_regions"] = {{{"min_m", {0, -1, -1}},
+                                      {"max_m", {0.1, 1, 1}},
+                                      {"stiffness_N_per_m", 500}}};
+  const StudyConfig s = ParseStudy(j.dump(), kStudyPath);
+  const RunConfig& r = s.runs[0];
+  ASSERT_TRUE(r.controller.k_f_estimator);
+  EXPECT_EQ(r.controller.k_f_estimator->type, KfEstimatorType::kKalman);
+  EXPECT_EQ(r.controller.k_f_estimator->kalman.force_sd_N, 0.1);
+  EXPECT_EQ(r.controller.k_f_estimator->prior.k_f_N_per_m,
+            r.controller.k_f_N_per_m);
+  ASSERT_EQ(r.plant.contact.stiffness_schedule.size(), 1u);
+  EXPECT_EQ(r.plant.contact.stiffness_schedule[0].ramp_s, 0.5);
+  ASSERT_EQ(r.plant.contact.stiffness_regions.size(), 1u);
+  EXPECT_EQ(r.plant.contact.stiffness_regions[0].max_W.x(), 0.1);
+  nlohmann::json bad = j;
+  bad["cases"][0]["controller"]["k_f_estimator"] = {{"type", "kalman"},
+                                                    {"forgetting", 0.9}};
+  ExpectError(bad, {"k_f_estimator.forgetting", "belongs to type \"rls\""});
+  bad["cases"][0]["controller"]["k_f_estimator"] = {{"type", "magic"}};
+  ExpectError(bad, {"k_f_estimator.type", "must be one of"});
+  bad["cases"][0]["controller"]["k_f_estimator"] = {{"type", "rls"},
+                                                    {"forgetting", 1.5}};
+  ExpectError(bad, {"forgetting", "must be in (0, 1]"});
+  bad = j;
+  bad["cases"][0]["plant"]["stiffness_schedule"].push_back(
+      {{"t_s", 0.5}, {"stiffness_N_per_m", 2000}});
+  ExpectError(bad, {"in order"});
+  bad = j;
+  bad["cases"][0]["plant"]["stiffness_regions"][0]["max_m"] = {-1, 1, 1};
+  ExpectError(bad, {"min_m must be <= max_m"});
+  bad = j;
+  bad["cases"][0]["plant"]["stiffness_schedule"][0]["when"] = 1;
+  ExpectError(bad, {"stiffness_schedule[0].when", "unknown key"});
+}
+
 }  // namespace
 }  // namespace mfstudy::study
