@@ -8,9 +8,7 @@ namespace mfstudy::control {
 
 AdaptiveKfEstimator::AdaptiveKfEstimator(const KfPrior& prior,
                                          const AdaptiveOptions& options)
-    : options_(options),
-      depth_min_(std::numeric_limits<double>::infinity()),
-      depth_max_(-std::numeric_limits<double>::infinity()) {
+    : options_(options) {
   if (!(options.gain_k_per_s > 0) || !(options.gain_offset_per_s > 0) ||
       !(options.depth_scale_m > 0) || !(options.dt_s > 0))
     throw std::invalid_argument("adaptive estimator: gains, scale, dt > 0");
@@ -28,11 +26,10 @@ const KfEstimate& AdaptiveKfEstimator::Update(const ContactSample& s) {
   const double e = s.force_N - phi.dot(theta_);
   const Eigen::Vector2d g = gamma.cwiseProduct(phi);
   theta_ += dt * g * e / (1 + dt * phi.dot(g));
-  depth_min_ = std::min(depth_min_, s.depth_m);
-  depth_max_ = std::max(depth_max_, s.depth_m);
+  depths_.Add(s.depth_m);
   // As for the Kalman filter: the depth must have varied by a tenth of its
   // scale for k_f to separate from the offset.
-  const bool exciting = depth_max_ - depth_min_ > 0.1 * d0;
+  const bool exciting = depths_.span_m() > 0.1 * d0;
   estimate_ = {
       theta_(0) / d0, theta_(1), std::numeric_limits<double>::quiet_NaN(),
       exciting ? EstimatorStatus::kTracking : EstimatorStatus::kNotExciting};

@@ -32,7 +32,7 @@ class AdaptiveKfEstimator : public KfEstimator {
  private:
   AdaptiveOptions options_;
   Eigen::Vector2d theta_;  // [k_f d₀, b]
-  double depth_min_, depth_max_;
+  DepthRange depths_;
   KfEstimate estimate_;
 };
 

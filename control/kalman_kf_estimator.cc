@@ -8,15 +8,11 @@ namespace mfstudy::control {
 
 KalmanKfEstimator::KalmanKfEstimator(const KfPrior& prior,
                                      const KalmanOptions& options)
-    : options_(options),
-      depth_min_(std::numeric_limits<double>::infinity()),
-      depth_max_(-std::numeric_limits<double>::infinity()) {
+    : options_(options) {
   if (!(options.force_sd_N > 0) || !(options.dt_s > 0))
     throw std::invalid_argument("Kalman: force_sd_N and dt_s must be > 0");
-  theta_ << prior.k_f_N_per_m, 0;
-  P_ = Eigen::Vector2d(prior.k_f_sd_N_per_m * prior.k_f_sd_N_per_m,
-                       prior.offset_sd_N * prior.offset_sd_N)
-           .asDiagonal();
+  theta_ = PriorMean(prior);
+  P_ = PriorCovariance(prior);
   Q_ = Eigen::Vector2d(std::pow(options.k_f_walk_N_per_m_per_sqrt_s, 2),
                        std::pow(options.offset_walk_N_per_sqrt_s, 2))
            .asDiagonal();
@@ -37,10 +33,9 @@ const KfEstimate& KalmanKfEstimator::Update(const ContactSample& s) {
   P_ = 0.5 * (P_ + P_.transpose());
   // k_f and the offset separate only where the depth has varied: by more
   // than the force noise's worth of depth at the current stiffness.
-  depth_min_ = std::min(depth_min_, s.depth_m);
-  depth_max_ = std::max(depth_max_, s.depth_m);
+  depths_.Add(s.depth_m);
   const bool exciting =
-      std::abs(theta_(0)) * (depth_max_ - depth_min_) > 3 * options_.force_sd_N;
+      std::abs(theta_(0)) * depths_.span_m() > 3 * options_.force_sd_N;
   estimate_ = {
       theta_(0), theta_(1), std::sqrt(std::max(0.0, P_(0, 0))),
       exciting ? EstimatorStatus::kTracking : EstimatorStatus::kNotExciting};

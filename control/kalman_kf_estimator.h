@@ -32,7 +32,7 @@ class KalmanKfEstimator : public KfEstimator {
   KalmanOptions options_;
   Eigen::Vector2d theta_;
   Eigen::Matrix2d P_, Q_;
-  double depth_min_, depth_max_;
+  DepthRange depths_;
   KfEstimate estimate_;
 };
 

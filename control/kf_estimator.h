@@ -6,6 +6,9 @@
 // and estimates the linear law F = k_f·depth + offset, with the uncertainty
 // it claims. One estimator per file, behind KfEstimator. Eigen only.
 
+#include <Eigen/Core>
+#include <algorithm>
+#include <limits>
 #include <string_view>
 
 namespace mfstudy::control {
@@ -44,6 +47,25 @@ struct KfPrior {
   /// The prior's standard deviations.
   double k_f_sd_N_per_m{1000};
   double offset_sd_N{1};
+};
+
+/// The prior as θ = [k_f, offset] and its covariance diag(σ_k², σ_b²).
+Eigen::Vector2d PriorMean(const KfPrior& prior);
+Eigen::Matrix2d PriorCovariance(const KfPrior& prior);
+
+/// The range of depths seen in contact: k_f separates from the offset only
+/// where the depth has varied.
+class DepthRange {
+ public:
+  void Add(double depth_m) {
+    min_ = std::min(min_, depth_m);
+    max_ = std::max(max_, depth_m);
+  }
+  double span_m() const { return max_ > min_ ? max_ - min_ : 0.0; }
+
+ private:
+  double min_{std::numeric_limits<double>::infinity()};
+  double max_{-std::numeric_limits<double>::infinity()};
 };
 
 class KfEstimator {

@@ -11,10 +11,8 @@ RlsKfEstimator::RlsKfEstimator(const KfPrior& prior, const RlsOptions& options)
     : options_(options) {
   if (!(options.forgetting > 0 && options.forgetting <= 1))
     throw std::invalid_argument("RLS forgetting must be in (0, 1]");
-  theta_ << prior.k_f_N_per_m, 0;
-  P_ = Eigen::Vector2d(prior.k_f_sd_N_per_m * prior.k_f_sd_N_per_m,
-                       prior.offset_sd_N * prior.offset_sd_N)
-           .asDiagonal();
+  theta_ = PriorMean(prior);
+  P_ = PriorCovariance(prior);
   prior_trace_ = P_.trace();
   information_.setZero();
   estimate_ = {prior.k_f_N_per_m, 0, prior.k_f_sd_N_per_m,
