@@ -8,9 +8,11 @@ namespace mfstudy::control {
 
 struct AdaptiveOptions {
   /// Adaptation gains Γ = diag(γ_k, γ_b) [1/s], for the normalised
-  /// regressor (below).
-  double gain_k_per_s{20};
-  double gain_offset_per_s{5};
+  /// regressor (below). The offset's is small: with both fast, the offset
+  /// takes up each change of force before k_f can (the depth varies much
+  /// less than the force level), and k_f adapts on the slow mode only.
+  double gain_k_per_s{200};
+  double gain_offset_per_s{1};
   /// The depth [m] and force [N] the regressor is normalised by: φ̄ = [d/d₀,
   /// 1], θ̄ = [k_f d₀, b], so both gains act on forces.
   double depth_scale_m{1e-3};

@@ -12,7 +12,7 @@ RlsKfEstimator::RlsKfEstimator(const KfPrior& prior, const RlsOptions& options)
   if (!(options.forgetting > 0 && options.forgetting <= 1))
     throw std::invalid_argument("RLS forgetting must be in (0, 1]");
   theta_ = PriorMean(prior);
-  P_ = PriorCovariance(prior);
+  P_ = P_prior_ = PriorCovariance(prior);
   prior_trace_ = P_.trace();
   information_.setZero();
   estimate_ = {prior.k_f_N_per_m, 0, prior.k_f_sd_N_per_m,
@@ -23,8 +23,15 @@ const KfEstimate& RlsKfEstimator::Update(const ContactSample& s) {
   if (!(s.depth_m > 0) || !std::isfinite(s.force_N)) return estimate_;
   const double lambda = options_.forgetting;
   const Eigen::Vector2d phi(s.depth_m, 1.0);
-  const Eigen::Vector2d Pphi = P_ * phi;
   const double innovation = s.force_N - phi.dot(theta_);
+  if (options_.reset_innovation_N > 0 &&
+      std::abs(innovation) > options_.reset_innovation_N) {
+    P_ = P_prior_;
+    information_.setZero();
+    residual_ss_ = weight_ = 0;
+    ++resets_;
+  }
+  const Eigen::Vector2d Pphi = P_ * phi;
   const Eigen::Vector2d K = Pphi / (lambda + phi.dot(Pphi));
   theta_ += K * innovation;
   P_ -= K * Pphi.transpose();

@@ -16,6 +16,12 @@ struct RlsOptions {
   /// The information matrix's reciprocal condition below which the samples
   /// count as not exciting.
   double min_excitation{1e-8};
+  /// Covariance resetting (0: off): a sample whose prediction error exceeds
+  /// this [N] starts the fit anew from the current estimate with the prior's
+  /// covariance, forgetting every earlier sample. Without it the samples of
+  /// an old material and a new one make one line, whose slope can be far
+  /// off, even negative, for about a memory after a step.
+  double reset_innovation_N{0};
 };
 
 /// Recursive least squares with exponential forgetting on F = k_f·d + b,
@@ -28,11 +34,14 @@ class RlsKfEstimator : public KfEstimator {
   RlsKfEstimator(const KfPrior& prior, const RlsOptions& options);
   const KfEstimate& Update(const ContactSample& sample) override;
   const KfEstimate& estimate() const override { return estimate_; }
+  /// How many times the covariance was reset.
+  int resets() const { return resets_; }
 
  private:
   RlsOptions options_;
   Eigen::Vector2d theta_;
-  Eigen::Matrix2d P_, information_;
+  Eigen::Matrix2d P_, P_prior_, information_;
+  int resets_{0};
   double prior_trace_;
   // The residuals' weighted sum of squares and weight.
   double residual_ss_{0}, weight_{0};

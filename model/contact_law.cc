@@ -1,6 +1,7 @@
 #include "model/contact_law.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace mfstudy::model {
@@ -100,6 +101,12 @@ double CalcStiffness(const ContactParams& p, double t_s,
 double CalcNormalForce(const ContactParams& p, double k, double depth,
                        double rate) {
   return CalcLawForce(p.law, k, p.damping_Ns_per_m, p.exponent, depth, rate);
+}
+
+double CalcTangentStiffness(const ContactParams& p, double k, double depth) {
+  if (!(depth > 0)) return 0.0;
+  if (p.law != ContactLaw::kHuntCrossley) return k;
+  return p.exponent * k * std::pow(depth, p.exponent - 1);
 }
 
 }  // namespace mfstudy::model

@@ -116,4 +116,10 @@ double CalcStiffness(const ContactParams& params, double t_s,
 double CalcNormalForce(const ContactParams& params, double stiffness_N_per_m,
                        double depth_m, double depth_rate_m_per_s);
 
+/// The law's tangent stiffness ∂F_n/∂δ at depth δ > 0 and rest (δ̇ = 0)
+/// [N/m]: k for the linear and Kelvin–Voigt laws, n k δⁿ⁻¹ for Hunt–Crossley;
+/// 0 for δ ≤ 0. What a linear force model of the controller should use there.
+double CalcTangentStiffness(const ContactParams& params,
+                            double stiffness_N_per_m, double depth_m);
+
 }  // namespace mfstudy::model

@@ -310,7 +310,8 @@ std::string Caption(const std::string& src, const std::string& case_name,
       file.size() > 4 && file.compare(file.size() - 4, 4, ".gif") == 0;
   const bool frame = src.rfind("frames/", 0) == 0;
   static const std::vector<std::string> kCaseKinds = {
-      "tau_norm", "force", "position_error", "orientation_error",
+      "tau_norm",          "force",        "position_error",
+      "orientation_error", "k_f_estimate", "normal_force_error",
       "rnn_vs_jmpi_joints"};
   const bool case_figure =
       !frame &&
@@ -338,6 +339,14 @@ std::string Caption(const std::string& src, const std::string& case_name,
     text = "Position error in the motion directions, every run";
   } else if (kind == "orientation_error") {
     text = "Angle of the tool axis from the desired one, every run";
+  } else if (kind == "k_f_estimate") {
+    text =
+        "The controller's k̂_f over time, every run, against the material's "
+        "true tangent stiffness (dashed)";
+  } else if (kind == "normal_force_error") {
+    text =
+        "Normal force error over time, every run, with the recovery band "
+        "(dashed)";
   } else if (kind == "rnn_vs_jmpi_joints") {
     text =
         "Joint angles of the RNN run (solid) and the JMPI run (dashed), "
@@ -415,6 +424,115 @@ void WriteExperiment(const json& e, std::ostream& out) {
   else
     WriteIdentificationAccuracy(e, out);
   out << "</table>\n";
+}
+
+// How k̂_f and the force fared after each change of the material, run by
+// run (results.json `metrics.k_f_estimate.segments`): first a line per run
+// counting the changes it recovered from, then a table per segment.
+bool HasKfSegments(const json& cs) {
+  for (const auto& [name, run] : cs.at("runs").items()) {
+    json m = run.value("metrics", json::object());
+    json kf = m.value("k_f_estimate", json::object());
+    if (!kf.value("segments", json::array()).empty()) return true;
+  }
+  return false;
+}
+
+void WriteKfSegments(const json& cs, std::ostream& out) {
+  const std::vector<std::string> runs = RunOrder(cs);
+  auto segments_of = [&](const std::string& name) {
+    json m = cs.at("runs").at(name).value("metrics", json::object());
+    return m.value("k_f_estimate", json::object());
+  };
+  json first = segments_of(runs.front());
+  out << "<h3>Online estimation of k<sub>f</sub></h3>\n<p>Each change of "
+         "the material starts a segment; the first starts at the first "
+         "contact. <em>Recovered</em>: the normal force error came within "
+      << Format(first.value("recovery_band_N", json())) << " N within "
+      << Format(first.value("recovery_s", json()))
+      << " s of the change's end and stayed there to the next change. The "
+         "offline fit is the plant's contact law fitted with Ceres to the "
+         "same run's log over the segment.</p>\n";
+  out << "<table><tr><th>run</th><th>changes recovered from</th>"
+         "<th>slowest recovery [s]</th><th>after the first contact</th>"
+         "</tr>\n";
+  size_t most = 0;
+  for (const std::string& name : runs) {
+    json segs = segments_of(name).value("segments", json::array());
+    most = std::max(most, segs.size());
+    int changes = 0, recovered = 0;
+    double slowest = 0;
+    bool never = false;
+    for (size_t i = 1; i < segs.size(); ++i) {
+      ++changes;
+      recovered += segs[i].value("recovered", false);
+      json after = segs[i].value("force_within_band_after_s", json());
+      if (after.is_number())
+        slowest = std::max(slowest, after.get<double>());
+      else
+        never = true;
+    }
+    std::string first_contact = "–";
+    if (!segs.empty())
+      first_contact =
+          segs[0].value("recovered", false) ? "recovered" : "not recovered";
+    json run = cs.at("runs").at(name);
+    std::string cell = Escape(name);
+    if (run.contains("description"))
+      cell += "<br><small>" + Format(run["description"]) + "</small>";
+    out << "<tr><td>" << cell << "</td><td>" << recovered << " of " << changes
+        << "</td><td>"
+        << (changes == 0 ? "–"
+            : never      ? "never (out of band at the end)"
+                         : Format(json(slowest)))
+        << "</td><td>" << first_contact << "</td></tr>\n";
+  }
+  out << "</table>\n";
+  for (size_t i = 0; i < most; ++i) {
+    json head;
+    for (const std::string& name : runs) {
+      json segs = segments_of(name).value("segments", json::array());
+      if (i < segs.size()) {
+        head = segs[i];
+        break;
+      }
+    }
+    out << "<h4>";
+    if (i == 0)
+      out << "From the first contact (t = " << Format(head["start_s"]) << " s)";
+    else
+      out << "Change " << i << " at t = " << Format(head["start_s"])
+          << " s: material " << Format(head["from_k_material"]) << " → "
+          << Format(head["to_k_material"]);
+    out << "</h4>\n<div class=\"wide\"><table><tr><th>run</th>"
+           "<th>force in band after [s]</th><th>recovered</th>"
+           "<th>k̂ within 5 % after [s]</th><th>max force error [N]</th>"
+           "<th>RMS error, transient / after [N]</th>"
+           "<th>ticks past a bound</th><th>k̂ at the end [N/m]</th>"
+           "<th>claimed σ [N/m]</th><th>true k<sub>f</sub> [N/m]</th>"
+           "<th>±2σ covered</th><th>offline fit [N/m] (error)</th></tr>\n";
+    for (const std::string& name : runs) {
+      json segs = segments_of(name).value("segments", json::array());
+      if (i >= segs.size()) continue;
+      json s = segs[i];
+      json fit = s.value("offline_fit", json::object());
+      out << "<tr><td>" << Escape(name) << "</td><td>"
+          << Format(s["force_within_band_after_s"]) << "</td><td>"
+          << (s.value("recovered", false) ? "yes" : "no") << "</td><td>"
+          << Format(s["k_f_within_5pct_after_s"]) << "</td><td>"
+          << Format(s["max_normal_force_error_N"]) << "</td><td>"
+          << Format(s["transient_rms_N"]) << " / " << Format(s["after_rms_N"])
+          << "</td><td>" << Format(s["beyond_bound_ticks"]) << "</td><td>"
+          << Format(s["final_k_f_hat_N_per_m"]) << "</td><td>"
+          << Format(s["final_k_f_hat_sd_N_per_m"]) << "</td><td>"
+          << Format(s["final_k_f_true_N_per_m"]) << "</td><td>"
+          << Format(s["within_2sd_fraction"]) << "</td><td>"
+          << Format(fit.value("k_f_N_per_m", json())) << " ("
+          << Format(fit.value("relative_error", json())) << ", "
+          << Format(fit.value("status", json())) << ")</td></tr>\n";
+    }
+    out << "</table></div>\n";
+  }
 }
 
 // A swept case as a whole (results.json `sweep_summary`): per run of the
@@ -530,6 +648,7 @@ void WriteCase(const std::string& name, const json& cs, std::ostream& out) {
         << ")</summary>\n";
   WriteRunsTable(name, cs, out);
   if (folded) out << "</details>\n";
+  if (!folded && HasKfSegments(cs)) WriteKfSegments(cs, out);
   const std::vector<std::string> runs = RunOrder(cs);
   const std::string paper = PaperFigures(cs);
   WriteGallery(cs.value("figures", json::array()), name, runs, paper, out);

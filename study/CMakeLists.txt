@@ -1,6 +1,6 @@
 # study/ in rooms, each a library; the arrows of docs/architecture.md:
 #   config  ← run ← experiments ← app
-#   certify ← run;  identify ← experiments, app;  run ← case_report ← app
+#   certify ← run;  identify ← run, experiments, app;  run ← case_report ← app
 
 # The loader: study files, their blocks and the inputs they name.
 add_library(mfstudy_config
@@ -25,9 +25,10 @@ target_link_libraries(mfstudy_identify PUBLIC mfstudy_contact_law PRIVATE Ceres:
 add_library(mfstudy_run
   run/jmpi_tick_controller.cc run/link_clearance.cc run/metrics.cc run/reference.cc
   run/rnn_tick_controller.cc run/run_log.cc run/runner.cc run/sensors.cc
-  run/task_state.cc run/tick_controller.cc)
+  run/stiffness_segments.cc run/task_state.cc run/tick_controller.cc)
 target_include_directories(mfstudy_run PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mfstudy_run PUBLIC mfstudy_config PRIVATE mfstudy_certify ZLIB::ZLIB)
+target_link_libraries(mfstudy_run PUBLIC mfstudy_config
+                      PRIVATE mfstudy_certify mfstudy_identify ZLIB::ZLIB)
 
 # Experiments over runs (identify-then-control, identification accuracy).
 add_library(mfstudy_experiments experiments/experiments.cc)

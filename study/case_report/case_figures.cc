@@ -104,6 +104,44 @@ std::string WritePositionErrorFigure(const CaseRuns& c, FigureBatch* batch) {
   return Write(p, batch, c.name + "_position_error");
 }
 
+// Runs whose k̂_f is estimated online: k̂_f of every run against the
+// material's tangent stiffness (dashed; held through losses of contact).
+std::string WriteKfEstimateFigure(const CaseRuns& c, FigureBatch* batch) {
+  report::LinePlot p;
+  p.title = c.name + ": the controller's k_f estimate";
+  p.x_label = "t [s]";
+  p.y_label = "k_f [N/m]";
+  p.log_y = true;
+  p.series = c.Each([](const TickRecord& r) { return r.k_f_hat_N_per_m; });
+  double held = 0;
+  report::Series truth =
+      TimeSeries("true k_f", *c.FirstLogged(), [&held](const TickRecord& r) {
+        if (r.k_f_true_N_per_m > 0) held = r.k_f_true_N_per_m;
+        return held > 0 ? held : r.k_f_hat_N_per_m;
+      });
+  p.series.push_back(std::move(truth));
+  p.dashed_tail = 1;
+  return Write(p, batch, c.name + "_k_f_estimate");
+}
+
+// The normal force error of every run against the recovery band (dashed).
+std::string WriteNormalForceErrorFigure(const CaseRuns& c, FigureBatch* batch) {
+  report::LinePlot p;
+  p.title = c.name + ": normal force error";
+  p.x_label = "t [s]";
+  p.y_label = "|F_n - F_{d,n}| [N]";
+  p.log_y = true;
+  p.series = c.Each([](const TickRecord& r) {
+    return std::max(r.normal_force_error_N, 1e-6);
+  });
+  const RunOutcome& first = *c.FirstLogged();
+  p.series.push_back(Constant("recovery band", first.log.ticks.front().t_s,
+                              first.log.ticks.back().t_s,
+                              c.cfgs.front()->report.recovery_band_N));
+  p.dashed_tail = 1;
+  return Write(p, batch, c.name + "_normal_force_error");
+}
+
 // The lowest lower and the highest upper bound as dashed lines over [t0, t1]:
 // only finite ones (a continuous joint has no position limit).
 void AddLimitLines(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
@@ -268,6 +306,14 @@ std::vector<std::string> WriteOverlayFigures(const CaseRuns& runs,
       std::any_of(cfgs.begin(), cfgs.end(),
                   [](const RunConfig* c) { return c->orientation.enabled; });
   if (orientation) paths.push_back(WriteOrientationErrorFigure(runs, batch));
+  const bool estimated =
+      std::any_of(cfgs.begin(), cfgs.end(), [](const RunConfig* c) {
+        return c->controller.k_f_estimator.has_value();
+      });
+  if (estimated) {
+    paths.push_back(WriteKfEstimateFigure(runs, batch));
+    paths.push_back(WriteNormalForceErrorFigure(runs, batch));
+  }
   // The first RNN run and the first JMPI run, both logged, side by side.
   std::optional<size_t> rnn, jmpi;
   for (size_t i = 0; i < cfgs.size(); ++i) {

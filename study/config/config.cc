@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <set>
@@ -36,9 +37,9 @@ constexpr std::array<control::Formulation, 2> kFormulations = {
     control::Formulation::kConditioned, control::Formulation::kLiteral};
 constexpr std::array<model::Tracking, 2> kTrackings = {
     model::Tracking::kPrescribed, model::Tracking::kServo};
-constexpr std::array<KfEstimatorType, 3> kKfEstimatorTypes = {
-    KfEstimatorType::kRls, KfEstimatorType::kKalman,
-    KfEstimatorType::kAdaptive};
+constexpr std::array<KfEstimatorType, 4> kKfEstimatorTypes = {
+    KfEstimatorType::kRls, KfEstimatorType::kKalman, KfEstimatorType::kAdaptive,
+    KfEstimatorType::kHuntCrossley};
 constexpr std::array<model::TaskSpace, 2> kTaskSpaces = {
     model::TaskSpace::kXY, model::TaskSpace::kXYZ};
 
@@ -165,6 +166,10 @@ void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
       cfg->omega_rad_per_s = r.Number("omega_rad_per_s");
       RefuseForceVector(r);
       cfg->force_N = r.NonNegative("force_N");
+      cfg->force_amplitude =
+          r.NonNegative("force_amplitude", cfg->force_amplitude);
+      cfg->force_omega_rad_per_s =
+          r.NonNegative("force_omega_rad_per_s", cfg->force_omega_rad_per_s);
       break;
     case ReferenceType::kArc:
       cfg->center = r.Vector("center", m);
@@ -301,18 +306,41 @@ KfEstimatorConfig ReadKfEstimator(Reader r, double prior_k_f) {
   e.prior.k_f_N_per_m = prior_k_f;
   e.prior.k_f_sd_N_per_m = r.Positive("prior_sd_N_per_m", prior_k_f);
   e.prior.offset_sd_N = r.Positive("offset_sd_N", e.prior.offset_sd_N);
-  auto only_for = [&](const char* key, KfEstimatorType type) {
-    if (r.Has(key) && e.type != type)
-      r.Fail(key, "belongs to type \"" + std::string(ToString(type)) + "\"");
+  e.min_force_N = r.NonNegative("min_force_N", e.min_force_N);
+  if (e.min_force_N > 1e6) r.Fail("min_force_N", "must be <= 1e6");
+  using Type = KfEstimatorType;
+  auto only_for = [&](const char* key, std::initializer_list<Type> types) {
+    if (!r.Has(key) ||
+        std::find(types.begin(), types.end(), e.type) != types.end())
+      return;
+    std::string names;
+    for (Type t : types)
+      names +=
+          (names.empty() ? "\"" : " or \"") + std::string(ToString(t)) + "\"";
+    r.Fail(key, "belongs to type " + names);
   };
-  for (const char* key : {"forgetting"}) only_for(key, KfEstimatorType::kRls);
+  for (const char* key : {"forgetting", "reset_innovation_N"})
+    only_for(key, {Type::kRls, Type::kHuntCrossley});
   for (const char* key : {"k_f_walk_N_per_m_per_sqrt_s",
                           "offset_walk_N_per_sqrt_s", "force_sd_N"})
-    only_for(key, KfEstimatorType::kKalman);
-  for (const char* key : {"gain_k_per_s", "gain_offset_per_s", "depth_scale_m"})
-    only_for(key, KfEstimatorType::kAdaptive);
+    only_for(key, {Type::kKalman});
+  for (const char* key : {"gain_k_per_s", "gain_offset_per_s"})
+    only_for(key, {Type::kAdaptive});
+  only_for("depth_scale_m", {Type::kAdaptive, Type::kHuntCrossley});
+  for (const char* key : {"exponent", "exponent_sd", "damping_sd_Ns_per_m"})
+    only_for(key, {Type::kHuntCrossley});
   e.rls.forgetting = r.Positive("forgetting", e.rls.forgetting);
   if (e.rls.forgetting > 1) r.Fail("forgetting", "must be in (0, 1]");
+  e.hunt_crossley.forgetting = e.rls.forgetting;
+  e.rls.reset_innovation_N = e.hunt_crossley.reset_innovation_N =
+      r.NonNegative("reset_innovation_N", e.rls.reset_innovation_N);
+  e.hunt_crossley.exponent = r.Positive("exponent", e.hunt_crossley.exponent);
+  if (e.hunt_crossley.exponent < 0.5 || e.hunt_crossley.exponent > 3)
+    r.Fail("exponent", "must be in [0.5, 3]");
+  e.hunt_crossley.exponent_sd =
+      r.Positive("exponent_sd", e.hunt_crossley.exponent_sd);
+  e.hunt_crossley.damping_sd_Ns_per_m =
+      r.Positive("damping_sd_Ns_per_m", e.hunt_crossley.damping_sd_Ns_per_m);
   e.kalman.k_f_walk_N_per_m_per_sqrt_s =
       r.NonNegative("k_f_walk_N_per_m_per_sqrt_s", 0.1 * prior_k_f);
   e.kalman.offset_walk_N_per_sqrt_s = r.NonNegative(
@@ -323,11 +351,14 @@ KfEstimatorConfig ReadKfEstimator(Reader r, double prior_k_f) {
       r.Positive("gain_offset_per_s", e.adaptive.gain_offset_per_s);
   e.adaptive.depth_scale_m =
       r.Positive("depth_scale_m", e.adaptive.depth_scale_m);
+  e.hunt_crossley.depth_scale_m = e.adaptive.depth_scale_m;
   for (const auto& [key, v] :
        {std::pair<const char*, double>{"prior_sd_N_per_m",
                                        e.prior.k_f_sd_N_per_m},
         {"k_f_walk_N_per_m_per_sqrt_s", e.kalman.k_f_walk_N_per_m_per_sqrt_s},
-        {"gain_k_per_s", e.adaptive.gain_k_per_s}})
+        {"gain_k_per_s", e.adaptive.gain_k_per_s},
+        {"exponent_sd", e.hunt_crossley.exponent_sd},
+        {"damping_sd_Ns_per_m", e.hunt_crossley.damping_sd_Ns_per_m}})
     if (v > 1e12) r.Fail(key, "must be <= 1e12");
   r.Finish();
   return e;
@@ -417,6 +448,9 @@ void ReadReportOptions(Reader r, RunReportOptions* o) {
   o->animation = r.Bool("animation", o->animation);
   o->force_band_N = r.Positive("force_band_N", o->force_band_N);
   o->position_band_m = r.Positive("position_band_m", o->position_band_m);
+  o->recovery_band_N = r.Positive("recovery_band_N", o->recovery_band_N);
+  o->recovery_s = r.Positive("recovery_s", o->recovery_s);
+  o->k_f_segments = r.Bool("k_f_segments", o->k_f_segments);
   r.Finish();
 }
 
@@ -781,6 +815,8 @@ std::string_view ToString(KfEstimatorType type) {
       return "kalman";
     case KfEstimatorType::kAdaptive:
       return "adaptive";
+    case KfEstimatorType::kHuntCrossley:
+      return "hunt_crossley";
   }
   return "unknown";
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "control/adaptive_kf_estimator.h"
+#include "control/hunt_crossley_kf_estimator.h"
 #include "control/jmpi_controller.h"
 #include "control/kalman_kf_estimator.h"
 #include "control/motion_force_qp.h"
@@ -65,7 +66,8 @@ struct ReferenceConfig {
   double force_N{0.0};
   std::vector<Eigen::VectorXd> waypoints;
   double speed_m_per_s{0.0}, start_s{0.0};
-  /// fixed_point: F_d(t) = F_d (1 + force_amplitude sin(ω_F t)).
+  /// fixed_point and trajectory: F_d(t) = F_d (1 + force_amplitude
+  /// sin(ω_F t)).
   double force_amplitude{0.0}, force_omega_rad_per_s{0.0};
 };
 
@@ -94,7 +96,7 @@ std::string_view ToString(RnnMode mode);
 
 /// Study key `controller.k_f_estimator` (docs/identify.md, "Online
 /// estimators"): which online estimator gives the controller k̂_f(t).
-enum class KfEstimatorType { kRls, kKalman, kAdaptive };
+enum class KfEstimatorType { kRls, kKalman, kAdaptive, kHuntCrossley };
 std::string_view ToString(KfEstimatorType type);
 
 struct KfEstimatorConfig {
@@ -105,6 +107,11 @@ struct KfEstimatorConfig {
   /// dt_s: one control tick (set by the run).
   control::KalmanOptions kalman;
   control::AdaptiveOptions adaptive;
+  control::HuntCrossleyOptions hunt_crossley;
+  /// A tick whose sensed normal force is at most this [N] is given to the
+  /// estimator as out of contact: a touch the sensor cannot tell from its
+  /// noise says nothing of k_f (0: every tick with positive depth counts).
+  double min_force_N{0};
 };
 
 struct ControllerConfig {
@@ -159,6 +166,14 @@ struct RunReportOptions {
   /// after settle_s.
   double force_band_N{0.5};
   double position_band_m{0.005};
+  /// After each change of the material (and the first contact), the normal
+  /// force error band [N] a run must come back within, and the time [s] it
+  /// has to (metrics.k_f_estimate.segments; docs/identify.md).
+  double recovery_band_N{0.1};
+  double recovery_s{1.0};
+  /// Those segments for this run even without an estimator or a changing
+  /// material (a fixed k̂_f to compare with).
+  bool k_f_segments{false};
 };
 
 /// Study key `log`: what a run's CSV keeps (docs/outputs.md, "Run logs").

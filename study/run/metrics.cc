@@ -7,6 +7,8 @@
 #include <map>
 #include <optional>
 
+#include "study/run/stiffness_segments.h"
+
 namespace mfstudy::study {
 namespace {
 
@@ -136,6 +138,10 @@ struct RunAnalysis::State {
   explicit State(const RunConfig& config) : cfg(config) {
     for (size_t c = 0; c < 3; ++c)
       sides[c].resize(2 * (cfg.bounds.*kBoundChannels[c].lo).size());
+    const model::ContactParams& law = cfg.plant.contact;
+    if (cfg.controller.k_f_estimator || !law.stiffness_schedule.empty() ||
+        !law.stiffness_regions.empty() || cfg.report.k_f_segments)
+      segments.emplace(cfg);
   }
   const RunConfig& cfg;
   size_t count{0};
@@ -180,6 +186,8 @@ struct RunAnalysis::State {
     std::optional<double> within_since;
     long sd_ticks{0}, sd_covered{0};
   } kf;
+  // Only for runs with an estimator or a material that changes.
+  std::optional<StiffnessSegments> segments;
 
   void AddKf(const TickRecord& r) {
     if (!(r.k_f_true_N_per_m > 0)) return;
@@ -212,7 +220,9 @@ struct RunAnalysis::State {
     if (r.t_s >= cfg.settle_s) settled.Add(r);
     if (touched) since_contact.Add(r);
   }
-  void AddViolations(const TickRecord& r) {
+  // Whether some joint was past a bound this tick.
+  bool AddViolations(const TickRecord& r) {
+    bool beyond = false;
     for (size_t c = 0; c < 3; ++c) {
       const BoundChannel& ch = kBoundChannels[c];
       const Eigen::VectorXd& v = r.*ch.value;
@@ -221,8 +231,10 @@ struct RunAnalysis::State {
       if (over > kViolationTolerance) {
         ++violations[c].ticks;
         violations[c].worst = std::max(violations[c].worst, over);
+        beyond = true;
       }
     }
+    return beyond;
   }
   void AddLinks(const TickRecord& r) {
     const std::vector<model::LinkCapsule>& capsules =
@@ -315,7 +327,8 @@ void RunAnalysis::Add(const TickRecord& r) {
   s.contact.Add(r);
   s.AddTorque(r);
   s.AddErrors(r);
-  s.AddViolations(r);
+  const bool beyond_bound = s.AddViolations(r);
+  if (s.segments) s.segments->Add(r, beyond_bound);
   s.AddLinks(r);
   s.AddChattering(r);
   s.AddLimitEvents(&r);
@@ -438,7 +451,11 @@ nlohmann::json RunAnalysis::metrics(const nlohmann::json& solver,
       {"within_2sd_fraction",
        s.kf.sd_ticks > 0 ? nlohmann::json(static_cast<double>(s.kf.sd_covered) /
                                           s.kf.sd_ticks)
-                         : none_yet}};
+                         : none_yet},
+      {"recovery_band_N", cfg.report.recovery_band_N},
+      {"recovery_s", cfg.report.recovery_s},
+      {"segments",
+       s.segments ? s.segments->ToJson() : nlohmann::json::array()}};
   m["simulated_s"] = t_end;
   m["wall_s"] = wall_s;
   return m;

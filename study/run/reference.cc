@@ -109,6 +109,12 @@ control::TaskReference CalcTrajectory(const ReferenceConfig& ref,
               CalcPressingForce(ref.force_N, robot, surface,
                                 CalcTrajectoryPoint(ref, t_minus))) /
              (t + h - t_minus);
+  // The force's own oscillation, 1 + a sin(ω_F t), on top of the path's.
+  const double a = ref.force_amplitude, w_f = ref.force_omega_rad_per_s;
+  const double g = 1 + a * std::sin(w_f * t),
+               g_dot = a * w_f * std::cos(w_f * t);
+  r.Fdot_d = r.Fdot_d * g + r.F_d * g_dot;
+  r.F_d *= g;
   return r;
 }
 

@@ -32,7 +32,7 @@ bool IsFinite(const TickRecord& r) {
        {r.t_s, r.depth_m, r.force_N, r.force_desired_N, r.depth_rate_m_per_s,
         r.position_error_m, r.force_error_N, r.normal_force_error_N,
         r.tau_norm_Nm, r.orientation_error_rad, r.kkt_residual, r.g_max,
-        r.damping, r.k_f_hat_N_per_m, r.k_f_true_N_per_m})
+        r.damping, r.k_f_hat_N_per_m, r.k_f_true_N_per_m, r.k_material})
     if (!std::isfinite(v)) return false;
   return r.q.allFinite() && r.w.allFinite() && r.dq.allFinite() &&
          r.tau.allFinite() && r.motor.allFinite() && r.p_W.allFinite() &&
@@ -99,7 +99,7 @@ std::string CsvHeader(int n) {
       "solver_status,kkt_residual,"
       "iterations,rnn_gap,rnn_gap_bound,"
       "g_max,damping,orientation_error,normal_force_error,link_depth,"
-      "k_f_hat,k_f_hat_sd,k_f_true";
+      "k_f_hat,k_f_hat_sd,k_f_true,k_material";
   return header + '\n';
 }
 
@@ -133,6 +133,7 @@ void AppendCsvRow(const TickRecord& r, int n, std::string* chunk) {
   Put(&line, r.k_f_hat_N_per_m);
   Put(&line, r.k_f_hat_sd_N_per_m);
   Put(&line, r.k_f_true_N_per_m);
+  Put(&line, r.k_material);
   *chunk += line;
   *chunk += '\n';
 }
@@ -216,6 +217,7 @@ constexpr std::pair<const char*, Scalar> kScalars[] = {
     {"k_f_hat_N_per_m", &TickRecord::k_f_hat_N_per_m},
     {"k_f_hat_sd_N_per_m", &TickRecord::k_f_hat_sd_N_per_m},
     {"k_f_true_N_per_m", &TickRecord::k_f_true_N_per_m},
+    {"k_material", &TickRecord::k_material},
 };
 using Vector = Eigen::VectorXd TickRecord::*;
 constexpr std::pair<const char*, Vector> kVectors[] = {
@@ -249,7 +251,7 @@ std::vector<double> Doubles(const json& column, size_t count) {
 
 std::vector<std::uint8_t> EncodeRunLog(const RunLog& log) {
   const size_t n = log.ticks.size();
-  json j = {{"format", "mfstudy run log 2"},
+  json j = {{"format", "mfstudy run log 3"},
             {"num_dofs", log.num_dofs},
             {"ticks", n}};
   std::vector<double> column;
@@ -290,7 +292,7 @@ std::vector<std::uint8_t> EncodeRunLog(const RunLog& log) {
 RunLog DecodeRunLog(const std::vector<std::uint8_t>& bytes) {
   try {
     const json j = json::from_msgpack(bytes);
-    if (j.value("format", "") != "mfstudy run log 2")
+    if (j.value("format", "") != "mfstudy run log 3")
       throw std::runtime_error("run log: not an mfstudy run log");
     RunLog log;
     log.num_dofs = j.at("num_dofs").get<int>();

@@ -54,10 +54,15 @@ struct TickRecord {
   double damping{};
   /// The k̂_f the controller used this tick [N/m], the deviation its
   /// estimator claims (NaN without an estimator or a claim), and the
-  /// material's true stiffness at the contact point (0 out of contact).
+  /// material's true tangent stiffness ∂F_n/∂δ at the tool's depth (the
+  /// stiffness itself for the linear and Kelvin–Voigt laws; n k δⁿ⁻¹ for
+  /// Hunt–Crossley), 0 out of contact.
   double k_f_hat_N_per_m{};
   double k_f_hat_sd_N_per_m{};
   double k_f_true_N_per_m{};
+  /// The material's stiffness parameter at the contact point (N/m, N/mⁿ for
+  /// Hunt–Crossley; 0 out of contact): where it changes, the material did.
+  double k_material{};
   /// How deep each capsule of RobotModel::link_capsules() (the tool's body
   /// apart) reaches into the surface [m], 0 where it is clear.
   Eigen::VectorXd link_depths_m;

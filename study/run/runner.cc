@@ -191,6 +191,9 @@ std::unique_ptr<control::KfEstimator> MakeKfEstimator(const RunConfig& cfg) {
       e.adaptive.dt_s = dt;
       return std::make_unique<control::AdaptiveKfEstimator>(e.prior,
                                                             e.adaptive);
+    case KfEstimatorType::kHuntCrossley:
+      return std::make_unique<control::HuntCrossleyKfEstimator>(
+          e.prior, e.hunt_crossley);
   }
   return nullptr;
 }
@@ -284,7 +287,9 @@ class RunLoop {
                                     cfg_.robot.link_radius_m);
     rec.k_f_hat_N_per_m = k_f.k_f_N_per_m;
     rec.k_f_hat_sd_N_per_m = k_f.k_f_sd_N_per_m;
-    rec.k_f_true_N_per_m = s.depth_m > 0 ? s.stiffness_N_per_m : 0.0;
+    rec.k_material = s.depth_m > 0 ? s.stiffness_N_per_m : 0.0;
+    rec.k_f_true_N_per_m = model::CalcTangentStiffness(
+        cfg_.plant.contact, rec.k_material, s.depth_m);
     rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
     rec.rnn_gap_bound = std::numeric_limits<double>::quiet_NaN();
     if (certify_) Certify(tick_++, cfg_.controller, ctl, &qp, &rec, &stats_);
@@ -315,8 +320,10 @@ class RunLoop {
     const double dt = 1.0 / cfg_.control_rate_hz;
     const double rate = last_depth_ ? (depth - *last_depth_) / dt : 0.0;
     last_depth_ = depth;
-    control::KfEstimate e =
-        estimator_->Update({depth, rate, sensed.f_W.dot(proj.n_W)});
+    const double force = sensed.f_W.dot(proj.n_W);
+    const double min_force = cfg_.controller.k_f_estimator->min_force_N;
+    control::KfEstimate e = estimator_->Update(
+        {min_force > 0 && !(force > min_force) ? -1.0 : depth, rate, force});
     e.k_f_N_per_m = std::clamp(e.k_f_N_per_m, 1.0, 1e12);
     return e;
   }

@@ -41,5 +41,22 @@ TEST(AdaptiveKfEstimatorTest, SamplesOutOfContactChangeNothing) {
   EXPECT_EQ(a.estimate().status, EstimatorStatus::kPrior);
 }
 
+// A Hunt–Crossley contact (n = 1.5, no damping) pressed around 2 mm by
+// ±30 %: a linear law fitted there has, to 0.3 %, the tangent stiffness
+// n k d₀ⁿ⁻¹. The gradient law finds it only when it adapts more slowly than
+// the depth varies (here 6/s against 12.6 rad/s): faster, the offset takes
+// up each change of force before the slope can.
+TEST(AdaptiveKfEstimatorTest, OnAHuntCrossleyContactFindsTheTangentStiffness) {
+  testing::SyntheticContact c;
+  c.k_N_per_m = 5e4;
+  c.exponent = 1.5;
+  c.offset_N = 0;
+  c.depth_amplitude = 0.3;
+  AdaptiveKfEstimator a({1000, 0, 0}, {3, 3, 2e-3, 1e-3});
+  for (const ContactSample& s : c.Make(120000)) a.Update(s);
+  const double tangent = 1.5 * 5e4 * std::sqrt(2e-3);
+  EXPECT_NEAR(a.estimate().k_f_N_per_m, tangent, 0.01 * tangent);
+}
+
 }  // namespace
 }  // namespace mfstudy::control

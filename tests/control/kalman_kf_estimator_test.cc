@@ -58,5 +58,21 @@ TEST(KalmanKfEstimatorTest, AConstantDepthIsNotExciting) {
   EXPECT_NEAR(e.k_f_N_per_m * 2e-3 + e.offset_N, 2000 * 2e-3 + 0.3, 0.02);
 }
 
+// A Hunt–Crossley contact (n = 1.5, no damping) pressed around 2 mm by
+// ±10 %: a linear law fitted there has, to 0.1 %, the tangent stiffness
+// n k d₀ⁿ⁻¹.
+TEST(KalmanKfEstimatorTest, OnAHuntCrossleyContactFindsTheTangentStiffness) {
+  testing::SyntheticContact c;
+  c.k_N_per_m = 5e4;
+  c.exponent = 1.5;
+  c.offset_N = 0;
+  c.depth_amplitude = 0.1;
+  c.noise_sd_N = 0.002;
+  KalmanKfEstimator kf({1000, 3000, 1}, {30, 0.005, 0.002, 1e-3});
+  for (const ContactSample& s : c.Make(8000)) kf.Update(s);
+  const double tangent = 1.5 * 5e4 * std::sqrt(2e-3);
+  EXPECT_NEAR(kf.estimate().k_f_N_per_m, tangent, 0.01 * tangent);
+}
+
 }  // namespace
 }  // namespace mfstudy::control

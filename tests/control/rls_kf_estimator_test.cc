@@ -92,5 +92,50 @@ TEST(RlsKfEstimatorTest, SamplesOutOfContactChangeNothing) {
   EXPECT_EQ(rls.estimate().status, EstimatorStatus::kPrior);
 }
 
+// At a step the old material's samples and the new one's make one line:
+// for about a memory its slope is far off (here its sign flips). With
+// covariance resetting the fit starts anew at the step and finds the new
+// stiffness within a few samples.
+TEST(RlsKfEstimatorTest, CovarianceResettingFollowsAStep) {
+  auto sample = [](int i, double k) {
+    const double d = i % 2 ? 2.2e-3 : 1.8e-3;
+    return ContactSample{d, 0, k * d};
+  };
+  RlsOptions plain{0.995}, reset = plain;
+  reset.reset_innovation_N = 0.5;
+  RlsKfEstimator a({1000, 20000, 1}, plain), b({1000, 20000, 1}, reset);
+  for (int i = 0; i < 2000; ++i) {
+    a.Update(sample(i, 1000));
+    b.Update(sample(i, 1000));
+  }
+  EXPECT_EQ(b.resets(), 0);
+  // The depth falls as the controller backs off the harder material.
+  for (int i = 0; i < 20; ++i) {
+    const ContactSample s = {2e-3 * (1 - 0.02 * i), 0, 0};
+    const ContactSample hard = {s.depth_m, 0, 10000 * s.depth_m};
+    a.Update(hard);
+    b.Update(hard);
+  }
+  EXPECT_GE(b.resets(), 1);
+  EXPECT_NEAR(b.estimate().k_f_N_per_m, 10000, 0.05 * 10000);
+  EXPECT_GT(std::abs(a.estimate().k_f_N_per_m - 10000), 0.3 * 10000);
+}
+
+// A Hunt–Crossley contact (n = 1.5, no damping) pressed around 2 mm by
+// ±10 %: a linear law fitted there has, to 0.1 %, the tangent stiffness
+// n k d₀ⁿ⁻¹.
+TEST(RlsKfEstimatorTest, OnAHuntCrossleyContactFindsTheTangentStiffness) {
+  testing::SyntheticContact c;
+  c.k_N_per_m = 5e4;
+  c.exponent = 1.5;
+  c.offset_N = 0;
+  c.depth_amplitude = 0.1;
+  c.noise_sd_N = 0.002;
+  RlsKfEstimator rls({1000, 3000, 1}, {0.999});
+  for (const ContactSample& s : c.Make(8000)) rls.Update(s);
+  const double tangent = 1.5 * 5e4 * std::sqrt(2e-3);
+  EXPECT_NEAR(rls.estimate().k_f_N_per_m, tangent, 0.01 * tangent);
+}
+
 }  // namespace
 }  // namespace mfstudy::control

@@ -1,7 +1,8 @@
 #pragma once
 
-// A synthetic linear contact for the estimators' tests: F = k d + b + noise,
-// the depth d = d₀ (1 + a sin(2π f t)) (a = 0: constant), seeded.
+// A synthetic contact for the estimators' tests: F = k dⁿ + c dⁿ ḋ + b +
+// noise (n = 1, c = 0: the linear law; b = 0, n ≠ 1: Hunt–Crossley), the
+// depth d = d₀ (1 + a sin(2π f t)) (a = 0: constant), seeded.
 
 #include <cmath>
 #include <random>
@@ -12,7 +13,8 @@
 namespace mfstudy::testing {
 
 struct SyntheticContact {
-  double k_N_per_m{2000}, offset_N{0.3};
+  /// k [N/mⁿ], b [N], n, c [N s/mⁿ⁺¹].
+  double k_N_per_m{2000}, offset_N{0.3}, exponent{1}, damping{0};
   double depth_m{2e-3}, depth_amplitude{0.5}, frequency_hz{2};
   double noise_sd_N{0};
   double dt_s{1e-3};
@@ -29,7 +31,9 @@ struct SyntheticContact {
       control::ContactSample s;
       s.depth_m = depth_m * (1 + depth_amplitude * std::sin(w * t));
       s.depth_rate_m_per_s = depth_m * depth_amplitude * w * std::cos(w * t);
-      s.force_N = k_N_per_m * s.depth_m + offset_N + noise_sd_N * noise(rng);
+      const double dn = std::pow(s.depth_m, exponent);
+      s.force_N = k_N_per_m * dn + damping * dn * s.depth_rate_m_per_s +
+                  offset_N + noise_sd_N * noise(rng);
       out.push_back(s);
     }
     return out;

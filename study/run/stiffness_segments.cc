@@ -1,0 +1,223 @@
+#include "study/run/stiffness_segments.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "study/identify/identify.h"
+
+namespace mfstudy::study {
+namespace {
+
+// As metrics.k_f_estimate.within_5pct_since_s.
+constexpr double kKfBand = 0.05;
+
+bool Differs(double a, double b) {
+  return std::abs(a - b) > 1e-12 * std::max(std::abs(a), std::abs(b));
+}
+
+nlohmann::json OrNull(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json();
+}
+
+nlohmann::json OrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+
+// Since when a condition has held, up to the last tick seen.
+struct HeldSince {
+  std::optional<double> since;
+  void Add(bool holds, double t_s) {
+    if (!holds) {
+      since.reset();
+    } else if (!since) {
+      since = t_s;
+    }
+  }
+};
+
+struct Segment {
+  double start_s{}, settled_s{}, end_s{};
+  // k_material before (NaN for the first segment) and after the change.
+  double from{std::numeric_limits<double>::quiet_NaN()}, to{};
+  // Whether the last tick in contact changed the material.
+  bool changing{true};
+  HeldSince force_band, k_f_band;
+  double max_error_N{0};
+  double transient_ss{0}, after_ss{0};
+  long transient_ticks{0}, after_ticks{0}, beyond_bound_ticks{0};
+  long sd_ticks{0}, sd_covered{0};
+  double last_hat{}, last_sd{std::numeric_limits<double>::quiet_NaN()},
+      last_true{};
+  ContactLog fit_log;
+  double depth_sum{0};
+  long depth_count{0};
+};
+
+}  // namespace
+
+struct StiffnessSegments::State {
+  explicit State(const RunConfig& c) : cfg(c) {}
+  const RunConfig& cfg;
+  std::vector<Segment> segments;
+  std::optional<double> last_material;  // at the last tick in contact
+  double dt{0}, last_t{-1};
+
+  void Begin(const TickRecord& r) {
+    Segment s;
+    s.start_s = s.settled_s = s.end_s = r.t_s;
+    if (last_material) s.from = *last_material;
+    s.to = r.k_material;
+    segments.push_back(std::move(s));
+  }
+
+  void AddToSegment(Segment& s, const TickRecord& r, bool beyond_bound) {
+    s.end_s = r.t_s;
+    const double error = r.normal_force_error_N;
+    s.max_error_N = std::max(s.max_error_N, error);
+    if (r.t_s < s.settled_s + cfg.report.recovery_s) {
+      s.transient_ss += error * error;
+      ++s.transient_ticks;
+    } else {
+      s.after_ss += error * error;
+      ++s.after_ticks;
+    }
+    s.beyond_bound_ticks += beyond_bound;
+    s.force_band.Add(error <= cfg.report.recovery_band_N, r.t_s);
+    if (r.k_f_true_N_per_m > 0) {
+      const double k_error = std::abs(r.k_f_hat_N_per_m - r.k_f_true_N_per_m);
+      s.k_f_band.Add(k_error <= kKfBand * r.k_f_true_N_per_m, r.t_s);
+      if (std::isfinite(r.k_f_hat_sd_N_per_m)) {
+        ++s.sd_ticks;
+        s.sd_covered += k_error <= 2 * r.k_f_hat_sd_N_per_m;
+      }
+      s.last_hat = r.k_f_hat_N_per_m;
+      s.last_sd = r.k_f_hat_sd_N_per_m;
+      s.last_true = r.k_f_true_N_per_m;
+      s.depth_sum += r.depth_m;
+      ++s.depth_count;
+    }
+    if (s.fit_log.t_s.size() < kMaxFitTicks) {
+      s.fit_log.t_s.push_back(r.t_s);
+      s.fit_log.depth_m.push_back(r.depth_m);
+      s.fit_log.force_N.push_back(r.force_N);
+      s.fit_log.depth_rate_m_per_s.push_back(r.depth_rate_m_per_s);
+    }
+  }
+
+  void Add(const TickRecord& r, bool beyond_bound) {
+    const bool in_contact = r.k_material > 0;
+    if (in_contact &&
+        (!last_material || Differs(r.k_material, *last_material))) {
+      if (segments.empty() || !segments.back().changing) {
+        Begin(r);
+      } else {
+        segments.back().to = r.k_material;
+      }
+      // Until the change ends, what is measured after it starts again.
+      Segment& s = segments.back();
+      s.settled_s = r.t_s;
+      s.force_band = s.k_f_band = HeldSince{};
+      s.sd_ticks = s.sd_covered = 0;
+      s.fit_log = ContactLog{};
+      s.depth_sum = 0;
+      s.depth_count = 0;
+    } else if (in_contact && !segments.empty()) {
+      segments.back().changing = false;
+    }
+    if (in_contact) last_material = r.k_material;
+    if (!segments.empty()) AddToSegment(segments.back(), r, beyond_bound);
+  }
+};
+
+StiffnessSegments::StiffnessSegments(const RunConfig& config)
+    : state_(std::make_unique<State>(config)) {}
+StiffnessSegments::~StiffnessSegments() = default;
+StiffnessSegments::StiffnessSegments(StiffnessSegments&&) noexcept = default;
+StiffnessSegments& StiffnessSegments::operator=(StiffnessSegments&&) noexcept =
+    default;
+
+void StiffnessSegments::Add(const TickRecord& record, bool beyond_bound) {
+  state_->Add(record, beyond_bound);
+}
+
+namespace {
+
+// The plant's law fitted to the segment, as tangent stiffness at the mean
+// depth in contact.
+nlohmann::json FitOffline(const Segment& s, const model::ContactParams& plant) {
+  nlohmann::json out = {{"law", std::string(model::ToString(plant.law))}};
+  if (s.depth_count < 10) {
+    out["status"] = "too_few_samples";
+    return out;
+  }
+  try {
+    const LawFit fit = FitContactLaw(s.fit_log, plant.law, IdentifyOptions{});
+    out["status"] = ToString(fit.status);
+    const auto [k, k_se] = fit.parameters.at("k");
+    model::ContactParams fitted = plant;
+    if (fit.parameters.count("n"))
+      fitted.exponent = fit.parameters.at("n").first;
+    const double depth = s.depth_sum / s.depth_count;
+    const double tangent = model::CalcTangentStiffness(fitted, k, depth);
+    const double truth = model::CalcTangentStiffness(plant, s.to, depth);
+    out["k_f_N_per_m"] = OrNull(tangent);
+    // The standard error of k scaled as k is; n's own error left out.
+    out["k_f_sd_N_per_m"] = OrNull(k > 0 ? k_se * tangent / k : NAN);
+    out["true_k_f_N_per_m"] = OrNull(truth);
+    out["relative_error"] =
+        OrNull(truth > 0 ? std::abs(tangent - truth) / truth : NAN);
+    out["rms_N"] = OrNull(fit.rms_N);
+  } catch (const std::invalid_argument& e) {
+    out["status"] = "unidentifiable";
+    out["message"] = e.what();
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json StiffnessSegments::ToJson() const {
+  const State& st = *state_;
+  nlohmann::json out = nlohmann::json::array();
+  for (const Segment& s : st.segments) {
+    auto after = [&](const HeldSince& h) {
+      return h.since ? std::optional<double>(*h.since - s.settled_s)
+                     : std::nullopt;
+    };
+    const std::optional<double> force_after = after(s.force_band);
+    auto rms = [](double ss, long n) {
+      return n > 0 ? nlohmann::json(std::sqrt(ss / n)) : nlohmann::json();
+    };
+    out.push_back(
+        {{"start_s", s.start_s},
+         {"change_end_s", s.settled_s},
+         {"end_s", s.end_s},
+         {"from_k_material", OrNull(s.from)},
+         {"to_k_material", s.to},
+         {"force_within_band_after_s", OrNull(force_after)},
+         {"recovered",
+          force_after.has_value() && *force_after <= st.cfg.report.recovery_s},
+         {"k_f_within_5pct_after_s", OrNull(after(s.k_f_band))},
+         {"max_normal_force_error_N", s.max_error_N},
+         {"transient_rms_N", rms(s.transient_ss, s.transient_ticks)},
+         {"after_rms_N", rms(s.after_ss, s.after_ticks)},
+         {"beyond_bound_ticks", s.beyond_bound_ticks},
+         {"within_2sd_fraction",
+          s.sd_ticks > 0
+              ? nlohmann::json(static_cast<double>(s.sd_covered) / s.sd_ticks)
+              : nlohmann::json()},
+         {"final_k_f_hat_N_per_m",
+          s.depth_count ? nlohmann::json(s.last_hat) : nlohmann::json()},
+         {"final_k_f_hat_sd_N_per_m", OrNull(s.last_sd)},
+         {"final_k_f_true_N_per_m",
+          s.depth_count ? nlohmann::json(s.last_true) : nlohmann::json()},
+         {"offline_fit", FitOffline(s, st.cfg.plant.contact)}});
+  }
+  return out;
+}
+
+}  // namespace mfstudy::study
