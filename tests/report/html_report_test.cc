@@ -143,5 +143,57 @@ TEST(HtmlReportTest, ASweepsSummary) {
     EXPECT_NE(html.find(text), std::string::npos) << text;
 }
 
+// A case whose runs estimate k_f: one line per run counting the changes it
+// recovered from, then a table per segment with the run's numbers.
+TEST(HtmlReportTest, OnlineEstimationOfKf) {
+  auto segment = [](bool recovered, json after) {
+    return json{{"start_s", 5.0},
+                {"from_k_material", 1000},
+                {"to_k_material", 10000},
+                {"force_within_band_after_s", after},
+                {"recovered", recovered},
+                {"k_f_within_5pct_after_s", after},
+                {"offline_fit",
+                 {{"k_f_N_per_m", 9999.5},
+                  {"relative_error", 5e-5},
+                  {"status", "converged"}}}};
+  };
+  auto run = [&](json segments) {
+    return json{{"status", "ok"},
+                {"metrics",
+                 {{"contact", json::object()},
+                  {"violations", json::object()},
+                  {"chattering", json::object()},
+                  {"k_f_estimate",
+                   {{"recovery_band_N", 0.1},
+                    {"recovery_s", 1.0},
+                    {"segments", segments}}}}},
+                {"solver", {{"status_counts", json::object()}}},
+                {"config", "config/c/run.json"}};
+  };
+  const json results = {
+      {"study", "s"},
+      {"case_order", {"c"}},
+      {"cases",
+       {{"c",
+         {{"run_order", {"rls", "fixed"}},
+          {"runs",
+           {{"rls", run({segment(true, 0.3), segment(true, 0.65)})},
+            {"fixed", run({segment(true, 0.3), segment(false, json())})}}}}}}}};
+  const std::string path = ::testing::TempDir() + "html_report_kf.html";
+  WriteIndexHtml(results, path);
+  std::ifstream in(path);
+  const std::string html(std::istreambuf_iterator<char>(in), {});
+  for (const char* text :
+       {"<h3>Online estimation of k<sub>f</sub></h3>",
+        "came within 0.1 N within 1 s",
+        "<tr><td>rls</td><td>1 of 1</td><td>0.65</td><td>recovered</td>",
+        "<tr><td>fixed</td><td>0 of 1</td><td>never (out of band at the "
+        "end)</td><td>recovered</td>",
+        "Change 1 at t = 5 s: material 1000 → 10000",
+        "<tr><td>fixed</td><td>–</td><td>no</td>", "1e+04 (5e-05, converged)"})
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace mfstudy::report

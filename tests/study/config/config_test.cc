@@ -665,5 +665,57 @@ TEST(ConfigTest, OnlineEstimatorsAndChangingStiffness) {
   ExpectError(bad, {"stiffness_schedule[0].when", "unknown key"});
 }
 
+TEST(ConfigTest, HuntCrossleyEstimatorResettingAndRecoveryKeys) {
+  nlohmann::json j = PaperStudy();
+  nlohmann::json& c = j["cases"][0];
+  c["controller"]["k_f_estimator"] = {
+      {"type", "hunt_crossley"},   {"exponent", 1.2},
+      {"exponent_sd", 0.3},        {"damping_sd_Ns_per_m", 5},
+      {"depth_scale_m", 2e-3},     {"forgetting", 0.99},
+      {"reset_innovation_N", 0.5}, {"min_force_N", 0.1}};
+  c["report"] = {
+      {"recovery_band_N", 0.2}, {"recovery_s", 2}, {"k_f_segments", true}};
+  j["cases"][1]["reference"]["force_amplitude"] = 0.25;
+  j["cases"][1]["reference"]["force_omega_rad_per_s"] = 3;
+  const StudyConfig s = ParseStudy(j.dump(), kStudyPath);
+  const RunConfig& r = s.runs[0];
+  ASSERT_TRUE(r.controller.k_f_estimator);
+  const KfEstimatorConfig& e = *r.controller.k_f_estimator;
+  EXPECT_EQ(e.type, KfEstimatorType::kHuntCrossley);
+  EXPECT_EQ(e.hunt_crossley.exponent, 1.2);
+  EXPECT_EQ(e.hunt_crossley.exponent_sd, 0.3);
+  EXPECT_EQ(e.hunt_crossley.damping_sd_Ns_per_m, 5);
+  EXPECT_EQ(e.hunt_crossley.depth_scale_m, 2e-3);
+  EXPECT_EQ(e.hunt_crossley.forgetting, 0.99);
+  EXPECT_EQ(e.hunt_crossley.reset_innovation_N, 0.5);
+  EXPECT_EQ(e.min_force_N, 0.1);
+  EXPECT_EQ(r.report.recovery_band_N, 0.2);
+  EXPECT_EQ(r.report.recovery_s, 2);
+  EXPECT_TRUE(r.report.k_f_segments);
+  const RunConfig& line = testing::FindRun(s, "planar_line", "rnn");
+  EXPECT_EQ(line.reference.force_amplitude, 0.25);
+  EXPECT_EQ(line.reference.force_omega_rad_per_s, 3);
+
+  auto estimator = [&](nlohmann::json block) {
+    nlohmann::json bad = PaperStudy();
+    bad["cases"][0]["controller"]["k_f_estimator"] = std::move(block);
+    return bad;
+  };
+  ExpectError(estimator({{"type", "hunt_crossley"}, {"exponent", 4}}),
+              {"k_f_estimator.exponent", "must be in [0.5, 3]"});
+  ExpectError(estimator({{"type", "kalman"}, {"exponent", 1.5}}),
+              {"k_f_estimator.exponent", "belongs to type \"hunt_crossley\""});
+  ExpectError(estimator({{"type", "adaptive"}, {"reset_innovation_N", 1}}),
+              {"belongs to type \"rls\" or \"hunt_crossley\""});
+  ExpectError(estimator({{"type", "rls"}, {"depth_scale_m", 1e-3}}),
+              {"k_f_estimator.depth_scale_m",
+               "belongs to type \"adaptive\" or \"hunt_crossley\""});
+  ExpectError(estimator({{"type", "rls"}, {"min_force_N", -1}}),
+              {"k_f_estimator.min_force_N"});
+  nlohmann::json bad = PaperStudy();
+  bad["cases"][0]["report"] = {{"recovery_s", 0}};
+  ExpectError(bad, {"report.recovery_s"});
+}
+
 }  // namespace
 }  // namespace mfstudy::study
