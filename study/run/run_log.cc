@@ -32,7 +32,8 @@ bool IsFinite(const TickRecord& r) {
        {r.t_s, r.depth_m, r.force_N, r.force_desired_N, r.depth_rate_m_per_s,
         r.position_error_m, r.force_error_N, r.normal_force_error_N,
         r.tau_norm_Nm, r.orientation_error_rad, r.kkt_residual, r.g_max,
-        r.damping, r.k_f_hat_N_per_m, r.k_f_true_N_per_m, r.k_material})
+        r.damping, r.k_f_hat_N_per_m, r.k_f_true_N_per_m, r.k_material,
+        r.k_f_offset_hat_N})
     if (!std::isfinite(v)) return false;
   return r.q.allFinite() && r.w.allFinite() && r.dq.allFinite() &&
          r.tau.allFinite() && r.motor.allFinite() && r.p_W.allFinite() &&
@@ -99,7 +100,7 @@ std::string CsvHeader(int n) {
       "solver_status,kkt_residual,"
       "iterations,rnn_gap,rnn_gap_bound,"
       "g_max,damping,orientation_error,normal_force_error,link_depth,"
-      "k_f_hat,k_f_hat_sd,k_f_true,k_material";
+      "k_f_hat,k_f_hat_sd,k_f_true,k_material,k_f_offset_hat,k_f_status";
   return header + '\n';
 }
 
@@ -134,6 +135,8 @@ void AppendCsvRow(const TickRecord& r, int n, std::string* chunk) {
   Put(&line, r.k_f_hat_sd_N_per_m);
   Put(&line, r.k_f_true_N_per_m);
   Put(&line, r.k_material);
+  Put(&line, r.k_f_offset_hat_N);
+  line += "," + std::string(control::ToString(r.k_f_status));
   *chunk += line;
   *chunk += '\n';
 }
@@ -218,6 +221,7 @@ constexpr std::pair<const char*, Scalar> kScalars[] = {
     {"k_f_hat_sd_N_per_m", &TickRecord::k_f_hat_sd_N_per_m},
     {"k_f_true_N_per_m", &TickRecord::k_f_true_N_per_m},
     {"k_material", &TickRecord::k_material},
+    {"k_f_offset_hat_N", &TickRecord::k_f_offset_hat_N},
 };
 using Vector = Eigen::VectorXd TickRecord::*;
 constexpr std::pair<const char*, Vector> kVectors[] = {
@@ -279,13 +283,15 @@ std::vector<std::uint8_t> EncodeRunLog(const RunLog& log) {
     j[name] = Bytes(column);
   }
   column.clear();
-  std::vector<double> iterations;
+  std::vector<double> iterations, k_f_status;
   for (const TickRecord& r : log.ticks) {
     column.push_back(static_cast<double>(r.solver_status));
     iterations.push_back(r.iterations);
+    k_f_status.push_back(static_cast<double>(r.k_f_status));
   }
   j["solver_status"] = Bytes(column);
   j["iterations"] = Bytes(iterations);
+  j["k_f_status"] = Bytes(k_f_status);
   return json::to_msgpack(j);
 }
 
@@ -315,10 +321,16 @@ RunLog DecodeRunLog(const std::vector<std::uint8_t>& bytes) {
             v.data() + size * k, static_cast<Eigen::Index>(size));
     }
     const std::vector<double> status = Doubles(j.at("solver_status"), n),
-                              iterations = Doubles(j.at("iterations"), n);
+                              iterations = Doubles(j.at("iterations"), n),
+                              k_f_status = Doubles(j.at("k_f_status"), n);
     for (size_t k = 0; k < n; ++k) {
       if (!(status[k] >= 0 && status[k] < control::kNumSolveStatus))
         throw std::runtime_error("run log: a solver status is out of range");
+      if (!(k_f_status[k] >= 0 && k_f_status[k] <= 2))
+        throw std::runtime_error(
+            "run log: an estimator status is out of range");
+      log.ticks[k].k_f_status = static_cast<control::EstimatorStatus>(
+          static_cast<int>(k_f_status[k]));
       log.ticks[k].solver_status =
           static_cast<control::SolveStatus>(static_cast<int>(status[k]));
       log.ticks[k].iterations = static_cast<int>(iterations[k]);

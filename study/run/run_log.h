@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "control/kf_estimator.h"
 #include "control/rnn_solver.h"
 
 struct gzFile_s;  // zlib's, whose header stays out of this one
@@ -59,6 +60,10 @@ struct TickRecord {
   /// Hunt–Crossley), 0 out of contact.
   double k_f_hat_N_per_m{};
   double k_f_hat_sd_N_per_m{};
+  /// The estimator's offset b̂ [N] of F = k_f d + b (0 without one) and how
+  /// it stands (`prior` for a fixed k̂_f).
+  double k_f_offset_hat_N{};
+  control::EstimatorStatus k_f_status{control::EstimatorStatus::kPrior};
   double k_f_true_N_per_m{};
   /// The material's stiffness parameter at the contact point (N/m, N/mⁿ for
   /// Hunt–Crossley; 0 out of contact): where it changes, the material did.

@@ -287,6 +287,8 @@ class RunLoop {
                                     cfg_.robot.link_radius_m);
     rec.k_f_hat_N_per_m = k_f.k_f_N_per_m;
     rec.k_f_hat_sd_N_per_m = k_f.k_f_sd_N_per_m;
+    rec.k_f_offset_hat_N = k_f.offset_N;
+    rec.k_f_status = k_f.status;
     rec.k_material = s.depth_m > 0 ? s.stiffness_N_per_m : 0.0;
     rec.k_f_true_N_per_m = model::CalcTangentStiffness(
         cfg_.plant.contact, rec.k_material, s.depth_m);

@@ -173,11 +173,14 @@ TEST(RunLogTest, EncodedLogsDecodeBitForBit) {
          {&r.depth_m, &r.force_N, &r.force_desired_N, &r.depth_rate_m_per_s,
           &r.position_error_m, &r.force_error_N, &r.normal_force_error_N,
           &r.tau_norm_Nm, &r.orientation_error_rad, &r.kkt_residual, &r.rnn_gap,
-          &r.rnn_gap_bound, &r.g_max, &r.damping})
+          &r.rnn_gap_bound, &r.g_max, &r.damping, &r.k_f_hat_N_per_m,
+          &r.k_f_hat_sd_N_per_m, &r.k_f_true_N_per_m, &r.k_material,
+          &r.k_f_offset_hat_N})
       *v = next();
     if (k % 3 == 0) r.rnn_gap = std::numeric_limits<double>::quiet_NaN();
     r.solver_status =
         static_cast<control::SolveStatus>(k % control::kNumSolveStatus);
+    r.k_f_status = static_cast<control::EstimatorStatus>(k % 3);
     r.iterations = 7 * k;
     log.ticks.push_back(r);
   }
@@ -194,6 +197,7 @@ TEST(RunLogTest, EncodedLogsDecodeBitForBit) {
     EXPECT_EQ(back.ticks[k].link_depths_m, log.ticks[k].link_depths_m);
     EXPECT_EQ(std::isnan(back.ticks[k].rnn_gap), k % 3 == 0);
     EXPECT_EQ(back.ticks[k].iterations, 7 * static_cast<int>(k));
+    EXPECT_EQ(back.ticks[k].k_f_status, log.ticks[k].k_f_status);
   }
   EXPECT_TRUE(DecodeRunLog(EncodeRunLog(RunLog{})).ticks.empty());
   std::vector<std::uint8_t> bytes = EncodeRunLog(log);
