@@ -69,6 +69,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values("press_soft_to_hard", "press_hard_to_soft",
                       "press_soft_to_hard_2dec", "press_hard_to_soft_2dec",
                       "line_soft_to_hard", "line_hard_to_soft",
+                      "line_soft_to_hard_2dec", "line_hard_to_soft_2dec",
                       "line_two_materials", "press_hunt_crossley"));
 
 }  // namespace
