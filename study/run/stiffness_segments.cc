@@ -53,9 +53,44 @@ struct Segment {
   double last_hat{}, last_sd{std::numeric_limits<double>::quiet_NaN()},
       last_true{};
   ContactLog fit_log;
+  // FitOffline's answer, once the segment has ended (its log then dropped,
+  // so that a long run keeps one segment's samples at a time).
+  std::optional<nlohmann::json> fit;
   double depth_sum{0};
   long depth_count{0};
 };
+
+// The plant's law fitted to the segment, as tangent stiffness at the mean
+// depth in contact.
+nlohmann::json FitOffline(const Segment& s, const model::ContactParams& plant) {
+  nlohmann::json out = {{"law", std::string(model::ToString(plant.law))}};
+  if (s.depth_count < 10) {
+    out["status"] = "too_few_samples";
+    return out;
+  }
+  try {
+    const LawFit fit = FitContactLaw(s.fit_log, plant.law, IdentifyOptions{});
+    out["status"] = ToString(fit.status);
+    const auto [k, k_se] = fit.parameters.at("k");
+    model::ContactParams fitted = plant;
+    if (fit.parameters.count("n"))
+      fitted.exponent = fit.parameters.at("n").first;
+    const double depth = s.depth_sum / s.depth_count;
+    const double tangent = model::CalcTangentStiffness(fitted, k, depth);
+    const double truth = model::CalcTangentStiffness(plant, s.to, depth);
+    out["k_f_N_per_m"] = OrNull(tangent);
+    // The standard error of k scaled as k is; n's own error left out.
+    out["k_f_sd_N_per_m"] = OrNull(k > 0 ? k_se * tangent / k : NAN);
+    out["true_k_f_N_per_m"] = OrNull(truth);
+    out["relative_error"] =
+        OrNull(truth > 0 ? std::abs(tangent - truth) / truth : NAN);
+    out["rms_N"] = OrNull(fit.rms_N);
+  } catch (const std::invalid_argument& e) {
+    out["status"] = "unidentifiable";
+    out["message"] = e.what();
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -67,6 +102,11 @@ struct StiffnessSegments::State {
   double dt{0}, last_t{-1};
 
   void Begin(const TickRecord& r) {
+    if (!segments.empty()) {
+      Segment& last = segments.back();
+      last.fit = FitOffline(last, cfg.plant.contact);
+      last.fit_log = ContactLog{};
+    }
     Segment s;
     s.start_s = s.settled_s = s.end_s = r.t_s;
     if (last_material) s.from = *last_material;
@@ -144,42 +184,6 @@ void StiffnessSegments::Add(const TickRecord& record, bool beyond_bound) {
   state_->Add(record, beyond_bound);
 }
 
-namespace {
-
-// The plant's law fitted to the segment, as tangent stiffness at the mean
-// depth in contact.
-nlohmann::json FitOffline(const Segment& s, const model::ContactParams& plant) {
-  nlohmann::json out = {{"law", std::string(model::ToString(plant.law))}};
-  if (s.depth_count < 10) {
-    out["status"] = "too_few_samples";
-    return out;
-  }
-  try {
-    const LawFit fit = FitContactLaw(s.fit_log, plant.law, IdentifyOptions{});
-    out["status"] = ToString(fit.status);
-    const auto [k, k_se] = fit.parameters.at("k");
-    model::ContactParams fitted = plant;
-    if (fit.parameters.count("n"))
-      fitted.exponent = fit.parameters.at("n").first;
-    const double depth = s.depth_sum / s.depth_count;
-    const double tangent = model::CalcTangentStiffness(fitted, k, depth);
-    const double truth = model::CalcTangentStiffness(plant, s.to, depth);
-    out["k_f_N_per_m"] = OrNull(tangent);
-    // The standard error of k scaled as k is; n's own error left out.
-    out["k_f_sd_N_per_m"] = OrNull(k > 0 ? k_se * tangent / k : NAN);
-    out["true_k_f_N_per_m"] = OrNull(truth);
-    out["relative_error"] =
-        OrNull(truth > 0 ? std::abs(tangent - truth) / truth : NAN);
-    out["rms_N"] = OrNull(fit.rms_N);
-  } catch (const std::invalid_argument& e) {
-    out["status"] = "unidentifiable";
-    out["message"] = e.what();
-  }
-  return out;
-}
-
-}  // namespace
-
 nlohmann::json StiffnessSegments::ToJson() const {
   const State& st = *state_;
   nlohmann::json out = nlohmann::json::array();
@@ -215,7 +219,8 @@ nlohmann::json StiffnessSegments::ToJson() const {
          {"final_k_f_hat_sd_N_per_m", OrNull(s.last_sd)},
          {"final_k_f_true_N_per_m",
           s.depth_count ? nlohmann::json(s.last_true) : nlohmann::json()},
-         {"offline_fit", FitOffline(s, st.cfg.plant.contact)}});
+         {"offline_fit",
+          s.fit ? *s.fit : FitOffline(s, st.cfg.plant.contact)}});
   }
   return out;
 }

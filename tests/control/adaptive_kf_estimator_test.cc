@@ -47,14 +47,10 @@ TEST(AdaptiveKfEstimatorTest, SamplesOutOfContactChangeNothing) {
 // the depth varies (here 6/s against 12.6 rad/s): faster, the offset takes
 // up each change of force before the slope can.
 TEST(AdaptiveKfEstimatorTest, OnAHuntCrossleyContactFindsTheTangentStiffness) {
-  testing::SyntheticContact c;
-  c.k_N_per_m = 5e4;
-  c.exponent = 1.5;
-  c.offset_N = 0;
-  c.depth_amplitude = 0.3;
+  const testing::SyntheticContact c = testing::HuntCrossleyPress(0.3, 0);
   AdaptiveKfEstimator a({1000, 0, 0}, {3, 3, 2e-3, 1e-3});
   for (const ContactSample& s : c.Make(120000)) a.Update(s);
-  const double tangent = 1.5 * 5e4 * std::sqrt(2e-3);
+  const double tangent = c.TangentStiffness();
   EXPECT_NEAR(a.estimate().k_f_N_per_m, tangent, 0.01 * tangent);
 }
 

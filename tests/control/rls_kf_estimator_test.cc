@@ -125,15 +125,10 @@ TEST(RlsKfEstimatorTest, CovarianceResettingFollowsAStep) {
 // ±10 %: a linear law fitted there has, to 0.1 %, the tangent stiffness
 // n k d₀ⁿ⁻¹.
 TEST(RlsKfEstimatorTest, OnAHuntCrossleyContactFindsTheTangentStiffness) {
-  testing::SyntheticContact c;
-  c.k_N_per_m = 5e4;
-  c.exponent = 1.5;
-  c.offset_N = 0;
-  c.depth_amplitude = 0.1;
-  c.noise_sd_N = 0.002;
+  const testing::SyntheticContact c = testing::HuntCrossleyPress(0.1, 0.002);
   RlsKfEstimator rls({1000, 3000, 1}, {0.999});
   for (const ContactSample& s : c.Make(8000)) rls.Update(s);
-  const double tangent = 1.5 * 5e4 * std::sqrt(2e-3);
+  const double tangent = c.TangentStiffness();
   EXPECT_NEAR(rls.estimate().k_f_N_per_m, tangent, 0.01 * tangent);
 }
 

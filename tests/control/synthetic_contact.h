@@ -38,6 +38,24 @@ struct SyntheticContact {
     }
     return out;
   }
+
+  /// ∂F/∂d at d₀: n k d₀ⁿ⁻¹.
+  double TangentStiffness() const {
+    return exponent * k_N_per_m * std::pow(depth_m, exponent - 1);
+  }
 };
+
+/// A Hunt–Crossley contact without damping or offset, n = 1.5, k = 5·10⁴
+/// N/m^1.5, pressed around 2 mm by ±amplitude.
+inline SyntheticContact HuntCrossleyPress(double depth_amplitude,
+                                          double noise_sd_N) {
+  SyntheticContact c;
+  c.k_N_per_m = 5e4;
+  c.exponent = 1.5;
+  c.offset_N = 0;
+  c.depth_amplitude = depth_amplitude;
+  c.noise_sd_N = noise_sd_N;
+  return c;
+}
 
 }  // namespace mfstudy::testing
