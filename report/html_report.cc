@@ -342,7 +342,7 @@ std::string Caption(const std::string& src, const std::string& case_name,
   } else if (kind == "k_f_estimate") {
     text =
         "The controller's k̂_f over time, every run, against the material's "
-        "true tangent stiffness (dashed)";
+        "true tangent stiffness along the first ok run's path (dashed)";
   } else if (kind == "normal_force_error") {
     text =
         "Normal force error over time, every run, with the recovery band "

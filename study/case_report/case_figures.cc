@@ -105,7 +105,9 @@ std::string WritePositionErrorFigure(const CaseRuns& c, FigureBatch* batch) {
 }
 
 // Runs whose k̂_f is estimated online: k̂_f of every run against the
-// material's tangent stiffness (dashed; held through losses of contact).
+// material's tangent stiffness (dashed; held through losses of contact)
+// along the first ok run's path (where the material depends on the path,
+// another run's may differ).
 std::string WriteKfEstimateFigure(const CaseRuns& c, FigureBatch* batch) {
   report::LinePlot p;
   p.title = c.name + ": the controller's k_f estimate";
@@ -113,12 +115,20 @@ std::string WriteKfEstimateFigure(const CaseRuns& c, FigureBatch* batch) {
   p.y_label = "k_f [N/m]";
   p.log_y = true;
   p.series = c.Each([](const TickRecord& r) { return r.k_f_hat_N_per_m; });
+  size_t ref = 0;
+  while (ref < c.outs.size() && (c.outs[ref]->log.ticks.empty() ||
+                                 c.outs[ref]->status != RunStatus::kOk))
+    ++ref;
+  const bool any_ok = ref < c.outs.size();
+  const std::string label =
+      "true k_f (" + (any_ok ? c.cfgs[ref]->run_name : "first run") + ")";
   double held = 0;
   report::Series truth =
-      TimeSeries("true k_f", *c.FirstLogged(), [&held](const TickRecord& r) {
-        if (r.k_f_true_N_per_m > 0) held = r.k_f_true_N_per_m;
-        return held > 0 ? held : r.k_f_hat_N_per_m;
-      });
+      TimeSeries(label, any_ok ? *c.outs[ref] : *c.FirstLogged(),
+                 [&held](const TickRecord& r) {
+                   if (r.k_f_true_N_per_m > 0) held = r.k_f_true_N_per_m;
+                   return held > 0 ? held : r.k_f_hat_N_per_m;
+                 });
   p.series.push_back(std::move(truth));
   p.dashed_tail = 1;
   return Write(p, batch, c.name + "_k_f_estimate");
