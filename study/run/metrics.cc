@@ -186,7 +186,8 @@ struct RunAnalysis::State {
     std::optional<double> within_since;
     long sd_ticks{0}, sd_covered{0};
   } kf;
-  // Only for runs with an estimator or a material that changes.
+  // For runs with an estimator, a material that changes or
+  // report.k_f_segments.
   std::optional<StiffnessSegments> segments;
 
   void AddKf(const TickRecord& r) {
