@@ -342,7 +342,8 @@ std::string Caption(const std::string& src, const std::string& case_name,
   } else if (kind == "k_f_estimate") {
     text =
         "The controller's k̂_f over time, every run, against the material's "
-        "true tangent stiffness along the first ok run's path (dashed)";
+        "true tangent stiffness along the first ok run's path (dashed) and "
+        "that run's offline fit per segment";
   } else if (kind == "normal_force_error") {
     text =
         "Normal force error over time, every run, with the recovery band "

@@ -226,6 +226,8 @@ RunOutcome ReadCachedOutcome(const fs::path& entry_dir) {
     out.message = entry.at("message").get<std::string>();
     out.reasons = entry.at("reasons").get<std::vector<std::string>>();
     out.solver = entry.at("solver");
+    out.metrics = entry.at("metrics");
+    out.limit_events = entry.at("limit_events");
     out.wall_s =
         entry.at("wall_s").is_number() ? entry.at("wall_s").get<double>() : 0.0;
   } catch (const std::exception& e) {

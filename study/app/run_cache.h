@@ -98,8 +98,8 @@ nlohmann::json ReadCacheEntry(const std::filesystem::path& entry_dir);
 /// not a link, of one of its names): the only files copied from a cache.
 bool IsCacheFile(const std::filesystem::directory_entry& file);
 
-/// The run as the report needs it: status, message, reasons, solver, wall
-/// time and the whole log. @throws std::runtime_error on a damaged entry.
+/// The run as the report needs it: status, message, reasons, solver,
+/// metrics, limit events, wall time and the whole log. @throws std::runtime_error on a damaged entry.
 RunOutcome ReadCachedOutcome(const std::filesystem::path& entry_dir);
 
 /// A hard link to `from` at `to`, or a copy where a link cannot be made

@@ -104,10 +104,10 @@ std::string WritePositionErrorFigure(const CaseRuns& c, FigureBatch* batch) {
   return Write(p, batch, c.name + "_position_error");
 }
 
-// Runs whose k̂_f is estimated online: k̂_f of every run against the
-// material's tangent stiffness (dashed; held through losses of contact)
-// along the first ok run's path (where the material depends on the path,
-// another run's may differ).
+// Runs whose k̂_f is estimated online: k̂_f of every run, that of the first
+// ok run's offline fit per segment, and the material's tangent stiffness
+// along that run's path (dashed; held through losses of contact; where the
+// material depends on the path, another run's may differ).
 std::string WriteKfEstimateFigure(const CaseRuns& c, FigureBatch* batch) {
   report::LinePlot p;
   p.title = c.name + ": the controller's k_f estimate";
@@ -129,6 +129,22 @@ std::string WriteKfEstimateFigure(const CaseRuns& c, FigureBatch* batch) {
                    if (r.k_f_true_N_per_m > 0) held = r.k_f_true_N_per_m;
                    return held > 0 ? held : r.k_f_hat_N_per_m;
                  });
+  // That run's offline fit, segment by segment (metrics.k_f_estimate).
+  if (any_ok && c.outs[ref]->metrics.is_object()) {
+    report::Series fit;
+    fit.label = "offline fit (" + c.cfgs[ref]->run_name + ")";
+    const nlohmann::json segments = c.outs[ref]->metrics.value(
+        "/k_f_estimate/segments"_json_pointer, nlohmann::json::array());
+    for (const nlohmann::json& seg : segments) {
+      const nlohmann::json k =
+          seg.value("/offline_fit/k_f_N_per_m"_json_pointer, nlohmann::json());
+      if (!k.is_number() || !(k.get<double>() > 0)) continue;
+      fit.x.insert(fit.x.end(),
+                   {seg.value("change_end_s", 0.0), seg.value("end_s", 0.0)});
+      fit.y.insert(fit.y.end(), 2, k.get<double>());
+    }
+    if (!fit.x.empty()) p.series.push_back(std::move(fit));
+  }
   p.series.push_back(std::move(truth));
   p.dashed_tail = 1;
   return Write(p, batch, c.name + "_k_f_estimate");
