@@ -64,5 +64,19 @@ target_link_libraries(mfstudy_app
   PRIVATE mfstudy_case_report mfstudy_experiments mfstudy_identify mfstudy_report
           CLI11::CLI11 OpenSSL::Crypto Threads::Threads ZLIB::ZLIB)
 
+# The rooms' units share most of their headers (the study's config, Eigen,
+# nlohmann_json: about 3.5 s a unit), so each room compiles as a unity build
+# (docs/benchmarks.md, "The build"); certify and identify hold one heavy
+# unit each.
+set_target_properties(mfstudy_config mfstudy_run mfstudy_case_report mfstudy_app
+                      PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+# g++ takes a unit's included .cc files for headers, whose classes must not
+# hold a type of the file's own anonymous namespace; in a unity unit they
+# may.
+foreach(room mfstudy_config mfstudy_run mfstudy_case_report mfstudy_app)
+  target_compile_options(${room} PRIVATE
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
+endforeach()
+
 add_executable(mfstudy app/main.cc)
 target_link_libraries(mfstudy PRIVATE mfstudy_app)

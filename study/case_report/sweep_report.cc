@@ -27,13 +27,13 @@ struct Measure {
   const char* caption;
   bool log;
 };
-const Measure kForce = {"max_normal_force_error_N",
-                        "max normal force error after settle [N]",
-                        "largest normal force error after settle_s", true};
-const Measure kPosition = {"max_position_error_m",
-                           "max position error after settle [m]",
-                           "largest position error after settle_s", true};
-const Measure kReduction = {
+const Measure kForceMeasure = {
+    "max_normal_force_error_N", "max normal force error after settle [N]",
+    "largest normal force error after settle_s", true};
+const Measure kPositionMeasure = {
+    "max_position_error_m", "max position error after settle [m]",
+    "largest position error after settle_s", true};
+const Measure kReductionMeasure = {
     "torque_reduction",
     "torque reduction 1 - J_{/Symbol t}/J_{/Symbol t,no opt}",
     "torque reduction against the run without the "
@@ -180,7 +180,7 @@ int LimitTicks(const json& metrics) {
 std::optional<double> ValueOf(const Measure& m, const RunConfig& c,
                               const json& runs,
                               const std::map<std::string, double>& reductions) {
-  if (std::string(m.key) == kReduction.key) {
+  if (std::string(m.key) == kReductionMeasure.key) {
     const auto it = reductions.find(c.run_name);
     if (it == reductions.end()) return std::nullopt;
     return it->second;
@@ -327,7 +327,8 @@ json WriteSweepFigures(const std::string& case_name,
     figures.push_back(
         {{"src", "figures/" + stem + ".png"}, {"caption", caption}});
   };
-  const std::vector<Measure> measures = {kForce, kPosition, kReduction};
+  const std::vector<Measure> measures = {kForceMeasure, kPositionMeasure,
+                                         kReductionMeasure};
   for (const Measure& m : measures) {
     report::LinePlot p;
     p.title = case_name + ": the sweep";

@@ -10,11 +10,12 @@
 
 namespace mfstudy::testing {
 
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
 // min ½‖ω‖² + ω₁ + ½‖Eω − b‖²  s.t.  ω₁ + ω₂ = 1, no bound, no active row.
 // KKT by hand: ω = Eᵀλ − c, so ω = (λ − 1, λ) and 2λ − 1 = 1:
 // ω* = (0, 1), λ₁* = 1.
 inline control::VelocityQp EqualityOnlyQp() {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   control::VelocityQp qp;
   qp.c = Eigen::Vector2d(1.0, 0.0);
   qp.E = Eigen::RowVector2d(1.0, 1.0);

@@ -12,7 +12,7 @@
 namespace mfstudy::control {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using testing::kInf;
 
 // OneBoundActiveQp: ω* = (0.5, 0.5), λ₁* = 1.5, the upper bound's dual 1.
 using testing::OneBoundActiveQp;
@@ -56,9 +56,9 @@ TEST(PrimalDualCertificateTest, UnconstrainedBoundIsTheDistance) {
   qp.h = Eigen::VectorXd::Constant(6, kInf);
   const Eigen::Vector3d optimum = -qp.c / qp.rho;
   const Eigen::Vector3d d(3e-7, -1e-7, 2e-7);
-  const PrimalDualCertificate c = CalcPrimalDualCertificate(
-      qp, optimum + d, Eigen::VectorXd::Zero(0), Eigen::VectorXd::Zero(6),
-      kMaxMove);
+  const PrimalDualCertificate c =
+      CalcPrimalDualCertificate(qp, optimum + d, Eigen::VectorXd::Zero(0),
+                                Eigen::VectorXd::Zero(6), kMaxMove);
   EXPECT_GE(c.distance_bound, d.norm());
   EXPECT_NEAR(c.distance_bound, d.norm(), 1e-12);
   EXPECT_EQ(c.constraint_move, 0.0);
@@ -83,7 +83,7 @@ TEST(PrimalDualCertificateTest, BoundFartherThanMaxMoveTakesNoDual) {
   const PrimalDualCertificate far = CalcPrimalDualCertificate(
       OneBoundActiveQp(), w, kLambda1, kNoLambda2, 1e-7);
   EXPECT_NEAR(near.constraint_move, 1e-6, 1e-12);  // the bound moved onto ω̂
-  EXPECT_LE(far.constraint_move, 1e-13);            // nothing moved
+  EXPECT_LE(far.constraint_move, 1e-13);           // nothing moved
   EXPECT_GT(far.distance_bound, 0.9);  // the dual μ = 1 left in r, over ρ = 1
 }
 
@@ -104,9 +104,10 @@ TEST(PrimalDualCertificateTest, DualOnInactiveRowIsDropped) {
 TEST(PrimalDualCertificateTest, WithoutDampingThereIsNoDistanceBound) {
   VelocityQp qp = OneBoundActiveQp();
   qp.rho = 0.0;
-  EXPECT_EQ(CalcPrimalDualCertificate(qp, kOptimum, kLambda1, kNoLambda2, kMaxMove)
-                .distance_bound,
-            kInf);
+  EXPECT_EQ(
+      CalcPrimalDualCertificate(qp, kOptimum, kLambda1, kNoLambda2, kMaxMove)
+          .distance_bound,
+      kInf);
 }
 
 TEST(PrimalDualCertificateTest, MismatchedOrNonFiniteInputsAreNotCertified) {
@@ -116,7 +117,8 @@ TEST(PrimalDualCertificateTest, MismatchedOrNonFiniteInputsAreNotCertified) {
   for (const PrimalDualCertificate& c :
        {CalcPrimalDualCertificate(qp, Eigen::Vector3d::Zero(), kLambda1,
                                   kNoLambda2, kMaxMove),
-        CalcPrimalDualCertificate(qp, kOptimum, nan_dual, kNoLambda2, kMaxMove)}) {
+        CalcPrimalDualCertificate(qp, kOptimum, nan_dual, kNoLambda2,
+                                  kMaxMove)}) {
     EXPECT_EQ(c.distance_bound, kInf);
     EXPECT_EQ(c.constraint_move, kInf);
   }
@@ -126,8 +128,8 @@ TEST(PrimalDualCertificateTest, MismatchedOrNonFiniteInputsAreNotCertified) {
 TEST(PrimalDualCertificateTest, NamesThePerturbedQp) {
   const Eigen::Vector2d w(0.5 - 1e-10, 0.5 - 1e-10);
   VelocityQp moved;
-  CalcPrimalDualCertificate(OneBoundActiveQp(), w, kLambda1, kNoLambda2, kMaxMove,
-                            &moved);
+  CalcPrimalDualCertificate(OneBoundActiveQp(), w, kLambda1, kNoLambda2,
+                            kMaxMove, &moved);
   EXPECT_DOUBLE_EQ(moved.b[0], 1.0 - 2e-10);
   EXPECT_EQ(moved.w_max[1], w[1]);
   EXPECT_EQ(moved.w_max[0], kInf);

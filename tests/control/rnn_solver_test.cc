@@ -13,7 +13,7 @@ namespace {
 
 using testing::EqualityOnlyQp;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using testing::kInf;
 
 // The solver stops at ‖Φ‖∞ ≤ 1e-10; Φ is linear near the solution with
 // slopes of order 1 here, so the iterate is within ~1e-10 of the optimum.
