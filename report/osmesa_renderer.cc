@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 
@@ -357,9 +358,18 @@ void WriteGif(const std::vector<Image>& frames, int delay_cs,
   }
   std::vector<GifColorType> colors(256);
   int palette_size = 256;
-  if (GifQuantizeBuffer(w, h * static_cast<unsigned>(frames.size()),
-                        &palette_size, red.data(), green.data(), blue.data(),
-                        index.data(), colors.data()) != GIF_OK)
+  // giflib's quantizer keeps its sort axis in a static variable: two cases'
+  // animations quantized at once (the report's pool) raced on it and gave
+  // palettes that changed from run to run.
+  static std::mutex quantizer;
+  int quantized = GIF_ERROR;
+  {
+    const std::lock_guard<std::mutex> lock(quantizer);
+    quantized = GifQuantizeBuffer(w, h * static_cast<unsigned>(frames.size()),
+                                  &palette_size, red.data(), green.data(),
+                                  blue.data(), index.data(), colors.data());
+  }
+  if (quantized != GIF_OK)
     throw std::runtime_error(path + ": cannot quantize the frames' colours");
   ColorMapObject* map = GifMakeMapObject(256, colors.data());
   EGifSetGifVersion(gif, true);  // GIF89a: frame delays and looping

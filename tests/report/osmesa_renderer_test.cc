@@ -9,6 +9,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
+#include <thread>
+#include <vector>
 
 namespace mfstudy::report {
 namespace {
@@ -113,6 +117,49 @@ TEST(OsMesaRendererTest, GifColoursAreTrueToTheFrames) {
   EXPECT_NE(std::filesystem::status(gif).permissions() &
                 std::filesystem::perms::others_read,
             std::filesystem::perms::none);
+}
+
+// Frames of many colours (a gradient turning with k), so that the
+// quantizer's median cut sorts a lot.
+std::vector<Image> Gradient(int seed) {
+  std::vector<Image> frames;
+  for (int k = 0; k < 6; ++k) {
+    Image img{120, 90, std::vector<unsigned char>(3 * 120 * 90)};
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x) {
+        unsigned char* p = &img.rgb[3 * (y * img.width + x)];
+        p[0] = static_cast<unsigned char>(2 * x + 17 * k + seed);
+        p[1] = static_cast<unsigned char>(3 * y + 5 * seed);
+        p[2] = static_cast<unsigned char>(x * y / 40 + 29 * k);
+      }
+    frames.push_back(std::move(img));
+  }
+  return frames;
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The report writes its cases' animations on a pool of threads: two GIFs
+// written at once must be the GIFs written one after the other (giflib's
+// quantizer keeps state in a static variable).
+TEST(OsMesaRendererTest, GifsWrittenAtOnceAreTheGifsWrittenAlone) {
+  const std::vector<Image> a = Gradient(1), b = Gradient(90);
+  const std::string dir = ::testing::TempDir();
+  WriteGif(a, 10, dir + "alone_a.gif");
+  WriteGif(b, 10, dir + "alone_b.gif");
+  const std::string alone_a = Slurp(dir + "alone_a.gif"),
+                    alone_b = Slurp(dir + "alone_b.gif");
+  ASSERT_NE(alone_a, alone_b);
+  for (int round = 0; round < 20; ++round) {
+    std::thread other([&] { WriteGif(b, 10, dir + "together_b.gif"); });
+    WriteGif(a, 10, dir + "together_a.gif");
+    other.join();
+    ASSERT_TRUE(Slurp(dir + "together_a.gif") == alone_a) << "round " << round;
+    ASSERT_TRUE(Slurp(dir + "together_b.gif") == alone_b) << "round " << round;
+  }
 }
 
 // CalcPixel, a pinhole model in plain arithmetic, predicts where GL draws:
