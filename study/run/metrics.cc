@@ -15,10 +15,6 @@ namespace {
 // "Steady" is the last 10 % of the run.
 constexpr double kSteadyFraction = 0.9;
 
-// k̂_f is within this fraction of the material's stiffness to count as
-// converged.
-constexpr double kKfBand = 0.05;
-
 // A run lists at most this many limit events.
 constexpr size_t kMaxLimitEvents = 200;
 

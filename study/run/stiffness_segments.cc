@@ -12,9 +12,6 @@
 namespace mfstudy::study {
 namespace {
 
-// As metrics.k_f_estimate.within_5pct_since_s.
-constexpr double kKfBand = 0.05;
-
 bool Differs(double a, double b) {
   return std::abs(a - b) > 1e-12 * std::max(std::abs(a), std::abs(b));
 }
@@ -45,37 +42,42 @@ struct Segment {
   double from{std::numeric_limits<double>::quiet_NaN()}, to{};
   // Whether the last tick in contact changed the material.
   bool changing{true};
-  HeldSince force_band, k_f_band;
+  // What is measured from the change's last tick on: started again at every
+  // tick of the change.
+  struct SinceChange {
+    HeldSince force_band, k_f_band;
+    long sd_ticks{0}, sd_covered{0};
+    ContactLog fit_log;
+    double depth_sum{0};
+    long depth_count{0};
+  } since;
   double max_error_N{0};
   double transient_ss{0}, after_ss{0};
   long transient_ticks{0}, after_ticks{0}, beyond_bound_ticks{0};
-  long sd_ticks{0}, sd_covered{0};
   double last_hat{}, last_sd{std::numeric_limits<double>::quiet_NaN()},
       last_true{};
-  ContactLog fit_log;
   // FitOffline's answer, once the segment has ended (its log then dropped,
   // so that a long run keeps one segment's samples at a time).
   std::optional<nlohmann::json> fit;
-  double depth_sum{0};
-  long depth_count{0};
 };
 
 // The plant's law fitted to the segment, as tangent stiffness at the mean
 // depth in contact.
 nlohmann::json FitOffline(const Segment& s, const model::ContactParams& plant) {
   nlohmann::json out = {{"law", std::string(model::ToString(plant.law))}};
-  if (s.depth_count < 10) {
+  if (s.since.depth_count < 10) {
     out["status"] = "too_few_samples";
     return out;
   }
   try {
-    const LawFit fit = FitContactLaw(s.fit_log, plant.law, IdentifyOptions{});
+    const LawFit fit =
+        FitContactLaw(s.since.fit_log, plant.law, IdentifyOptions{});
     out["status"] = ToString(fit.status);
     const auto [k, k_se] = fit.parameters.at("k");
     model::ContactParams fitted = plant;
     if (fit.parameters.count("n"))
       fitted.exponent = fit.parameters.at("n").first;
-    const double depth = s.depth_sum / s.depth_count;
+    const double depth = s.since.depth_sum / s.since.depth_count;
     const double tangent = model::CalcTangentStiffness(fitted, k, depth);
     const double truth = model::CalcTangentStiffness(plant, s.to, depth);
     out["k_f_N_per_m"] = OrNull(tangent);
@@ -99,13 +101,12 @@ struct StiffnessSegments::State {
   const RunConfig& cfg;
   std::vector<Segment> segments;
   std::optional<double> last_material;  // at the last tick in contact
-  double dt{0}, last_t{-1};
 
   void Begin(const TickRecord& r) {
     if (!segments.empty()) {
       Segment& last = segments.back();
       last.fit = FitOffline(last, cfg.plant.contact);
-      last.fit_log = ContactLog{};
+      last.since.fit_log = ContactLog{};
     }
     Segment s;
     s.start_s = s.settled_s = s.end_s = r.t_s;
@@ -126,25 +127,25 @@ struct StiffnessSegments::State {
       ++s.after_ticks;
     }
     s.beyond_bound_ticks += beyond_bound;
-    s.force_band.Add(error <= cfg.report.recovery_band_N, r.t_s);
+    s.since.force_band.Add(error <= cfg.report.recovery_band_N, r.t_s);
     if (r.k_f_true_N_per_m > 0) {
       const double k_error = std::abs(r.k_f_hat_N_per_m - r.k_f_true_N_per_m);
-      s.k_f_band.Add(k_error <= kKfBand * r.k_f_true_N_per_m, r.t_s);
+      s.since.k_f_band.Add(k_error <= kKfBand * r.k_f_true_N_per_m, r.t_s);
       if (std::isfinite(r.k_f_hat_sd_N_per_m)) {
-        ++s.sd_ticks;
-        s.sd_covered += k_error <= 2 * r.k_f_hat_sd_N_per_m;
+        ++s.since.sd_ticks;
+        s.since.sd_covered += k_error <= 2 * r.k_f_hat_sd_N_per_m;
       }
       s.last_hat = r.k_f_hat_N_per_m;
       s.last_sd = r.k_f_hat_sd_N_per_m;
       s.last_true = r.k_f_true_N_per_m;
-      s.depth_sum += r.depth_m;
-      ++s.depth_count;
+      s.since.depth_sum += r.depth_m;
+      ++s.since.depth_count;
     }
-    if (s.fit_log.t_s.size() < kMaxFitTicks) {
-      s.fit_log.t_s.push_back(r.t_s);
-      s.fit_log.depth_m.push_back(r.depth_m);
-      s.fit_log.force_N.push_back(r.force_N);
-      s.fit_log.depth_rate_m_per_s.push_back(r.depth_rate_m_per_s);
+    if (s.since.fit_log.t_s.size() < kMaxFitTicks) {
+      s.since.fit_log.t_s.push_back(r.t_s);
+      s.since.fit_log.depth_m.push_back(r.depth_m);
+      s.since.fit_log.force_N.push_back(r.force_N);
+      s.since.fit_log.depth_rate_m_per_s.push_back(r.depth_rate_m_per_s);
     }
   }
 
@@ -160,11 +161,7 @@ struct StiffnessSegments::State {
       // Until the change ends, what is measured after it starts again.
       Segment& s = segments.back();
       s.settled_s = r.t_s;
-      s.force_band = s.k_f_band = HeldSince{};
-      s.sd_ticks = s.sd_covered = 0;
-      s.fit_log = ContactLog{};
-      s.depth_sum = 0;
-      s.depth_count = 0;
+      s.since = Segment::SinceChange{};
     } else if (in_contact && !segments.empty()) {
       segments.back().changing = false;
     }
@@ -192,7 +189,7 @@ nlohmann::json StiffnessSegments::ToJson() const {
       return h.since ? std::optional<double>(*h.since - s.settled_s)
                      : std::nullopt;
     };
-    const std::optional<double> force_after = after(s.force_band);
+    const std::optional<double> force_after = after(s.since.force_band);
     auto rms = [](double ss, long n) {
       return n > 0 ? nlohmann::json(std::sqrt(ss / n)) : nlohmann::json();
     };
@@ -205,20 +202,21 @@ nlohmann::json StiffnessSegments::ToJson() const {
          {"force_within_band_after_s", OrNull(force_after)},
          {"recovered",
           force_after.has_value() && *force_after <= st.cfg.report.recovery_s},
-         {"k_f_within_5pct_after_s", OrNull(after(s.k_f_band))},
+         {"k_f_within_5pct_after_s", OrNull(after(s.since.k_f_band))},
          {"max_normal_force_error_N", s.max_error_N},
          {"transient_rms_N", rms(s.transient_ss, s.transient_ticks)},
          {"after_rms_N", rms(s.after_ss, s.after_ticks)},
          {"beyond_bound_ticks", s.beyond_bound_ticks},
          {"within_2sd_fraction",
-          s.sd_ticks > 0
-              ? nlohmann::json(static_cast<double>(s.sd_covered) / s.sd_ticks)
+          s.since.sd_ticks > 0
+              ? nlohmann::json(static_cast<double>(s.since.sd_covered) /
+                               s.since.sd_ticks)
               : nlohmann::json()},
          {"final_k_f_hat_N_per_m",
-          s.depth_count ? nlohmann::json(s.last_hat) : nlohmann::json()},
+          s.since.depth_count ? nlohmann::json(s.last_hat) : nlohmann::json()},
          {"final_k_f_hat_sd_N_per_m", OrNull(s.last_sd)},
          {"final_k_f_true_N_per_m",
-          s.depth_count ? nlohmann::json(s.last_true) : nlohmann::json()},
+          s.since.depth_count ? nlohmann::json(s.last_true) : nlohmann::json()},
          {"offline_fit",
           s.fit ? *s.fit : FitOffline(s, st.cfg.plant.contact)}});
   }

@@ -12,6 +12,10 @@
 
 namespace mfstudy::study {
 
+/// k̂_f within this fraction of k_f_true counts as within 5 % (the
+/// metrics' `within_5pct_since_s` and the segments' `k_f_within_5pct_after_s`).
+inline constexpr double kKfBand = 0.05;
+
 /// A change of material is a stretch of consecutive ticks in contact whose
 /// k_material differs from the tick in contact before it (a step in time,
 /// a ramp, a region's boundary crossed, a landing on another material). The
