@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "model/robot_model.h"
 
@@ -27,6 +28,9 @@ struct InverseKinematicsOptions {
   double position_tolerance_m{1e-9};
   double axis_tolerance_rad{1e-9};
   int max_iterations{200};
+  /// Starts tried, in order, after `seed` when it does not solve (a seed at
+  /// a singular pose, the straight arm, gets nowhere): CalcRestartSeeds.
+  int max_restarts{16};
 };
 
 struct InverseKinematicsSummary {
@@ -43,8 +47,18 @@ struct InverseKinematicsSummary {
   double axis_error_rad{};
 };
 
+/// The starts tried after a seed that did not solve, deterministic: the
+/// middle of each joint's range (0 without limits) nudged by 0.3 rad off it,
+/// then points of a Halton sequence spread over the ranges (over [−π, π]
+/// where a joint has no limits), `count` in all, inside the limits.
+std::vector<Eigen::VectorXd> CalcRestartSeeds(const Eigen::VectorXd& q_min,
+                                              const Eigen::VectorXd& q_max,
+                                              int count);
+
 /// The joint angles nearest `options.seed` (a local least-squares solve) that
-/// put the tool at `request`, within the joint limits.
+/// put the tool at `request`, within the joint limits; where the seed does
+/// not solve, the first of the restart seeds that does (the message says
+/// which), else the best pose found.
 /// @throws std::invalid_argument on sizes or a seed outside the limits.
 InverseKinematicsSummary SolveToolPose(const RobotModel& model,
                                        const ToolPoseRequest& request,

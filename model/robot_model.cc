@@ -7,8 +7,10 @@
 #include <algorithm>
 #include <limits>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 
 namespace mfstudy::model {
@@ -177,16 +179,28 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& path) {
   return urdf;
 }
 
-// Physical mass properties: a finite mass ≥ 0 and a finite inertia whose
-// principal moments are ≥ 0 and obey the triangle inequality (each at most
-// the sum of the other two), within round-off.
-void CheckInertial(const std::string& path, const urdf::Link& link) {
+// Physical mass properties: a finite mass in [0, kMaxLinkMass_kg] and a
+// finite inertia whose principal moments are ≥ 0, obey the triangle
+// inequality (each at most the sum of the other two), within round-off, and
+// are, on the chain, at most the mass times kMaxGyrationRadius_m² (a link
+// with inertia has mass: Simbody cannot move a massless body that resists
+// turning).
+void CheckInertial(const std::string& path, const urdf::Link& link,
+                   bool on_chain) {
   if (!link.inertial) return;
   const urdf::Inertial& in = *link.inertial;
   const std::string where = "link \"" + link.name + "\": ";
   if (!std::isfinite(in.mass) || in.mass < 0)
     Fail(path, where + "mass = " + std::to_string(in.mass) +
                    ": must be finite and >= 0");
+  // Beyond this the parallel-axis shifts of the other links' inertias are
+  // lost in round-off beside it.
+  constexpr double kMaxLinkMass_kg = 1e6;
+  if (in.mass > kMaxLinkMass_kg) {
+    std::ostringstream m;
+    m << in.mass;
+    Fail(path, where + "mass = " + m.str() + ": must be <= 1e6 kg");
+  }
   Eigen::Matrix3d I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   if (!I.allFinite()) Fail(path, where + "inertia: must be finite");
@@ -199,6 +213,16 @@ void CheckInertial(const std::string& path, const urdf::Link& link) {
     Fail(path, where +
                    "inertia: principal moments must obey the triangle "
                    "inequality (each at most the sum of the other two)");
+  constexpr double kMaxGyrationRadius_m = 10;
+  if (on_chain && moments[2] > 0 &&
+      moments[2] > in.mass * kMaxGyrationRadius_m * kMaxGyrationRadius_m) {
+    std::ostringstream m;
+    m << "inertia: principal moment " << moments[2] << " kg m^2 with mass "
+      << in.mass
+      << " kg: must be at most the mass times (10 m)^2 (a link with "
+         "inertia has mass)";
+    Fail(path, where + m.str());
+  }
 }
 
 // Every link's mass properties are checked; a link with mass off the chain
@@ -208,10 +232,10 @@ void CheckLinks(const std::string& path, const urdf::ModelInterface& urdf,
   std::vector<urdf::LinkSharedPtr> links;
   urdf.getLinks(links);
   for (const urdf::LinkSharedPtr& l : links) {
-    CheckInertial(path, *l);
     const bool on_chain =
         std::any_of(chain.begin(), chain.end(),
                     [&](const urdf::LinkConstSharedPtr& c) { return c == l; });
+    CheckInertial(path, *l, on_chain);
     if (!on_chain && l->inertial && l->inertial->mass > 0)
       Fail(path, "link \"" + l->name + "\" (mass " +
                      std::to_string(l->inertial->mass) +
@@ -224,6 +248,9 @@ void CheckLinks(const std::string& path, const urdf::ModelInterface& urdf,
 
 RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
                                 const std::string& tool_link, TaskSpace task) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(urdf_path, ec))
+    Fail(urdf_path, "is a folder, not a URDF file");
   if (!std::ifstream(urdf_path).good())
     Fail(urdf_path, "cannot open URDF file");
   const urdf::ModelInterfaceSharedPtr urdf = ParseUrdf(urdf_path);

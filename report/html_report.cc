@@ -116,6 +116,23 @@ constexpr int kMaxListedOnFront = 50;
 
 // The study at a glance: cases and runs by status, and each run that is not
 // ok with its reasons, linked to its case.
+// The run cache's entries that failed their check (results.json
+// `cache_entries_replaced`): their runs were simulated again.
+void WriteReplacedEntries(const json& results, std::ostream& out) {
+  const json replaced =
+      results.value("cache_entries_replaced", json::array());
+  if (!replaced.is_array() || replaced.empty()) return;
+  out << "<p>Run cache: " << replaced.size()
+      << " entries failed their check and their runs were simulated "
+         "again:</p><ul>";
+  for (const json& r : replaced)
+    out << "<li>" << Format(r.value("case", json())) << "/"
+        << Format(r.value("run", json())) << " (entry <code>"
+        << Format(r.value("entry", json())).substr(0, 12)
+        << "…</code>): " << Format(r.value("reason", json())) << "</li>";
+  out << "</ul>\n";
+}
+
 void WriteFront(const json& results, std::ostream& out) {
   std::map<std::string, int> by_status;
   int runs = 0, listed = 0;
@@ -154,6 +171,7 @@ void WriteFront(const json& results, std::ostream& out) {
                       " more: see each case</li>"
                 : "")
         << "</ul>\n";
+  WriteReplacedEntries(results, out);
   out << "</div>\n";
 }
 

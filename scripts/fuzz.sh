@@ -8,7 +8,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-300}
-declare -A runs=([study_reader]=100000 [contact_log]=200000 [urdf]=80000 [mesh]=100000)
+declare -A runs=([study_reader]=100000 [contact_log]=200000 [urdf]=80000 [mesh]=100000
+                 [cache_entry]=30000 [shard_header]=30000)
 bash scripts/deps.sh
 # float-cast-overflow is off: CGAL 5.5's OFF scanner casts a negative count to
 # an unsigned one (File_scanner_OFF.h:751) on malformed files, a defect of the
@@ -22,10 +23,11 @@ CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DMFSTUDY_FUZZ=ON -DMFSTUDY_BUILD_TESTS=OFF >/dev/null
-cmake --build build-fuzz -j "$(nproc)" --target study_reader_fuzz contact_log_fuzz urdf_fuzz mesh_fuzz
+cmake --build build-fuzz -j "$(nproc)" --target study_reader_fuzz contact_log_fuzz urdf_fuzz mesh_fuzz \
+  cache_entry_fuzz shard_header_fuzz
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-for name in study_reader contact_log urdf mesh; do
+for name in study_reader contact_log urdf mesh cache_entry shard_header; do
   corpus="$work/$name"
   cp -r "tests/fuzz/corpus/$name" "$corpus"
   echo "fuzz: $name, ${runs[$name]} inputs" >&2
@@ -40,5 +42,6 @@ for name in study_reader contact_log urdf mesh; do
   }
   grep -E "stat::number_of_executed_units|Done" "$work/$name.log" >&2 || true
 done
-rm -f /tmp/mfstudy_urdf_fuzz.* /tmp/mfstudy_mesh_fuzz.*
+rm -rf /tmp/mfstudy_urdf_fuzz.* /tmp/mfstudy_mesh_fuzz.* /tmp/mfstudy_cache_fuzz.* \
+  /tmp/mfstudy_shard_fuzz.*
 echo "fuzz: no finding"

@@ -55,7 +55,8 @@ add_custom_target(mfstudy_version
 # The application: the study driver, publishing, the subcommands, main.
 add_library(mfstudy_app
   app/cli.cc app/compare_command.cc app/identify_command.cc app/merge_command.cc
-  app/publish.cc app/run_cache.cc app/study_driver.cc app/version.cc)
+  app/file_digest.cc app/publish.cc app/run_cache.cc app/study_driver.cc
+  app/version.cc)
 add_dependencies(mfstudy_app mfstudy_version)
 target_include_directories(mfstudy_app PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${CMAKE_BINARY_DIR}/generated)

@@ -11,8 +11,8 @@ namespace {
 class CylinderSurface final : public Surface {
  public:
   explicit CylinderSurface(const CylinderSpec& spec)
-      : c_(spec.center_W), a_(spec.axis_W.normalized()), r_(spec.radius_m) {
-    if (!spec.axis_W.allFinite() || spec.axis_W.norm() < 1e-12)
+      : c_(spec.center_W), a_(CalcUnitVector(spec.axis_W)), r_(spec.radius_m) {
+    if (a_.isZero())
       throw std::invalid_argument(
           "surface.axis must be a finite non-zero vector");
     if (!(spec.radius_m > 0) || !std::isfinite(spec.radius_m))

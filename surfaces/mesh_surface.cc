@@ -271,6 +271,9 @@ void CheckPlyListCounts(const std::string& path) {
 }  // namespace
 
 TriangleMesh LoadTriangleMesh(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    Fail(path, "is a folder, not a mesh file");
   if (!std::ifstream(path).good()) Fail(path, "cannot open mesh file");
   std::vector<Point> points;
   Soup polygons;

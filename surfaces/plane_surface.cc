@@ -18,14 +18,13 @@ Eigen::Vector3d ToEigen(const K::Point_3& p) { return {p.x(), p.y(), p.z()}; }
 class PlaneSurface final : public Surface {
  public:
   explicit PlaneSurface(const PlaneSpec& spec) {
-    const Eigen::Vector3d n = spec.normal_W;
-    if (!n.allFinite() || n.norm() < 1e-12) {
+    const Eigen::Vector3d u = CalcUnitVector(spec.normal_W);
+    if (u.isZero()) {
       throw std::invalid_argument(
           "surface.normal must be a finite non-zero vector");
     }
     if (!spec.point_W.allFinite())
       throw std::invalid_argument("surface.point must be finite");
-    const Eigen::Vector3d u = n.normalized();
     plane_ = K::Plane_3(ToCgal(spec.point_W), K::Vector_3(u.x(), u.y(), u.z()));
     n_W_ = u;
     point_W_ = spec.point_W;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -53,6 +54,15 @@ Eigen::Matrix3d Surface::CalcToolFrame(const Eigen::Vector3d& p_WQ,
   S.row(1) = z.cross(x).transpose();
   S.row(2) = z.transpose();
   return S;
+}
+
+Eigen::Vector3d CalcUnitVector(const Eigen::Vector3d& v) {
+  const double scale = v.cwiseAbs().maxCoeff();
+  if (!(scale > 0) || !std::isfinite(scale)) return Eigen::Vector3d::Zero();
+  // Far from over- and underflow the plain quotient (bit for bit what it
+  // always was); else scaled first.
+  if (scale > 1e-100 && scale < 1e100) return v.normalized();
+  return (v / scale).normalized();
 }
 
 }  // namespace mfstudy::surfaces

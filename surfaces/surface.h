@@ -61,6 +61,11 @@ double CalcCapsuleDepth(const Surface& surface, const Eigen::Vector3d& a_W,
                         const Eigen::Vector3d& b_W, double radius_m,
                         double resolution_m = 1e-4, int max_queries = 64);
 
+/// v / |v| computed without overflow or underflow (v scaled by its largest
+/// component first, so [0, 1e308, 1e308] and [0, 1e-160, 0] are directions
+/// too); the zero vector where v is zero or not finite.
+Eigen::Vector3d CalcUnitVector(const Eigen::Vector3d& v);
+
 /// Infinite plane through `point_W` with outward normal `normal_W`.
 struct PlaneSpec {
   Eigen::Vector3d point_W{Eigen::Vector3d::Zero()};

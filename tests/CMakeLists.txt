@@ -94,6 +94,8 @@ add_mfstudy_tests(study_tests
     study/app/cli_test.cc
     study/app/compare_command_test.cc
     study/app/identify_command_test.cc
+    study/app/publish_test.cc
+    study/app/run_cache_test.cc
     study/case_report/case_figures_test.cc
     study/case_report/case_frames_test.cc
     study/case_report/sweep_report_test.cc

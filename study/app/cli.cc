@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <array>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -52,23 +53,36 @@ struct IdentifyArgs {
   bool quiet{false};
 };
 
+// An option or argument given as "" is a slip (an unset shell variable, say),
+// not a request for the default: refused as a usage error.
+const CLI::Validator kNonEmpty(
+    [](std::string& s) {
+      return s.empty() ? std::string("must not be empty") : std::string();
+    },
+    "", "non-empty");
+
 CLI::App* AddRun(CLI::App& app, RunArgs* a) {
   CLI::App* run =
       app.add_subcommand("run", "Run a study file and publish its results");
-  run->add_option("study", a->study_path, "Study file (JSON)")->required();
+  run->add_option("study", a->study_path, "Study file (JSON)")
+      ->required()
+      ->check(kNonEmpty);
   run->add_option("--out", a->out_dir,
-                  "Output folder (default: out/<study name>)");
+                  "Output folder (default: out/<study name>)")
+      ->check(kNonEmpty);
   run->add_option("--jobs,-j", a->jobs, "Runs simulated in parallel")
       ->check(CLI::Range(1, 64));
   run->add_option("--only", a->only,
                   "Run only CASE or CASE/RUN (fnmatch globs; repeatable; "
                   "default: every run)")
       ->allow_extra_args(false)
-      ->default_str("");
+      ->default_str("")
+      ->check(kNonEmpty);
   run->add_option("--shard", a->shard,
                   "Run shard K of N (K/N, K from 1): the runs whose place in "
                   "the study, counted from 0, is K-1 modulo N (default: a "
-                  "Slurm array task's share, else every run)");
+                  "Slurm array task's share, else every run)")
+      ->check(kNonEmpty);
   run->add_flag("--force", a->force,
                 "Simulate every run again, also those the output's run cache "
                 "already holds");
@@ -81,8 +95,12 @@ CLI::App* AddRun(CLI::App& app, RunArgs* a) {
 CLI::App* AddMerge(CLI::App& app, MergeArgs* a) {
   CLI::App* merge = app.add_subcommand(
       "merge", "Combine the outputs of a study's shards into one output");
-  merge->add_option("dirs", a->dirs, "The shards' output folders")->required();
-  merge->add_option("--out", a->out_dir, "Output folder")->required();
+  merge->add_option("dirs", a->dirs, "The shards' output folders")
+      ->required()
+      ->check(kNonEmpty);
+  merge->add_option("--out", a->out_dir, "Output folder")
+      ->required()
+      ->check(kNonEmpty);
   merge->add_option("--jobs,-j", a->jobs, "Cases reported in parallel")
       ->check(CLI::Range(1, 64));
   merge->add_flag("--quiet,-q", a->quiet, "No status line");
@@ -97,7 +115,9 @@ CLI::App* AddMakeMesh(CLI::App& app, MakeMeshArgs* a) {
       ->check(CLI::IsMember({"bumpy-plate"}));
   make_mesh->add_option("--cells", a->cells, "Cells per side")
       ->check(CLI::Range(2, 2000));
-  make_mesh->add_option("--out", a->out, "Output OFF file")->required();
+  make_mesh->add_option("--out", a->out, "Output OFF file")
+      ->required()
+      ->check(kNonEmpty);
   return make_mesh;
 }
 
@@ -110,7 +130,8 @@ CLI::App* AddIdentify(CLI::App& app, IdentifyArgs* a) {
       ->add_option("log", a->log_path,
                    "CSV with columns depth [m], force [N], optional depth_rate "
                    "[m/s], t [s]")
-      ->required();
+      ->required()
+      ->check(kNonEmpty);
   identify
       ->add_option("--model", a->model,
                    "Contact law (" + model::ContactLawNameList() +
@@ -119,8 +140,10 @@ CLI::App* AddIdentify(CLI::App& app, IdentifyArgs* a) {
         if (s == "auto" || model::ParseContactLaw(s)) return std::string();
         return "must be auto or one of " + model::ContactLawNameList();
       });
-  identify->add_option("--out", a->out_dir,
-                       "Output folder (identify.json, identify_fit.png)");
+  identify
+      ->add_option("--out", a->out_dir,
+                   "Output folder (identify.json, identify_fit.png)")
+      ->check(kNonEmpty);
   identify->add_flag("--quiet,-q", a->quiet, "No progress on stderr");
   return identify;
 }
@@ -129,10 +152,15 @@ CLI::App* AddCompare(CLI::App& app, CompareArgs* a) {
   CLI::App* compare = app.add_subcommand(
       "compare", "Set two study outputs side by side, runs matched by name");
   compare->add_option("A", a->a_dir, "An output folder (with results.json)")
-      ->required();
-  compare->add_option("B", a->b_dir, "Another output folder")->required();
-  compare->add_option("--out", a->out_dir,
-                      "Output folder (compare.json, index.html)");
+      ->required()
+      ->check(kNonEmpty);
+  compare->add_option("B", a->b_dir, "Another output folder")
+      ->required()
+      ->check(kNonEmpty);
+  compare
+      ->add_option("--out", a->out_dir,
+                   "Output folder (compare.json, index.html)")
+      ->check(kNonEmpty);
   return compare;
 }
 
@@ -234,6 +262,15 @@ int DoIdentify(const IdentifyArgs& a) {
 }
 
 int DoMakeMesh(const MakeMeshArgs& a) {
+  const std::filesystem::path out = std::filesystem::absolute(a.out);
+  std::error_code ec;
+  if (std::filesystem::is_directory(out, ec))
+    throw std::invalid_argument("--out " + a.out +
+                                ": is a folder; name the mesh file to write");
+  if (!std::filesystem::is_directory(out.parent_path(), ec))
+    throw std::invalid_argument("--out " + a.out + ": the folder " +
+                                out.parent_path().string() +
+                                " does not exist");
   surfaces::WriteMeshOff(surfaces::MakeBumpyPlate(a.cells), a.out);
   return 0;
 }

@@ -1,5 +1,6 @@
 #include "study/app/merge_command.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
@@ -22,37 +23,6 @@ using nlohmann::json;
 std::string Text(const json& results, const char* key) {
   const auto it = results.find(key);
   return it != results.end() && it->is_string() ? it->get<std::string>() : "";
-}
-
-// What every shard must agree on, read from its results.json.
-struct ShardHeader {
-  fs::path dir;
-  std::string study, source, version, study_hash;
-  json selection;
-  int k{0}, n{0};
-};
-
-ShardHeader ReadHeader(const fs::path& dir) {
-  const json results = ReadOutputResults(dir);
-  ShardHeader h;
-  h.dir = dir;
-  h.study = Text(results, "study");
-  h.source = Text(results, "source");
-  h.version = Text(results, "version");
-  h.study_hash = Text(results, "study_hash");
-  h.selection = results.value("selection", json::array());
-  if (h.study_hash.empty() || h.source.empty())
-    Refuse(dir,
-           "results.json has no study_hash or source (made by an older "
-           "mfstudy?): run the shard again");
-  if (const auto s = results.find("shard"); s != results.end()) {
-    if (!s->is_object() || !s->value("k", json()).is_number_integer() ||
-        !s->value("n", json()).is_number_integer())
-      Refuse(dir, "results.json's shard is not {\"k\": K, \"n\": N}");
-    h.k = (*s)["k"];
-    h.n = (*s)["n"];
-  }
-  return h;
 }
 
 // All shards of one study by one version, each once, none missing.
@@ -94,6 +64,41 @@ void CheckShards(const std::vector<ShardHeader>& shards) {
 
 }  // namespace
 
+ShardHeader ReadShardHeader(const fs::path& dir) {
+  const json results = ReadOutputResults(dir);
+  ShardHeader h;
+  h.dir = dir;
+  h.study = Text(results, "study");
+  h.source = Text(results, "source");
+  h.version = Text(results, "version");
+  h.study_hash = Text(results, "study_hash");
+  h.selection = results.value("selection", json::array());
+  if (!h.selection.is_array() ||
+      !std::all_of(h.selection.begin(), h.selection.end(),
+                   [](const json& p) { return p.is_string(); }))
+    Refuse(dir, "results.json's selection is not a list of --only patterns");
+  if (h.study_hash.empty() || h.source.empty())
+    Refuse(dir,
+           "results.json has no study_hash or source (made by an older "
+           "mfstudy?): run the shard again");
+  if (const auto s = results.find("shard"); s != results.end()) {
+    if (!s->is_object() || !s->value("k", json()).is_number_integer() ||
+        !s->value("n", json()).is_number_integer())
+      Refuse(dir, "results.json's shard is not {\"k\": K, \"n\": N}");
+    // A study of at most kMaxShards shards: more would have empty ones.
+    constexpr long long kMaxShards = 1000000;
+    const long long k = (*s)["k"].get<long long>(),
+                    n = (*s)["n"].get<long long>();
+    if (!(n >= 1 && n <= kMaxShards && k >= 1 && k <= n))
+      Refuse(dir, "results.json's shard " + std::to_string(k) + "/" +
+                      std::to_string(n) +
+                      " is not K/N with 1 <= K <= N <= 1000000");
+    h.k = static_cast<int>(k);
+    h.n = static_cast<int>(n);
+  }
+  return h;
+}
+
 json RunMerge(const MergeCommandOptions& options) {
   if (options.dirs.empty())
     throw std::invalid_argument("merge: name the shards' output folders");
@@ -104,7 +109,7 @@ json RunMerge(const MergeCommandOptions& options) {
     if (d == target)
       throw std::invalid_argument("--out " + target.string() +
                                   ": is one of the outputs merged");
-    shards.push_back(ReadHeader(d));
+    shards.push_back(ReadShardHeader(d));
   }
   CheckShards(shards);
   const ShardHeader& first = shards.front();

@@ -1,11 +1,14 @@
 #include "study/app/publish.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <signal.h>
 #include <stdio.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -53,7 +56,11 @@ void CheckOutputTarget(const fs::path& target) {
     throw std::invalid_argument(
         target.string() +
         ": --out names something that is not a folder; it is left as it is");
-  if (fs::exists(target / kOutputMarker) || fs::is_empty(target)) return;
+  // The marker must be a file of the folder's own: a link named like it
+  // proves nothing.
+  if (fs::is_regular_file(fs::symlink_status(target / kOutputMarker, ec)) ||
+      fs::is_empty(target))
+    return;
   throw std::invalid_argument(
       target.string() +
       ": --out names a folder that is not an mfstudy output (no " +
@@ -62,19 +69,82 @@ void CheckOutputTarget(const fs::path& target) {
 
 namespace {
 
+[[noreturn]] void FailWrite(const fs::path& file) {
+  throw std::runtime_error(file.string() + ": cannot write (" +
+                           std::strerror(errno) + ")");
+}
+
+// A new file, or an existing regular one, of `dir`, opened without following
+// a link (a link planted under the output's name must not be written
+// through).
+int OpenInOutput(const fs::path& file, int flags) {
+  const int fd = open(file.c_str(), flags | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0 && errno == ELOOP)
+    throw std::invalid_argument(
+        file.string() +
+        ": is a symbolic link (mfstudy writes a file of its own there); "
+        "remove it, or name another --out");
+  if (fd < 0) FailWrite(file);
+  return fd;
+}
+
 void WriteMarker(const fs::path& dir) {
-  std::ofstream marker(dir / kOutputMarker);
-  marker << "mfstudy output\n";
-  marker.close();
-  if (!marker)
-    throw std::runtime_error((dir / kOutputMarker).string() + ": cannot write");
+  const fs::path file = dir / kOutputMarker;
+  const int fd = OpenInOutput(file, O_WRONLY | O_CREAT | O_TRUNC);
+  static const char kText[] = "mfstudy output\n";
+  const bool ok = write(fd, kText, sizeof kText - 1) ==
+                  static_cast<ssize_t>(sizeof kText - 1);
+  if (close(fd) != 0 || !ok) FailWrite(file);
 }
 
 }  // namespace
 
 void MarkOutputFolder(const fs::path& target) {
   fs::create_directories(target);
-  if (!fs::exists(target / kOutputMarker)) WriteMarker(target);
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(target / kOutputMarker, ec)))
+    WriteMarker(target);
+}
+
+OutputLock::OutputLock(const fs::path& target) {
+  const fs::path file = target / kLockFile;
+  // The file locked must still be the one at `file` once the lock is held:
+  // a writer that published meanwhile left it in a folder now gone.
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const int fd = OpenInOutput(file, O_RDWR | O_CREAT);
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      char pid[32] = "";
+      const ssize_t got = pread(fd, pid, sizeof pid - 1, 0);
+      close(fd);
+      if (error != EWOULDBLOCK) FailWrite(file);
+      const std::string holder =
+          got > 0 ? std::string(pid, static_cast<size_t>(got)) : "";
+      throw std::invalid_argument(
+          target.string() + " is being written by process " +
+          (holder.empty() ? std::string("(unknown)") : holder) +
+          ": wait for it to finish, or name another --out");
+    }
+    struct stat locked {}, named {};
+    if (fstat(fd, &locked) == 0 && lstat(file.c_str(), &named) == 0 &&
+        locked.st_ino == named.st_ino && locked.st_dev == named.st_dev) {
+      const std::string pid = std::to_string(getpid());
+      if (ftruncate(fd, 0) != 0 ||
+          pwrite(fd, pid.data(), pid.size(), 0) !=
+              static_cast<ssize_t>(pid.size())) {
+        close(fd);
+        FailWrite(file);
+      }
+      fd_ = fd;
+      return;
+    }
+    close(fd);
+  }
+  throw std::runtime_error(file.string() + ": cannot be locked");
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ >= 0) close(fd_);
 }
 
 fs::path MakeStagingDirectory(const fs::path& target) {

@@ -27,6 +27,27 @@ void CheckOutputTarget(const std::filesystem::path& target);
 /// is published.
 void MarkOutputFolder(const std::filesystem::path& target);
 
+/// The output's lock file, out_dir/.mfstudy-lock: it holds the pid of the
+/// process writing the output.
+inline constexpr const char* kLockFile = ".mfstudy-lock";
+
+/// One writer per output: an advisory lock (flock) on out_dir's lock file,
+/// held from before the first write into out_dir until the object goes
+/// (after publishing). `target` must exist (MarkOutputFolder).
+class OutputLock {
+ public:
+  /// @throws std::invalid_argument "OUT is being written by process N" if
+  ///         another process holds it (exit code 2), std::runtime_error if
+  ///         the lock file cannot be made.
+  explicit OutputLock(const std::filesystem::path& target);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  int fd_{-1};
+};
+
 /// A fresh hidden sibling of `target` (".<name>.tmp.<pid>") to assemble the
 /// output in; staging folders of dead processes are removed first.
 std::filesystem::path MakeStagingDirectory(const std::filesystem::path& target);

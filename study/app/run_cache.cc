@@ -1,6 +1,5 @@
 #include "study/app/run_cache.h"
 
-#include <openssl/evp.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -17,42 +16,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// SHA-256 (OpenSSL's EVP interface), fed piece by piece.
-class Sha256 {
- public:
-  Sha256() : ctx_(EVP_MD_CTX_new(), EVP_MD_CTX_free) {
-    if (!ctx_ || EVP_DigestInit_ex(ctx_.get(), EVP_sha256(), nullptr) != 1)
-      throw std::runtime_error("SHA-256: OpenSSL cannot start a digest");
-  }
-  void Add(const void* data, size_t size) {
-    if (EVP_DigestUpdate(ctx_.get(), data, size) != 1)
-      throw std::runtime_error("SHA-256: OpenSSL digest failed");
-  }
-  // Each piece with its length first, so ("ab","c") and ("a","bc") differ.
-  void AddPiece(const std::string& s) {
-    const std::string size = std::to_string(s.size()) + ":";
-    Add(size.data(), size.size());
-    Add(s.data(), s.size());
-  }
-  std::string Hex() {
-    unsigned char md[EVP_MAX_MD_SIZE];
-    unsigned int size = 0;
-    if (EVP_DigestFinal_ex(ctx_.get(), md, &size) != 1)
-      throw std::runtime_error("SHA-256: OpenSSL digest failed");
-    static const char kHex[] = "0123456789abcdef";
-    std::string hex;
-    for (unsigned int i = 0; i < size; ++i) {
-      hex += kHex[md[i] >> 4];
-      hex += kHex[md[i] & 15];
-    }
-    return hex;
-  }
-
- private:
-  std::unique_ptr<EVP_MD_CTX, void (*)(EVP_MD_CTX*)> ctx_;
-};
-
-std::string DigestFile(const std::string& path) {
+// An input file the study names (a URDF, a mesh): a link to it is the
+// user's to make, so it is followed.
+std::string DigestInputFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot read (to hash the run)");
   Sha256 sha;
@@ -83,7 +49,7 @@ std::string RunHasher::CalcRunHash(const RunConfig& run) {
   for (const std::string& path : inputs) {
     auto it = file_digests_.find(path);
     if (it == file_digests_.end())
-      it = file_digests_.emplace(path, DigestFile(path)).first;
+      it = file_digests_.emplace(path, DigestInputFile(path)).first;
     sha.AddPiece(it->second);
   }
   return sha.Hex();
@@ -97,19 +63,51 @@ std::string RunHasher::CalcStudyHash(const StudyConfig& study) {
   return sha.Hex();
 }
 
-std::optional<fs::path> RunCache::Find(const std::string& hash) const {
+void RunCache::CheckFolders() const {
   std::vector<fs::path> dirs = {dir_};
   dirs.insert(dirs.end(), also_.begin(), also_.end());
   for (const fs::path& d : dirs) {
     std::error_code ec;
-    if (!fs::is_regular_file(d / hash / "entry.json", ec)) continue;
-    try {
-      ReadCacheEntry(d / hash);  // a damaged entry is no entry: rerun it
-      return d / hash;
-    } catch (const std::runtime_error&) {
+    if (fs::exists(fs::symlink_status(d, ec)) && !IsPlainFolder(d))
+      throw std::invalid_argument(
+          d.string() +
+          ": the run cache is a symbolic link or not a folder (mfstudy "
+          "makes it a plain folder); remove it, or name another --out");
+  }
+}
+
+void RunCache::RemoveUnfinished() const {
+  if (!IsPlainFolder(dir_)) return;
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 1 && name[0] == '.' &&
+        name.find(".tmp.") != std::string::npos) {
+      std::error_code ec;
+      fs::remove_all(e.path(), ec);  // a link goes, not what it names
     }
   }
-  return std::nullopt;
+}
+
+CacheLookup RunCache::Find(const std::string& hash) const {
+  CacheLookup lookup;
+  std::vector<fs::path> dirs = {dir_};
+  dirs.insert(dirs.end(), also_.begin(), also_.end());
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    const fs::path entry = dirs[i] / hash;
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(entry, ec))) continue;
+    try {
+      if (!IsPlainFolder(entry))
+        throw std::runtime_error(entry.string() +
+                                 ": is a symbolic link or not a folder");
+      VerifyCacheEntry(entry);
+      lookup.found = entry;
+      return lookup;
+    } catch (const std::runtime_error& e) {
+      lookup.rejected.push_back({entry, e.what(), i == 0});
+    }
+  }
+  return lookup;
 }
 
 std::unique_ptr<PendingEntry> RunCache::Begin(const std::string& hash,
@@ -120,10 +118,13 @@ std::unique_ptr<PendingEntry> RunCache::Begin(const std::string& hash,
 PendingEntry::PendingEntry(fs::path dir, std::string hash, const RunConfig& cfg)
     : dir_(std::move(dir)), hash_(std::move(hash)), config_(cfg) {
   fs::create_directories(dir_);
+  if (!IsPlainFolder(dir_))
+    throw std::runtime_error(dir_.string() +
+                             ": the run cache is not a plain folder");
   // Unique per process and run: two runs never share a hash in one study.
   tmp_ = dir_ / ("." + hash_ + ".tmp." + std::to_string(getpid()));
   fs::remove_all(tmp_);
-  fs::create_directories(tmp_);
+  fs::create_directory(tmp_);
   if (cfg.log.csv)
     csv_.emplace((tmp_ / (cfg.log.gzip ? "run.csv.gz" : "run.csv")).string(),
                  cfg.robot_model().num_dofs(),
@@ -153,40 +154,79 @@ void PendingEntry::Discard() {
   if (log_) log_->Discard();
 }
 
+namespace {
+
+constexpr const char* kEntryFile = "entry.json";
+constexpr const char* kLogFile = "log.msgpack.gz";
+constexpr const char* kEntryDigestKey = "entry_sha256";
+
+// The SHA-256 an entry records of itself: of its JSON text without that key.
+std::string CalcEntryDigest(json entry) {
+  entry.erase(kEntryDigestKey);
+  return CalcSha256(entry.dump());
+}
+
+json ToJson(const FileDigest& d) {
+  return {{"size_bytes", d.size_bytes}, {"sha256", d.sha256}};
+}
+
+}  // namespace
+
 fs::path PendingEntry::Commit(const RunOutcome& out) {
   json csv;
+  json files = json::object();
   if (csv_) {
     csv_->Close();
     csv = config_.log.gzip ? "run.csv.gz" : "run.csv";
+    files[csv.get<std::string>()] =
+        ToJson(CalcFileDigest(tmp_ / csv.get<std::string>()));
   }
-  if (log_) log_->Close();
-  const json entry = {{"hash", hash_},
-                      {"case", config_.case_name},
-                      {"run", config_.run_name},
-                      {"status", ToString(out.status)},
-                      {"message", out.message},
-                      {"reasons", out.reasons},
-                      {"metrics", out.metrics},
-                      {"solver", out.solver},
-                      {"limit_events", out.limit_events},
-                      {"wall_s", out.wall_s},
-                      {"csv", csv},
-                      {"log", log_.has_value()}};
-  WriteJsonFile(entry, tmp_ / "entry.json");
+  if (log_) {
+    log_->Close();
+    files[kLogFile] = ToJson(CalcFileDigest(tmp_ / kLogFile));
+  }
+  json entry = {{"hash", hash_},
+                {"case", config_.case_name},
+                {"run", config_.run_name},
+                {"status", ToString(out.status)},
+                {"message", out.message},
+                {"reasons", out.reasons},
+                {"metrics", out.metrics},
+                {"solver", out.solver},
+                {"limit_events", out.limit_events},
+                {"wall_s", out.wall_s},
+                {"csv", csv},
+                {"log", log_.has_value()},
+                {"files", files}};
+  // Parsed back, as a reader will see it (a NaN metric is written as null).
+  entry = json::parse(entry.dump());
+  entry[kEntryDigestKey] = CalcEntryDigest(entry);
+  WriteJsonFile(entry, tmp_ / kEntryFile);
+  // Read-only: the published CSV is a link to the entry's, and an editor
+  // should say so before it changes the cache's copy.
+  for (const std::string& name : EntryFiles(entry))
+    fs::permissions(tmp_ / name,
+                    fs::perms::owner_read | fs::perms::group_read |
+                        fs::perms::others_read);
   const fs::path final_dir = dir_ / hash_;
-  fs::remove_all(final_dir);  // --force: the older entry of the same hash
+  fs::remove_all(final_dir);  // --force, or a rejected entry of this hash
   fs::rename(tmp_, final_dir);
   committed_ = true;
   return final_dir;
 }
 
 json ReadCacheEntry(const fs::path& entry_dir) {
-  const fs::path file = entry_dir / "entry.json";
+  const fs::path file = entry_dir / kEntryFile;
+  const FileDigest size = CalcFileDigest(file);  // a regular file, not a link
+  // An entry is flat but for its metrics and its files: a larger or deeper
+  // one is no entry.
+  constexpr std::uint64_t kMaxEntryBytes = 64 << 20;
+  if (size.size_bytes > kMaxEntryBytes)
+    throw std::runtime_error(file.string() + ": larger than any entry");
   std::ifstream in(file);
   if (!in) throw std::runtime_error(file.string() + ": cannot read");
   json entry;
   try {
-    // An entry is flat but for its metrics: deeper is no entry.
     constexpr int kMaxDepth = 16;
     entry = json::parse(in, [&](int depth, json::parse_event_t, json&) {
       if (depth > kMaxDepth)
@@ -204,15 +244,62 @@ json ReadCacheEntry(const fs::path& entry_dir) {
       !(csv.is_null() || csv == "run.csv" || csv == "run.csv.gz"))
     throw std::runtime_error(file.string() +
                              ": not an entry of this run cache");
+  const json recorded = entry.value(kEntryDigestKey, json());
+  if (!recorded.is_string() || recorded != CalcEntryDigest(entry))
+    throw std::runtime_error(
+        file.string() +
+        ": its content is not the one its entry_sha256 records (edited or "
+        "damaged)");
+  const json files = entry.value("files", json());
+  if (!files.is_object())
+    throw std::runtime_error(file.string() + ": records no files");
+  for (const auto& f : files.items())
+    if ((f.key() != kLogFile && f.key() != "run.csv" &&
+         f.key() != "run.csv.gz") ||
+        !f.value().is_object() ||
+        !f.value().value("size_bytes", json()).is_number_unsigned() ||
+        !f.value().value("sha256", json()).is_string())
+      throw std::runtime_error(file.string() + ": files." + f.key() +
+                               " is not a file of an entry");
+  if ((csv.is_string() && !files.contains(csv.get<std::string>())) ||
+      (entry.value("log", false) == true && !files.contains(kLogFile)))
+    throw std::runtime_error(file.string() +
+                             ": names a file it records no digest of");
   return entry;
 }
 
-bool IsCacheFile(const fs::directory_entry& file) {
-  static const std::set<std::string> kNames = {"entry.json", "log.msgpack.gz",
-                                               "run.csv", "run.csv.gz"};
-  std::error_code ec;
-  return file.is_regular_file(ec) && !file.is_symlink(ec) &&
-         kNames.count(file.path().filename().string()) > 0;
+FileDigest RecordedDigest(const json& entry, const std::string& name) {
+  const json& files = entry.at("files");
+  if (!files.contains(name))
+    throw std::runtime_error("the cache entry records no file " + name);
+  return {files[name]["size_bytes"].get<std::uint64_t>(),
+          files[name]["sha256"].get<std::string>()};
+}
+
+json VerifyCacheEntry(const fs::path& entry_dir) {
+  json entry = ReadCacheEntry(entry_dir);
+  for (const auto& f : entry["files"].items()) {
+    const fs::path path = entry_dir / f.key();
+    const FileDigest recorded = RecordedDigest(entry, f.key());
+    const FileDigest got = CalcFileDigest(path);
+    if (got.size_bytes != recorded.size_bytes)
+      throw std::runtime_error(path.string() + ": " +
+                               std::to_string(got.size_bytes) +
+                               " bytes, not the " +
+                               std::to_string(recorded.size_bytes) +
+                               " its entry records");
+    if (got.sha256 != recorded.sha256)
+      throw std::runtime_error(path.string() +
+                               ": its SHA-256 is not the one its entry "
+                               "records (edited or damaged)");
+  }
+  return entry;
+}
+
+std::vector<std::string> EntryFiles(const json& entry) {
+  std::vector<std::string> names = {kEntryFile};
+  for (const auto& f : entry.at("files").items()) names.push_back(f.key());
+  return names;
 }
 
 RunOutcome ReadCachedOutcome(const fs::path& entry_dir) {
@@ -231,18 +318,19 @@ RunOutcome ReadCachedOutcome(const fs::path& entry_dir) {
     out.wall_s =
         entry.at("wall_s").is_number() ? entry.at("wall_s").get<double>() : 0.0;
   } catch (const std::exception& e) {
-    throw std::runtime_error((entry_dir / "entry.json").string() +
+    throw std::runtime_error((entry_dir / kEntryFile).string() +
                              ": damaged (" + e.what() + ")");
   }
   if (entry.value("log", true))
-    out.log = ReadRunLogFile((entry_dir / "log.msgpack.gz").string());
+    out.log = ReadRunLogFile((entry_dir / kLogFile).string());
   return out;
 }
 
-void LinkOrCopy(const fs::path& from, const fs::path& to) {
+void LinkOrCopy(const fs::path& from, const fs::path& to,
+                const FileDigest& expected) {
   std::error_code ec;
   fs::create_hard_link(from, to, ec);
-  if (ec) fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+  if (ec) CopyVerified(from, to, expected);
 }
 
 }  // namespace mfstudy::study

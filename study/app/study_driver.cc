@@ -101,6 +101,12 @@ class Progress {
     }
   }
 
+  // A line of its own, also on a terminal (a cache entry replaced).
+  void Note(const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Line(text);
+  }
+
   // Ends the status line before the program's last line.
   void Close() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -175,40 +181,88 @@ void ParallelFor(size_t count, int jobs,
   if (error) std::rethrow_exception(error);
 }
 
+// A cache entry that failed its check and was simulated again.
+struct ReplacedEntry {
+  const RunConfig* run;
+  CacheRejection rejection;
+};
+
+struct FoundEntries {
+  std::vector<fs::path> entries;
+  std::vector<ReplacedEntry> replaced;
+};
+
+// What a shard's cache must not hold: an entry that fails its check is
+// edited or damaged evidence, refused by name rather than quietly skipped.
+void RefuseRejectedShardEntries(const StudyConfig& study,
+                                const std::vector<CacheLookup>& lookups) {
+  std::string names;
+  size_t count = 0;
+  for (size_t i = 0; i < lookups.size(); ++i)
+    for (const CacheRejection& r : lookups[i].rejected) {
+      if (r.own) continue;
+      if (++count <= 5)
+        names += "\n  " + study.runs[i].case_name + "/" +
+                 study.runs[i].run_name + ": " + r.reason;
+    }
+  if (count == 0) return;
+  throw std::invalid_argument(
+      std::to_string(count) +
+      " cache entries of the outputs given fail their check (edited or "
+      "damaged); run their shards again:" +
+      names + (count > 5 ? "\n  …" : ""));
+}
+
+std::string ListRuns(const StudyConfig& study, const std::vector<size_t>& runs) {
+  std::string names;
+  for (size_t k = 0; k < runs.size() && k < 10; ++k)
+    names += (k ? ", " : "") + study.runs[runs[k]].case_name + "/" +
+             study.runs[runs[k]].run_name;
+  if (runs.size() > 10) names += ", …";
+  return names;
+}
+
 // Each run's cache entry: found in a cache (unless `force`) or simulated
 // now and stored, on a pool of `jobs` threads. A run's log is on disk, not
-// in memory, once it is stored.
-std::vector<fs::path> FindOrSimulate(const StudyConfig& study,
-                                     const std::vector<std::string>& hashes,
-                                     const RunCache& cache,
-                                     const StudyOptions& options,
-                                     Progress* progress) {
-  std::vector<fs::path> entries(study.runs.size());
-  std::vector<size_t> to_simulate, missing;
+// in memory, once it is stored. An entry of the output's own cache that
+// fails its check is simulated again and said so; one of a shard's is
+// refused (merge simulates nothing).
+FoundEntries FindOrSimulate(const StudyConfig& study,
+                            const std::vector<std::string>& hashes,
+                            const RunCache& cache, const StudyOptions& options,
+                            Progress* progress) {
+  FoundEntries found;
+  found.entries.resize(study.runs.size());
+  std::vector<CacheLookup> lookups(study.runs.size());
+  std::vector<size_t> to_simulate;
   for (size_t i = 0; i < study.runs.size(); ++i) {
-    const std::optional<fs::path> found =
-        options.force ? std::nullopt : cache.Find(hashes[i]);
-    if (found) {
-      entries[i] = *found;
+    if (!options.force) lookups[i] = cache.Find(hashes[i]);
+    if (lookups[i].found) {
+      found.entries[i] = *lookups[i].found;
       progress->FromCache(i, study.runs[i]);
     } else {
       to_simulate.push_back(i);
     }
   }
-  if (!options.simulate && !to_simulate.empty()) {
-    std::string names;
-    for (size_t k = 0; k < to_simulate.size() && k < 10; ++k)
-      names += (k ? ", " : "") + study.runs[to_simulate[k]].case_name + "/" +
-               study.runs[to_simulate[k]].run_name;
-    if (to_simulate.size() > 10) names += ", …";
-    throw std::invalid_argument(std::to_string(to_simulate.size()) + " of " +
-                                std::to_string(study.runs.size()) +
-                                " runs are in none of the outputs given (" +
-                                names + ")");
+  if (!options.simulate) {
+    RefuseRejectedShardEntries(study, lookups);
+    if (!to_simulate.empty())
+      throw std::invalid_argument(std::to_string(to_simulate.size()) + " of " +
+                                  std::to_string(study.runs.size()) +
+                                  " runs are in none of the outputs given (" +
+                                  ListRuns(study, to_simulate) + ")");
   }
-  if (entries.size() > to_simulate.size())
-    progress->Stage(std::to_string(entries.size() - to_simulate.size()) +
-                    " of " + std::to_string(entries.size()) +
+  for (size_t i = 0; i < lookups.size(); ++i)
+    for (const CacheRejection& r : lookups[i].rejected) {
+      found.replaced.push_back({&study.runs[i], r});
+      progress->Note(study.runs[i].case_name + "/" + study.runs[i].run_name +
+                      ": its cache entry is not used and the run is "
+                      "simulated again: " +
+                      r.reason);
+    }
+  if (found.entries.size() > to_simulate.size())
+    progress->Stage(std::to_string(found.entries.size() - to_simulate.size()) +
+                    " of " + std::to_string(found.entries.size()) +
                     " runs from the run cache, " +
                     std::to_string(to_simulate.size()) + " to simulate");
   ParallelFor(to_simulate.size(), options.jobs, [&](size_t k) {
@@ -218,10 +272,21 @@ std::vector<fs::path> FindOrSimulate(const StudyConfig& study,
     const std::unique_ptr<PendingEntry> entry = cache.Begin(hashes[i], cfg);
     const RunOutcome out =
         StreamRun(cfg, entry.get(), ReportReadsLog(cfg), progress->ForRun(i));
-    entries[i] = entry->Commit(out);
+    found.entries[i] = entry->Commit(out);
     progress->Finished(i, cfg, out);
   });
-  return entries;
+  return found;
+}
+
+// results.json's account of the cache entries replaced (none: no key).
+json DescribeReplaced(const std::vector<ReplacedEntry>& replaced) {
+  json list = json::array();
+  for (const ReplacedEntry& r : replaced)
+    list.push_back({{"case", r.run->case_name},
+                    {"run", r.run->run_name},
+                    {"entry", r.rejection.dir.filename().string()},
+                    {"reason", r.rejection.reason}});
+  return list;
 }
 
 // The runs of each case, in file order.
@@ -244,7 +309,7 @@ Cases WriteRuns(const StudyConfig& study,
   Cases cases;
   for (size_t i = 0; i < study.runs.size(); ++i) {
     const RunConfig& cfg = study.runs[i];
-    const json entry = ReadCacheEntry(entries[i]);
+    const json entry = ReadCacheEntry(entries[i]);  // verified by Find
     const fs::path run_dir = tmp / "runs" / cfg.case_name;
     const fs::path cfg_dir = tmp / "config" / cfg.case_name;
     fs::create_directories(run_dir);
@@ -254,7 +319,8 @@ Cases WriteRuns(const StudyConfig& study,
       const std::string file = entry["csv"];
       csv = "runs/" + cfg.case_name + "/" + cfg.run_name +
             file.substr(file.find('.'));
-      LinkOrCopy(entries[i] / file, tmp / csv.get<std::string>());
+      LinkOrCopy(entries[i] / file, tmp / csv.get<std::string>(),
+                 RecordedDigest(entry, file));
     }
     WriteJson(cfg.resolved, cfg_dir / (cfg.run_name + ".json"));
     json& r = (*results)["cases"][cfg.case_name]["runs"][cfg.run_name];
@@ -291,15 +357,19 @@ void KeepCache(const std::vector<std::string>& hashes,
   if (fs::is_directory(cache.dir(), ec))
     for (const auto& e : fs::directory_iterator(cache.dir())) {
       const std::string name = e.path().filename().string();
-      if (keep.count(name) && !kept.count(name) && cache.Find(name))
-        kept[name] = e.path();
+      if (keep.count(name) && !kept.count(name))
+        if (const CacheLookup found = cache.Find(name); found.found)
+          kept[name] = *found.found;
     }
   for (const auto& [hash, dir] : kept) {
-    const fs::path to = tmp / ".cache" / hash;
+    const fs::path to = tmp / kCacheFolder / hash;
     fs::create_directories(to);
-    for (const auto& file : fs::directory_iterator(dir))
-      if (IsCacheFile(file))
-        LinkOrCopy(file.path(), to / file.path().filename());
+    const json entry = ReadCacheEntry(dir);
+    LinkOrCopy(dir / "entry.json", to / "entry.json",
+               CalcFileDigest(dir / "entry.json"));
+    for (const auto& file : entry.at("files").items())
+      LinkOrCopy(dir / file.key(), to / file.key(),
+                 RecordedDigest(entry, file.key()));
   }
 }
 
@@ -418,12 +488,19 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
   for (const std::string& dir : options.cache_sources)
     also.push_back(ResolveOutputPath(dir) / kCacheFolder);
   const RunCache cache(target / kCacheFolder, also);
+  cache.CheckFolders();
+  const bool created = !fs::exists(fs::symlink_status(target));
   Progress progress(study, options.status_line);
   fs::path tmp;
+  MarkOutputFolder(target);  // where the cache grows, and the lock is
+  std::optional<OutputLock> lock;
   try {
-    if (options.simulate) MarkOutputFolder(target);  // where the cache grows
-    const std::vector<fs::path> entries =
+    lock.emplace(target);
+    cache.CheckFolders();  // again, now that no other writer changes it
+    cache.RemoveUnfinished();
+    const FoundEntries found =
         FindOrSimulate(study, hashes, cache, options, &progress);
+    const std::vector<fs::path>& entries = found.entries;
     tmp = MakeStagingDirectory(target);
     fs::create_directories(tmp / "figures");
     json results;
@@ -435,6 +512,8 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     if (!study.description.empty()) results["description"] = study.description;
     if (options.shard[1] > 0)
       results["shard"] = {{"k", options.shard[0]}, {"n", options.shard[1]}};
+    if (!found.replaced.empty())
+      results["cache_entries_replaced"] = DescribeReplaced(found.replaced);
     const Cases cases = WriteRuns(study, hashes, entries, tmp, &results);
     KeepCache(hashes, entries, cache, options.keep, tmp);
     RunExperiments(cases, &progress, &results);
@@ -452,6 +531,12 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     progress.Close();
     std::error_code ec;
     if (!tmp.empty()) fs::remove_all(tmp, ec);
+    // A merge that failed leaves no folder where there was none; a run
+    // keeps what it simulated in its cache, to resume from.
+    if (created && !options.simulate && lock) {
+      lock.reset();
+      fs::remove_all(target, ec);
+    }
     throw;
   }
 }

@@ -22,6 +22,10 @@
 namespace mfstudy::study {
 namespace {
 
+// Bounds on a run's work, checked before it starts.
+constexpr int kMaxUpdatesPerTick = 1000;
+constexpr double kMaxUpdatesPerRun = 1e9;
+
 using internal::Reader;
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -65,6 +69,8 @@ void ReadRobot(Reader r, StudyInputs* inputs, RobotConfig* cfg) {
   }
   if (!fs::exists(cfg->urdf_path))
     r.Fail("urdf", "file not found: " + cfg->urdf_path);
+  if (fs::is_directory(cfg->urdf_path))
+    r.Fail("urdf", "is a folder, not a URDF file: " + cfg->urdf_path);
   try {
     cfg->model =
         std::make_shared<const model::RobotModel>(model::RobotModel::LoadUrdf(
@@ -187,10 +193,11 @@ void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
 void ReadOrientation(Reader r, bool present, const Eigen::Vector3d& z0,
                      OrientationConfig* o, control::Gains* gains) {
   o->enabled = present;
-  o->z_d = r.Vector("axis", 3, z0);
-  if (o->z_d.norm() < 1e-12) r.Fail("axis", "must be a non-zero vector");
-  o->z_d.normalize();
+  o->z_d = surfaces::CalcUnitVector(r.Vector("axis", 3, z0));
+  if (o->z_d.isZero()) r.Fail("axis", "must be a non-zero vector");
   gains->k_orientation = r.Positive("gain_per_s", gains->k_orientation);
+  // Gains::IsValid's bound, said of the key as written here.
+  if (gains->k_orientation > 1e6) r.Fail("gain_per_s", "must be <= 1e6");
   r.Finish();
 }
 
@@ -382,6 +389,12 @@ void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
     c->formulation.kind = control::Formulation::kConditioned;
   c->mode = r.Enum("mode", c->mode, kRnnModes);
   c->updates_per_tick = r.Integer("updates_per_tick", c->updates_per_tick, 1);
+  // The work of a tick is bounded, as the continuous mode's pieces are: past
+  // a thousand updates the sampled network is the converged one, slower.
+  if (c->updates_per_tick > kMaxUpdatesPerTick)
+    r.Fail("updates_per_tick",
+           "must be <= " + std::to_string(kMaxUpdatesPerTick) +
+               " (the converged mode solves each tick exactly)");
   c->max_substep_s = r.NonNegative("max_substep_s", c->max_substep_s);
   ReadJmpi(r.Object("jmpi"), &c->jmpi);
   c->certify = r.Bool("certify", c->certify);
@@ -480,6 +493,25 @@ Eigen::VectorXd CalcReferenceStart(const ReferenceConfig& ref) {
   return ref.x_d;
 }
 
+// A plant that integrates the arm's dynamics needs the last moving link to
+// resist its joint's turning: with neither mass nor inertia about that axis
+// the joint's motion is undetermined (Simbody's integrator stops at t = 0).
+void CheckLastLinkMoves(Reader plant, const RobotConfig& robot) {
+  const model::RobotModel& model = *robot.model;
+  const model::BodyInertia& b = model.bodies().back();
+  const Eigen::Vector3d& a = model.joints().back().axis_J;
+  const Eigen::Matrix3d I_origin =
+      b.I_com + b.mass_kg * (b.p_com.squaredNorm() * Eigen::Matrix3d::Identity() -
+                             b.p_com * b.p_com.transpose());
+  if (a.dot(I_origin * a) > 0) return;
+  plant.Fail("tracking",
+             "the servo plant integrates the arm's dynamics, and the last "
+             "moving link of " +
+                 robot.urdf_path + " (joint \"" + model.joints().back().name +
+                 "\") has no inertia about its joint's axis: give the link "
+                 "mass or inertia, or use \"prescribed\"");
+}
+
 // `"q0": {"ik": {"seed": [...]}}`: the pose inside the joint limits that puts
 // the tool on the surface point closest to the reference's start, with the
 // tool axis along the orientation task's axis (if given) or into the surface
@@ -520,8 +552,9 @@ Eigen::VectorXd SolveStartPose(Reader q0, Reader orientation,
   if (orientation_on) {
     request.axis_W = -on.n_W;
     if (orientation.Has("axis")) {
-      const Eigen::Vector3d axis = orientation.Vector("axis", 3);
-      if (axis.norm() > 1e-12) request.axis_W = axis.normalized();
+      const Eigen::Vector3d axis =
+          surfaces::CalcUnitVector(orientation.Vector("axis", 3));
+      if (!axis.isZero()) request.axis_W = axis;
     }
   }
   const model::InverseKinematicsSummary solved =
@@ -570,6 +603,8 @@ RunConfig ReadRun(const json& merged, const std::string& file,
                        std::to_string(cfg.bounds.q_max[i]) + "]");
   }
   ReadPlant(r.Object("plant"), n, &cfg.plant);
+  if (cfg.plant.tracking == model::Tracking::kServo)
+    CheckLastLinkMoves(r.Object("plant"), cfg.robot);
   ReadSensors(r.Object("sensors"), &cfg.sensors);
   ReadController(r.Object("controller"), cfg.plant.contact.stiffness_N_per_m,
                  &cfg.controller);
@@ -597,6 +632,12 @@ RunConfig ReadRun(const json& merged, const std::string& file,
   if (cfg.duration_s * cfg.control_rate_hz > 1e8) {
     r.Fail("duration_s", "duration_s * control_rate_hz must be <= 1e8 ticks");
   }
+  if (cfg.controller.mode == RnnMode::kSampled &&
+      cfg.duration_s * cfg.control_rate_hz * cfg.controller.updates_per_tick >
+          kMaxUpdatesPerRun)
+    r.Fail("duration_s",
+           "duration_s * control_rate_hz * controller.updates_per_tick must be "
+           "<= 1e9 network updates (a run that could not finish)");
   r.Finish();
   return cfg;
 }
@@ -949,6 +990,9 @@ StudyConfig SelectShard(const StudyConfig& study, int k, int n) {
 }
 
 StudyConfig LoadStudy(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw ConfigError(path + ": is a folder, not a study file");
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open study file");
   std::stringstream ss;

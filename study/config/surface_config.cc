@@ -38,6 +38,8 @@ void ReadSurfaceConfig(internal::Reader r, MeshCache* meshes,
       cfg->require_closed = r.Bool("require_closed", cfg->require_closed);
       if (!fs::exists(cfg->mesh_path))
         r.Fail("path", "file not found: " + cfg->mesh_path);
+      if (fs::is_directory(cfg->mesh_path))
+        r.Fail("path", "is a folder, not a mesh file: " + cfg->mesh_path);
       // Read and checked once per file and closedness rule, not once per run.
       std::shared_ptr<const surfaces::TriangleMesh>& mesh =
           (*meshes)[cfg->mesh_path + (cfg->require_closed ? "\n(closed)" : "")];
@@ -58,13 +60,13 @@ void ReadSurfaceConfig(internal::Reader r, MeshCache* meshes,
       cfg->plane.point_W = r.Vector("point", 3, Eigen::Vector3d::Zero());
       within("point", cfg->plane.point_W);
       cfg->plane.normal_W = r.Vector("normal", 3);
-      if (cfg->plane.normal_W.norm() < 1e-12)
+      if (surfaces::CalcUnitVector(cfg->plane.normal_W).isZero())
         r.Fail("normal", "must be a non-zero vector");
       break;
     case SurfaceType::kCylinder:
       cfg->cylinder.center_W = r.Vector("center", 3);
       cfg->cylinder.axis_W = r.Vector("axis", 3, cfg->cylinder.axis_W);
-      if (cfg->cylinder.axis_W.norm() < 1e-12)
+      if (surfaces::CalcUnitVector(cfg->cylinder.axis_W).isZero())
         r.Fail("axis", "must be a non-zero vector");
       cfg->cylinder.radius_m = r.Positive("radius_m");
       within("center", cfg->cylinder.center_W);

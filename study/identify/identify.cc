@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -355,6 +356,9 @@ void CalcStandardErrors(FitProblem* fp, Params* p, double rss, LawFit* fit) {
 }  // namespace
 
 ContactLog LoadContactLog(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    Fail(path, "is a folder, not a log file");
   std::ifstream in(path);
   if (!in) Fail(path, "cannot open log file");
   return ParseContactLog(in, path);

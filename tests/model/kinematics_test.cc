@@ -191,6 +191,25 @@ TEST(RobotModelTest, RejectsUnphysicalLinks) {
            "type=\"fixed\"><parent link=\"link1\"/><child link=\"side\"/>"
            "</joint></robot>"),
       {"link \"side\"", "not on the chain"}));
+  // Inertia without mass (Simbody's "internal bug" under a dynamic plant),
+  // and a mass beside which the chain's other inertias are round-off (its
+  // triangle-inequality error named neither file nor link).
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      load(mass, "<mass value=\"0\"/>"),
+      {"bad.urdf", "link \"link1\"", "inertia has mass"}));
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      load(mass, "<mass value=\"1e300\"/>"),
+      {"bad.urdf", "link \"link1\"", "mass = 1e+300", "<= 1e6 kg"}));
+  EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(
+      load(mass, "<mass value=\"1e-9\"/>"),
+      {"link \"link1\"", "at most the mass times (10 m)^2"}));
+  // A link with neither mass nor inertia is a frame: allowed.
+  const size_t at = urdf.find(mass);
+  const std::string mass_and_inertia =
+      urdf.substr(at, urdf.find("/>", urdf.find("<inertia", at)) + 2 - at);
+  EXPECT_NO_THROW(load(mass_and_inertia,
+                       "<mass value=\"0\"/><inertia ixx=\"0\" ixy=\"0\" "
+                       "ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>")());
 }
 
 // A chain of parents that loops (urdfdom lets one through) is refused, not

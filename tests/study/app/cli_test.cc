@@ -12,64 +12,21 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "tests/study/app/cli_helpers.h"
 #include "tests/test_utilities.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-// `env`: VAR=value assignments for the command, e.g. a Slurm task's.
-int RunCli(const std::string& args, const std::string& env = "") {
-  const std::string cmd = (env.empty() ? "" : "env " + env + " ") +
-                          std::string(MFSTUDY_BINARY) + " " + args +
-                          " >/dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-class CliTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = mfstudy::testing::UniqueTempDir(
-        "mfstudy_cli_" +
-        std::string(
-            ::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    // A short copy of the paper study, with absolute paths to the robot.
-    std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) +
-                     "/data/studies/paper.json");
-    study_ = nlohmann::json::parse(in);
-    study_["cases"] =
-        nlohmann::json::array({study_["cases"][0]});  // planar_fixed_point
-    for (auto& c : study_["cases"]) {
-      c["robot"]["urdf"] =
-          std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf";
-      c["duration_s"] = 0.7;  // first contact at 0.54 s: a run that never
-      c["settle_s"] = 0.6;    // touched the surface would not be ok
-    }
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Write(const nlohmann::json& j, const std::string& name) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << j.dump(2);
-    return p.string();
-  }
-  fs::path dir_;
-  nlohmann::json study_;
-};
-
-// The output of the CLI with `args` (stdout and stderr) and its exit code.
-std::pair<std::string, int> RunCliOutput(const std::string& args) {
-  const std::string cmd = std::string(MFSTUDY_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string text;
-  char buf[4096];
-  for (size_t got; (got = fread(buf, 1, sizeof buf, pipe)) > 0;)
-    text.append(buf, got);
-  const int rc = pclose(pipe);
-  return {text, WIFEXITED(rc) ? WEXITSTATUS(rc) : -1};
-}
+using mfstudy::testing::CliTest;
+using mfstudy::testing::CountSimulated;
+using mfstudy::testing::ExpectSameFiles;
+using mfstudy::testing::ReadResults;
+using mfstudy::testing::RunCli;
+using mfstudy::testing::RunCliOutput;
+using mfstudy::testing::Slurp;
+using mfstudy::testing::StartRun;
+using mfstudy::testing::WithoutWallTimes;
 
 // --help and --version exit 0; a bare `mfstudy` prints its usage, and it and
 // every other usage error exit 2; help shows defaults.
@@ -88,6 +45,37 @@ TEST_F(CliTest, HelpVersionAndUsageErrors) {
   EXPECT_EQ(RunCli("run s.json --jobs 0"), 2);
   const auto [help, help_rc] = RunCliOutput("run --help");
   EXPECT_NE(help.find("=2"), std::string::npos) << help;  // --jobs' default
+}
+
+// An empty option is a usage error, not the default; a folder where a file
+// belongs, and a file to write in a folder that does not exist, are named
+// as such, with exit code 2.
+TEST_F(CliTest, EmptyOptionsAndFoldersAreNamed) {
+  const std::string s = Write(study_, "s.json");
+  const fs::path out = dir_ / "out";
+  for (const std::string& args :
+       {"run " + s + " --shard ''", "run " + s + " --out ''",
+        "run " + s + " --only ''", std::string("identify ''"),
+        "merge " + s + " --out ''"}) {
+    const auto [text, rc] = RunCliOutput(args);
+    EXPECT_EQ(rc, 2) << args << ": " << text;
+    EXPECT_NE(text.find("must not be empty"), std::string::npos) << text;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  struct Case {
+    std::string args, says;
+  };
+  for (const Case& c :
+       {Case{"run " + dir_.string(), "is a folder, not a study file"},
+        Case{"identify " + dir_.string(), "is a folder, not a log file"},
+        Case{"make-mesh bumpy-plate --out " + (dir_ / "no/plate.off").string(),
+             "the folder " + (dir_ / "no").string() + " does not exist"},
+        Case{"make-mesh bumpy-plate --out " + dir_.string(),
+             "is a folder; name the mesh file"}}) {
+    const auto [text, rc] = RunCliOutput(c.args);
+    EXPECT_EQ(rc, 2) << c.args << ": " << text;
+    EXPECT_NE(text.find(c.says), std::string::npos) << c.args << ": " << text;
+  }
 }
 
 // Not on a terminal: one plain line per finished run, the report stage, the
@@ -333,57 +321,6 @@ TEST_F(CliTest, ShardsFromTheOptionOrFromSlurm) {
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 
-// results.json without what differs between equal studies: wall times.
-nlohmann::json WithoutWallTimes(nlohmann::json j) {
-  if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end();) {
-      const std::string& key = it.key();
-      if (key.size() >= 6 && key.compare(key.size() - 6, 6, "wall_s") == 0) {
-        it = j.erase(it);
-      } else {
-        *it = WithoutWallTimes(*it);
-        ++it;
-      }
-    }
-  } else if (j.is_array()) {
-    for (auto& v : j) v = WithoutWallTimes(v);
-  }
-  return j;
-}
-
-nlohmann::json ReadResults(const fs::path& out) {
-  std::ifstream in(out / "results.json");
-  return nlohmann::json::parse(in);
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// Every file of the two outputs' runs/, figures/ and frames/ byte for byte.
-void ExpectSameFiles(const fs::path& a, const fs::path& b) {
-  size_t files = 0;
-  for (const char* sub : {"runs", "figures", "frames", "config"})
-    for (const auto& e : fs::recursive_directory_iterator(a / sub)) {
-      if (!e.is_regular_file()) continue;
-      const fs::path rel = fs::relative(e.path(), a);
-      EXPECT_TRUE(fs::exists(b / rel)) << rel;
-      EXPECT_TRUE(Slurp(e.path()) == Slurp(b / rel)) << rel;
-      ++files;
-    }
-  EXPECT_GT(files, 10u);
-}
-
-// How many runs a -q study simulated: one "… in X s wall" line each.
-int CountSimulated(const std::string& text) {
-  int n = 0;
-  for (size_t at = 0; (at = text.find(" s wall", at)) != std::string::npos;
-       ++at)
-    ++n;
-  return n;
-}
-
 // A study killed after its first run resumes from the run cache: the run
 // is not simulated again and the output equals an uninterrupted one's.
 TEST_F(CliTest, AnInterruptedStudyResumesToTheSameResults) {
@@ -394,13 +331,7 @@ TEST_F(CliTest, AnInterruptedStudyResumesToTheSameResults) {
   const std::string s = Write(study_, "s.json");
   const fs::path whole = dir_ / "whole", resumed = dir_ / "resumed";
   ASSERT_EQ(RunCli("run " + s + " --out " + whole.string() + " -q -j 1"), 0);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    freopen("/dev/null", "w", stderr);
-    execl(MFSTUDY_BINARY, MFSTUDY_BINARY, "run", s.c_str(), "--out",
-          resumed.c_str(), "-q", "-j", "1", static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t pid = StartRun(s, resumed);
   auto entries = [&] {
     int n = 0;
     std::error_code ec;

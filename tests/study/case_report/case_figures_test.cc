@@ -18,7 +18,7 @@ namespace mfstudy::study {
 namespace {
 
 // The arm at rest with an orientation error growing 0.01 rad per tick.
-RunOutcome StillLog(const RunConfig& cfg, int ticks) {
+RunOutcome StillLogTurning(const RunConfig& cfg, int ticks) {
   RunOutcome out = testing::StillLog(cfg, ticks);
   for (int k = 0; k < ticks; ++k)
     out.log.ticks[k].orientation_error_rad = 0.01 * k;
@@ -30,7 +30,7 @@ TEST(CaseFiguresTest, KindsAndTheDesiredCircle) {
       LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
   const RunConfig& rnn = testing::FindRun(study, "iiwa_circle", "rnn");
   const RunConfig& jmpi = testing::FindRun(study, "iiwa_circle", "jmpi");
-  const RunOutcome a = StillLog(rnn, 50), b = StillLog(jmpi, 50);
+  const RunOutcome a = StillLogTurning(rnn, 50), b = StillLogTurning(jmpi, 50);
   const std::filesystem::path dir =
       testing::UniqueTempDir("mfstudy_case_figures_test");
   std::filesystem::remove_all(dir);

@@ -99,7 +99,75 @@ TEST(ConfigTest, MissingFiles) {
   EXPECT_TRUE(testing::ThrowsContaining<ConfigError>(
       [] { LoadStudy("/nonexistent/study.json"); },
       {"/nonexistent/study.json", "cannot open"}));
+  // A folder where a file belongs is named as a folder.
+  j["cases"][0]["robot"]["urdf"] = "../robots";
+  ExpectError(j, {"robot.urdf", "is a folder, not a URDF file"});
+  j = PaperStudy();
+  j["cases"][0]["surface"] = {{"type", "mesh"}, {"path", "../meshes"}};
+  ExpectError(j, {"surface.path", "is a folder, not a mesh file"});
+  const std::string folder = std::string(MFSTUDY_SOURCE_DIR) + "/data/studies";
+  EXPECT_TRUE(testing::ThrowsContaining<ConfigError>(
+      [&] { LoadStudy(folder); }, {folder, "is a folder, not a study file"}));
 }
+
+// A direction is any non-zero finite vector, however large or small its
+// components: its length is computed without overflow or underflow.
+TEST(ConfigTest, DirectionsOfAnyMagnitude) {
+  nlohmann::json j = PaperStudy();
+  for (const double big : {1e308, 1e300, 1e200}) {
+    j["cases"][0]["surface"]["normal"] = {0, big, big};
+    const StudyConfig s = ParseStudy(j.dump(), kStudyPath);
+    const surfaces::SurfaceProjection on =
+        MakeSurface(s.runs[0].surface)->Project(Eigen::Vector3d(0, 1, 0));
+    EXPECT_NEAR(on.n_W.y(), std::sqrt(0.5), 1e-15) << big;
+    EXPECT_NEAR(on.n_W.z(), std::sqrt(0.5), 1e-15) << big;
+  }
+  j["cases"][0]["surface"]["normal"] = {0, 1e-160, 0};
+  const StudyConfig s = ParseStudy(j.dump(), kStudyPath);
+  EXPECT_EQ(MakeSurface(s.runs[0].surface)
+                ->Project(Eigen::Vector3d(0, 1, 0))
+                .n_W,
+            Eigen::Vector3d::UnitY());
+  j["cases"][0]["surface"]["normal"] = {0, 0, 0};
+  ExpectError(j, {"surface.normal", "must be a non-zero vector"});
+  j = PaperStudy();
+  nlohmann::json& arc = j["cases"][3];
+  ASSERT_EQ(arc["surface"]["type"], "cylinder");
+  arc["surface"]["axis"] = {0, 0, 0};
+  ExpectError(j, {"surface.axis", "must be a non-zero vector"});
+}
+
+// A massless, inertia-less last link is a frame to the prescribed plant but
+// leaves the servo plant's dynamics undetermined: refused for the servo,
+// naming the URDF and the joint.
+TEST(ConfigTest, AServoPlantNeedsTheLastLinkToResistTurning) {
+  std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) +
+                   "/data/robots/planar4.urdf");
+  std::string urdf((std::istreambuf_iterator<char>(in)), {});
+  const size_t at = urdf.rfind("<mass value=");
+  const size_t end = urdf.find("/>", urdf.find("<inertia", at)) + 2;
+  urdf.replace(at, end - at,
+               "<mass value=\"0\"/><inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" "
+               "iyy=\"0\" iyz=\"0\" izz=\"0\"/>");
+  const std::string path = ::testing::TempDir() + "massless_tip.urdf";
+  std::ofstream(path) << urdf;
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["robot"]["urdf"] = path;
+  EXPECT_NO_THROW(ParseStudy(j.dump(), kStudyPath));
+  j["cases"][0]["plant"]["tracking"] = "servo";
+  ExpectError(j, {"plant.tracking", "massless_tip.urdf", "joint \"joint4\"",
+                  "no inertia about its joint's axis"});
+}
+
+// A rule is said of the key the user wrote, with the value.
+TEST(ConfigTest, RulesNameTheKeyAsWritten) {
+  nlohmann::json j = PaperStudy();
+  nlohmann::json& iiwa = j["cases"][4];
+  ASSERT_EQ(iiwa["name"], "iiwa_set_point");
+  iiwa["orientation"]["gain_per_s"] = 1e308;
+  ExpectError(j, {"orientation.gain_per_s = 1e+308", "<= 1e6"});
+}
+
 
 TEST(ConfigTest, MissingRequiredKeyAndBadJson) {
   nlohmann::json j = PaperStudy();
@@ -310,6 +378,14 @@ TEST(ConfigTest, SettingsThatWouldHangAreRefused) {
   j["cases"][0]["controller"]["mode"] = "continuous";
   j["cases"][0]["controller"]["max_substep_s"] = 1e-300;
   ExpectError(j, {"controller.max_substep_s", ">= 1e-3 / control_rate_hz"});
+  // About 1.4e6 s of work, accepted before.
+  j = PaperStudy();
+  j["cases"][0]["controller"]["mode"] = "sampled";
+  j["cases"][0]["controller"]["updates_per_tick"] = 2000000000;
+  ExpectError(j, {"controller.updates_per_tick = 2000000000", "<= 1000"});
+  j["cases"][0]["controller"]["updates_per_tick"] = 1000;
+  j["cases"][0]["duration_s"] = 1e4;
+  ExpectError(j, {"duration_s", "<= 1e9 network updates"});
 }
 
 // Magnitudes that overflow a run (infinite columns, NaN torques, a trap in
@@ -584,6 +660,14 @@ TEST(ConfigTest, StartPoseFromInverseKinematics) {
   EXPECT_NEAR(pose.X_WT.translation().z(), i.surface.plane.point_W.z(), 1e-9);
   EXPECT_LT((pose.X_WT.linear().col(2) + Eigen::Vector3d::UnitZ()).norm(),
             1e-8);
+  // Without a seed: the middle of the ranges is the planar arm's straight,
+  // singular pose, and the restarts find the pose from elsewhere.
+  j = PaperStudy();
+  j["cases"][0]["q0"] = {{"ik", nlohmann::json::object()}};
+  j["cases"][0]["reference"]["x_d"] = {0.25, 0.03};
+  s = ParseStudy(j.dump(), kStudyPath);
+  EXPECT_NEAR(model::CalcToolPosition(s.runs[0].robot_model(), s.runs[0].q0)[0],
+              0.25, 1e-9);
   // No pose reaches a point 1 m away; a seed must keep the limits.
   j = PaperStudy();
   j["cases"][0]["q0"] = {{"ik", nlohmann::json::object()}};
