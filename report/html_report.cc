@@ -133,9 +133,74 @@ void WriteReplacedEntries(const json& results, std::ostream& out) {
   out << "</ul>\n";
 }
 
+// Whether any case was compared with the paper (a `paper` block).
+bool HasPaperBlock(const json& results) {
+  for (const auto& c : results.at("cases").items())
+    if (c.value().contains("comparison")) return true;
+  return false;
+}
+
+// A run's link on the front page: to its reasons in its case.
+std::string RunLink(const std::string& name) {
+  return "<a href=\"#" + Escape(name) + "\">" + Escape(name) + "</a>";
+}
+
+// The runs not ok by what went wrong (results.json `not_ok_by_reason`): each
+// group with its count, its worst amount and its runs (the first ten).
+void WriteNotOkGroups(const json& groups, std::ostream& out) {
+  if (!groups.is_array() || groups.empty()) return;
+  out << "<p>Not <code>ok</code>, by reason (each run under its first "
+         "reason):</p><ul class=\"reason-groups\">";
+  for (json g : groups) {
+    const json names = g.value("names", json::array());
+    out << "<li class=\"reason-group\" data-runs=\"" << Format(g["runs"])
+        << "\"><b>" << Format(g["label"]) << "</b>: " << Format(g["runs"])
+        << " runs";
+    if (g["worst"].is_number())
+      out << ", worst " << Format(g["worst"]) << " " << Format(g["unit"]);
+    out << " (";
+    for (size_t i = 0; i < names.size() && i < 10; ++i)
+      out << (i ? ", " : "") << RunLink(names[i].get<std::string>());
+    if (names.size() > 10) out << ", … " << names.size() - 10 << " more";
+    out << ")</li>";
+  }
+  out << "</ul>\n";
+}
+
+// The runs not ok of cases with a paper block: those the paper shows so (a
+// status figure reproduced, with its source) and those it does not.
+void WriteAgainstThePaper(const json& results, std::ostream& out) {
+  const json summary = results.value("summary", json::object());
+  const json shown = summary.value("not_ok_as_the_paper_shows", json::array());
+  const json unexpected = summary.value("not_ok_unexpected", json::array());
+  // "case/run": its reasons, as the run states them.
+  auto reasons = [&](const std::string& name) {
+    const size_t slash = name.find('/');
+    const json run = results.at("cases")
+                         .value(name.substr(0, slash), json::object())
+                         .value("runs", json::object())
+                         .value(name.substr(slash + 1), json::object());
+    std::string why;
+    for (const json& r : run.value("reasons", json::array()))
+      why += (why.empty() ? "" : "; ") + Format(r);
+    return why;
+  };
+  if (shown.empty() && unexpected.empty()) return;
+  out << "<p class=\"paper-not-ok\">Of the cases compared with the paper: "
+      << shown.size() << " runs not <code>ok</code> as the paper shows, "
+      << "<b>" << unexpected.size() << " unexpected</b>.</p><ul>";
+  for (const json& u : unexpected)
+    out << "<li>unexpected: " << RunLink(u.get<std::string>()) << " ("
+        << reasons(u.get<std::string>()) << ")</li>";
+  for (json e : shown)
+    out << "<li>as the paper shows: " << RunLink(e.value("run", "")) << " ("
+        << Format(e["figure"]) << "; " << Format(e["source"]) << ")</li>";
+  out << "</ul>\n";
+}
+
 void WriteFront(const json& results, std::ostream& out) {
   std::map<std::string, int> by_status;
-  int runs = 0, listed = 0;
+  int runs = 0, not_ok_runs = 0;
   std::string not_ok;
   const std::vector<std::string> cases = CaseOrder(results);
   for (const std::string& c : cases) {
@@ -146,9 +211,8 @@ void WriteFront(const json& results, std::ostream& out) {
       ++by_status[status];
       ++runs;
       if (status == "ok") continue;
-      if (++listed > kMaxListedOnFront) continue;
-      not_ok += "<li><a href=\"#" + Escape(c) + "\">" + Escape(c + "/" + r) +
-                "</a>: " + Escape(status);
+      if (++not_ok_runs > kMaxListedOnFront) continue;
+      not_ok += "<li>" + RunLink(c + "/" + r) + ": " + Escape(status);
       std::string why;
       for (const json& reason : run.value("reasons", json::array()))
         why += (why.empty() ? "" : "; ") + Format(reason);
@@ -156,21 +220,26 @@ void WriteFront(const json& results, std::ostream& out) {
       not_ok += "</li>";
     }
   }
-  out << "<div class=\"summary\"><p><b>Summary:</b> " << cases.size()
-      << " cases, " << runs << " runs:";
+  out << "<div class=\"summary\" data-not-ok=\"" << not_ok_runs
+      << "\"><p><b>Summary:</b> " << cases.size() << " cases, " << runs
+      << " runs:";
   bool first = true;
   for (const auto& [status, count] : by_status) {
     out << (first ? " " : ", ") << count << " " << Escape(status);
     first = false;
   }
   out << ".</p>\n";
+  WriteAgainstThePaper(results, out);
+  WriteNotOkGroups(results.value("not_ok_by_reason", json::array()), out);
   if (!not_ok.empty())
-    out << "<p>Not <code>ok</code>:</p><ul>" << not_ok
-        << (listed > kMaxListedOnFront
-                ? "<li>… and " + std::to_string(listed - kMaxListedOnFront) +
+    out << "<details><summary>Every run not <code>ok</code> (" << not_ok_runs
+        << ")</summary><ul>" << not_ok
+        << (not_ok_runs > kMaxListedOnFront
+                ? "<li>… and " +
+                      std::to_string(not_ok_runs - kMaxListedOnFront) +
                       " more: see each case</li>"
                 : "")
-        << "</ul>\n";
+        << "</ul></details>\n";
   WriteReplacedEntries(results, out);
   out << "</div>\n";
 }
@@ -196,7 +265,8 @@ void WriteHead(const json& results, std::ostream& out) {
     out << "<li><a href=\"#" << Escape(name) << "\">" << Escape(name)
         << "</a></li>";
   out << "</ul>\n";
-  if (results.contains("summary")) WriteSummary(results["summary"], out);
+  if (results.contains("summary") && HasPaperBlock(results))
+    WriteSummary(results["summary"], out);
 }
 
 // The case's comparison rows, in the paper block's order, with the band
@@ -213,8 +283,17 @@ void WritePaperTable(const json& rows, std::ostream& out) {
   };
   for (const json& row : rows) {
     const std::string v = row["verdict"];
+    // A status figure shows the reasons with the status.
+    auto with_reasons = [&](const char* value, const char* reasons) {
+      std::string text = Format(row[value]);
+      const json list = row.value(reasons, json::array());
+      std::string kinds;
+      for (const json& k : list) kinds += (kinds.empty() ? "" : ", ") + Format(k);
+      return kinds.empty() ? text : text + " (" + kinds + ")";
+    };
     out << "<tr><td>" << Format(row["figure"]) << "</td><td>"
-        << Format(row["paper"]) << "</td><td>" << Format(row["ours"])
+        << with_reasons("paper", "paper_reasons") << "</td><td>"
+        << with_reasons("ours", "ours_reasons")
         << "</td><td>" << percent(row["deviation"], "%+.1f %%") << "</td><td>"
         << percent(row["band"], "±%.0f %%") << "</td><td class=\"" << v << "\">"
         << v << "</td><td>" << Format(row["source"])
@@ -585,6 +664,7 @@ void WriteSweep(const std::string& case_name, const json& cs,
         << "</td></tr>\n";
   }
   out << "</table>\n";
+  WriteNotOkGroups(cs.value("not_ok_by_reason", json::array()), out);
   // Each run past a joint bound with the rule that explains it, the
   // unexplained ones open.
   for (json g : s.value("groups", json::array())) {

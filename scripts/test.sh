@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Installs, builds (warnings are errors), and runs every test through ctest.
+# Installs, builds (scripts/build.sh: the build scripts/reproduce.sh makes, so
+# either runs after the other without building again), and runs every test
+# through ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-MFSTUDY_WERROR=ON bash scripts/build.sh
+bash scripts/build.sh
 # The tests' temporary files in a folder of this run's own (std's
 # temp_directory_path reads TMPDIR, GoogleTest's TempDir TEST_TMPDIR): a
 # second test run on the machine cannot clobber them.

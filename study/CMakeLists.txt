@@ -38,7 +38,8 @@ target_link_libraries(mfstudy_experiments PUBLIC mfstudy_run mfstudy_identify)
 # A case's report: figures, 3-D frames, the paper comparison.
 add_library(mfstudy_case_report
   case_report/case_figures.cc case_report/case_frames.cc
-  case_report/paper_comparison.cc case_report/sweep_report.cc)
+  case_report/not_ok_groups.cc case_report/paper_comparison.cc
+  case_report/sweep_report.cc)
 target_include_directories(mfstudy_case_report PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_case_report PUBLIC mfstudy_run mfstudy_report)
 

@@ -98,6 +98,8 @@ add_mfstudy_tests(study_tests
     study/app/run_cache_test.cc
     study/case_report/case_figures_test.cc
     study/case_report/case_frames_test.cc
+    study/case_report/not_ok_groups_test.cc
+    study/case_report/paper_comparison_test.cc
     study/case_report/sweep_report_test.cc
     study/certify/qp_certificate_test.cc
     study/config/config_test.cc

@@ -191,6 +191,7 @@ fs::path PendingEntry::Commit(const RunOutcome& out) {
                 {"status", ToString(out.status)},
                 {"message", out.message},
                 {"reasons", out.reasons},
+                {"reason_kinds", ReasonKindsToJson(out.reason_kinds)},
                 {"metrics", out.metrics},
                 {"solver", out.solver},
                 {"limit_events", out.limit_events},
@@ -312,6 +313,9 @@ RunOutcome ReadCachedOutcome(const fs::path& entry_dir) {
     out.status = *status;
     out.message = entry.at("message").get<std::string>();
     out.reasons = entry.at("reasons").get<std::vector<std::string>>();
+    out.reason_kinds = ReasonKindsFromJson(entry.at("reason_kinds"));
+    if (out.reason_kinds.size() != out.reasons.size())
+      throw std::runtime_error("reason_kinds and reasons differ in length");
     out.solver = entry.at("solver");
     out.metrics = entry.at("metrics");
     out.limit_events = entry.at("limit_events");

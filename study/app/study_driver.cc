@@ -21,6 +21,7 @@
 #include "study/app/version.h"
 #include "study/case_report/case_figures.h"
 #include "study/case_report/case_frames.h"
+#include "study/case_report/not_ok_groups.h"
 #include "study/case_report/paper_comparison.h"
 #include "study/case_report/sweep_report.h"
 #include "study/experiments/experiments.h"
@@ -327,7 +328,8 @@ Cases WriteRuns(const StudyConfig& study,
     if (!cfg.run_description.empty()) r["description"] = cfg.run_description;
     if (!cfg.sweep_values.empty()) r["sweep"] = cfg.sweep_values;
     for (const char* key :
-         {"status", "message", "reasons", "metrics", "solver", "limit_events"})
+         {"status", "message", "reasons", "reason_kinds", "metrics", "solver",
+          "limit_events"})
       r[key] = entry.at(key);
     r["hash"] = hashes[i];
     r["csv"] = csv;
@@ -444,13 +446,24 @@ void WriteCaseReports(const Cases& cases, const fs::path& tmp, int jobs,
       reports[i] = {{"report_error", e.what()}};
     }
   });
+  std::vector<const RunConfig*> all_configs;
+  std::vector<const json*> all_runs;
   for (size_t i = 0; i < cases.order.size(); ++i) {
     const std::string& name = cases.order[i];
     json& c = (*results)["cases"][name];
     c.update(reports[i]);
-    const PaperSpec& paper = cases.runs.at(name).configs.front()->paper;
+    const CaseRuns& runs = cases.runs.at(name);
+    const PaperSpec& paper = runs.configs.front()->paper;
     if (!paper.empty()) c["comparison"] = ComparePaper(paper, c["runs"]);
+    std::vector<const json*> entries;
+    for (const RunConfig* cfg : runs.configs)
+      entries.push_back(&c["runs"][cfg->run_name]);
+    c["not_ok_by_reason"] = GroupNotOkRuns(runs.configs, entries);
+    all_configs.insert(all_configs.end(), runs.configs.begin(),
+                       runs.configs.end());
+    all_runs.insert(all_runs.end(), entries.begin(), entries.end());
   }
+  (*results)["not_ok_by_reason"] = GroupNotOkRuns(all_configs, all_runs);
   // JSON objects have no order: these give the study file's, which the
   // report follows.
   (*results)["case_order"] = cases.order;

@@ -17,7 +17,10 @@ nlohmann::json ComparePaper(const PaperSpec& spec,
                             const nlohmann::json& case_runs);
 
 /// Counts of each verdict over every case's `comparison`, in case order, and
-/// which figures deviate or are not comparable ("case: figure").
+/// which figures deviate or are not comparable ("case: figure"); and each run
+/// not ok of a case with a comparison, `not_ok_as_the_paper_shows` ({run
+/// "case/run", figure, source}: a status(RUN) figure of its case reproduced)
+/// or `not_ok_unexpected` ("case/run").
 nlohmann::json SummarizeComparisons(const nlohmann::json& results,
                                     const std::vector<std::string>& case_order);
 

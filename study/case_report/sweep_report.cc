@@ -109,8 +109,49 @@ double MaxPositionOvershoot(const RunConfig& c, const json& r) {
   return worst;
 }
 
-// Why a run left a joint bound, by the first rule that holds (docs/report.md,
-// "Sweeps"): {"run", "explanation", "detail"}.
+int LimitTicks(const json& metrics) {
+  int ticks = 0;
+  for (const char* k : {"joint_position", "joint_velocity", "joint_torque"})
+    ticks += metrics["violations"].value(k, 0);
+  return ticks;
+}
+
+// The value a figure shows for one run (nullopt: none, e.g. never settled).
+std::optional<double> ValueOf(const Measure& m, const RunConfig& c,
+                              const json& runs,
+                              const std::map<std::string, double>& reductions) {
+  if (std::string(m.key) == kReductionMeasure.key) {
+    const auto it = reductions.find(c.run_name);
+    if (it == reductions.end()) return std::nullopt;
+    return it->second;
+  }
+  const std::optional<double> v = Number(runs.at(c.run_name)["metrics"][m.key]);
+  if (v && m.log && !(*v > 0)) return std::nullopt;  // no place on a log axis
+  return v;
+}
+
+// y = fraction of the values ≤ x: the whole distribution, no bins to choose.
+report::Series Ecdf(const std::string& label, std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  report::Series s;
+  s.label = label;
+  for (size_t i = 0; i < values.size(); ++i) {
+    s.x.push_back(values[i]);
+    s.y.push_back(static_cast<double>(i + 1) / values.size());
+  }
+  return s;
+}
+
+// A file-name-safe form of a key path ("plant.stiffness_N_per_m").
+std::string Stem(const std::string& key) {
+  std::string s;
+  for (char ch : key)
+    s += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+  return s;
+}
+
+}  // namespace
+
 json ExplainLimitException(const RunConfig& c, const json& r) {
   const json v =
       r.value("metrics", json::object()).value("violations", json::object());
@@ -168,49 +209,6 @@ json ExplainLimitException(const RunConfig& c, const json& r) {
   e["detail"] = detail;
   return e;
 }
-
-int LimitTicks(const json& metrics) {
-  int ticks = 0;
-  for (const char* k : {"joint_position", "joint_velocity", "joint_torque"})
-    ticks += metrics["violations"].value(k, 0);
-  return ticks;
-}
-
-// The value a figure shows for one run (nullopt: none, e.g. never settled).
-std::optional<double> ValueOf(const Measure& m, const RunConfig& c,
-                              const json& runs,
-                              const std::map<std::string, double>& reductions) {
-  if (std::string(m.key) == kReductionMeasure.key) {
-    const auto it = reductions.find(c.run_name);
-    if (it == reductions.end()) return std::nullopt;
-    return it->second;
-  }
-  const std::optional<double> v = Number(runs.at(c.run_name)["metrics"][m.key]);
-  if (v && m.log && !(*v > 0)) return std::nullopt;  // no place on a log axis
-  return v;
-}
-
-// y = fraction of the values ≤ x: the whole distribution, no bins to choose.
-report::Series Ecdf(const std::string& label, std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  report::Series s;
-  s.label = label;
-  for (size_t i = 0; i < values.size(); ++i) {
-    s.x.push_back(values[i]);
-    s.y.push_back(static_cast<double>(i + 1) / values.size());
-  }
-  return s;
-}
-
-// A file-name-safe form of a key path ("plant.stiffness_N_per_m").
-std::string Stem(const std::string& key) {
-  std::string s;
-  for (char ch : key)
-    s += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
-  return s;
-}
-
-}  // namespace
 
 bool IsSwept(const std::vector<const RunConfig*>& configs) {
   return std::any_of(configs.begin(), configs.end(), [](const RunConfig* c) {

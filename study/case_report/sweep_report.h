@@ -25,6 +25,12 @@ bool InLargeSweep(const RunConfig& config);
 /// animation. The run cache keeps the log of these runs only.
 bool ReportReadsLog(const RunConfig& config);
 
+/// Why a run left a joint bound, by the first rule that holds (docs/report.md,
+/// "Sweeps"): {"run", "explanation" (infeasible, encoder_error, force_model or
+/// unexplained), "detail"}; `run` is the run's results entry.
+nlohmann::json ExplainLimitException(const RunConfig& config,
+                                     const nlohmann::json& run);
+
 /// A swept case as a whole, from its runs' results entries alone
 /// (results.json `cases.C.sweep_summary`; the rules: docs/report.md,
 /// "Sweeps"):

@@ -42,8 +42,8 @@ bool ParseExpression(const std::string& s, PaperExpression* e) {
       e->kind = fn == "exceeds" ? Kind::kExceeds : Kind::kReaches;
       return e->args.size() == 3;
     }
-    if (fn == "keeps_bounds") {
-      e->kind = Kind::kKeepsBounds;
+    if (fn == "keeps_bounds" || fn == "status") {
+      e->kind = fn == "status" ? Kind::kStatus : Kind::kKeepsBounds;
       return e->args.size() == 1;
     }
     return false;
@@ -80,6 +80,28 @@ bool IsJointBoundCall(Kind kind) {
   return kind == Kind::kExceeds || kind == Kind::kReaches;
 }
 
+// A status entry's `reasons`: reason kinds, each once.
+std::vector<ReasonKind> ReadReasonKinds(internal::Reader* r) {
+  const json& list = r->Get("reasons");
+  std::vector<ReasonKind> kinds;
+  std::string names;
+  for (ReasonKind k : kReasonKinds)
+    names += (names.empty() ? "" : ", ") + std::string(ToString(k));
+  if (!list.is_array() || list.empty())
+    r->Fail("reasons", "must be a non-empty list of reason kinds (" + names +
+                           ")");
+  for (const json& name : list) {
+    const std::optional<ReasonKind> k =
+        name.is_string() ? ParseReasonKind(name.get<std::string>())
+                         : std::nullopt;
+    if (!k) r->Fail("reasons", "each must be one of " + names);
+    if (std::find(kinds.begin(), kinds.end(), *k) != kinds.end())
+      r->Fail("reasons", "names " + name.get<std::string>() + " twice");
+    kinds.push_back(*k);
+  }
+  return kinds;
+}
+
 }  // namespace
 
 const std::vector<std::string>& ScalarMetricNames() { return kScalarMetrics; }
@@ -95,6 +117,7 @@ std::vector<std::string> PaperExpression::Runs() const {
     case Kind::kExceeds:
     case Kind::kReaches:
     case Kind::kKeepsBounds:
+    case Kind::kStatus:
       runs.push_back(args[0]);
       break;
   }
@@ -116,16 +139,23 @@ PaperSpec ReadPaperSpec(const json& spec,
     PaperEntry entry;
     entry.figure = r.String("figure");
     entry.paper = r.Get("paper");
-    if (!entry.paper.is_number() && !entry.paper.is_boolean())
-      r.Fail("paper", "must be a number or true/false");
     const std::string ours = r.String("ours");
     entry.tolerance = r.NonNegative("tolerance", entry.tolerance);
     if (r.Has("note")) entry.note = r.String("note");
     if (r.Has("source")) entry.source = r.String("source");
-    r.Finish();
     PaperExpression& e = entry.ours;
     if (!ParseExpression(ours, &e))
       r.Fail("ours", "not an expression (docs/studies.md, the paper block)");
+    if (e.kind == Kind::kStatus) {
+      if (!entry.paper.is_string() ||
+          !ParseRunStatus(entry.paper.get<std::string>()))
+        r.Fail("paper", "must be \"ok\", \"degraded\" or \"failed\" for "
+                        "status(RUN)");
+      if (r.Has("reasons")) entry.reasons = ReadReasonKinds(&r);
+    } else if (!entry.paper.is_number() && !entry.paper.is_boolean()) {
+      r.Fail("paper", "must be a number or true/false");
+    }
+    r.Finish();
     if (IsJointBoundCall(e.kind) &&
         (std::find(bounds.begin(), bounds.end(), e.args[2]) == bounds.end() ||
          e.args[1].empty() ||

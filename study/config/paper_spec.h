@@ -10,6 +10,9 @@
 //                                 (q_min, q_max, dq_min, dq_max, tau_min, tau_max)
 //   "reaches(RUN, JOINT, BOUND)"  whether it reached (within 1e-6) or went beyond BOUND
 //   "keeps_bounds(RUN)"           whether RUN had no limit violation at all
+//   "status(RUN)"                 RUN's status ("ok", "degraded", "failed"); the
+//                                 entry's "reasons" lists the reason kinds the
+//                                 paper shows it with (none: any)
 // clang-format on
 
 #include <nlohmann/json.hpp>
@@ -17,10 +20,19 @@
 #include <string>
 #include <vector>
 
+#include "study/run/run_status.h"
+
 namespace mfstudy::study {
 
 struct PaperExpression {
-  enum class Kind { kMetric, kReduction, kExceeds, kReaches, kKeepsBounds };
+  enum class Kind {
+    kMetric,
+    kReduction,
+    kExceeds,
+    kReaches,
+    kKeepsBounds,
+    kStatus
+  };
   Kind kind{Kind::kMetric};
   /// kMetric, kReduction: "RUN.METRIC" paths; the others: RUN[, JOINT, BOUND].
   std::vector<std::string> args;
@@ -30,7 +42,7 @@ struct PaperExpression {
 
 struct PaperEntry {
   std::string figure;
-  /// The paper's value: a number or true/false.
+  /// The paper's value: a number or true/false; for status(RUN), a status.
   nlohmann::json paper;
   PaperExpression ours;
   /// Numbers are reproduced when |ours − paper| ≤ tolerance·|paper|.
@@ -38,6 +50,9 @@ struct PaperEntry {
   /// Where the paper states it (e.g. "Fig. 4, Sec. V-B"); empty if not given.
   std::string source;
   std::optional<std::string> note;
+  /// status(RUN): the reasons the paper shows the run with; a run of the
+  /// paper's status with any other reason deviates (empty: any reason).
+  std::vector<ReasonKind> reasons;
 };
 
 using PaperSpec = std::vector<PaperEntry>;

@@ -342,43 +342,55 @@ ContactSummary RunAnalysis::contact() const {
   return state_->contact.Summary();
 }
 
-std::vector<std::string> RunAnalysis::physical_reasons() const {
+std::vector<RunReason> RunAnalysis::physical_reasons() const {
   const State& s = *state_;
-  std::vector<std::string> reasons;
+  std::vector<RunReason> reasons;
   if (s.count == 0) return reasons;
   const ContactSummary c = contact();
-  if (c.first_contact_s < 0) reasons.push_back("never touched the surface");
+  if (c.first_contact_s < 0)
+    reasons.push_back({"never touched the surface",
+                       {ReasonKind::kNeverTouched,
+                        std::numeric_limits<double>::quiet_NaN(), ""}});
   const State::Start& start = *s.first;
   const double start_force_N = start.force_N;
   const double allowed_N = 2 * std::abs(start.force_desired_N) + 1.0;
   if (start.depth_m > 0 && start_force_N > allowed_N) {
     reasons.push_back(
-        Format("starts %.3g m inside the surface, pressing %.4g N (more than "
-               "%.4g N: twice the desired force plus 1 N)",
-               start.depth_m, start_force_N, allowed_N));
+        {Format("starts %.3g m inside the surface, pressing %.4g N (more than "
+                "%.4g N: twice the desired force plus 1 N)",
+                start.depth_m, start_force_N, allowed_N),
+         {ReasonKind::kStartsInside, start.depth_m, "m"}});
   }
   if (c.losses > 0) {
     reasons.push_back(
-        "lost contact " + std::to_string(c.losses) +
-        " time(s) after the first" +
-        Format(" contact, %.6g s in all (longest %.6g s, first at t = %.6g s)",
-               c.lost_s, c.longest_loss_s, c.first_loss_s));
+        {"lost contact " + std::to_string(c.losses) +
+             " time(s) after the first" +
+             Format(" contact, %.6g s in all (longest %.6g s, first at t = "
+                    "%.6g s)",
+                    c.lost_s, c.longest_loss_s, c.first_loss_s),
+         {ReasonKind::kLostContact, c.lost_s, "s"}});
   }
   for (const std::string& name : s.link_order) {
     const LinkPenetration& p = s.links.at(name);
     reasons.push_back(
-        "link " + p.link +
-        Format(" went up to %.3g m into the surface on ", p.max_depth_m) +
-        std::to_string(p.ticks) +
-        Format(" ticks (first at t = %.6g s)", p.first_s));
+        {"link " + p.link +
+             Format(" went up to %.3g m into the surface on ", p.max_depth_m) +
+             std::to_string(p.ticks) +
+             Format(" ticks (first at t = %.6g s)", p.first_s),
+         {ReasonKind::kLinkInSurface, p.max_depth_m, "m"}});
   }
+  static const ReasonKind kBoundReasons[] = {ReasonKind::kJointPosition,
+                                             ReasonKind::kJointVelocity,
+                                             ReasonKind::kJointTorque};
   for (size_t k = 0; k < 3; ++k) {
     const Violation& v = s.violations[k];
     if (v.ticks > 0) {
-      reasons.push_back(std::string(kBoundChannels[k].name) +
-                        " beyond its bounds on " + std::to_string(v.ticks) +
-                        Format(" ticks, by up to %.3g ", v.worst) +
-                        kBoundChannels[k].unit);
+      reasons.push_back({std::string(kBoundChannels[k].name) +
+                             " beyond its bounds on " +
+                             std::to_string(v.ticks) +
+                             Format(" ticks, by up to %.3g ", v.worst) +
+                             kBoundChannels[k].unit,
+                         {kBoundReasons[k], v.worst, kBoundChannels[k].unit}});
     }
   }
   return reasons;
@@ -480,7 +492,7 @@ ContactSummary CalcContactSummary(const std::vector<TickRecord>& ticks) {
   return t.Summary();
 }
 
-std::vector<std::string> FindPhysicalReasons(
+std::vector<RunReason> FindPhysicalReasons(
     const RunConfig& cfg, const std::vector<TickRecord>& ticks) {
   RunAnalysis a(cfg);
   for (const TickRecord& r : ticks) a.Add(r);

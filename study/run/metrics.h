@@ -42,7 +42,7 @@ class RunAnalysis {
   size_t ticks() const;
   ContactSummary contact() const;
   /// FindPhysicalReasons of the records added.
-  std::vector<std::string> physical_reasons() const;
+  std::vector<RunReason> physical_reasons() const;
   /// CalcRunMetrics of the records added, with the run's solver statistics
   /// and wall time.
   nlohmann::json metrics(const nlohmann::json& solver, double wall_s) const;
@@ -65,7 +65,7 @@ constexpr double kViolationTolerance = 1e-9;
 /// about as asked is a start in contact, not a mistake); it lost contact
 /// after the first; or it left a joint bound by more than
 /// kViolationTolerance. Empty when none holds.
-std::vector<std::string> FindPhysicalReasons(
+std::vector<RunReason> FindPhysicalReasons(
     const RunConfig& config, const std::vector<TickRecord>& ticks);
 
 /// The metrics of a run from its log (documented in docs/outputs.md).

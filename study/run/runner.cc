@@ -207,36 +207,75 @@ bool IsRegular(control::SolveStatus s) {
          s == control::SolveStatus::kDirect;
 }
 
+// The reason a tick's irregular solve status gives.
+ReasonKind ReasonOfSolve(control::SolveStatus s) {
+  switch (s) {
+    case control::SolveStatus::kInfeasible:
+      return ReasonKind::kInfeasibleTicks;
+    case control::SolveStatus::kMaxIterations:
+      return ReasonKind::kMaxIterationsTicks;
+    case control::SolveStatus::kNonFinite:
+      return ReasonKind::kNonFiniteTicks;
+    case control::SolveStatus::kConverged:
+    case control::SolveStatus::kSampled:
+    case control::SolveStatus::kDirect:
+      break;
+  }
+  return ReasonKind::kFailed;  // unreachable for an irregular status
+}
+
 // Why a run that went to its end is not ok.
-std::vector<std::string> FindReasons(const SolverStats& stats) {
-  std::vector<std::string> reasons;
+std::vector<RunReason> FindReasons(const SolverStats& stats) {
+  std::vector<RunReason> reasons;
   for (int i = 0; i < control::kNumSolveStatus; ++i) {
     const auto s = static_cast<control::SolveStatus>(i);
     if (!IsRegular(s) && stats.counts[i] > 0)
-      reasons.push_back(std::to_string(stats.counts[i]) + " ticks " +
-                        std::string(control::ToString(s)));
+      reasons.push_back({std::to_string(stats.counts[i]) + " ticks " +
+                             std::string(control::ToString(s)),
+                         {ReasonOfSolve(s),
+                          static_cast<double>(stats.counts[i]), "ticks"}});
   }
   return reasons;
 }
 
-}  // namespace
-
-std::string_view ToString(RunStatus status) {
-  switch (status) {
-    case RunStatus::kOk:
-      return "ok";
-    case RunStatus::kDegraded:
-      return "degraded";
-    case RunStatus::kFailed:
-      return "failed";
-  }
-  return "unknown";
+// A reason the run failed for: no amount.
+void SetFailed(const std::string& text, RunOutcome* out) {
+  out->reasons = {text};
+  out->reason_kinds = {
+      {ReasonKind::kFailed, std::numeric_limits<double>::quiet_NaN(), ""}};
 }
 
-std::optional<RunStatus> ParseRunStatus(std::string_view name) {
-  for (RunStatus s : {RunStatus::kOk, RunStatus::kDegraded, RunStatus::kFailed})
-    if (ToString(s) == name) return s;
-  return std::nullopt;
+}  // namespace
+
+nlohmann::json ReasonKindsToJson(const std::vector<ReasonTag>& tags) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const ReasonTag& t : tags)
+    list.push_back({{"kind", ToString(t.kind)},
+                    {"worst", std::isfinite(t.worst) ? nlohmann::json(t.worst)
+                                                     : nlohmann::json()},
+                    {"unit", t.unit}});
+  return list;
+}
+
+std::vector<ReasonTag> ReasonKindsFromJson(const nlohmann::json& j) {
+  if (!j.is_array()) throw std::runtime_error("reason_kinds: not a list");
+  std::vector<ReasonTag> tags;
+  for (const nlohmann::json& e : j) {
+    const std::optional<ReasonKind> kind =
+        e.is_object() && e.value("kind", nlohmann::json()).is_string()
+            ? ParseReasonKind(e["kind"].get<std::string>())
+            : std::nullopt;
+    const nlohmann::json worst = e.is_object() ? e.value("worst", nlohmann::json())
+                                               : nlohmann::json();
+    if (!kind || !(worst.is_null() || worst.is_number()) ||
+        !e.value("unit", nlohmann::json()).is_string())
+      throw std::runtime_error("reason_kinds: not {kind, worst, unit}");
+    tags.push_back({*kind,
+                    worst.is_null() ? std::numeric_limits<double>::quiet_NaN()
+                                    : worst.get<double>(),
+                    e["unit"].get<std::string>()});
+  }
+  return tags;
 }
 
 namespace {
@@ -391,7 +430,7 @@ void CheckLogSize(const RunConfig& cfg, long num_ticks) {
 void FailAtStart(const std::string& why, RunOutcome* out) {
   out->status = RunStatus::kFailed;
   out->message = "the run failed: " + why;
-  out->reasons = {out->message};
+  SetFailed(out->message, out);
   out->log.ticks.clear();
   out->solver = {{"ticks", 0}, {"status_counts", nlohmann::json::object()}};
 }
@@ -438,7 +477,7 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
       out.message = At(t) +
                     "non-finite values in the plant's state or the "
                     "log; the run stops there";
-      out.reasons = {out.message};
+      SetFailed(out.message, &out);
       break;
     }
     if (!IsRegular(ctl.status) && out.message.empty())
@@ -448,15 +487,19 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
     if (const auto error = loop.Advance(ctl, (k + 1) * dt)) {
       failed = true;
       out.message = At(t) + *error;
-      out.reasons = {"the simulation stopped: " + out.message};
+      SetFailed("the simulation stopped: " + out.message, &out);
       break;
     }
     if (progress && k % kProgressEveryTicks == 0) progress(t, cfg.duration_s);
   }
   if (!failed) {
-    out.reasons = FindReasons(loop.stats());
-    for (std::string& reason : analysis->physical_reasons())
-      out.reasons.push_back(std::move(reason));
+    std::vector<RunReason> reasons = FindReasons(loop.stats());
+    for (RunReason& reason : analysis->physical_reasons())
+      reasons.push_back(std::move(reason));
+    for (RunReason& reason : reasons) {
+      out.reasons.push_back(std::move(reason.text));
+      out.reason_kinds.push_back(std::move(reason.tag));
+    }
     out.status = out.reasons.empty() ? RunStatus::kOk : RunStatus::kDegraded;
   }
   out.solver = loop.SolverJson(analysis->ticks());

@@ -1,6 +1,8 @@
 # libFuzzer targets (scripts/fuzz.sh builds them with clang): the study reader,
-# identify's CSV reader with its fit, the URDF loader, the mesh loader.
-foreach(fuzzer study_reader_fuzz contact_log_fuzz urdf_fuzz mesh_fuzz)
+# identify's CSV reader with its fit, the URDF loader, the mesh loader, the
+# run cache's entry reader and merge's shard reader.
+foreach(fuzzer study_reader_fuzz contact_log_fuzz urdf_fuzz mesh_fuzz
+        cache_entry_fuzz shard_header_fuzz)
   add_executable(${fuzzer} ${fuzzer}.cc)
   target_include_directories(${fuzzer} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${fuzzer} PRIVATE MFSTUDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

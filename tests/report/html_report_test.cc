@@ -57,7 +57,7 @@ TEST(HtmlReportTest, FrontSummaryAndCaptions) {
   const std::string html(std::istreambuf_iterator<char>(in), {});
   EXPECT_NE(html.find("<b>Summary:</b> 1 cases, 2 runs: 1 degraded, 1 ok."),
             std::string::npos);
-  EXPECT_NE(html.find("<a href=\"#c\">c/b</a>: degraded (link forearm went up "
+  EXPECT_NE(html.find("<a href=\"#c/b\">c/b</a>: degraded (link forearm went up "
                       "to 0.1 m into the surface)"),
             std::string::npos);
   // In the case, the status links to the reasons listed under the runs'

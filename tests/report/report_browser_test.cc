@@ -39,8 +39,11 @@ const char* kChromium =
     "--disable-background-networking "
     "--disable-component-update --disable-sync --no-first-run";
 
-// A short copy of the paper study's first case, run into dir/out.
-fs::path RunStudy(const fs::path& dir, const nlohmann::json& sweep) {
+// A short copy of the paper study's first case, run into dir/out; `extra`
+// runs and paper figures are added to the case.
+fs::path RunStudy(const fs::path& dir, const nlohmann::json& sweep,
+                  const nlohmann::json& extra_runs = nlohmann::json::array(),
+                  const nlohmann::json& extra_paper = nlohmann::json::array()) {
   nlohmann::json study = nlohmann::json::parse(
       Slurp(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json"));
   study["cases"] = nlohmann::json::array({study["cases"][0]});
@@ -53,6 +56,8 @@ fs::path RunStudy(const fs::path& dir, const nlohmann::json& sweep) {
     c.erase("paper");
     c["sweep"] = sweep;
   }
+  for (const nlohmann::json& r : extra_runs) c["runs"].push_back(r);
+  for (const nlohmann::json& p : extra_paper) c["paper"].push_back(p);
   std::ofstream(dir / "s.json") << study.dump();
   const fs::path out = dir / "out";
   EXPECT_EQ(
@@ -91,6 +96,25 @@ window.addEventListener('load', () => {
   else if (firstCase && !(summary.compareDocumentPosition(firstCase) &
                           Node.DOCUMENT_POSITION_FOLLOWING))
     bad.push('summary-below-cases');
+  // The front's groups of runs not ok hold each such run once.
+  if (summary) {
+    let grouped = 0;
+    for (const g of summary.querySelectorAll('.reason-group'))
+      grouped += Number(g.dataset.runs);
+    if (grouped !== Number(summary.dataset.notOk))
+      bad.push('groups:' + grouped + '-of-' + summary.dataset.notOk);
+  }
+  // A line about the paper only where a case was compared with it.
+  const compared = document.querySelector(
+      'td.reproduced, td.deviates, td.not_comparable') !== null;
+  const text = [...document.body.children]
+                   .filter((e) => e.tagName !== 'SCRIPT')
+                   .map((e) => e.textContent)
+                   .join(' ');
+  if (/Against the paper/.test(text) !== compared)
+    bad.push('paper-line');
+  if ((document.querySelector('.paper-not-ok') !== null) && !compared)
+    bad.push('paper-not-ok-without-paper');
   document.body.setAttribute('data-check', bad.length ? 'BAD ' + bad.join(' ')
                                                       : 'IMAGES-OK ' + images.length);
 });
@@ -144,9 +168,42 @@ TEST(ReportBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
   ASSERT_EQ(std::system("command -v chromium >/dev/null"), 0)
       << "Debian's chromium is needed (scripts/deps.sh installs it)";
   const fs::path dir = FreshDir("mfstudy_browser_test");
-  const fs::path out = RunStudy(dir, nlohmann::json());
+  // Two runs too short to touch the surface: one the paper block expects
+  // to be so, one it does not; and an expected degradation of rnn, which
+  // does not happen.
+  const nlohmann::json short_run = {{"duration_s", 0.3}, {"settle_s", 0.1}};
+  nlohmann::json expected = short_run, unexpected = short_run;
+  expected["name"] = "short_expected";
+  unexpected["name"] = "short_unexpected";
+  const fs::path out = RunStudy(
+      dir, nlohmann::json(), {expected, unexpected},
+      {{{"figure", "short_expected never touches"},
+        {"source", "a test"},
+        {"paper", "degraded"},
+        {"ours", "status(short_expected)"},
+        {"reasons", {"never_touched"}}},
+       {{"figure", "rnn degraded"},
+        {"source", "a test"},
+        {"paper", "degraded"},
+        {"ours", "status(rnn)"}}});
   // Figures, frames and animations of one case.
   EXPECT_GE(CheckPage(dir, out), 10);
+  const nlohmann::json results =
+      nlohmann::json::parse(Slurp(out / "results.json"));
+  const nlohmann::json& summary = results["summary"];
+  EXPECT_EQ(summary["not_ok_unexpected"],
+            nlohmann::json::array({"planar_fixed_point/short_unexpected"}));
+  ASSERT_EQ(summary["not_ok_as_the_paper_shows"].size(), 1u);
+  EXPECT_EQ(summary["not_ok_as_the_paper_shows"][0]["run"],
+            "planar_fixed_point/short_expected");
+  EXPECT_NE(summary["deviating"].dump().find("rnn degraded"), std::string::npos)
+      << summary.dump();
+  const std::string page = Slurp(out / "index.html");
+  EXPECT_NE(page.find("1 runs not <code>ok</code> as the paper shows, <b>1 "
+                      "unexpected</b>"),
+            std::string::npos);
+  EXPECT_NE(page.find("<b>never touched the surface</b>: 2 runs"),
+            std::string::npos);
 }
 
 // A large sweep's page: its summary, its figures (lazily loaded), every run
@@ -167,6 +224,7 @@ TEST(ReportBrowserTest, ALargeSweepsPage) {
   const std::string page = Slurp(out / "index.html");
   EXPECT_NE(page.find("<h3>The sweep</h3>"), std::string::npos);
   EXPECT_NE(page.find("<details><summary>Every run (20)"), std::string::npos);
+  EXPECT_EQ(page.find("Against the paper"), std::string::npos);
 }
 
 }  // namespace

@@ -194,6 +194,24 @@ TEST(ConfigTest, BadPaperBlock) {
   j = PaperStudy();
   j["cases"][0]["paper"][0]["ours"] = "exceeds(rnn, three, q_min)";
   ExpectError(j, {"paper[0].ours", "JOINT number"});
+  // status(RUN): a status for its value, reason kinds by name.
+  j = PaperStudy();
+  nlohmann::json& f = j["cases"][0]["paper"][0];
+  f["ours"] = "status(rnn)";
+  ExpectError(j, {"paper[0].paper", "\"ok\", \"degraded\" or \"failed\""});
+  f["paper"] = "degraded";
+  f["reasons"] = {"lost_contact", "joint_positon"};
+  ExpectError(j, {"paper[0].reasons", "each must be one of", "joint_position"});
+  f["reasons"] = {"lost_contact", "lost_contact"};
+  ExpectError(j, {"paper[0].reasons", "twice"});
+  f["reasons"] = {"lost_contact"};
+  const StudyConfig s = ParseStudy(j.dump(), kStudyPath);
+  EXPECT_EQ(s.runs[0].paper[0].reasons,
+            std::vector<ReasonKind>{ReasonKind::kLostContact});
+  f["ours"] = "rnn.J_tau_Nms";
+  ExpectError(j, {"paper[0].paper", "must be a number or true/false"});
+  f["paper"] = 1;
+  ExpectError(j, {"paper[0].reasons", "unknown key"});
 }
 
 TEST(ConfigTest, DuplicateRunName) {

@@ -76,6 +76,15 @@ std::string FormatCell(const nlohmann::json& v, const char* format,
   return buf;
 }
 
+// A status figure's status with its reasons, as the page shows it.
+std::string WithReasons(const nlohmann::json& row, const char* value,
+                        const char* reasons) {
+  std::string text = FormatCell(row[value], "%.4g"), kinds;
+  for (const nlohmann::json& k : row.value(reasons, nlohmann::json::array()))
+    kinds += (kinds.empty() ? "" : ", ") + k.get<std::string>();
+  return kinds.empty() ? text : text + " (" + kinds + ")";
+}
+
 // A case's comparison as docs/paper_cases.md shows it.
 std::string RenderComparison(const nlohmann::json& rows) {
   std::string out =
@@ -83,8 +92,8 @@ std::string RenderComparison(const nlohmann::json& rows) {
       "| --- | --- | --- | --- | --- | --- | --- |\n";
   for (const nlohmann::json& r : rows) {
     out += "| " + r["figure"].get<std::string>() + " | " +
-           FormatCell(r["paper"], "%.4g") + " | " +
-           FormatCell(r["ours"], "%.4g") + " | " +
+           WithReasons(r, "paper", "paper_reasons") + " | " +
+           WithReasons(r, "ours", "ours_reasons") + " | " +
            FormatCell(r["deviation"], "%+.1f %%", 100) + " | " +
            FormatCell(r["band"], "±%.0f %%", 100) + " | " +
            r["verdict"].get<std::string>() + " | " +
@@ -107,8 +116,11 @@ TEST_F(PaperStudyTest, DocumentedTablesAreTheResults) {
   std::map<std::string, const PaperSpec*> specs;
   for (const RunConfig& cfg : study.runs) {
     const RunResult& r = Get(cfg.case_name + "/" + cfg.run_name);
-    case_runs[cfg.case_name][cfg.run_name] = {{"metrics", r.metrics},
-                                              {"limit_events", r.events}};
+    case_runs[cfg.case_name][cfg.run_name] = {
+        {"metrics", r.metrics},
+        {"limit_events", r.events},
+        {"status", ToString(r.outcome.status)},
+        {"reason_kinds", ReasonKindsToJson(r.outcome.reason_kinds)}};
     specs[cfg.case_name] = &cfg.paper;
   }
   for (const auto& [name, spec] : specs) {
