@@ -26,6 +26,12 @@ if(MFSTUDY_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# The study's rooms and the test suites compile as unity builds (batches of
+# 4 units share their headers' parse: docs/benchmarks.md, "The build"). Off,
+# each file compiles alone, so a file that lacks an include it needs fails to
+# build: scripts/sanitize.sh builds so.
+option(MFSTUDY_UNITY_BUILD "Compile the study's rooms and the tests as unity builds" ON)
+
 # Eigen before CGAL: CGALConfig prepends its own Find modules.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL 5.5 REQUIRED)

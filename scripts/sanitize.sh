@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Builds the whole project and its tests with AddressSanitizer and
-# UndefinedBehaviorSanitizer (g++) into build-asan/ and runs every test under
-# them (the mutation test, which builds its own mutants, and the sharded-study
-# script tests, which test orchestration and would stand up a cluster again,
-# aside).
+# UndefinedBehaviorSanitizer (g++) into build-asan/, each file compiled alone
+# (no unity build: a file that lacks an include fails here), and runs every
+# test under them (the mutation test, which builds its own mutants, and the
+# sharded-study script tests, which test orchestration and would stand up a
+# cluster again, aside).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
@@ -14,7 +15,8 @@ bash scripts/deps.sh
 flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_CXX_FLAGS="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+  -DMFSTUDY_UNITY_BUILD=OFF >/dev/null
 cmake --build build-asan -j "$(nproc)"
 # Third-party libraries (Mesa's llvmpipe, urdfdom) keep allocations until exit:
 # leaks are not what this run looks for.

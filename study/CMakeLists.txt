@@ -71,7 +71,7 @@ target_link_libraries(mfstudy_app
 # (docs/benchmarks.md, "The build"); certify and identify hold one heavy
 # unit each.
 set_target_properties(mfstudy_config mfstudy_run mfstudy_case_report mfstudy_app
-                      PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+                      PROPERTIES UNITY_BUILD ${MFSTUDY_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 4)
 # g++ takes a unit's included .cc files for headers, whose classes must not
 # hold a type of the file's own anonymous namespace; in a unity unit they
 # may.

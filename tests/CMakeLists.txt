@@ -26,7 +26,7 @@ function(add_mfstudy_tests name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBS")
   add_mfstudy_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE ${arg_LIBS} GTest::gtest_main)
-  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${MFSTUDY_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 4)
   # As for the study's rooms (study/CMakeLists.txt).
   target_compile_options(${name} PRIVATE
                          $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)

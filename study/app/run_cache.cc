@@ -4,7 +4,6 @@
 
 #include <fstream>
 #include <memory>
-#include <set>
 #include <stdexcept>
 #include <system_error>
 
@@ -266,6 +265,19 @@ json ReadCacheEntry(const fs::path& entry_dir) {
       (entry.value("log", false) == true && !files.contains(kLogFile)))
     throw std::runtime_error(file.string() +
                              ": names a file it records no digest of");
+  // What the report reads of every run, whether or not it reads its log.
+  const json status = entry.value("status", json());
+  const json reasons = entry.value("reasons", json());
+  size_t kinds = 0;
+  try {
+    kinds = ReasonKindsFromJson(entry.value("reason_kinds", json())).size();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+  if (!status.is_string() || !ParseRunStatus(status.get<std::string>()) ||
+      !reasons.is_array() || kinds != reasons.size())
+    throw std::runtime_error(file.string() +
+                             ": its status or reasons are not a run's");
   return entry;
 }
 

@@ -344,10 +344,14 @@ std::vector<std::string> WriteOverlayFigures(const CaseRuns& runs,
   std::optional<size_t> rnn, jmpi;
   for (size_t i = 0; i < cfgs.size(); ++i) {
     if (outs[i]->log.ticks.empty()) continue;
-    if (cfgs[i]->controller.variant == Variant::kJmpi) {
-      if (!jmpi) jmpi = i;
-    } else if (!rnn && cfgs[i]->controller.formulation.optimise) {
-      rnn = i;
+    switch (cfgs[i]->controller.variant) {
+      case Variant::kJmpi:
+        if (!jmpi) jmpi = i;
+        break;
+      case Variant::kRnn:
+      case Variant::kRnnNoOpt:
+        if (!rnn && cfgs[i]->controller.formulation.optimise) rnn = i;
+        break;
     }
   }
   if (rnn && jmpi)

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "study/case_report/sweep_report.h"
+#include "study/run/run_outcome.h"
 #include "study/run/run_status.h"
 
 namespace mfstudy::study {

@@ -41,12 +41,10 @@ const Measure kReductionMeasure = {
     false};
 
 bool IsRnnWithTerm(const RunConfig& c) {
-  return c.controller.variant != Variant::kJmpi &&
-         c.controller.formulation.optimise;
+  return IsRnn(c.controller.variant) && c.controller.formulation.optimise;
 }
 bool IsRnnWithoutTerm(const RunConfig& c) {
-  return c.controller.variant != Variant::kJmpi &&
-         !c.controller.formulation.optimise;
+  return IsRnn(c.controller.variant) && !c.controller.formulation.optimise;
 }
 
 // The study file's runs of the case in order, each with its generated runs.

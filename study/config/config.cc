@@ -848,6 +848,17 @@ std::string_view ToString(Variant variant) {
   return "unknown";
 }
 
+bool IsRnn(Variant variant) {
+  switch (variant) {
+    case Variant::kRnn:
+    case Variant::kRnnNoOpt:
+      return true;
+    case Variant::kJmpi:
+      return false;
+  }
+  return false;
+}
+
 std::string_view ToString(KfEstimatorType type) {
   switch (type) {
     case KfEstimatorType::kRls:

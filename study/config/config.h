@@ -82,6 +82,9 @@ struct OrientationConfig {
 /// The controllers a run can use (study key `controller.variant`).
 enum class Variant { kRnn, kRnnNoOpt, kJmpi };
 std::string_view ToString(Variant variant);
+/// Whether the variant is the projection RNN (with or without the torque
+/// term), as against a baseline controller.
+bool IsRnn(Variant variant);
 
 /// How the RNN runs each control tick (docs/controller.md).
 enum class RnnMode {
@@ -232,6 +235,8 @@ struct RunConfig {
   nlohmann::json resolved;
 
   const model::RobotModel& robot_model() const { return *robot.model; }
+  /// One control tick [s].
+  double tick_s() const { return 1.0 / control_rate_hz; }
 };
 
 struct StudyConfig {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "study/config/config.h"
-#include "study/run/runner.h"
+#include "study/run/run_outcome.h"
 
 namespace mfstudy::study {
 

@@ -180,7 +180,7 @@ std::string At(double t) { return "t = " + std::to_string(t) + " s: "; }
 std::unique_ptr<control::KfEstimator> MakeKfEstimator(const RunConfig& cfg) {
   if (!cfg.controller.k_f_estimator) return nullptr;
   KfEstimatorConfig e = *cfg.controller.k_f_estimator;
-  const double dt = 1.0 / cfg.control_rate_hz;
+  const double dt = cfg.tick_s();
   switch (e.type) {
     case KfEstimatorType::kRls:
       return std::make_unique<control::RlsKfEstimator>(e.prior, e.rls);
@@ -311,14 +311,14 @@ class RunLoop {
         CalcTaskToolFrame(robot_, *surface_, pose.X_WT.translation()),
         cfg_.orientation.enabled);
     if (cfg_.controller.midpoint_jacobian && last_omega_.size() > 0)
-      UseMidpointJacobians(robot_, last_omega_, 1.0 / cfg_.control_rate_hz,
+      UseMidpointJacobians(robot_, last_omega_, cfg_.tick_s(),
                            &task);
     const control::KfEstimate k_f = EstimateKf(sensed, pose);
     control::VelocityQp qp =
         control::MakeVelocityQp(task, ref, cfg_.gains, cfg_.bounds,
                                 k_f.k_f_N_per_m, cfg_.controller.formulation);
     if (observe_qp_) observe_qp_(qp);
-    const TickControl ctl = controller_->Step(qp, 1.0 / cfg_.control_rate_hz);
+    const TickControl ctl = controller_->Step(qp, cfg_.tick_s());
     last_omega_ = ctl.omega;
     stats_.AddSolve(ctl);
     TickRecord rec = MakeTickRecord(robot_, s, sensed, pose, task, ref, ctl,
@@ -358,7 +358,7 @@ class RunLoop {
     const surfaces::SurfaceProjection proj =
         surface_->Project(pose.X_WT.translation());
     const double depth = -proj.signed_distance_m;
-    const double dt = 1.0 / cfg_.control_rate_hz;
+    const double dt = cfg_.tick_s();
     const double rate = last_depth_ ? (depth - *last_depth_) / dt : 0.0;
     last_depth_ = depth;
     const double force = sensed.f_W.dot(proj.n_W);
@@ -453,7 +453,7 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
                     const QpObserver& observe_qp, const LogTarget& target,
                     RunAnalysis* analysis, RunOutcome out) {
   RunLoop loop(cfg, observe_qp);
-  const double dt = 1.0 / cfg.control_rate_hz;
+  const double dt = cfg.tick_s();
   const long num_ticks = std::lround(cfg.duration_s * cfg.control_rate_hz);
   if (target.keep || target.read_later) CheckLogSize(cfg, num_ticks);
   if (target.keep) out.log.ticks.reserve(num_ticks + 1);
