@@ -206,6 +206,58 @@ TEST(ReportBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
             std::string::npos);
 }
 
+// `mfstudy run STUDY ARGS --out dir/NAME -q`: the output folder.
+fs::path RunShippedStudy(const fs::path& dir, const std::string& study,
+                         const std::string& args, const std::string& name) {
+  const fs::path out = dir / name;
+  EXPECT_EQ(std::system((std::string(MFSTUDY_BINARY) + " run " +
+                         std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/" +
+                         study + " " + args + " --out " + out.string() +
+                         " -q -j 2 >/dev/null 2>&1")
+                            .c_str()),
+            0);
+  return out;
+}
+
+// The shipped studies' pages as a reader opens them: the paper study's
+// front sorts its runs not ok into those the paper shows and the
+// unexpected, every one of them once (results.json's summary says which);
+// the robustness study's (a fifth of each scenario's first runs) groups its
+// runs not ok by reason and says nothing of a paper. CheckPage checks in
+// the browser that the groups hold each run not ok once and that the paper
+// line is there exactly when a case was compared.
+TEST(ReportBrowserTest, ThePaperAndRobustnessPagesOpenWithTheirFronts) {
+  ASSERT_EQ(std::system("command -v chromium >/dev/null"), 0);
+  const fs::path dir = FreshDir("mfstudy_browser_shipped_test");
+  const fs::path paper = RunShippedStudy(dir, "paper.json", "", "paper");
+  CheckPage(dir, paper);
+  const nlohmann::json results =
+      nlohmann::json::parse(Slurp(paper / "results.json"));
+  const nlohmann::json& summary = results["summary"];
+  size_t not_ok = 0;
+  for (const auto& c : results["cases"].items())
+    for (const auto& r : c.value()["runs"].items())
+      not_ok += r.value()["status"] != "ok";
+  EXPECT_GT(not_ok, 0u);
+  EXPECT_EQ(summary["not_ok_as_the_paper_shows"].size() +
+                summary["not_ok_unexpected"].size(),
+            not_ok);
+  const std::string page = Slurp(paper / "index.html");
+  EXPECT_NE(page.find(std::to_string(
+                          summary["not_ok_as_the_paper_shows"].size()) +
+                      " runs not <code>ok</code> as the paper shows, <b>" +
+                      std::to_string(summary["not_ok_unexpected"].size()) +
+                      " unexpected</b>"),
+            std::string::npos);
+  const fs::path robust = RunShippedStudy(
+      dir, "robustness.json", "--only '*/*-r00[0-4]'", "robustness");
+  CheckPage(dir, robust);
+  const std::string robust_page = Slurp(robust / "index.html");
+  EXPECT_NE(robust_page.find("by reason (each run under its first reason)"),
+            std::string::npos);
+  EXPECT_EQ(robust_page.find("as the paper shows"), std::string::npos);
+}
+
 // A large sweep's page: its summary, its figures (lazily loaded), every run
 // in a folded table, its runs not ok with links to their configs.
 TEST(ReportBrowserTest, ALargeSweepsPage) {
