@@ -841,11 +841,4 @@ RnnFlow IntegrateRnnExactly(const VelocityQp& qp_in, const RnnState& xi,
   return flow;
 }
 
-RnnState StepRnnExplicit(const VelocityQp& qp, const RnnState& xi, double eps,
-                         double dt) {
-  const RnnState d = CalcRnnDerivative(qp, xi, eps);
-  return {xi.omega + dt * d.omega, xi.lambda1 + dt * d.lambda1,
-          xi.lambda2 + dt * d.lambda2};
-}
-
 }  // namespace mfstudy::control

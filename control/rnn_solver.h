@@ -164,8 +164,4 @@ RnnFlow IntegrateRnnExactly(const VelocityQp& qp, const RnnState& xi,
                             double eps, double T, double max_substep_s,
                             int max_pieces = 100000);
 
-/// One explicit-Euler step of (23) with step Δt (the literal transcription).
-RnnState StepRnnExplicit(const VelocityQp& qp, const RnnState& xi, double eps,
-                         double dt);
-
 }  // namespace mfstudy::control

@@ -17,12 +17,4 @@ TriangleMesh MakeHeightFieldPlate(
 /// z = a·sin(2πx/λ)·sin(2πy/λ) + b·((x − xc)² + (y − yc)²) (docs/surfaces.md).
 TriangleMesh MakeBumpyPlate(int cells_per_side);
 
-/// A closed UV sphere, n_lat bands × n_lon sectors.
-TriangleMesh MakeUvSphere(const Eigen::Vector3d& center, double radius,
-                          int n_lat, int n_lon);
-
-/// A closed, capped cylinder along z from z0 to z1 with n sectors.
-TriangleMesh MakeClosedCylinder(const Eigen::Vector2d& center, double radius,
-                                double z0, double z1, int n);
-
 }  // namespace mfstudy::surfaces

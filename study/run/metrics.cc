@@ -492,23 +492,4 @@ ContactSummary CalcContactSummary(const std::vector<TickRecord>& ticks) {
   return t.Summary();
 }
 
-std::vector<RunReason> FindPhysicalReasons(
-    const RunConfig& cfg, const std::vector<TickRecord>& ticks) {
-  RunAnalysis a(cfg);
-  for (const TickRecord& r : ticks) a.Add(r);
-  return a.physical_reasons();
-}
-
-nlohmann::json CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
-  RunAnalysis a(cfg);
-  for (const TickRecord& r : out.log.ticks) a.Add(r);
-  return a.metrics(out.solver, out.wall_s);
-}
-
-nlohmann::json CalcLimitEvents(const RunConfig& cfg, const RunOutcome& out) {
-  RunAnalysis a(cfg);
-  for (const TickRecord& r : out.log.ticks) a.Add(r);
-  return a.limit_events();
-}
-
 }  // namespace mfstudy::study

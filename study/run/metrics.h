@@ -41,12 +41,20 @@ class RunAnalysis {
   /// Records added.
   size_t ticks() const;
   ContactSummary contact() const;
-  /// FindPhysicalReasons of the records added.
+  /// Why a run whose every tick was solved is still not ok
+  /// (docs/outputs.md): it never touched the surface; it started inside it,
+  /// pressing harder than twice the desired normal force plus 1 N (a start
+  /// that already presses about as asked is a start in contact, not a
+  /// mistake); it lost contact after the first; a link went into the
+  /// surface; or it left a joint bound by more than kViolationTolerance.
+  /// Empty when none holds.
   std::vector<RunReason> physical_reasons() const;
-  /// CalcRunMetrics of the records added, with the run's solver statistics
-  /// and wall time.
+  /// The metrics of the records added (documented in docs/outputs.md), with
+  /// the run's solver statistics and wall time.
   nlohmann::json metrics(const nlohmann::json& solver, double wall_s) const;
-  /// CalcLimitEvents of the records added.
+  /// When each joint reached (within 1e-6) or exceeded (by more than 1e-9)
+  /// each of its bounds: [{joint (1-based), bound, kind, t_start_s, t_end_s,
+  /// extreme}], at most 200 events.
   nlohmann::json limit_events() const;
 
  private:
@@ -58,24 +66,5 @@ ContactSummary CalcContactSummary(const std::vector<TickRecord>& ticks);
 
 /// A value beyond a joint bound by more than this is a violation.
 constexpr double kViolationTolerance = 1e-9;
-
-/// Why a run whose every tick was solved is still not ok (docs/outputs.md):
-/// it never touched the surface; it started inside it, pressing harder than
-/// twice the desired normal force plus 1 N (a start that already presses
-/// about as asked is a start in contact, not a mistake); it lost contact
-/// after the first; or it left a joint bound by more than
-/// kViolationTolerance. Empty when none holds.
-std::vector<RunReason> FindPhysicalReasons(
-    const RunConfig& config, const std::vector<TickRecord>& ticks);
-
-/// The metrics of a run from its log (documented in docs/outputs.md).
-nlohmann::json CalcRunMetrics(const RunConfig& config,
-                              const RunOutcome& outcome);
-
-/// When each joint reached (within 1e-6) or exceeded (by more than 1e-9) each
-/// of its bounds: [{joint (1-based), bound, kind, t_start_s, t_end_s,
-/// extreme}], at most 200 events.
-nlohmann::json CalcLimitEvents(const RunConfig& config,
-                               const RunOutcome& outcome);
 
 }  // namespace mfstudy::study

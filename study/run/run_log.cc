@@ -187,13 +187,6 @@ void RunCsvWriter::Close() {
   sink_->Close();
 }
 
-void WriteRunCsv(const RunLog& log, const std::string& path,
-                 const CsvOptions& options) {
-  RunCsvWriter writer(path, log.num_dofs, options);
-  for (const TickRecord& r : log.ticks) writer.Add(r);
-  writer.Close();
-}
-
 namespace {
 
 using nlohmann::json;

@@ -119,10 +119,6 @@ class RunCsvWriter {
   std::optional<TickRecord> held_;
 };
 
-/// Writes a whole log with a RunCsvWriter.
-void WriteRunCsv(const RunLog& log, const std::string& path,
-                 const CsvOptions& options = {});
-
 /// A run's whole log written as the run goes, for the report to read back
 /// (ReadRunLogFile): gzip (level 1) of chunks of up to kTicksPerChunk ticks,
 /// each its size in 8 bytes and an EncodeRunLog. At most one chunk is in

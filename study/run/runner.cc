@@ -200,7 +200,7 @@ std::unique_ptr<control::KfEstimator> MakeKfEstimator(const RunConfig& cfg) {
 
 // A tick solved as its controller solves: the equilibrium, a network read
 // mid-flow (what the sampled and continuous modes are), or a closed-form
-// command. Such runs are judged on contact and limits (FindPhysicalReasons).
+// command. Such runs are judged on contact and limits (RunAnalysis::physical_reasons).
 bool IsRegular(control::SolveStatus s) {
   return s == control::SolveStatus::kConverged ||
          s == control::SolveStatus::kSampled ||

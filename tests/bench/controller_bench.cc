@@ -26,6 +26,7 @@
 #include "study/run/task_state.h"
 #include "surfaces/mesh_generators.h"
 #include "surfaces/surface.h"
+#include "tests/control/explicit_rnn.h"
 
 // Heap allocations are counted by interposing malloc (Eigen allocates with
 // std::malloc, not operator new): glibc's own entry point does the work.

@@ -6,6 +6,7 @@
 
 #include <limits>
 
+#include "tests/control/explicit_rnn.h"
 #include "tests/control/hand_solved_qps.h"
 
 namespace mfstudy::control {

@@ -10,6 +10,7 @@
 
 #include "surfaces/mesh_generators.h"
 #include "surfaces/surface.h"
+#include "tests/surfaces/closed_meshes.h"
 #include "tests/test_utilities.h"
 
 namespace mfstudy::surfaces {

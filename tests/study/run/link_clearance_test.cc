@@ -9,6 +9,7 @@
 #include "study/config/config.h"
 #include "study/run/metrics.h"
 #include "study/run/runner.h"
+#include "tests/study/run/log_replay.h"
 
 namespace mfstudy::study {
 namespace {

@@ -10,6 +10,7 @@
 #include "study/run/metrics.h"
 #include "study/run/runner.h"
 #include "surfaces/mesh_generators.h"
+#include "tests/study/run/log_replay.h"
 #include "tests/test_utilities.h"
 
 namespace mfstudy::study {

@@ -5,6 +5,7 @@
 #include "study/config/config.h"
 #include "study/run/metrics.h"
 #include "study/run/runner.h"
+#include "tests/study/run/log_replay.h"
 #include "tests/test_utilities.h"
 
 namespace mfstudy::study {

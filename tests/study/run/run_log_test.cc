@@ -15,6 +15,14 @@
 namespace mfstudy::study {
 namespace {
 
+// A whole log written as a run writes it, record by record.
+void WriteRunCsv(const RunLog& log, const std::string& path,
+                 const CsvOptions& options = {}) {
+  RunCsvWriter writer(path, log.num_dofs, options);
+  for (const TickRecord& r : log.ticks) writer.Add(r);
+  writer.Close();
+}
+
 std::vector<std::string> SplitCsvLine(const std::string& line) {
   std::vector<std::string> fields;
   std::string field;
