@@ -253,7 +253,9 @@ FoundEntries FindOrSimulate(const StudyConfig& study,
                                   " runs are in none of the outputs given (" +
                                   ListRuns(study, to_simulate) + ")");
   }
-  for (size_t i = 0; i < lookups.size(); ++i)
+  // Merge takes each run from a shard: an entry of its own older output
+  // that fails is simply not used.
+  for (size_t i = 0; i < lookups.size() && options.simulate; ++i)
     for (const CacheRejection& r : lookups[i].rejected) {
       found.replaced.push_back({&study.runs[i], r});
       progress->Note(study.runs[i].case_name + "/" + study.runs[i].run_name +
