@@ -149,10 +149,11 @@ void CopyVerified(const fs::path& from, const fs::path& to,
   const FileDigest got{size, sha.Hex()};
   if (got == expected) return;
   unlink(to.c_str());
-  FailFile(from, "its bytes (" + std::to_string(got.size_bytes) + " bytes, SHA-256 " +
-         got.sha256.substr(0, 12) + ") are not those recorded (" +
-         std::to_string(expected.size_bytes) + " bytes, " +
-         expected.sha256.substr(0, 12) + ")");
+  FailFile(from, "its bytes (" + std::to_string(got.size_bytes) +
+                     " bytes, SHA-256 " + got.sha256.substr(0, 12) +
+                     ") are not those recorded (" +
+                     std::to_string(expected.size_bytes) + " bytes, " +
+                     expected.sha256.substr(0, 12) + ")");
 }
 
 bool IsPlainFolder(const fs::path& path) {

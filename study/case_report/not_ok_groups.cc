@@ -16,12 +16,14 @@ using nlohmann::json;
 
 // The group a joint position within the encoders' error falls in: after
 // every rule a controller can do something about.
-constexpr const char* kWithinEncoderError = "joint_position_within_encoder_error";
+constexpr const char* kWithinEncoderError =
+    "joint_position_within_encoder_error";
 
 std::string Label(const std::string& group) {
   static const std::map<std::string, std::string> kLabels = {
       {"failed", "failed (could not start or go on)"},
-      {"infeasible_ticks", "ticks with no feasible command (least squares used)"},
+      {"infeasible_ticks",
+       "ticks with no feasible command (least squares used)"},
       {"max_iterations_ticks", "ticks whose solve ran out of iterations"},
       {"non_finite_ticks", "ticks with non-finite data"},
       {"never_touched", "never touched the surface"},
@@ -75,15 +77,17 @@ json GroupNotOkRuns(const std::vector<const RunConfig*>& configs,
     const auto [group, worst] = GroupOf(*configs[i], run);
     json& g = groups[group];
     if (g.is_null())
-      g = {{"kind", group}, {"label", Label(group)}, {"runs", 0},
-           {"worst", nullptr}, {"unit", ""}, {"names", json::array()}};
+      g = {{"kind", group}, {"label", Label(group)},
+           {"runs", 0},     {"worst", nullptr},
+           {"unit", ""},    {"names", json::array()}};
     g["runs"] = g["runs"].get<int>() + 1;
     g["names"].push_back(configs[i]->case_name + "/" + configs[i]->run_name);
     if (worst && (g["worst"].is_null() || *worst > g["worst"].get<double>()))
       g["worst"] = *worst;
     for (const json& t : run.value("reason_kinds", json::array()))
       if (t.value("kind", "") == group ||
-          (group == kWithinEncoderError && t.value("kind", "") == "joint_position"))
+          (group == kWithinEncoderError &&
+           t.value("kind", "") == "joint_position"))
         g["unit"] = t.value("unit", "");
   }
   json out = json::array();

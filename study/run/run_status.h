@@ -44,13 +44,17 @@ enum class ReasonKind {
   kJointTorque,
 };
 inline constexpr std::array<ReasonKind, 11> kReasonKinds = {
-    ReasonKind::kFailed,         ReasonKind::kInfeasibleTicks,
-    ReasonKind::kMaxIterationsTicks, ReasonKind::kNonFiniteTicks,
-    ReasonKind::kNeverTouched,   ReasonKind::kStartsInside,
-    ReasonKind::kLostContact,    ReasonKind::kLinkInSurface,
-    ReasonKind::kJointPosition,  ReasonKind::kJointVelocity,
+    ReasonKind::kFailed,
+    ReasonKind::kInfeasibleTicks,
+    ReasonKind::kMaxIterationsTicks,
+    ReasonKind::kNonFiniteTicks,
+    ReasonKind::kNeverTouched,
+    ReasonKind::kStartsInside,
+    ReasonKind::kLostContact,
+    ReasonKind::kLinkInSurface,
+    ReasonKind::kJointPosition,
+    ReasonKind::kJointVelocity,
     ReasonKind::kJointTorque};
-
 
 // The names are the file format (results.json, a study's paper block):
 // header-only, so the study reader checks them without the run's library.

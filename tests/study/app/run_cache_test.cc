@@ -62,8 +62,9 @@ TEST_F(RunCacheTest, ATamperedEntryIsSimulatedAgainAndPublishesTheCleanOutput) {
   const fs::path mine = dir_ / "mine.txt";
   std::ofstream(mine) << "my own file\n";
   auto resize_to = [](const fs::path& file, double fraction) {
-    fs::resize_file(file, static_cast<uintmax_t>(
-                              fraction * static_cast<double>(fs::file_size(file))));
+    fs::resize_file(
+        file, static_cast<uintmax_t>(fraction *
+                                     static_cast<double>(fs::file_size(file))));
   };
   const std::vector<std::pair<std::string, std::function<void()>>> tampers = {
       {"CSV cut to a third", [&] { resize_to(entry / "run.csv", 1.0 / 3); }},
@@ -87,8 +88,7 @@ TEST_F(RunCacheTest, ATamperedEntryIsSimulatedAgainAndPublishesTheCleanOutput) {
          j["metrics"]["J_tau_Nms"] = 12345;
          Overwrite(entry / "entry.json", j.dump(2));
        }},
-      {"entry.json cut in half",
-       [&] { resize_to(entry / "entry.json", 0.5); }},
+      {"entry.json cut in half", [&] { resize_to(entry / "entry.json", 0.5); }},
       {"the entry's folder a link",
        [&] {
          fs::rename(entry, dir_ / "moved");
@@ -137,8 +137,10 @@ TEST_F(RunCacheTest, MergeRefusesAShardWhoseEntryFailsItsCheck) {
   const std::string s = Write(study_, "s.json");
   const fs::path s1 = dir_ / "shard1", s2 = dir_ / "shard2",
                  merged = dir_ / "merged";
-  ASSERT_EQ(RunCli("run " + s + " --shard 1/2 --out " + s1.string() + " -q"), 0);
-  ASSERT_EQ(RunCli("run " + s + " --shard 2/2 --out " + s2.string() + " -q"), 0);
+  ASSERT_EQ(RunCli("run " + s + " --shard 1/2 --out " + s1.string() + " -q"),
+            0);
+  ASSERT_EQ(RunCli("run " + s + " --shard 2/2 --out " + s2.string() + " -q"),
+            0);
   const std::string merge =
       "merge " + s1.string() + " " + s2.string() + " --out " + merged.string();
   const std::string hash =
@@ -155,15 +157,17 @@ TEST_F(RunCacheTest, MergeRefusesAShardWhoseEntryFailsItsCheck) {
   EXPECT_NE(text.find("entry_sha256"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(merged));
   // The other shard's log damaged: refused too.
-  ASSERT_EQ(RunCli("run " + s + " --shard 1/2 --out " + s1.string() + " -q"), 0);
-  const std::string hash2 =
-      ReadResults(s2)["cases"]["planar_fixed_point"]["runs"]["rnn_noopt"]["hash"];
+  ASSERT_EQ(RunCli("run " + s + " --shard 1/2 --out " + s1.string() + " -q"),
+            0);
+  const std::string hash2 = ReadResults(
+      s2)["cases"]["planar_fixed_point"]["runs"]["rnn_noopt"]["hash"];
   Overwrite(s2 / ".cache" / hash2 / "log.msgpack.gz", "damaged");
   std::tie(text, rc) = RunCliOutput(merge + " -q");
   EXPECT_EQ(rc, 2) << text;
   EXPECT_NE(text.find("log.msgpack.gz"), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(merged));
-  ASSERT_EQ(RunCli("run " + s + " --shard 2/2 --out " + s2.string() + " -q"), 0);
+  ASSERT_EQ(RunCli("run " + s + " --shard 2/2 --out " + s2.string() + " -q"),
+            0);
   std::tie(text, rc) = RunCliOutput(merge + " -q");
   EXPECT_EQ(rc, 0) << text;
   // A shard whose run cache is a link is refused before anything is read.
@@ -236,8 +240,8 @@ TEST_F(RunCacheTest, VerifyCacheEntryChecksEveryRecordedFile) {
       ReadResults(out)["cases"]["planar_fixed_point"]["runs"]["rnn"]["hash"];
   const fs::path entry = out / ".cache" / hash;
   const json e = VerifyCacheEntry(entry);
-  EXPECT_EQ(EntryFiles(e),
-            (std::vector<std::string>{"entry.json", "log.msgpack.gz", "run.csv"}));
+  EXPECT_EQ(EntryFiles(e), (std::vector<std::string>{
+                               "entry.json", "log.msgpack.gz", "run.csv"}));
   EXPECT_EQ(RecordedDigest(e, "run.csv"), CalcFileDigest(entry / "run.csv"));
   EXPECT_EQ(CalcFileDigest(entry / "run.csv").size_bytes,
             fs::file_size(entry / "run.csv"));

@@ -14,13 +14,14 @@ namespace {
 using nlohmann::json;
 
 json NotOkRunEntry(const std::string& status, const json& kinds) {
-  return {{"status", status},
-          {"reason_kinds", kinds},
-          {"metrics",
-           {{"violations",
-             {{"joint_position", 0}, {"joint_velocity", 0}, {"joint_torque", 0}}}}},
-          {"solver", {{"status_counts", json::object()}}},
-          {"limit_events", json::array()}};
+  return {
+      {"status", status},
+      {"reason_kinds", kinds},
+      {"metrics",
+       {{"violations",
+         {{"joint_position", 0}, {"joint_velocity", 0}, {"joint_torque", 0}}}}},
+      {"solver", {{"status_counts", json::object()}}},
+      {"limit_events", json::array()}};
 }
 
 json NotOkTag(const char* kind, double worst, const char* unit) {
@@ -34,8 +35,8 @@ TEST(NotOkGroupsTest, EachRunInTheGroupOfItsFirstReason) {
   cfg.bounds.q_max = Eigen::VectorXd::Constant(1, 1.0);
   cfg.sensors.encoder_noise_rad = 1e-4;  // 4 sigma: 4e-4 rad
   std::vector<RunConfig> configs(6, cfg);
-  const char* names[] = {"ok", "failed", "infeasible", "lost_a", "lost_b",
-                         "encoder"};
+  const char* names[] = {"ok",     "failed", "infeasible",
+                         "lost_a", "lost_b", "encoder"};
   for (size_t i = 0; i < 6; ++i) configs[i].run_name = names[i];
   std::vector<json> runs = {
       NotOkRunEntry("ok", json::array()),
@@ -44,16 +45,19 @@ TEST(NotOkGroupsTest, EachRunInTheGroupOfItsFirstReason) {
                                             {"unit", ""}}})),
       // Its later reason does not count twice.
       NotOkRunEntry("degraded", {NotOkTag("lost_contact", 9.0, "s"),
-                       NotOkTag("infeasible_ticks", 5, "ticks")}),
-      NotOkRunEntry("degraded", json::array({NotOkTag("lost_contact", 0.2, "s")})),
+                                 NotOkTag("infeasible_ticks", 5, "ticks")}),
+      NotOkRunEntry("degraded",
+                    json::array({NotOkTag("lost_contact", 0.2, "s")})),
       NotOkRunEntry("degraded", {NotOkTag("lost_contact", 0.5, "s"),
-                       NotOkTag("joint_velocity", 3, "rad/s")}),
+                                 NotOkTag("joint_velocity", 3, "rad/s")}),
       NotOkRunEntry("degraded",
                     json::array({NotOkTag("joint_position", 1e-4, "rad")}))};
   json& encoder = runs[5];
   encoder["metrics"]["violations"]["joint_position"] = 2;
-  encoder["limit_events"] = {
-      {{"kind", "exceeded"}, {"bound", "q_max"}, {"joint", 1}, {"extreme", 1.0001}}};
+  encoder["limit_events"] = {{{"kind", "exceeded"},
+                              {"bound", "q_max"},
+                              {"joint", 1},
+                              {"extreme", 1.0001}}};
   std::vector<const RunConfig*> c;
   std::vector<const json*> r;
   for (size_t i = 0; i < 6; ++i) {

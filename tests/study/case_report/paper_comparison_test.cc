@@ -25,7 +25,8 @@ PaperEntry StatusFigure(const std::string& run, const std::string& status,
   return e;
 }
 
-json StatusRunEntry(const std::string& status, const std::vector<std::string>& kinds) {
+json StatusRunEntry(const std::string& status,
+                    const std::vector<std::string>& kinds) {
   json tags = json::array();
   for (const std::string& k : kinds)
     tags.push_back({{"kind", k}, {"worst", 1}, {"unit", ""}});
@@ -33,15 +34,15 @@ json StatusRunEntry(const std::string& status, const std::vector<std::string>& k
 }
 
 TEST(PaperComparisonTest, StatusFiguresCompareStatusAndReasons) {
-  const json runs = {{"a", StatusRunEntry("degraded", {"joint_position", "lost_contact"})},
-                     {"b", StatusRunEntry("ok", {})},
-                     {"c", StatusRunEntry("degraded", {"infeasible_ticks"})}};
+  const json runs = {
+      {"a", StatusRunEntry("degraded", {"joint_position", "lost_contact"})},
+      {"b", StatusRunEntry("ok", {})},
+      {"c", StatusRunEntry("degraded", {"infeasible_ticks"})}};
   const PaperSpec spec = {
       StatusFigure("a", "degraded", {ReasonKind::kJointPosition}),
       StatusFigure("a", "degraded",
                    {ReasonKind::kLostContact, ReasonKind::kJointPosition}),
-      StatusFigure("b", "degraded", {}),
-      StatusFigure("c", "degraded", {})};
+      StatusFigure("b", "degraded", {}), StatusFigure("c", "degraded", {})};
   const json rows = ComparePaper(spec, runs);
   ASSERT_EQ(rows.size(), 4u);
   EXPECT_EQ(rows[0]["verdict"], "deviates");
@@ -52,10 +53,13 @@ TEST(PaperComparisonTest, StatusFiguresCompareStatusAndReasons) {
   EXPECT_EQ(rows[2]["verdict"], "deviates");  // the degradation did not happen
   EXPECT_EQ(rows[2]["deviation"], "other status");
   EXPECT_EQ(rows[3]["verdict"], "reproduced");  // no reasons listed: any
-  json results = {{"cases",
-                   {{"k", {{"runs", runs}, {"comparison", rows},
-                           {"run_order", {"a", "b", "c"}}}},
-                    {"no_paper", {{"runs", {{"d", StatusRunEntry("degraded", {"x"})}}}}}}}};
+  json results = {
+      {"cases",
+       {{"k",
+         {{"runs", runs},
+          {"comparison", rows},
+          {"run_order", {"a", "b", "c"}}}},
+        {"no_paper", {{"runs", {{"d", StatusRunEntry("degraded", {"x"})}}}}}}}};
   const json summary = SummarizeComparisons(results, {"k", "no_paper"});
   EXPECT_EQ(summary["reproduced"], 2);
   EXPECT_EQ(summary["deviates"], 2);
