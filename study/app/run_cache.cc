@@ -16,16 +16,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // An input file the study names (a URDF, a mesh): a link to it is the
-// user's to make, so it is followed.
+// user's to make, so it is followed to the file it names.
 std::string DigestInputFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot read (to hash the run)");
-  Sha256 sha;
-  std::vector<char> buffer(1 << 16);
-  while (in.read(buffer.data(), buffer.size()) || in.gcount() > 0)
-    sha.Add(buffer.data(), static_cast<size_t>(in.gcount()));
-  if (in.bad()) throw std::runtime_error(path + ": read failed");
-  return sha.Hex();
+  std::error_code ec;
+  const fs::path file = fs::canonical(path, ec);
+  if (ec) throw std::runtime_error(path + ": cannot read (to hash the run)");
+  return CalcFileDigest(file).sha256;
 }
 
 void WriteJsonFile(const json& j, const fs::path& path) {
@@ -217,11 +213,13 @@ fs::path PendingEntry::Commit(const RunOutcome& out) {
 
 json ReadCacheEntry(const fs::path& entry_dir) {
   const fs::path file = entry_dir / kEntryFile;
-  const FileDigest size = CalcFileDigest(file);  // a regular file, not a link
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(file, ec)))
+    throw std::runtime_error(file.string() + ": not a file (or a link)");
   // An entry is flat but for its metrics and its files: a larger or deeper
   // one is no entry.
   constexpr std::uint64_t kMaxEntryBytes = 64 << 20;
-  if (size.size_bytes > kMaxEntryBytes)
+  if (fs::file_size(file, ec) > kMaxEntryBytes || ec)
     throw std::runtime_error(file.string() + ": larger than any entry");
   std::ifstream in(file);
   if (!in) throw std::runtime_error(file.string() + ": cannot read");
