@@ -82,10 +82,8 @@ add_mfstudy_tests(surfaces_tests
 
 add_mfstudy_tests(report_tests
   SOURCES
-    report/html_report_test.cc
     report/osmesa_renderer_test.cc
     report/plot_test.cc
-    report/report_browser_test.cc
     report/text_overlay_test.cc
   LIBS mfstudy_report GIF::GIF PNG::PNG nlohmann_json::nlohmann_json)
 
@@ -106,6 +104,8 @@ add_mfstudy_tests(study_tests
     study/config/sweep_test.cc
     study/experiments/identification_study_test.cc
     study/identify/identify_test.cc
+    study/page/html_page_test.cc
+    study/page/page_browser_test.cc
     study/run/certified_run_test.cc
     study/run/hostile_runs_test.cc
     study/run/link_clearance_test.cc
@@ -113,13 +113,14 @@ add_mfstudy_tests(study_tests
     study/run/physical_checks_test.cc
     study/run/rnn_modes_test.cc
     study/run/run_log_test.cc
+    study/run/run_metrics_test.cc
     study/run/runner_test.cc
     study/run/sensors_test.cc
     study/run/stiffness_segments_test.cc
     study/run/surfaces_study_test.cc
     study/run/task_state_test.cc
-  LIBS mfstudy_app mfstudy_case_report mfstudy_experiments mfstudy_identify
-    mfstudy_certify mfstudy_run mfstudy_config ZLIB::ZLIB)
+  LIBS mfstudy_app mfstudy_page mfstudy_case_report mfstudy_experiments
+    mfstudy_identify mfstudy_certify mfstudy_run mfstudy_config ZLIB::ZLIB)
 
 add_mfstudy_suite(paper_study_test study/run/paper_study_test.cc mfstudy_run mfstudy_case_report)
 add_mfstudy_suite(planar_fixed_point_test study/run/planar_fixed_point_test.cc mfstudy_run)

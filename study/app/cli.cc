@@ -19,6 +19,8 @@
 #include "study/app/version.h"
 #include "study/config/config.h"
 #include "study/config/config_error.h"
+#include "study/identify/identify.h"
+#include "study/run/run_outcome.h"
 #include "surfaces/mesh_generators.h"
 
 namespace mfstudy::study {
@@ -213,7 +215,7 @@ int CountFailed(const nlohmann::json& results) {
   for (const auto& c : results["cases"].items()) {
     failed += c.value().contains("report_error");
     for (const auto& r : c.value()["runs"].items())
-      failed += r.value()["status"] == "failed";
+      failed += RunResultFromJson(r.value()).status == RunStatus::kFailed;
   }
   return failed;
 }
@@ -258,7 +260,9 @@ int DoIdentify(const IdentifyArgs& a) {
   options.quiet = a.quiet;
   // Published either way; a fit that did not converge, or that the log
   // cannot determine, is not a result to use.
-  return RunIdentify(options)["status"] == "converged" ? 0 : 1;
+  return RunIdentify(options)["status"] == ToString(LawFit::Status::kConverged)
+             ? 0
+             : 1;
 }
 
 int DoMakeMesh(const MakeMeshArgs& a) {

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "report/html_report.h"
 #include "study/app/publish.h"
+#include "study/page/html_page.h"
 
 namespace mfstudy::study {
 namespace {
@@ -178,7 +178,7 @@ json RunCompare(const CompareCommandOptions& options) {
         throw std::runtime_error((tmp / "compare.json").string() +
                                  ": cannot write (disk full?)");
     }
-    report::WriteCompareHtml(comparison, (tmp / "index.html").string());
+    WriteCompareHtml(comparison, (tmp / "index.html").string());
     PublishDirectory(tmp, target);
   } catch (...) {
     std::error_code ec;

@@ -180,20 +180,14 @@ fs::path PendingEntry::Commit(const RunOutcome& out) {
     log_->Close();
     files[kLogFile] = ToJson(CalcFileDigest(tmp_ / kLogFile));
   }
-  json entry = {{"hash", hash_},
+  json entry = ToJson(static_cast<const RunResult&>(out));
+  entry.update({{"hash", hash_},
                 {"case", config_.case_name},
                 {"run", config_.run_name},
-                {"status", ToString(out.status)},
-                {"message", out.message},
-                {"reasons", out.reasons},
-                {"reason_kinds", ReasonKindsToJson(out.reason_kinds)},
-                {"metrics", out.metrics},
-                {"solver", out.solver},
-                {"limit_events", out.limit_events},
                 {"wall_s", out.wall_s},
                 {"csv", csv},
                 {"log", log_.has_value()},
-                {"files", files}};
+                {"files", files}});
   // Parsed back, as a reader will see it (a NaN metric is written as null).
   entry = json::parse(entry.dump());
   entry[kEntryDigestKey] = CalcEntryDigest(entry);
@@ -317,18 +311,7 @@ RunOutcome ReadCachedOutcome(const fs::path& entry_dir) {
   const json entry = ReadCacheEntry(entry_dir);
   RunOutcome out;
   try {
-    const std::optional<RunStatus> status =
-        ParseRunStatus(entry.at("status").get<std::string>());
-    if (!status) throw std::runtime_error("unknown status");
-    out.status = *status;
-    out.message = entry.at("message").get<std::string>();
-    out.reasons = entry.at("reasons").get<std::vector<std::string>>();
-    out.reason_kinds = ReasonKindsFromJson(entry.at("reason_kinds"));
-    if (out.reason_kinds.size() != out.reasons.size())
-      throw std::runtime_error("reason_kinds and reasons differ in length");
-    out.solver = entry.at("solver");
-    out.metrics = entry.at("metrics");
-    out.limit_events = entry.at("limit_events");
+    static_cast<RunResult&>(out) = RunResultFromJson(entry);
     out.wall_s =
         entry.at("wall_s").is_number() ? entry.at("wall_s").get<double>() : 0.0;
   } catch (const std::exception& e) {

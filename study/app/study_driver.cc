@@ -15,9 +15,9 @@
 #include <thread>
 #include <vector>
 
-#include "report/html_report.h"
 #include "study/app/publish.h"
 #include "study/app/run_cache.h"
+#include "study/page/html_page.h"
 #include "study/app/version.h"
 #include "study/case_report/case_figures.h"
 #include "study/case_report/case_frames.h"
@@ -296,6 +296,13 @@ json DescribeReplaced(const std::vector<ReplacedEntry>& replaced) {
 struct CaseRuns {
   std::vector<const RunConfig*> configs;
   std::vector<fs::path> entries;
+  CaseResults results;
+  // The results in the order of `configs`.
+  std::vector<const RunResult*> InOrder() const {
+    std::vector<const RunResult*> list;
+    for (const RunConfig* c : configs) list.push_back(&results.at(c->run_name));
+    return list;
+  }
 };
 
 struct Cases {
@@ -329,10 +336,8 @@ Cases WriteRuns(const StudyConfig& study,
     json& r = (*results)["cases"][cfg.case_name]["runs"][cfg.run_name];
     if (!cfg.run_description.empty()) r["description"] = cfg.run_description;
     if (!cfg.sweep_values.empty()) r["sweep"] = cfg.sweep_values;
-    for (const char* key :
-         {"status", "message", "reasons", "reason_kinds", "metrics", "solver",
-          "limit_events"})
-      r[key] = entry.at(key);
+    RunResult result = RunResultFromJson(entry);
+    r.update(ToJson(result));
     r["hash"] = hashes[i];
     r["csv"] = csv;
     r["config"] = "config/" + cfg.case_name + "/" + cfg.run_name + ".json";
@@ -342,8 +347,10 @@ Cases WriteRuns(const StudyConfig& study,
         (*results)["cases"][cfg.case_name]["description"] =
             cfg.case_description;
     }
-    cases.runs[cfg.case_name].configs.push_back(&cfg);
-    cases.runs[cfg.case_name].entries.push_back(entries[i]);
+    CaseRuns& case_runs = cases.runs[cfg.case_name];
+    case_runs.configs.push_back(&cfg);
+    case_runs.entries.push_back(entries[i]);
+    case_runs.results[cfg.run_name] = std::move(result);
   }
   return cases;
 }
@@ -419,11 +426,10 @@ void WriteCaseReports(const Cases& cases, const fs::path& tmp, int jobs,
                       json* results) {
   fs::create_directories(tmp / "frames");
   std::vector<json> reports(cases.order.size());
-  const json& all = *results;  // read only while the pool runs
   ParallelFor(cases.order.size(), jobs, [&](size_t i) {
     const std::string& name = cases.order[i];
     const CaseRuns& runs = cases.runs.at(name);
-    const json& case_runs = all.at("cases").at(name).at("runs");
+    const CaseResults& case_runs = runs.results;
     const bool swept = IsSwept(runs.configs);
     // A case whose figures cannot be drawn keeps its runs; the error is kept
     // with it and the study's exit code says so.
@@ -449,33 +455,33 @@ void WriteCaseReports(const Cases& cases, const fs::path& tmp, int jobs,
     }
   });
   std::vector<const RunConfig*> all_configs;
-  std::vector<const json*> all_runs;
+  std::vector<const RunResult*> all_runs;
+  std::vector<CaseComparison> comparisons;
   for (size_t i = 0; i < cases.order.size(); ++i) {
     const std::string& name = cases.order[i];
     json& c = (*results)["cases"][name];
     c.update(reports[i]);
     const CaseRuns& runs = cases.runs.at(name);
+    // JSON objects have no order: this gives the study file's, which the
+    // report follows.
+    std::vector<std::string> order;
+    for (const RunConfig* cfg : runs.configs) order.push_back(cfg->run_name);
     const PaperSpec& paper = runs.configs.front()->paper;
-    if (!paper.empty()) c["comparison"] = ComparePaper(paper, c["runs"]);
-    std::vector<const json*> entries;
-    for (const RunConfig* cfg : runs.configs)
-      entries.push_back(&c["runs"][cfg->run_name]);
-    c["not_ok_by_reason"] = GroupNotOkRuns(runs.configs, entries);
+    if (!paper.empty()) {
+      comparisons.push_back(
+          {name, order, &runs.results, ComparePaper(paper, runs.results)});
+      c["comparison"] = ToJson(comparisons.back().rows);
+    }
+    const std::vector<const RunResult*> in_order = runs.InOrder();
+    c["not_ok_by_reason"] = GroupNotOkRuns(runs.configs, in_order);
+    c["run_order"] = order;
     all_configs.insert(all_configs.end(), runs.configs.begin(),
                        runs.configs.end());
-    all_runs.insert(all_runs.end(), entries.begin(), entries.end());
+    all_runs.insert(all_runs.end(), in_order.begin(), in_order.end());
   }
   (*results)["not_ok_by_reason"] = GroupNotOkRuns(all_configs, all_runs);
-  // JSON objects have no order: these give the study file's, which the
-  // report follows.
   (*results)["case_order"] = cases.order;
-  for (const std::string& name : cases.order) {
-    json order = json::array();
-    for (const RunConfig* cfg : cases.runs.at(name).configs)
-      order.push_back(cfg->run_name);
-    (*results)["cases"][name]["run_order"] = order;
-  }
-  (*results)["summary"] = SummarizeComparisons(*results, cases.order);
+  (*results)["summary"] = SummarizeComparisons(comparisons);
 }
 
 }  // namespace
@@ -538,7 +544,7 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     results["report_wall_s"] = SecondsSince(report_start);
     results["study_wall_s"] = SecondsSince(start);
     WriteJson(results, tmp / "results.json");
-    report::WriteIndexHtml(results, (tmp / "index.html").string());
+    WriteIndexHtml(results, (tmp / "index.html").string());
     PublishDirectory(tmp, target);
     progress.Close();
     return results;

@@ -130,18 +130,17 @@ std::string WriteKfEstimateFigure(const CaseRuns& c, FigureBatch* batch) {
                    return held > 0 ? held : r.k_f_hat_N_per_m;
                  });
   // That run's offline fit, segment by segment (metrics.k_f_estimate).
-  if (any_ok && c.outs[ref]->metrics.is_object()) {
+  if (any_ok) {
     report::Series fit;
     fit.label = "offline fit (" + c.cfgs[ref]->run_name + ")";
-    const nlohmann::json segments = c.outs[ref]->metrics.value(
-        "/k_f_estimate/segments"_json_pointer, nlohmann::json::array());
-    for (const nlohmann::json& seg : segments) {
-      const nlohmann::json k =
-          seg.value("/offline_fit/k_f_N_per_m"_json_pointer, nlohmann::json());
-      if (!k.is_number() || !(k.get<double>() > 0)) continue;
-      fit.x.insert(fit.x.end(),
-                   {seg.value("change_end_s", 0.0), seg.value("end_s", 0.0)});
-      fit.y.insert(fit.y.end(), 2, k.get<double>());
+    for (const StiffnessSegment& seg :
+         c.outs[ref]->metrics.k_f_estimate.segments) {
+      const auto& values = seg.offline_fit.values;
+      const std::optional<double> k =
+          values ? values->k_f_N_per_m : std::nullopt;
+      if (!k || !(*k > 0)) continue;
+      fit.x.insert(fit.x.end(), {seg.change_end_s, seg.end_s});
+      fit.y.insert(fit.y.end(), 2, *k);
     }
     if (!fit.x.empty()) p.series.push_back(std::move(fit));
   }

@@ -41,14 +41,13 @@ std::string Label(const std::string& group) {
 
 // The group of one run that is not ok, and the worst amount of that kind.
 std::pair<std::string, std::optional<double>> GroupOf(const RunConfig& cfg,
-                                                      const json& run) {
-  const std::vector<ReasonTag> tags =
-      ReasonKindsFromJson(run.value("reason_kinds", json::array()));
+                                                      const RunResult& run) {
+  const std::vector<ReasonTag>& tags = run.reason_kinds;
   std::optional<ReasonKind> first;
   for (ReasonKind k : kReasonKinds)
     for (const ReasonTag& t : tags)
       if (!first && t.kind == k) first = k;
-  if (run.value("status", "") == "failed" || !first)
+  if (run.status == RunStatus::kFailed || !first)
     return {"failed", std::nullopt};
   std::optional<double> worst;
   for (const ReasonTag& t : tags)
@@ -66,14 +65,14 @@ std::pair<std::string, std::optional<double>> GroupOf(const RunConfig& cfg,
 }  // namespace
 
 json GroupNotOkRuns(const std::vector<const RunConfig*>& configs,
-                    const std::vector<const json*>& runs) {
+                    const std::vector<const RunResult*>& runs) {
   std::vector<std::string> order;
   for (ReasonKind k : kReasonKinds) order.emplace_back(ToString(k));
   order.emplace_back(kWithinEncoderError);
   std::map<std::string, json> groups;
   for (size_t i = 0; i < configs.size(); ++i) {
-    const json& run = *runs[i];
-    if (run.value("status", "") == "ok") continue;
+    const RunResult& run = *runs[i];
+    if (run.status == RunStatus::kOk) continue;
     const auto [group, worst] = GroupOf(*configs[i], run);
     json& g = groups[group];
     if (g.is_null())
@@ -84,11 +83,10 @@ json GroupNotOkRuns(const std::vector<const RunConfig*>& configs,
     g["names"].push_back(configs[i]->case_name + "/" + configs[i]->run_name);
     if (worst && (g["worst"].is_null() || *worst > g["worst"].get<double>()))
       g["worst"] = *worst;
-    for (const json& t : run.value("reason_kinds", json::array()))
-      if (t.value("kind", "") == group ||
-          (group == kWithinEncoderError &&
-           t.value("kind", "") == "joint_position"))
-        g["unit"] = t.value("unit", "");
+    for (const ReasonTag& t : run.reason_kinds)
+      if (ToString(t.kind) == group ||
+          (group == kWithinEncoderError && t.kind == ReasonKind::kJointPosition))
+        g["unit"] = t.unit;
   }
   json out = json::array();
   for (const std::string& name : order)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "study/config/config.h"
+#include "study/run/run_outcome.h"
 
 namespace mfstudy::study {
 
@@ -18,9 +19,8 @@ namespace mfstudy::study {
 /// its own after the others. Groups in that order, empty ones left out:
 /// [{kind, label, runs (how many), worst (the largest amount of the group's
 /// kind over its runs, null where the kind has none), unit, names (every
-/// run, "case/run")}]. `configs[i]` and `runs[i]` (the run's results entry)
-/// are one run.
+/// run, "case/run")}]. `configs[i]` and `runs[i]` are one run.
 nlohmann::json GroupNotOkRuns(const std::vector<const RunConfig*>& configs,
-                              const std::vector<const nlohmann::json*>& runs);
+                              const std::vector<const RunResult*>& runs);
 
 }  // namespace mfstudy::study

@@ -15,30 +15,29 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::optional<double> Number(const json& v) {
-  if (v.is_number()) return v.get<double>();
-  return std::nullopt;
-}
-
-// The metrics a sweep's figures show, from a run's results entry.
+// The metrics a sweep's figures show, from a run's results entry: a scalar
+// metric, or (none) the torque reduction against its partner run.
 struct Measure {
-  const char* key;
+  const char* key;    // in the figures' file names
   const char* label;  // gnuplot enhanced text
   const char* caption;
   bool log;
+  std::optional<ScalarMetric> metric;
 };
 const Measure kForceMeasure = {
     "max_normal_force_error_N", "max normal force error after settle [N]",
-    "largest normal force error after settle_s", true};
+    "largest normal force error after settle_s", true,
+    ScalarMetric::kMaxNormalForceError};
 const Measure kPositionMeasure = {
     "max_position_error_m", "max position error after settle [m]",
-    "largest position error after settle_s", true};
+    "largest position error after settle_s", true,
+    ScalarMetric::kMaxPositionError};
 const Measure kReductionMeasure = {
     "torque_reduction",
     "torque reduction 1 - J_{/Symbol t}/J_{/Symbol t,no opt}",
     "torque reduction against the run without the "
     "τ term",
-    false};
+    false, std::nullopt};
 
 bool IsRnnWithTerm(const RunConfig& c) {
   return IsRnn(c.controller.variant) && c.controller.formulation.optimise;
@@ -67,7 +66,7 @@ std::vector<std::pair<std::string, std::vector<const RunConfig*>>> Groups(
 // Torque reductions by the name of the run with the τ term: the first group
 // with the term against the first without it, runs paired by swept values.
 std::map<std::string, double> CalcReductions(
-    const std::vector<const RunConfig*>& configs, const json& runs) {
+    const std::vector<const RunConfig*>& configs, const CaseResults& runs) {
   const auto groups = Groups(configs);
   const std::vector<const RunConfig*>* with = nullptr;
   const std::vector<const RunConfig*>* without = nullptr;
@@ -82,48 +81,40 @@ std::map<std::string, double> CalcReductions(
   for (const RunConfig* c : *with) {
     const auto partner = by_values.find(c->sweep_values.dump());
     if (partner == by_values.end()) continue;
-    const std::optional<double> a =
-        Number(runs.at(c->run_name)["metrics"]["J_tau_Nms"]);
-    const std::optional<double> b =
-        Number(runs.at(partner->second->run_name)["metrics"]["J_tau_Nms"]);
-    if (a && b && *b > 0) reductions[c->run_name] = 1.0 - *a / *b;
+    const double a = runs.at(c->run_name).metrics.J_tau_Nms;
+    const double b = runs.at(partner->second->run_name).metrics.J_tau_Nms;
+    if (b > 0) reductions[c->run_name] = 1.0 - a / b;
   }
   return reductions;
 }
 
 // The largest amount by which the run's joint angles left their bounds
 // [rad], from its limit events.
-double MaxPositionOvershoot(const RunConfig& c, const json& r) {
+double MaxPositionOvershoot(const RunConfig& c, const RunResult& r) {
   double worst = 0;
-  for (const json& e : r.value("limit_events", json::array())) {
-    if (e.value("kind", "") != "exceeded") continue;
-    const std::string bound = e.value("bound", "");
-    const int j = e.value("joint", 0) - 1;
-    const std::optional<double> x = Number(e.value("extreme", json()));
-    if (!x || j < 0 || j >= c.bounds.q_max.size()) continue;
-    if (bound == "q_max") worst = std::max(worst, *x - c.bounds.q_max[j]);
-    if (bound == "q_min") worst = std::max(worst, c.bounds.q_min[j] - *x);
+  for (const LimitEvent& e : r.limit_events) {
+    if (e.kind != LimitEventKind::kExceeded) continue;
+    const int j = e.joint - 1;
+    if (j < 0 || j >= c.bounds.q_max.size()) continue;
+    if (e.bound == JointBound::kQMax)
+      worst = std::max(worst, e.extreme - c.bounds.q_max[j]);
+    if (e.bound == JointBound::kQMin)
+      worst = std::max(worst, c.bounds.q_min[j] - e.extreme);
   }
   return worst;
 }
 
-int LimitTicks(const json& metrics) {
-  int ticks = 0;
-  for (const char* k : {"joint_position", "joint_velocity", "joint_torque"})
-    ticks += metrics["violations"].value(k, 0);
-  return ticks;
-}
-
 // The value a figure shows for one run (nullopt: none, e.g. never settled).
 std::optional<double> ValueOf(const Measure& m, const RunConfig& c,
-                              const json& runs,
+                              const CaseResults& runs,
                               const std::map<std::string, double>& reductions) {
-  if (std::string(m.key) == kReductionMeasure.key) {
+  if (!m.metric) {
     const auto it = reductions.find(c.run_name);
     if (it == reductions.end()) return std::nullopt;
     return it->second;
   }
-  const std::optional<double> v = Number(runs.at(c.run_name)["metrics"][m.key]);
+  const std::optional<double> v =
+      GetScalarMetric(runs.at(c.run_name).metrics, *m.metric);
   if (v && m.log && !(*v > 0)) return std::nullopt;  // no place on a log axis
   return v;
 }
@@ -150,15 +141,11 @@ std::string Stem(const std::string& key) {
 
 }  // namespace
 
-json ExplainLimitException(const RunConfig& c, const json& r) {
-  const json v =
-      r.value("metrics", json::object()).value("violations", json::object());
-  const int position = v.value("joint_position", 0),
-            speed = v.value("joint_velocity", 0),
-            torque = v.value("joint_torque", 0);
-  const int infeasible = r.value("solver", json::object())
-                             .value("status_counts", json::object())
-                             .value("infeasible", 0);
+json ExplainLimitException(const RunConfig& c, const RunResult& r) {
+  const ViolationTicks& v = r.metrics.violations;
+  const long position = v.joint_position, speed = v.joint_velocity,
+             torque = v.joint_torque;
+  const long infeasible = r.solver.count(control::SolveStatus::kInfeasible);
   const SensorConfig& sn = c.sensors;
   const model::ContactParams& law = c.plant.contact;
   const double encoder_error = 4 * sn.encoder_noise_rad +
@@ -169,7 +156,7 @@ json ExplainLimitException(const RunConfig& c, const json& r) {
   json e = {{"run", c.run_name}};
   if (infeasible > 0) {
     std::snprintf(detail, sizeof detail,
-                  "the QP had no feasible point on %d ticks (the least-squares "
+                  "the QP had no feasible point on %ld ticks (the least-squares "
                   "command is used there)",
                   infeasible);
     e["explanation"] = "infeasible";
@@ -186,7 +173,7 @@ json ExplainLimitException(const RunConfig& c, const json& r) {
               sn.force_bias_N != 0 || law.law != model::ContactLaw::kLinear ||
               c.controller.k_f_N_per_m != law.stiffness_N_per_m)) {
     std::snprintf(detail, sizeof detail,
-                  "the contact torque past its bound on %d ticks: the "
+                  "the contact torque past its bound on %ld ticks: the "
                   "controller bounds the torque of its own contact model "
                   "(normal force k_f depth, no friction), and the plant's "
                   "force differs (friction %.2g, force noise %.2g N, bias "
@@ -198,8 +185,8 @@ json ExplainLimitException(const RunConfig& c, const json& r) {
     e["explanation"] = "force_model";
   } else {
     std::snprintf(detail, sizeof detail,
-                  "%d ticks past an angle bound (by up to %.3g rad), %d past a "
-                  "speed bound, %d past a torque bound, with every tick "
+                  "%ld ticks past an angle bound (by up to %.3g rad), %ld past "
+                  "a speed bound, %ld past a torque bound, with every tick "
                   "feasible",
                   position, overshoot, speed, torque);
     e["explanation"] = "unexplained";
@@ -224,22 +211,23 @@ bool ReportReadsLog(const RunConfig& c) {
 }
 
 json SummarizeSweep(const std::vector<const RunConfig*>& configs,
-                    const json& runs) {
+                    const CaseResults& runs) {
   json summary;
   std::set<std::string> keys;
   json status_counts = {{"ok", 0}, {"degraded", 0}, {"failed", 0}};
   json failing = json::array();
   for (const RunConfig* c : configs) {
     for (const auto& item : c->sweep_values.items()) keys.insert(item.key());
-    const json& r = runs.at(c->run_name);
-    const std::string status = r.value("status", "failed");
-    status_counts[status] = status_counts.value(status, 0) + 1;
-    if (status != "ok")
-      failing.push_back({{"run", c->run_name},
-                         {"status", status},
-                         {"reasons", r.value("reasons", json::array())},
-                         {"message", r.value("message", "")},
-                         {"config", r.value("config", "")}});
+    const RunResult& r = runs.at(c->run_name);
+    const std::string status(ToString(r.status));
+    status_counts[status] = status_counts[status].get<int>() + 1;
+    if (r.status != RunStatus::kOk)
+      failing.push_back(
+          {{"run", c->run_name},
+           {"status", status},
+           {"reasons", r.reasons},
+           {"message", r.message},
+           {"config", "config/" + c->case_name + "/" + c->run_name + ".json"}});
   }
   summary["runs"] = configs.size();
   summary["status_counts"] = status_counts;
@@ -253,23 +241,20 @@ json SummarizeSweep(const std::vector<const RunConfig*>& configs,
                       {"force_model", 0},
                       {"unexplained", 0}};
     for (const RunConfig* c : members) {
-      const json& r = runs.at(c->run_name);
-      const json& m = r["metrics"];
-      ok += r["status"] == "ok";
-      failed += r["status"] == "failed";
-      if (LimitTicks(m) == 0) {
+      const RunResult& r = runs.at(c->run_name);
+      const RunMetrics& m = r.metrics;
+      ok += r.status == RunStatus::kOk;
+      failed += r.status == RunStatus::kFailed;
+      if (m.violations.total() == 0) {
         ++within;
       } else {
         exceptions.push_back(ExplainLimitException(*c, r));
         const std::string why = exceptions.back()["explanation"];
         explained[why] = explained[why].get<int>() + 1;
       }
-      const std::optional<double> f = Number(m["max_normal_force_error_N"]),
-                                  p = Number(m["max_position_error_m"]);
-      force += f && *f <= c->report.force_band_N;
-      position += p && *p <= c->report.position_band_m;
-      contact += !m["first_contact_s"].is_null() &&
-                 m["contact"].value("losses", 1) == 0;
+      force += m.settled.normal_force_N <= c->report.force_band_N;
+      position += m.settled.position_m <= c->report.position_band_m;
+      contact += m.contact.first_contact_s >= 0 && m.contact.losses == 0;
     }
     groups.push_back(
         {{"run", name},
@@ -306,7 +291,7 @@ json SummarizeSweep(const std::vector<const RunConfig*>& configs,
 
 json WriteSweepFigures(const std::string& case_name,
                        const std::vector<const RunConfig*>& configs,
-                       const json& runs, const json& summary,
+                       const CaseResults& runs, const json& summary,
                        const fs::path& dir) {
   const std::map<std::string, double> reductions =
       CalcReductions(configs, runs);
@@ -365,13 +350,15 @@ json WriteSweepFigures(const std::string& case_name,
       p.y_label = m.label;
       p.log_x = positive && hi > 20 * lo;  // a range over decades
       p.log_y = m.log;
-      const std::pair<const char*, const char*> kStatusColors[] = {
-          {"ok", "#2ca02c"}, {"degraded", "#ff7f0e"}, {"failed", "#d62728"}};
+      const std::pair<RunStatus, const char*> kStatusColors[] = {
+          {RunStatus::kOk, "#2ca02c"},
+          {RunStatus::kDegraded, "#ff7f0e"},
+          {RunStatus::kFailed, "#d62728"}};
       for (const auto& [status, color] : kStatusColors) {
         report::Series s;
-        s.label = status;
+        s.label = ToString(status);
         for (const RunConfig* c : configs) {
-          if (runs.at(c->run_name).value("status", "") != status) continue;
+          if (runs.at(c->run_name).status != status) continue;
           const auto v = ValueOf(m, *c, runs, reductions);
           if (!v) continue;
           s.x.push_back(c->sweep_values[key].get<double>());

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "study/config/config.h"
+#include "study/run/run_outcome.h"
 
 namespace mfstudy::study {
 
@@ -27,9 +28,9 @@ bool ReportReadsLog(const RunConfig& config);
 
 /// Why a run left a joint bound, by the first rule that holds (docs/report.md,
 /// "Sweeps"): {"run", "explanation" (infeasible, encoder_error, force_model or
-/// unexplained), "detail"}; `run` is the run's results entry.
+/// unexplained), "detail"}.
 nlohmann::json ExplainLimitException(const RunConfig& config,
-                                     const nlohmann::json& run);
+                                     const RunResult& run);
 
 /// A swept case as a whole, from its runs' results entries alone
 /// (results.json `cases.C.sweep_summary`; the rules: docs/report.md,
@@ -47,7 +48,7 @@ nlohmann::json ExplainLimitException(const RunConfig& config,
 ///     `min`, `median`, `max`, `by_run` (keyed by the run with the term);
 ///   `failing`: every run not ok, with its status, reasons and config.
 nlohmann::json SummarizeSweep(const std::vector<const RunConfig*>& configs,
-                              const nlohmann::json& runs);
+                              const CaseResults& runs);
 
 /// The sweep's figures, drawn by one gnuplot: for each group the
 /// distribution (empirical CDF) of the force and position errors and of the
@@ -56,7 +57,7 @@ nlohmann::json SummarizeSweep(const std::vector<const RunConfig*>& configs,
 /// @throws std::runtime_error if a figure cannot be drawn.
 nlohmann::json WriteSweepFigures(const std::string& case_name,
                                  const std::vector<const RunConfig*>& configs,
-                                 const nlohmann::json& runs,
+                                 const CaseResults& runs,
                                  const nlohmann::json& summary,
                                  const std::filesystem::path& figures_dir);
 

@@ -56,26 +56,6 @@ bool ParseExpression(const std::string& s, PaperExpression* e) {
   return false;
 }
 
-// The scalar metrics of a run (study/run/metrics.cc writes them; a test
-// keeps the two lists equal).
-const std::vector<std::string> kScalarMetrics = {"steady_tau_norm_Nm",
-                                                 "mean_tau_norm_Nm",
-                                                 "J_tau_Nms",
-                                                 "max_position_error_m",
-                                                 "max_force_error_N",
-                                                 "max_normal_force_error_N",
-                                                 "max_orientation_error_rad",
-                                                 "max_position_error_since_contact_m",
-                                                 "max_force_error_since_contact_N",
-                                                 "max_normal_force_error_since_contact_N",
-                                                 "max_orientation_error_since_contact_rad",
-                                                 "first_contact_s",
-                                                 "rnn_gap_max",
-                                                 "rnn_gap_bound_max",
-                                                 "kkt_residual_max",
-                                                 "simulated_s",
-                                                 "wall_s"};
-
 bool IsJointBoundCall(Kind kind) {
   return kind == Kind::kExceeds || kind == Kind::kReaches;
 }
@@ -104,7 +84,6 @@ std::vector<ReasonKind> ReadReasonKinds(internal::Reader* r) {
 
 }  // namespace
 
-const std::vector<std::string>& ScalarMetricNames() { return kScalarMetrics; }
 
 std::vector<std::string> PaperExpression::Runs() const {
   std::vector<std::string> runs;
@@ -130,8 +109,6 @@ PaperSpec ReadPaperSpec(const json& spec,
   if (!spec.is_array())
     throw ConfigError(file + ": " + where +
                       ".paper: must be an array of figures");
-  static const std::vector<std::string> bounds = {
-      "q_min", "q_max", "dq_min", "dq_max", "tau_min", "tau_max"};
   PaperSpec out;
   for (size_t i = 0; i < spec.size(); ++i) {
     internal::Reader r(spec[i], file,
@@ -157,7 +134,7 @@ PaperSpec ReadPaperSpec(const json& spec,
     }
     r.Finish();
     if (IsJointBoundCall(e.kind) &&
-        (std::find(bounds.begin(), bounds.end(), e.args[2]) == bounds.end() ||
+        (!ParseJointBound(e.args[2]) ||
          e.args[1].empty() ||
          e.args[1].find_first_not_of("0123456789") != std::string::npos)) {
       r.Fail("ours", "expects (RUN, JOINT number, BOUND)");
@@ -169,8 +146,7 @@ PaperSpec ReadPaperSpec(const json& spec,
     if (e.kind == Kind::kMetric || e.kind == Kind::kReduction) {
       for (const std::string& a : e.args) {
         const std::string metric = a.substr(a.find('.') + 1);
-        if (std::find(kScalarMetrics.begin(), kScalarMetrics.end(), metric) ==
-            kScalarMetrics.end())
+        if (!ParseScalarMetric(metric))
           r.Fail("ours", "no metric named \"" + metric +
                              "\" (docs/outputs.md lists them)");
       }

@@ -4,7 +4,7 @@
 //
 // clang-format off
 // Each entry names a figure, the paper's value and an expression for ours:
-//   "RUN.METRIC"                  a metric of results.json (e.g. "rnn.J_tau_Nms")
+//   "RUN.METRIC"                  a scalar metric (metric_names.h; e.g. "rnn.J_tau_Nms")
 //   "reduction(A, B)"             (A − B)/A of two such metrics
 //   "exceeds(RUN, JOINT, BOUND)"  whether joint JOINT (1-based) went beyond BOUND
 //                                 (q_min, q_max, dq_min, dq_max, tau_min, tau_max)
@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "study/run/metric_names.h"
 #include "study/run/run_status.h"
 
 namespace mfstudy::study {
@@ -56,9 +57,6 @@ struct PaperEntry {
 };
 
 using PaperSpec = std::vector<PaperEntry>;
-
-/// The scalar metrics of results.json that "RUN.METRIC" may name.
-const std::vector<std::string>& ScalarMetricNames();
 
 /// Parses and checks a `paper` block (syntax, run names, joint numbers,
 /// bounds); `where` is the key path of its case.

@@ -28,9 +28,9 @@ json ForceFigures(const RunConfig& cfg, const RunOutcome& out) {
   return {{"force_rms_error_N", count ? std::sqrt(sum2 / count) : 0.0},
           {"settling_s", settle},
           {"status", ToString(out.status)},
-          {"g_max", out.solver.value("g_max", 0.0)},
+          {"g_max", out.solver.g_max.value_or(0.0)},
           {"command_outside_bounds_ticks",
-           out.solver.value("command_outside_bounds_ticks", 0L)}};
+           out.solver.command_outside_bounds_ticks}};
 }
 
 }  // namespace

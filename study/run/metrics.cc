@@ -24,23 +24,25 @@ constexpr double kLinkTolerance_m = 1e-3;
 
 // One kind of joint bound: q, the plant's θ̇, or the contact torque τ.
 struct BoundChannel {
-  const char* key;   // in results.json's `violations`
-  const char* name;  // in a reason
+  long ViolationTicks::*ticks;  // results.json's `violations`
+  const char* name;             // in a reason
   const char* unit;
-  const char* lo_name;  // in a limit event
-  const char* hi_name;
+  JointBound lo_bound, hi_bound;  // in a limit event
   Eigen::VectorXd TickRecord::*value;
   const Eigen::VectorXd control::JointBounds::*lo;
   const Eigen::VectorXd control::JointBounds::*hi;
 };
 const BoundChannel kBoundChannels[] = {
-    {"joint_position", "joint position", "rad", "q_min", "q_max",
+    {&ViolationTicks::joint_position, "joint position", "rad",
+     JointBound::kQMin, JointBound::kQMax,
      &TickRecord::q, &control::JointBounds::q_min,
      &control::JointBounds::q_max},
-    {"joint_velocity", "joint velocity", "rad/s", "dq_min", "dq_max",
+    {&ViolationTicks::joint_velocity, "joint velocity", "rad/s",
+     JointBound::kDqMin, JointBound::kDqMax,
      &TickRecord::dq, &control::JointBounds::dq_min,
      &control::JointBounds::dq_max},
-    {"joint_torque", "joint torque", "N m", "tau_min", "tau_max",
+    {&ViolationTicks::joint_torque, "joint torque", "N m",
+     JointBound::kTauMin, JointBound::kTauMax,
      &TickRecord::tau, &control::JointBounds::tau_min,
      &control::JointBounds::tau_max}};
 
@@ -48,18 +50,6 @@ std::string Format(const char* format, double a, double b = 0, double c = 0) {
   char buf[160];
   std::snprintf(buf, sizeof buf, format, a, b, c);
   return buf;
-}
-
-nlohmann::json ToJson(const ContactSummary& c) {
-  auto time_or_null = [](double t) {
-    return t >= 0 ? nlohmann::json(t) : nlohmann::json();
-  };
-  return {{"first_contact_s", time_or_null(c.first_contact_s)},
-          {"initial_depth_m", c.initial_depth_m},
-          {"losses", c.losses},
-          {"lost_s", c.lost_s},
-          {"longest_loss_s", c.longest_loss_s},
-          {"first_loss_s", time_or_null(c.first_loss_s)}};
 }
 
 // Contact tick by tick (ContactSummary's rules).
@@ -114,18 +104,12 @@ struct Violation {
   double worst = 0;
 };
 
-struct LinkPenetration {
-  std::string link;
-  double max_depth_m = 0, first_s = 0;
-  long ticks = 0;
-};
-
 // One joint's side of one bound kind (q_max of joint 3, say): its events.
 // 0: inside, 1: at the bound (within 1e-6), 2: beyond it by more than 1e-9.
 struct BoundSide {
   int current{0};
   double t0{0}, extreme{0};
-  std::vector<nlohmann::json> events;  // at most kMaxLimitEvents
+  std::vector<LimitEvent> events;  // at most kMaxLimitEvents
 };
 
 }  // namespace
@@ -290,13 +274,10 @@ struct RunAnalysis::State {
         }
         if (s != b.current) {
           if (b.current != 0 && b.events.size() < kMaxLimitEvents)
-            b.events.push_back(
-                {{"joint", i + 1},
-                 {"bound", side == 0 ? ch.lo_name : ch.hi_name},
-                 {"kind", b.current == 2 ? "exceeded" : "reached"},
-                 {"t_start_s", b.t0},
-                 {"t_end_s", last->t_s},
-                 {"extreme", b.extreme}});
+            b.events.push_back({i + 1, side == 0 ? ch.lo_bound : ch.hi_bound,
+                                b.current == 2 ? LimitEventKind::kExceeded
+                                               : LimitEventKind::kReached,
+                                b.t0, last->t_s, b.extreme});
           b.current = s;
           if (r) {
             b.t0 = r->t_s;
@@ -396,92 +377,66 @@ std::vector<RunReason> RunAnalysis::physical_reasons() const {
   return reasons;
 }
 
-nlohmann::json RunAnalysis::metrics(const nlohmann::json& solver,
-                                    double wall_s) const {
+RunMetrics RunAnalysis::metrics(const SolverSummary& solver,
+                               double wall_s) const {
   const State& s = *state_;
   const RunConfig& cfg = s.cfg;
-  nlohmann::json m;
-  m["steady_tau_norm_Nm"] =
-      s.steady_count ? s.steady_sum / s.steady_count : 0.0;
-  m["mean_tau_norm_Nm"] = s.count == 0 ? 0.0 : s.sum_tau / s.count;
-  m["J_tau_Nms"] = s.j_tau;
-  m["max_position_error_m"] = s.settled.position;
-  m["max_force_error_N"] = s.settled.force;
-  m["max_normal_force_error_N"] = s.settled.normal_force;
-  if (cfg.orientation.enabled)
-    m["max_orientation_error_rad"] = s.settled.orientation;
-  const nlohmann::json none;  // never touched: no maximum since contact
-  auto since = [&](double v) { return s.touched ? nlohmann::json(v) : none; };
-  m["max_position_error_since_contact_m"] = since(s.since_contact.position);
-  m["max_force_error_since_contact_N"] = since(s.since_contact.force);
-  m["max_normal_force_error_since_contact_N"] =
-      since(s.since_contact.normal_force);
-  if (cfg.orientation.enabled)
-    m["max_orientation_error_since_contact_rad"] =
-        since(s.since_contact.orientation);
-  const ContactSummary c = contact();
-  m["first_contact_s"] = c.first_contact_s >= 0
-                             ? nlohmann::json(c.first_contact_s)
-                             : nlohmann::json();
-  m["contact"] = ToJson(c);
-  nlohmann::json counts;
+  RunMetrics m;
+  m.steady_tau_norm_Nm = s.steady_count ? s.steady_sum / s.steady_count : 0.0;
+  m.mean_tau_norm_Nm = s.count == 0 ? 0.0 : s.sum_tau / s.count;
+  m.J_tau_Nms = s.j_tau;
+  auto maxima = [&](const State::Maxima& x) {
+    ErrorMaxima e{x.position, x.force, x.normal_force, std::nullopt};
+    if (cfg.orientation.enabled) e.orientation_rad = x.orientation;
+    return e;
+  };
+  m.settled = maxima(s.settled);
+  if (s.touched) m.since_contact = maxima(s.since_contact);
+  m.contact = contact();
   for (size_t k = 0; k < 3; ++k)
-    counts[kBoundChannels[k].key] = s.violations[k].ticks;
-  m["violations"] = counts;
-  nlohmann::json links = nlohmann::json::array();
-  for (const std::string& name : s.link_order) {
-    const LinkPenetration& p = s.links.at(name);
-    links.push_back({{"link", p.link},
-                     {"max_depth_m", p.max_depth_m},
-                     {"ticks", p.ticks},
-                     {"first_s", p.first_s}});
-  }
-  m["link_penetrations"] = links;
+    m.violations.*kBoundChannels[k].ticks = s.violations[k].ticks;
+  for (const std::string& name : s.link_order)
+    m.link_penetrations.push_back(s.links.at(name));
   const double t_end = s.last ? s.last->t_s : 0.0;
   const double settled_s = std::max(1e-12, t_end - cfg.settle_s);
-  m["chattering"] = {
-      {"total_variation_rad_per_s2", t_end > 0 ? s.tv / t_end : 0.0},
-      {"settled_total_variation_rad_per_s2", s.tv_settled / settled_s},
-      {"settled_reversals_per_s", s.reversals / settled_s}};
-  for (const char* key : {"rnn_gap_max", "rnn_gap_bound_max"})
-    if (solver.contains(key)) m[key] = solver[key];
-  m["kkt_residual_max"] = solver.value("kkt_residual_max", 0.0);
-  const nlohmann::json none_yet;
-  m["k_f_estimate"] = {
-      {"final_N_per_m", s.kf.any ? nlohmann::json(s.kf.last_hat) : none_yet},
-      {"final_true_N_per_m",
-       s.kf.any ? nlohmann::json(s.kf.last_true) : none_yet},
-      {"final_relative_error",
-       s.kf.any ? nlohmann::json(std::abs(s.kf.last_hat - s.kf.last_true) /
-                                 s.kf.last_true)
-                : none_yet},
-      {"within_5pct_since_s",
-       s.kf.within_since ? nlohmann::json(*s.kf.within_since) : none_yet},
-      {"within_2sd_fraction",
-       s.kf.sd_ticks > 0 ? nlohmann::json(static_cast<double>(s.kf.sd_covered) /
-                                          s.kf.sd_ticks)
-                         : none_yet},
-      {"recovery_band_N", cfg.report.recovery_band_N},
-      {"recovery_s", cfg.report.recovery_s},
-      {"segments",
-       s.segments ? s.segments->ToJson() : nlohmann::json::array()}};
-  m["simulated_s"] = t_end;
-  m["wall_s"] = wall_s;
+  m.chattering = {t_end > 0 ? s.tv / t_end : 0.0, s.tv_settled / settled_s,
+                  s.reversals / settled_s};
+  if (solver.certificate) {
+    m.rnn_gap_max = solver.certificate->rnn_gap_max;
+    m.rnn_gap_bound_max = solver.certificate->rnn_gap_bound_max;
+  }
+  m.kkt_residual_max = solver.kkt_residual_max;
+  KfEstimateMetrics& k = m.k_f_estimate;
+  if (s.kf.any) {
+    k.final_N_per_m = s.kf.last_hat;
+    k.final_true_N_per_m = s.kf.last_true;
+    k.final_relative_error =
+        std::abs(s.kf.last_hat - s.kf.last_true) / s.kf.last_true;
+  }
+  k.within_5pct_since_s = s.kf.within_since;
+  if (s.kf.sd_ticks > 0)
+    k.within_2sd_fraction =
+        static_cast<double>(s.kf.sd_covered) / s.kf.sd_ticks;
+  k.recovery_band_N = cfg.report.recovery_band_N;
+  k.recovery_s = cfg.report.recovery_s;
+  if (s.segments) k.segments = s.segments->segments();
+  m.simulated_s = t_end;
+  m.wall_s = wall_s;
   return m;
 }
 
-nlohmann::json RunAnalysis::limit_events() const {
+std::vector<LimitEvent> RunAnalysis::limit_events() const {
   // The events still open end at the last tick: close them on a copy.
   State s_copy_sides = State(state_->cfg);
   s_copy_sides.sides = state_->sides;
   s_copy_sides.last = state_->last;
-  nlohmann::json events = nlohmann::json::array();
+  std::vector<LimitEvent> events;
   if (state_->count == 0) return events;
   s_copy_sides.AddLimitEvents(nullptr);
   // In the order of the channels, joints and sides, each side's in time.
   for (size_t c = 0; c < 3; ++c)
     for (const BoundSide& b : s_copy_sides.sides[c])
-      for (const nlohmann::json& e : b.events)
+      for (const LimitEvent& e : b.events)
         if (events.size() < kMaxLimitEvents) events.push_back(e);
   return events;
 }

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -9,21 +8,6 @@
 #include "study/run/run_outcome.h"
 
 namespace mfstudy::study {
-
-/// Contact over a run, from its log: a tick is in contact when its depth is
-/// positive; a loss is a stretch of ticks out of contact after the first
-/// in contact, lasting from its first tick to the next tick in contact (or
-/// the end of the log).
-struct ContactSummary {
-  /// Time of the first tick in contact; negative if the tool never touched.
-  double first_contact_s{-1};
-  /// Depth at the first tick [m] (positive: the run starts inside).
-  double initial_depth_m{0};
-  int losses{0};
-  double lost_s{0}, longest_loss_s{0};
-  /// Start of the first loss; negative if contact was never lost.
-  double first_loss_s{-1};
-};
 
 /// A run's contact summary, reasons, metrics and limit events, computed tick
 /// by tick as the run goes, so that nothing of the run needs to stay in
@@ -51,11 +35,11 @@ class RunAnalysis {
   std::vector<RunReason> physical_reasons() const;
   /// The metrics of the records added (documented in docs/outputs.md), with
   /// the run's solver statistics and wall time.
-  nlohmann::json metrics(const nlohmann::json& solver, double wall_s) const;
+  RunMetrics metrics(const SolverSummary& solver, double wall_s) const;
   /// When each joint reached (within 1e-6) or exceeded (by more than 1e-9)
-  /// each of its bounds: [{joint (1-based), bound, kind, t_start_s, t_end_s,
-  /// extreme}], at most 200 events.
-  nlohmann::json limit_events() const;
+  /// each of its bounds, at most 200 events: by bound kind (q, θ̇, τ), joint
+  /// and side, each side's in time.
+  std::vector<LimitEvent> limit_events() const;
 
  private:
   struct State;

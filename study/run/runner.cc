@@ -53,35 +53,24 @@ struct SolverStats {
       kkt_max = std::max(kkt_max, ctl.kkt_residual);
   }
 
-  nlohmann::json ToJson(const TickController& controller, bool certify,
+  SolverSummary Summary(const TickController& controller, bool certify,
                         size_t ticks) const {
-    nlohmann::json status_counts = nlohmann::json::object();
-    for (int i = 0; i < control::kNumSolveStatus; ++i)
-      if (counts[i] > 0)
-        status_counts[std::string(control::ToString(
-            static_cast<control::SolveStatus>(i)))] = counts[i];
-    nlohmann::json j = {{"ticks", ticks},
-                        {"status_counts", status_counts},
-                        {"kkt_residual_max", kkt_max},
-                        {"bounds_repaired_ticks", repaired},
-                        {"command_outside_bounds_ticks", outside},
-                        {"newton_iterations_mean",
-                         ticks == 0 ? 0.0 : double(iterations) / ticks},
-                        {"solver", controller.name()}};
+    SolverSummary s;
+    s.ticks = static_cast<long>(ticks);
+    s.status_counts = counts;
+    s.kkt_residual_max = kkt_max;
+    s.bounds_repaired_ticks = repaired;
+    s.command_outside_bounds_ticks = outside;
+    s.newton_iterations_mean = ticks == 0 ? 0.0 : double(iterations) / ticks;
+    s.solver = controller.name();
     if (controller.certifiable()) {
-      j["g_max"] = g_max;
-      if (certify) {
-        j["rnn_gap_max"] = gap_max;
-        j["rnn_gap_bound_max"] = std::isfinite(gap_bound_max)
-                                     ? nlohmann::json(gap_bound_max)
-                                     : nlohmann::json();
-        j["certificate_failed_ticks"] = bound_failed;
-        j["exact_ticks"] = exact_ticks;
-        j["exact_infeasible_ticks"] = exact_infeasible;
-        if (exact_unsolved > 0) j["exact_unsolved_ticks"] = exact_unsolved;
-      }
+      s.g_max = g_max;
+      if (certify)
+        s.certificate = CertificateSummary{
+            gap_max,       gap_bound_max,    bound_failed,
+            exact_ticks,   exact_infeasible, exact_unsolved};
     }
-    return j;
+    return s;
   }
 };
 
@@ -247,37 +236,6 @@ void SetFailed(const std::string& text, RunOutcome* out) {
 
 }  // namespace
 
-nlohmann::json ReasonKindsToJson(const std::vector<ReasonTag>& tags) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const ReasonTag& t : tags)
-    list.push_back({{"kind", ToString(t.kind)},
-                    {"worst", std::isfinite(t.worst) ? nlohmann::json(t.worst)
-                                                     : nlohmann::json()},
-                    {"unit", t.unit}});
-  return list;
-}
-
-std::vector<ReasonTag> ReasonKindsFromJson(const nlohmann::json& j) {
-  if (!j.is_array()) throw std::runtime_error("reason_kinds: not a list");
-  std::vector<ReasonTag> tags;
-  for (const nlohmann::json& e : j) {
-    const std::optional<ReasonKind> kind =
-        e.is_object() && e.value("kind", nlohmann::json()).is_string()
-            ? ParseReasonKind(e["kind"].get<std::string>())
-            : std::nullopt;
-    const nlohmann::json worst = e.is_object() ? e.value("worst", nlohmann::json())
-                                               : nlohmann::json();
-    if (!kind || !(worst.is_null() || worst.is_number()) ||
-        !e.value("unit", nlohmann::json()).is_string())
-      throw std::runtime_error("reason_kinds: not {kind, worst, unit}");
-    tags.push_back({*kind,
-                    worst.is_null() ? std::numeric_limits<double>::quiet_NaN()
-                                    : worst.get<double>(),
-                    e["unit"].get<std::string>()});
-  }
-  return tags;
-}
-
 namespace {
 
 // A run in progress: the structure of the run (config, robot, surface, plant)
@@ -384,8 +342,8 @@ class RunLoop {
   }
 
   const SolverStats& stats() const { return stats_; }
-  nlohmann::json SolverJson(size_t ticks) const {
-    return stats_.ToJson(*controller_, certify_, ticks);
+  SolverSummary CalcSolverSummary(size_t ticks) const {
+    return stats_.Summary(*controller_, certify_, ticks);
   }
 
  private:
@@ -432,7 +390,7 @@ void FailAtStart(const std::string& why, RunOutcome* out) {
   out->message = "the run failed: " + why;
   SetFailed(out->message, out);
   out->log.ticks.clear();
-  out->solver = {{"ticks", 0}, {"status_counts", nlohmann::json::object()}};
+  out->solver = SolverSummary{};
 }
 
 // A sink that failed (a full disk): it fails the study's output, not the
@@ -502,7 +460,7 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
     }
     out.status = out.reasons.empty() ? RunStatus::kOk : RunStatus::kDegraded;
   }
-  out.solver = loop.SolverJson(analysis->ticks());
+  out.solver = loop.CalcSolverSummary(analysis->ticks());
   return out;
 }
 

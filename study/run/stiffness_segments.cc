@@ -16,12 +16,8 @@ bool Differs(double a, double b) {
   return std::abs(a - b) > 1e-12 * std::max(std::abs(a), std::abs(b));
 }
 
-nlohmann::json OrNull(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json();
-}
-
-nlohmann::json OrNull(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+std::optional<double> Finite(double v) {
+  return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
 }
 
 // Since when a condition has held, up to the last tick seen.
@@ -58,21 +54,22 @@ struct Segment {
       last_true{};
   // FitOffline's answer, once the segment has ended (its log then dropped,
   // so that a long run keeps one segment's samples at a time).
-  std::optional<nlohmann::json> fit;
+  std::optional<OfflineFit> fit;
 };
 
 // The plant's law fitted to the segment, as tangent stiffness at the mean
 // depth in contact.
-nlohmann::json FitOffline(const Segment& s, const model::ContactParams& plant) {
-  nlohmann::json out = {{"law", std::string(model::ToString(plant.law))}};
+OfflineFit FitOffline(const Segment& s, const model::ContactParams& plant) {
+  OfflineFit out;
+  out.law = std::string(model::ToString(plant.law));
   if (s.since.depth_count < 10) {
-    out["status"] = "too_few_samples";
+    out.status = "too_few_samples";
     return out;
   }
   try {
     const LawFit fit =
         FitContactLaw(s.since.fit_log, plant.law, IdentifyOptions{});
-    out["status"] = ToString(fit.status);
+    out.status = ToString(fit.status);
     const auto [k, k_se] = fit.parameters.at("k");
     model::ContactParams fitted = plant;
     if (fit.parameters.count("n"))
@@ -80,16 +77,15 @@ nlohmann::json FitOffline(const Segment& s, const model::ContactParams& plant) {
     const double depth = s.since.depth_sum / s.since.depth_count;
     const double tangent = model::CalcTangentStiffness(fitted, k, depth);
     const double truth = model::CalcTangentStiffness(plant, s.to, depth);
-    out["k_f_N_per_m"] = OrNull(tangent);
     // The standard error of k scaled as k is; n's own error left out.
-    out["k_f_sd_N_per_m"] = OrNull(k > 0 ? k_se * tangent / k : NAN);
-    out["true_k_f_N_per_m"] = OrNull(truth);
-    out["relative_error"] =
-        OrNull(truth > 0 ? std::abs(tangent - truth) / truth : NAN);
-    out["rms_N"] = OrNull(fit.rms_N);
+    out.values = OfflineFit::Values{
+        Finite(tangent), Finite(k > 0 ? k_se * tangent / k : NAN),
+        Finite(truth),
+        Finite(truth > 0 ? std::abs(tangent - truth) / truth : NAN),
+        Finite(fit.rms_N)};
   } catch (const std::invalid_argument& e) {
-    out["status"] = "unidentifiable";
-    out["message"] = e.what();
+    out.status = "unidentifiable";
+    out.message = e.what();
   }
   return out;
 }
@@ -181,44 +177,41 @@ void StiffnessSegments::Add(const TickRecord& record, bool beyond_bound) {
   state_->Add(record, beyond_bound);
 }
 
-nlohmann::json StiffnessSegments::ToJson() const {
+std::vector<StiffnessSegment> StiffnessSegments::segments() const {
   const State& st = *state_;
-  nlohmann::json out = nlohmann::json::array();
+  std::vector<StiffnessSegment> out;
   for (const Segment& s : st.segments) {
     auto after = [&](const HeldSince& h) {
       return h.since ? std::optional<double>(*h.since - s.settled_s)
                      : std::nullopt;
     };
-    const std::optional<double> force_after = after(s.since.force_band);
     auto rms = [](double ss, long n) {
-      return n > 0 ? nlohmann::json(std::sqrt(ss / n)) : nlohmann::json();
+      return n > 0 ? std::optional<double>(std::sqrt(ss / n)) : std::nullopt;
     };
-    out.push_back(
-        {{"start_s", s.start_s},
-         {"change_end_s", s.settled_s},
-         {"end_s", s.end_s},
-         {"from_k_material", OrNull(s.from)},
-         {"to_k_material", s.to},
-         {"force_within_band_after_s", OrNull(force_after)},
-         {"recovered",
-          force_after.has_value() && *force_after <= st.cfg.report.recovery_s},
-         {"k_f_within_5pct_after_s", OrNull(after(s.since.k_f_band))},
-         {"max_normal_force_error_N", s.max_error_N},
-         {"transient_rms_N", rms(s.transient_ss, s.transient_ticks)},
-         {"after_rms_N", rms(s.after_ss, s.after_ticks)},
-         {"beyond_bound_ticks", s.beyond_bound_ticks},
-         {"within_2sd_fraction",
-          s.since.sd_ticks > 0
-              ? nlohmann::json(static_cast<double>(s.since.sd_covered) /
-                               s.since.sd_ticks)
-              : nlohmann::json()},
-         {"final_k_f_hat_N_per_m",
-          s.since.depth_count ? nlohmann::json(s.last_hat) : nlohmann::json()},
-         {"final_k_f_hat_sd_N_per_m", OrNull(s.last_sd)},
-         {"final_k_f_true_N_per_m",
-          s.since.depth_count ? nlohmann::json(s.last_true) : nlohmann::json()},
-         {"offline_fit",
-          s.fit ? *s.fit : FitOffline(s, st.cfg.plant.contact)}});
+    StiffnessSegment seg;
+    seg.start_s = s.start_s;
+    seg.change_end_s = s.settled_s;
+    seg.end_s = s.end_s;
+    seg.from_k_material = Finite(s.from);
+    seg.to_k_material = s.to;
+    seg.force_within_band_after_s = after(s.since.force_band);
+    seg.recovered = seg.force_within_band_after_s.has_value() &&
+                    *seg.force_within_band_after_s <= st.cfg.report.recovery_s;
+    seg.k_f_within_5pct_after_s = after(s.since.k_f_band);
+    seg.max_normal_force_error_N = s.max_error_N;
+    seg.transient_rms_N = rms(s.transient_ss, s.transient_ticks);
+    seg.after_rms_N = rms(s.after_ss, s.after_ticks);
+    seg.beyond_bound_ticks = s.beyond_bound_ticks;
+    if (s.since.sd_ticks > 0)
+      seg.within_2sd_fraction =
+          static_cast<double>(s.since.sd_covered) / s.since.sd_ticks;
+    if (s.since.depth_count) {
+      seg.final_k_f_hat_N_per_m = s.last_hat;
+      seg.final_k_f_true_N_per_m = s.last_true;
+    }
+    seg.final_k_f_hat_sd_N_per_m = Finite(s.last_sd);
+    seg.offline_fit = s.fit ? *s.fit : FitOffline(s, st.cfg.plant.contact);
+    out.push_back(std::move(seg));
   }
   return out;
 }

@@ -1,14 +1,15 @@
 #pragma once
 
 // The material's stiffness changes over a run, and how the controller's k̂_f
-// and normal force fared after each (issue L; docs/outputs.md,
+// and normal force fared after each (docs/outputs.md,
 // `metrics.k_f_estimate.segments`), computed tick by tick.
 
 #include <memory>
-#include <nlohmann/json.hpp>
+#include <vector>
 
 #include "study/config/config.h"
 #include "study/run/run_log.h"
+#include "study/run/run_metrics.h"
 
 namespace mfstudy::study {
 
@@ -48,7 +49,7 @@ class StiffnessSegments {
   /// `beyond_bound`: some joint was past a bound this tick.
   void Add(const TickRecord& record, bool beyond_bound);
   /// The segments so far, each fitted offline.
-  nlohmann::json ToJson() const;
+  std::vector<StiffnessSegment> segments() const;
 
  private:
   struct State;

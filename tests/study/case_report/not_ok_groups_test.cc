@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <nlohmann/json.hpp>
 
 namespace mfstudy::study {
@@ -13,19 +14,12 @@ namespace {
 
 using nlohmann::json;
 
-json NotOkRunEntry(const std::string& status, const json& kinds) {
-  return {
-      {"status", status},
-      {"reason_kinds", kinds},
-      {"metrics",
-       {{"violations",
-         {{"joint_position", 0}, {"joint_velocity", 0}, {"joint_torque", 0}}}}},
-      {"solver", {{"status_counts", json::object()}}},
-      {"limit_events", json::array()}};
-}
-
-json NotOkTag(const char* kind, double worst, const char* unit) {
-  return {{"kind", kind}, {"worst", worst}, {"unit", unit}};
+RunResult NotOkRun(RunStatus status, const std::vector<ReasonTag>& tags) {
+  RunResult r;
+  r.status = status;
+  r.reason_kinds = tags;
+  r.reasons.resize(tags.size(), "why");
+  return r;
 }
 
 TEST(NotOkGroupsTest, EachRunInTheGroupOfItsFirstReason) {
@@ -38,28 +32,24 @@ TEST(NotOkGroupsTest, EachRunInTheGroupOfItsFirstReason) {
   const char* names[] = {"ok",     "failed", "infeasible",
                          "lost_a", "lost_b", "encoder"};
   for (size_t i = 0; i < 6; ++i) configs[i].run_name = names[i];
-  std::vector<json> runs = {
-      NotOkRunEntry("ok", json::array()),
-      NotOkRunEntry("failed", json::array({{{"kind", "failed"},
-                                            {"worst", nullptr},
-                                            {"unit", ""}}})),
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  std::vector<RunResult> runs = {
+      NotOkRun(RunStatus::kOk, {}),
+      NotOkRun(RunStatus::kFailed, {{ReasonKind::kFailed, none, ""}}),
       // Its later reason does not count twice.
-      NotOkRunEntry("degraded", {NotOkTag("lost_contact", 9.0, "s"),
-                                 NotOkTag("infeasible_ticks", 5, "ticks")}),
-      NotOkRunEntry("degraded",
-                    json::array({NotOkTag("lost_contact", 0.2, "s")})),
-      NotOkRunEntry("degraded", {NotOkTag("lost_contact", 0.5, "s"),
-                                 NotOkTag("joint_velocity", 3, "rad/s")}),
-      NotOkRunEntry("degraded",
-                    json::array({NotOkTag("joint_position", 1e-4, "rad")}))};
-  json& encoder = runs[5];
-  encoder["metrics"]["violations"]["joint_position"] = 2;
-  encoder["limit_events"] = {{{"kind", "exceeded"},
-                              {"bound", "q_max"},
-                              {"joint", 1},
-                              {"extreme", 1.0001}}};
+      NotOkRun(RunStatus::kDegraded, {{ReasonKind::kLostContact, 9.0, "s"},
+                                      {ReasonKind::kInfeasibleTicks, 5, "ticks"}}),
+      NotOkRun(RunStatus::kDegraded, {{ReasonKind::kLostContact, 0.2, "s"}}),
+      NotOkRun(RunStatus::kDegraded, {{ReasonKind::kLostContact, 0.5, "s"},
+                                      {ReasonKind::kJointVelocity, 3, "rad/s"}}),
+      NotOkRun(RunStatus::kDegraded,
+               {{ReasonKind::kJointPosition, 1e-4, "rad"}})};
+  RunResult& encoder = runs[5];
+  encoder.metrics.violations.joint_position = 2;
+  encoder.limit_events = {{1, JointBound::kQMax, LimitEventKind::kExceeded,
+                           0.0, 0.0, 1.0001}};
   std::vector<const RunConfig*> c;
-  std::vector<const json*> r;
+  std::vector<const RunResult*> r;
   for (size_t i = 0; i < 6; ++i) {
     c.push_back(&configs[i]);
     r.push_back(&runs[i]);
@@ -82,7 +72,7 @@ TEST(NotOkGroupsTest, EachRunInTheGroupOfItsFirstReason) {
   for (const json& g : groups) total += g["runs"].get<int>();
   EXPECT_EQ(total, 5);
   // Past the encoders' error: a joint position beyond its bounds.
-  encoder["limit_events"][0]["extreme"] = 1.01;
+  encoder.limit_events[0].extreme = 1.01;
   EXPECT_EQ(GroupNotOkRuns(c, r)[3]["kind"], "joint_position");
 }
 

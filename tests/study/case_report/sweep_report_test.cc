@@ -26,27 +26,27 @@ RunConfig MakeRun(const std::string& base, const std::string& suffix,
   return c;
 }
 
-json Result(const std::string& status, double force_error,
-            double position_error, double j_tau, int losses, int limit_ticks) {
-  return {{"status", status},
-          {"reasons", status == "ok" ? json::array() : json::array({"why"})},
-          {"message", ""},
-          {"config", "config/c/x.json"},
-          {"metrics",
-           {{"max_normal_force_error_N", force_error},
-            {"max_position_error_m", position_error},
-            {"J_tau_Nms", j_tau},
-            {"first_contact_s", 0.5},
-            {"contact", {{"losses", losses}}},
-            {"violations",
-             {{"joint_position", limit_ticks},
-              {"joint_velocity", 0},
-              {"joint_torque", 0}}}}}};
+RunResult Result(RunStatus status, double force_error, double position_error,
+                 double j_tau, int losses, int limit_ticks) {
+  RunResult r;
+  r.status = status;
+  if (status != RunStatus::kOk) {
+    r.reasons = {"why"};
+    r.reason_kinds = {{ReasonKind::kJointPosition, 1, "rad"}};
+  }
+  r.message.clear();
+  r.metrics.settled.normal_force_N = force_error;
+  r.metrics.settled.position_m = position_error;
+  r.metrics.J_tau_Nms = j_tau;
+  r.metrics.contact.first_contact_s = 0.5;
+  r.metrics.contact.losses = losses;
+  r.metrics.violations.joint_position = limit_ticks;
+  return r;
 }
 
 struct Sweep {
   std::vector<RunConfig> configs;
-  json runs;
+  CaseResults runs;
   std::vector<const RunConfig*> pointers() const {
     std::vector<const RunConfig*> p;
     for (const RunConfig& c : configs) p.push_back(&c);
@@ -65,12 +65,12 @@ Sweep MakeSweep() {
   }
   s.configs[2].report.force_band_N = 0.05;  // rnn-r1's own, tighter band
   // rnn: J_τ 8, 9, 3; noopt: 10, 10, 4 → reductions 0.2, 0.1, 0.25.
-  s.runs["rnn-r0"] = Result("ok", 0.1, 0.001, 8, 0, 0);
-  s.runs["rnn-r1"] = Result("ok", 0.1, 0.001, 9, 0, 0);  // outside 0.05 N
-  s.runs["rnn-r2"] = Result("degraded", 2.0, 0.01, 3, 1, 4);
-  s.runs["noopt-r0"] = Result("ok", 0.2, 0.002, 10, 0, 0);
-  s.runs["noopt-r1"] = Result("failed", 0.3, 0.02, 10, 0, 0);
-  s.runs["noopt-r2"] = Result("ok", 0.4, 0.004, 4, 0, 0);
+  s.runs["rnn-r0"] = Result(RunStatus::kOk, 0.1, 0.001, 8, 0, 0);
+  s.runs["rnn-r1"] = Result(RunStatus::kOk, 0.1, 0.001, 9, 0, 0);  // outside 0.05 N
+  s.runs["rnn-r2"] = Result(RunStatus::kDegraded, 2.0, 0.01, 3, 1, 4);
+  s.runs["noopt-r0"] = Result(RunStatus::kOk, 0.2, 0.002, 10, 0, 0);
+  s.runs["noopt-r1"] = Result(RunStatus::kFailed, 0.3, 0.02, 10, 0, 0);
+  s.runs["noopt-r2"] = Result(RunStatus::kOk, 0.4, 0.004, 4, 0, 0);
   return s;
 }
 
@@ -117,8 +117,8 @@ TEST(SweepReportTest, SummaryCountsEachRunByItsOwnBands) {
 // the contact torque, with a plant whose force the controller's model does
 // not predict; else it is unexplained.
 TEST(SweepReportTest, LimitExceptionsAreExplainedByRule) {
-  auto explain = [](const RunConfig& c, const json& r) {
-    const json runs = {{c.run_name, r}};
+  auto explain = [](const RunConfig& c, const RunResult& r) {
+    const CaseResults runs = {{c.run_name, r}};
     return SummarizeSweep({&c}, runs)["groups"][0]["limit_exceptions"][0];
   };
   RunConfig c = MakeRun("rnn", "r0", true, {{"k", 1}});
@@ -126,11 +126,9 @@ TEST(SweepReportTest, LimitExceptionsAreExplainedByRule) {
   c.bounds.q_max = Eigen::VectorXd::Constant(2, 1);
   c.plant.contact.law = model::ContactLaw::kLinear;
   c.plant.contact.stiffness_N_per_m = c.controller.k_f_N_per_m = 1000;
-  json angles = Result("degraded", 0.1, 0.001, 1, 0, 3);
-  angles["limit_events"] = {{{"joint", 2},
-                             {"bound", "q_max"},
-                             {"kind", "exceeded"},
-                             {"extreme", 1 + 3e-5}}};
+  RunResult angles = Result(RunStatus::kDegraded, 0.1, 0.001, 1, 0, 3);
+  angles.limit_events = {
+      {2, JointBound::kQMax, LimitEventKind::kExceeded, 0, 0, 1 + 3e-5}};
   EXPECT_EQ(explain(c, angles)["explanation"], "unexplained");
   c.sensors.encoder_noise_rad = 1e-5;  // 4 sigma = 4e-5 ≥ 3e-5
   EXPECT_EQ(explain(c, angles)["explanation"], "encoder_error");
@@ -138,15 +136,16 @@ TEST(SweepReportTest, LimitExceptionsAreExplainedByRule) {
   EXPECT_EQ(explain(c, angles)["explanation"], "unexplained");
   c.sensors.encoder_bias_rad = -1e-5;  // 2e-5 + 1e-5 ≥ 3e-5
   EXPECT_EQ(explain(c, angles)["explanation"], "encoder_error");
-  json torque = Result("degraded", 0.1, 0.001, 1, 0, 0);
-  torque["metrics"]["violations"]["joint_torque"] = 7;
+  RunResult torque = Result(RunStatus::kDegraded, 0.1, 0.001, 1, 0, 0);
+  torque.metrics.violations.joint_torque = 7;
   EXPECT_EQ(explain(c, torque)["explanation"], "unexplained");
   c.plant.contact.friction_coefficient = 0.3;
   EXPECT_EQ(explain(c, torque)["explanation"], "force_model");
   c.plant.contact.friction_coefficient = 0;
   c.controller.k_f_N_per_m = 2000;
   EXPECT_EQ(explain(c, torque)["explanation"], "force_model");
-  torque["solver"] = {{"status_counts", {{"infeasible", 4}}}};
+  torque.solver.status_counts[static_cast<int>(
+      control::SolveStatus::kInfeasible)] = 4;
   EXPECT_EQ(explain(c, torque)["explanation"], "infeasible");
   EXPECT_NE(explain(c, torque)["detail"].get<std::string>().find("4 ticks"),
             std::string::npos);

@@ -41,10 +41,11 @@ TEST(CertifiedRunTest, TheBoundHoldsAgainstTheExactOptimumOnEveryTick) {
     EXPECT_LT(r.rnn_gap_bound, 1e-7) << "t = " << r.t_s;
   }
   const long ticks = static_cast<long>(out.log.ticks.size());
-  EXPECT_EQ(out.solver["exact_ticks"], ticks);
-  EXPECT_EQ(out.solver["certificate_failed_ticks"], 0);
-  EXPECT_LE(out.solver["rnn_gap_max"].get<double>(),
-            out.solver["rnn_gap_bound_max"].get<double>());
+  ASSERT_TRUE(out.solver.certificate);
+  EXPECT_EQ(out.solver.certificate->exact_ticks, ticks);
+  EXPECT_EQ(out.solver.certificate->certificate_failed_ticks, 0);
+  EXPECT_LE(out.solver.certificate->rnn_gap_max,
+            out.solver.certificate->rnn_gap_bound_max);
 }
 
 // By default the exact solver sees tick 0 and every 100th (all bounds pass
@@ -54,7 +55,8 @@ TEST(CertifiedRunTest, TheExactSolverSeesTheSampleWhereBoundsPass) {
   const RunOutcome every = SimulateRun(FixedPoint(1));
   ASSERT_EQ(sampled.status, RunStatus::kOk) << sampled.message;
   const long ticks = static_cast<long>(sampled.log.ticks.size());  // 801
-  EXPECT_EQ(sampled.solver["exact_ticks"], (ticks + 99) / 100);
+  ASSERT_TRUE(sampled.solver.certificate);
+  EXPECT_EQ(sampled.solver.certificate->exact_ticks, (ticks + 99) / 100);
   for (long k = 0; k < ticks; ++k) {
     const TickRecord& r = sampled.log.ticks[k];
     EXPECT_EQ(std::isnan(r.rnn_gap), k % 100 != 0) << "tick " << k;

@@ -67,17 +67,28 @@ TEST(HostileRunsTest, AnOverflowingMeshFailsTheRunNotTheProgram) {
       << out.message;
 }
 
-// The metrics a paper block may name are the scalar metrics a run has.
+// The metrics a paper block may name are the scalar metrics a run has, each
+// read by GetScalarMetric as results.json writes it.
 TEST(HostileRunsTest, PaperMetricNamesAreTheRunsScalarMetrics) {
   RunConfig cfg = FixedPoint();
   cfg.orientation.enabled = true;  // its metric exists only with the task
-  const nlohmann::json m = CalcRunMetrics(cfg, SimulateRun(cfg));
+  const RunMetrics metrics = CalcRunMetrics(cfg, SimulateRun(cfg));
+  const nlohmann::json m = ToJson(metrics);
   std::set<std::string> scalars;
   for (const auto& item : m.items())
     if (item.value().is_number() || item.value().is_null())
       scalars.insert(item.key());
-  const std::vector<std::string>& names = ScalarMetricNames();
-  EXPECT_EQ(scalars, std::set<std::string>(names.begin(), names.end()));
+  std::set<std::string> names;
+  for (const auto& [metric, name] : kScalarMetrics) {
+    names.insert(std::string(name));
+    const std::optional<double> v = GetScalarMetric(metrics, metric);
+    const nlohmann::json& written = m.at(std::string(name));
+    if (v)
+      EXPECT_EQ(written.get<double>(), *v) << name;
+    else
+      EXPECT_TRUE(written.is_null()) << name;
+  }
+  EXPECT_EQ(scalars, names);
 }
 
 }  // namespace

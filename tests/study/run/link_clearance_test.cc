@@ -76,11 +76,11 @@ TEST(LinkClearanceTest, AForearmThroughThePlaneIsReported) {
   for (const std::string& reason : out.reasons)
     named |= reason.rfind("link forearm went up to", 0) == 0;
   EXPECT_TRUE(named) << ::testing::PrintToString(out.reasons);
-  const nlohmann::json m = CalcRunMetrics(cfg, out);
-  ASSERT_EQ(m["link_penetrations"].size(), 2u);
-  for (const nlohmann::json& p : m["link_penetrations"]) {
-    EXPECT_TRUE(p["link"] == "forearm" || p["link"] == "upper_arm") << p;
-    EXPECT_EQ(p["ticks"], out.log.ticks.size());
+  const RunMetrics m = CalcRunMetrics(cfg, out);
+  ASSERT_EQ(m.link_penetrations.size(), 2u);
+  for (const LinkPenetration& p : m.link_penetrations) {
+    EXPECT_TRUE(p.link == "forearm" || p.link == "upper_arm") << p.link;
+    EXPECT_EQ(p.ticks, static_cast<long>(out.log.ticks.size()));
   }
 }
 
@@ -94,7 +94,7 @@ TEST(LinkClearanceTest, ThePaperIiwaKeepsItsLinksClear) {
     shorter.duration_s = 2;
     shorter.settle_s = 1;
     const RunOutcome out = SimulateRun(shorter, {});
-    EXPECT_EQ(CalcRunMetrics(shorter, out)["link_penetrations"].size(), 0u);
+    EXPECT_TRUE(CalcRunMetrics(shorter, out).link_penetrations.empty());
   }
 }
 

@@ -26,14 +26,13 @@ inline std::vector<RunReason> FindPhysicalReasons(
 }
 
 /// RunAnalysis::metrics of a run's log, solver statistics and wall time.
-inline nlohmann::json CalcRunMetrics(const RunConfig& cfg,
-                                     const RunOutcome& out) {
+inline RunMetrics CalcRunMetrics(const RunConfig& cfg, const RunOutcome& out) {
   return ReplayLog(cfg, out.log.ticks).metrics(out.solver, out.wall_s);
 }
 
 /// RunAnalysis::limit_events of a run's log.
-inline nlohmann::json CalcLimitEvents(const RunConfig& cfg,
-                                      const RunOutcome& out) {
+inline std::vector<LimitEvent> CalcLimitEvents(const RunConfig& cfg,
+                                               const RunOutcome& out) {
   return ReplayLog(cfg, out.log.ticks).limit_events();
 }
 

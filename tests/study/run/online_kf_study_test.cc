@@ -33,7 +33,7 @@ class OnlineKfStudyTest : public ::testing::TestWithParam<const char*> {
     cfg.controller.certify = false;
     const RunOutcome out = SimulateRun(cfg);
     EXPECT_NE(out.status, RunStatus::kFailed) << out.message;
-    return CalcRunMetrics(cfg, out)["k_f_estimate"]["segments"];
+    return ToJson(CalcRunMetrics(cfg, out))["k_f_estimate"]["segments"];
   }
 
   static StudyConfig* study_;

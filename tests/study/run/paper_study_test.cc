@@ -20,10 +20,11 @@
 namespace mfstudy::study {
 namespace {
 
-struct RunResult {
+struct PaperRun {
   RunConfig config;
   RunOutcome outcome;
-  nlohmann::json metrics, events;
+  RunMetrics metrics;
+  std::vector<LimitEvent> events;
 };
 
 class PaperStudyTest : public ::testing::Test {
@@ -31,7 +32,7 @@ class PaperStudyTest : public ::testing::Test {
   static void SetUpTestSuite() {
     StudyConfig study =
         LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
-    std::vector<RunResult> results(study.runs.size());
+    std::vector<PaperRun> results(study.runs.size());
     for (size_t i = 0; i < study.runs.size(); ++i) {
       results[i].config = study.runs[i];
       results[i].config.controller.certify =
@@ -49,21 +50,22 @@ class PaperStudyTest : public ::testing::Test {
     std::thread other(work, 1);
     work(0);
     other.join();
-    for (RunResult& r : results)
+    for (PaperRun& r : results)
       runs_[r.config.case_name + "/" + r.config.run_name] = std::move(r);
   }
-  static const RunResult& Get(const std::string& key) { return runs_.at(key); }
+  static const PaperRun& Get(const std::string& key) { return runs_.at(key); }
   static double M(const std::string& key, const std::string& metric) {
-    return Get(key).metrics.at(metric).get<double>();
+    return GetScalarMetric(Get(key).metrics, ParseScalarMetric(metric).value())
+        .value();
   }
   static bool Exceeds(const std::string& key) {
-    for (const auto& e : Get(key).events)
-      if (e["kind"] == "exceeded" &&
-          (e["bound"] == "q_min" || e["bound"] == "q_max"))
+    for (const LimitEvent& e : Get(key).events)
+      if (e.kind == LimitEventKind::kExceeded &&
+          (e.bound == JointBound::kQMin || e.bound == JointBound::kQMax))
         return true;
     return false;
   }
-  static inline std::map<std::string, RunResult> runs_;
+  static inline std::map<std::string, PaperRun> runs_;
 };
 
 // A cell: yes/no, text, or a number printed with `format` after scaling.
@@ -113,21 +115,20 @@ TEST_F(PaperStudyTest, DocumentedTablesAreTheResults) {
   const std::string docs = text.str();
   const StudyConfig study =
       LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
-  std::map<std::string, nlohmann::json> case_runs;
+  std::map<std::string, CaseResults> case_runs;
   std::map<std::string, const PaperSpec*> specs;
   for (const RunConfig& cfg : study.runs) {
-    const RunResult& r = Get(cfg.case_name + "/" + cfg.run_name);
-    case_runs[cfg.case_name][cfg.run_name] = {
-        {"metrics", r.metrics},
-        {"limit_events", r.events},
-        {"status", ToString(r.outcome.status)},
-        {"reason_kinds", ReasonKindsToJson(r.outcome.reason_kinds)}};
+    const PaperRun& r = Get(cfg.case_name + "/" + cfg.run_name);
+    RunResult& result = case_runs[cfg.case_name][cfg.run_name];
+    result = r.outcome;
+    result.metrics = r.metrics;
+    result.limit_events = r.events;
     specs[cfg.case_name] = &cfg.paper;
   }
   for (const auto& [name, spec] : specs) {
     if (spec->empty()) continue;
     const std::string expected =
-        RenderComparison(ComparePaper(*spec, case_runs[name]));
+        RenderComparison(ToJson(ComparePaper(*spec, case_runs[name])));
     const std::string begin = "<!-- results: " + name + " -->\n";
     const size_t a = docs.find(begin);
     const size_t b = docs.find("<!-- end results -->", a);
@@ -147,11 +148,9 @@ TEST_F(PaperStudyTest, EveryRnnRunKeepsItsCommandFeasible) {
     if (r.config.controller.variant == Variant::kJmpi) continue;
     EXPECT_NE(r.outcome.status, RunStatus::kFailed)
         << key << ": " << r.outcome.message;
-    EXPECT_EQ(r.outcome.solver["command_outside_bounds_ticks"], 0) << key;
-    EXPECT_LE(r.outcome.solver["g_max"].get<double>(), 1e-9) << key;
-    EXPECT_EQ(r.metrics["violations"]["joint_position"], 0) << key;
-    EXPECT_EQ(r.metrics["violations"]["joint_velocity"], 0) << key;
-    EXPECT_EQ(r.metrics["violations"]["joint_torque"], 0) << key;
+    EXPECT_EQ(r.outcome.solver.command_outside_bounds_ticks, 0) << key;
+    EXPECT_LE(r.outcome.solver.g_max.value(), 1e-9) << key;
+    EXPECT_EQ(r.metrics.violations.total(), 0) << key;
   }
 }
 
@@ -191,10 +190,9 @@ TEST_F(PaperStudyTest, LineReductionWithErrorsAlike) {
 
 TEST_F(PaperStudyTest, ArcJmpiLeavesTheBoundsTheRnnKeeps) {
   bool joint3_below = false;
-  for (const auto& e : Get("planar_arc/jmpi").events)
-    joint3_below |= e["joint"] == 3 && e["bound"] == "q_min" &&
-                    e["kind"] == "exceeded" &&
-                    e["t_start_s"].get<double>() > 10.0;
+  for (const LimitEvent& e : Get("planar_arc/jmpi").events)
+    joint3_below |= e.joint == 3 && e.bound == JointBound::kQMin &&
+                    e.kind == LimitEventKind::kExceeded && e.t_start_s > 10.0;
   EXPECT_TRUE(
       joint3_below);  // paper: joint 3 below its lower bound for t > 10 s
   EXPECT_FALSE(Exceeds("planar_arc/rnn"));
@@ -233,8 +231,8 @@ TEST_F(PaperStudyTest, IiwaRunsKeepContactOverTheWholeRun) {
   for (const char* key :
        {"iiwa_set_point/rnn", "iiwa_circle/rnn", "iiwa_set_point/rnn_noopt",
         "iiwa_circle/rnn_noopt"}) {
-    const RunResult& r = Get(key);
-    EXPECT_EQ(r.metrics["contact"]["losses"], 0) << key;
+    const PaperRun& r = Get(key);
+    EXPECT_EQ(r.metrics.contact.losses, 0) << key;
     EXPECT_EQ(r.outcome.status, RunStatus::kOk)
         << key << ": " << r.outcome.message;
     EXPECT_LE(M(key, "max_position_error_since_contact_m"), 1e-3) << key;

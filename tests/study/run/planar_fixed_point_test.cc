@@ -91,7 +91,7 @@ class PlanarFixedPointTest : public ::testing::Test {
   static nlohmann::json Metrics(const std::string& run) {
     for (size_t i = 0; i < configs_.size(); ++i)
       if (configs_[i].run_name == run)
-        return CalcRunMetrics(configs_[i], outcomes_[i]);
+        return ToJson(CalcRunMetrics(configs_[i], outcomes_[i]));
     throw std::logic_error("no run " + run);
   }
   static inline std::vector<RunConfig> configs_;
@@ -154,13 +154,14 @@ TEST_F(PlanarFixedPointTest, CommandStaysInsideTheFeasibleSetEveryTick) {
       EXPECT_EQ(r.solver_status, control::SolveStatus::kConverged)
           << run << " t = " << r.t_s;
     }
-    EXPECT_EQ(out.solver["command_outside_bounds_ticks"], 0)
+    EXPECT_EQ(out.solver.command_outside_bounds_ticks, 0)
         << run;  // ω ∈ Ω every tick
     // The KKT stop (1e-10) over the Hessian's smallest eigenvalue ρ = 0.05
     // bounds the distance to CGAL's exact optimum by ~2e-9; 1e-8 leaves
     // round-off room.
-    EXPECT_LT(out.solver["rnn_gap_max"].get<double>(), 1e-8) << run;
-    EXPECT_EQ(out.solver["exact_infeasible_ticks"], 0) << run;
+    ASSERT_TRUE(out.solver.certificate) << run;
+    EXPECT_LT(out.solver.certificate->rnn_gap_max, 1e-8) << run;
+    EXPECT_EQ(out.solver.certificate->exact_infeasible_ticks, 0) << run;
   }
 }
 

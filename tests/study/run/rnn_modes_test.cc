@@ -49,13 +49,13 @@ TEST(RnnModesTest, ContinuousAndSampledModesTrackAndPress) {
     const RunConfig cfg = FixedPointRun(mode);
     const RunOutcome out = SimulateRun(cfg);
     ASSERT_EQ(out.status, RunStatus::kOk) << mode << ": " << out.message;
-    const nlohmann::json m = CalcRunMetrics(cfg, out);
-    EXPECT_LT(m["max_force_error_N"].get<double>(), 0.05) << mode;
-    EXPECT_LT(m["max_position_error_m"].get<double>(), 1e-4) << mode;
-    EXPECT_EQ(m["violations"]["joint_position"], 0) << mode;
-    EXPECT_EQ(m["violations"]["joint_velocity"], 0) << mode;
-    EXPECT_EQ(out.solver["command_outside_bounds_ticks"], 0) << mode;
-    EXPECT_LE(out.solver["g_max"].get<double>(), 1e-9) << mode;
+    const RunMetrics m = CalcRunMetrics(cfg, out);
+    EXPECT_LT(m.settled.force_N, 0.05) << mode;
+    EXPECT_LT(m.settled.position_m, 1e-4) << mode;
+    EXPECT_EQ(m.violations.joint_position, 0) << mode;
+    EXPECT_EQ(m.violations.joint_velocity, 0) << mode;
+    EXPECT_EQ(out.solver.command_outside_bounds_ticks, 0) << mode;
+    EXPECT_LE(out.solver.g_max.value(), 1e-9) << mode;
     // `converged` only at the equilibrium; the network read mid-flow is
     // `sampled` (it was logged `converged` at residuals up to 2.7).
     long sampled = 0;

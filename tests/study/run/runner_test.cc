@@ -57,11 +57,13 @@ TEST(RunnerTest, AStreamedRunIsTheSameRunWithoutItsLog) {
   EXPECT_TRUE(streamed.log.ticks.empty());
   EXPECT_EQ(streamed.status, kept.status);
   EXPECT_EQ(streamed.reasons, kept.reasons);
-  EXPECT_EQ(streamed.solver, kept.solver);
+  EXPECT_EQ(ToJson(streamed.solver), ToJson(kept.solver));
   // The metrics computed as the run went equal those of its whole log.
-  EXPECT_EQ(WithoutWall(streamed.metrics), WithoutWall(kept.metrics));
-  EXPECT_EQ(WithoutWall(CalcRunMetrics(cfg, kept)), WithoutWall(kept.metrics));
-  EXPECT_EQ(streamed.limit_events, CalcLimitEvents(cfg, kept));
+  EXPECT_EQ(WithoutWall(ToJson(streamed.metrics)),
+            WithoutWall(ToJson(kept.metrics)));
+  EXPECT_EQ(WithoutWall(ToJson(CalcRunMetrics(cfg, kept))),
+            WithoutWall(ToJson(kept.metrics)));
+  EXPECT_EQ(ToJson(streamed.limit_events), ToJson(CalcLimitEvents(cfg, kept)));
 }
 
 // A sink that fails (a full disk) fails the caller, not the run.
@@ -135,17 +137,16 @@ TEST(RunnerTest, AnEstimatorGivesTheControllerItsEstimate) {
     stepped = stepped || r.t_s >= 2.0;
   }
   ASSERT_TRUE(stepped);
-  const nlohmann::json& k = rls.metrics["k_f_estimate"];
-  EXPECT_NEAR(k["final_N_per_m"].get<double>(), 3000, 150);
-  EXPECT_EQ(k["final_true_N_per_m"], 3000);
-  ASSERT_TRUE(k["within_5pct_since_s"].is_number()) << k;
-  EXPECT_GT(k["within_5pct_since_s"].get<double>(), 2.0);
-  EXPECT_LT(k["within_5pct_since_s"].get<double>(), 3.5);
-  EXPECT_TRUE(k["within_2sd_fraction"].is_number());
-  EXPECT_TRUE(fixed.metrics["k_f_estimate"]["within_5pct_since_s"].is_null());
-  EXPECT_NEAR(
-      fixed.metrics["k_f_estimate"]["final_relative_error"].get<double>(),
-      2.0 / 3.0, 1e-12);
+  const KfEstimateMetrics& k = rls.metrics.k_f_estimate;
+  EXPECT_NEAR(k.final_N_per_m.value(), 3000, 150);
+  EXPECT_EQ(k.final_true_N_per_m, 3000);
+  ASSERT_TRUE(k.within_5pct_since_s);
+  EXPECT_GT(*k.within_5pct_since_s, 2.0);
+  EXPECT_LT(*k.within_5pct_since_s, 3.5);
+  EXPECT_TRUE(k.within_2sd_fraction);
+  EXPECT_FALSE(fixed.metrics.k_f_estimate.within_5pct_since_s);
+  EXPECT_NEAR(fixed.metrics.k_f_estimate.final_relative_error.value(),
+              2.0 / 3.0, 1e-12);
 }
 
 }  // namespace

@@ -13,6 +13,14 @@
 namespace mfstudy::study {
 namespace {
 
+// The segments as results.json has them.
+nlohmann::json AsJson(const StiffnessSegments& segments) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const StiffnessSegment& s : segments.segments())
+    list.push_back(ToJson(s));
+  return list;
+}
+
 // One tick of the run at t = i ms.
 struct Tick {
   double k_material;  // 0: out of contact
@@ -54,7 +62,7 @@ TEST(StiffnessSegmentsTest, EveryChangeIsFoundAndMeasuredFromItsEnd) {
     r.k_f_hat_sd_N_per_m = k.k_hat_sd;
     segments.Add(r, k.beyond_bound);
   }
-  const nlohmann::json s = segments.ToJson();
+  const nlohmann::json s = AsJson(segments);
   ASSERT_EQ(s.size(), 4u) << s.dump(1);
 
   EXPECT_TRUE(s[0]["from_k_material"].is_null());
@@ -121,7 +129,7 @@ TEST(StiffnessSegmentsTest, NoContactNoSegmentAndHuntCrossleyAsTangent) {
     r.t_s = i * 1e-3;
     none.Add(r, false);
   }
-  EXPECT_TRUE(none.ToJson().empty());
+  EXPECT_TRUE(AsJson(none).empty());
 
   StiffnessSegments hc(cfg);
   const double k = 2e4;
@@ -136,7 +144,7 @@ TEST(StiffnessSegmentsTest, NoContactNoSegmentAndHuntCrossleyAsTangent) {
     depth_sum += r.depth_m;
     hc.Add(r, false);
   }
-  const nlohmann::json fit = hc.ToJson().at(0).at("offline_fit");
+  const nlohmann::json fit = AsJson(hc).at(0).at("offline_fit");
   EXPECT_EQ(fit["law"], "hunt_crossley");
   const double tangent = 1.5 * k * std::sqrt(depth_sum / 3000);
   EXPECT_NEAR(fit["k_f_N_per_m"].get<double>(), tangent, 1e-4 * tangent)

@@ -19,14 +19,12 @@ TEST(SurfacesStudyTest, MeshPathTracksForceAndPath) {
   cfg.controller.certify = false;  // certified in qp_certificate_test
   const RunOutcome out = SimulateRun(cfg);
   ASSERT_EQ(out.status, RunStatus::kOk) << out.message;
-  const nlohmann::json m = CalcRunMetrics(cfg, out);
-  EXPECT_LT(m["max_normal_force_error_N"].get<double>(), 0.5);
-  EXPECT_LT(m["max_position_error_m"].get<double>(), 2e-3);
-  EXPECT_EQ(m["violations"]["joint_position"], 0);
-  EXPECT_EQ(m["violations"]["joint_velocity"], 0);
-  EXPECT_EQ(m["violations"]["joint_torque"], 0);
-  EXPECT_EQ(out.solver["command_outside_bounds_ticks"], 0);
-  EXPECT_LE(out.solver["g_max"].get<double>(), 1e-9);
+  const RunMetrics m = CalcRunMetrics(cfg, out);
+  EXPECT_LT(m.settled.normal_force_N, 0.5);
+  EXPECT_LT(m.settled.position_m, 2e-3);
+  EXPECT_EQ(m.violations.total(), 0);
+  EXPECT_EQ(out.solver.command_outside_bounds_ticks, 0);
+  EXPECT_LE(out.solver.g_max.value(), 1e-9);
   // The tool really slid: it covered most of the 0.31 m path.
   EXPECT_GT((out.log.ticks.back().p_W - out.log.ticks.front().p_W).norm(),
             0.05);

@@ -1,18 +1,34 @@
-// Tests for report/html_report.h on hand-written results: the page's front
+// Tests for study/page/html_page.h on hand-written results: the page's front
 // (cases and runs by status, each run that is not ok with its reasons) and a
 // caption under every image, naming the paper's figure where the case has
 // one.
-#include "report/html_report.h"
+#include "study/page/html_page.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-namespace mfstudy::report {
+#include "study/run/run_outcome.h"
+
+namespace mfstudy::study {
 namespace {
 
 using nlohmann::json;
+
+// A run's results entry as the driver writes it: its RunResult, its files.
+json MakeRun(RunStatus status, const std::vector<std::string>& reasons,
+             const std::string& config) {
+  RunResult r;
+  r.status = status;
+  r.message.clear();
+  r.reasons = reasons;
+  for (size_t i = 0; i < reasons.size(); ++i)
+    r.reason_kinds.push_back({ReasonKind::kLinkInSurface, 0.1, "m"});
+  json run = ToJson(r);
+  run["config"] = config;
+  return run;
+}
 
 size_t Count(const std::string& text, const std::string& what) {
   size_t n = 0;
@@ -23,16 +39,12 @@ size_t Count(const std::string& text, const std::string& what) {
 }
 
 TEST(HtmlReportTest, FrontSummaryAndCaptions) {
-  const json metrics = {{"contact", json::object()},
-                        {"violations", json::object()},
-                        {"chattering", json::object()}};
-  const json run_ok = {
-      {"status", "ok"},        {"reasons", json::array()},
-      {"metrics", metrics},    {"solver", {{"status_counts", json::object()}}},
-      {"csv", "runs/c/a.csv"}, {"config", "config/c/a.json"}};
-  json run_bad = run_ok;
-  run_bad["status"] = "degraded";
-  run_bad["reasons"] = {"link forearm went up to 0.1 m into the surface"};
+  json run_ok = MakeRun(RunStatus::kOk, {}, "config/c/a.json");
+  run_ok["csv"] = "runs/c/a.csv";
+  json run_bad =
+      MakeRun(RunStatus::kDegraded,
+              {"link forearm went up to 0.1 m into the surface"},
+              "config/c/a.json");
   run_bad["sweep"] = {{"gains.k", 8}};
   const json results = {
       {"study", "s"},
@@ -91,14 +103,8 @@ TEST(HtmlReportTest, FrontSummaryAndCaptions) {
 // reduction, the runs not ok linking to their configs, the sweep's figures
 // with their captions.
 TEST(HtmlReportTest, ASweepsSummary) {
-  const json metrics = {{"contact", json::object()},
-                        {"violations", json::object()},
-                        {"chattering", json::object()}};
-  const json run = {{"status", "degraded"},
-                    {"reasons", {"why"}},
-                    {"metrics", metrics},
-                    {"solver", {{"status_counts", json::object()}}},
-                    {"config", "config/c/rnn-r0.json"}};
+  const json run =
+      MakeRun(RunStatus::kDegraded, {"why"}, "config/c/rnn-r0.json");
   const json summary = json::parse(R"({
     "runs": 2, "keys": ["gains.k"],
     "status_counts": {"ok": 0, "degraded": 2, "failed": 0},
@@ -146,30 +152,29 @@ TEST(HtmlReportTest, ASweepsSummary) {
 // A case whose runs estimate k_f: one line per run counting the changes it
 // recovered from, then a table per segment with the run's numbers.
 TEST(HtmlReportTest, OnlineEstimationOfKf) {
-  auto segment = [](bool recovered, json after) {
-    return json{{"start_s", 5.0},
-                {"from_k_material", 1000},
-                {"to_k_material", 10000},
-                {"force_within_band_after_s", after},
-                {"recovered", recovered},
-                {"k_f_within_5pct_after_s", after},
-                {"offline_fit",
-                 {{"k_f_N_per_m", 9999.5},
-                  {"relative_error", 5e-5},
-                  {"status", "converged"}}}};
+  auto segment = [](bool recovered, std::optional<double> after) {
+    StiffnessSegment s;
+    s.start_s = 5.0;
+    s.from_k_material = 1000;
+    s.to_k_material = 10000;
+    s.force_within_band_after_s = after;
+    s.recovered = recovered;
+    s.k_f_within_5pct_after_s = after;
+    s.offline_fit.status = "converged";
+    s.offline_fit.values = OfflineFit::Values{};
+    s.offline_fit.values->k_f_N_per_m = 9999.5;
+    s.offline_fit.values->relative_error = 5e-5;
+    return s;
   };
-  auto run = [&](json segments) {
-    return json{{"status", "ok"},
-                {"metrics",
-                 {{"contact", json::object()},
-                  {"violations", json::object()},
-                  {"chattering", json::object()},
-                  {"k_f_estimate",
-                   {{"recovery_band_N", 0.1},
-                    {"recovery_s", 1.0},
-                    {"segments", segments}}}}},
-                {"solver", {{"status_counts", json::object()}}},
-                {"config", "config/c/run.json"}};
+  auto run = [&](std::vector<StiffnessSegment> segments) {
+    RunResult r;
+    r.status = RunStatus::kOk;
+    r.metrics.k_f_estimate.recovery_band_N = 0.1;
+    r.metrics.k_f_estimate.recovery_s = 1.0;
+    r.metrics.k_f_estimate.segments = std::move(segments);
+    json j = ToJson(r);
+    j["config"] = "config/c/run.json";
+    return j;
   };
   const json results = {
       {"study", "s"},
@@ -179,7 +184,8 @@ TEST(HtmlReportTest, OnlineEstimationOfKf) {
          {{"run_order", {"rls", "fixed"}},
           {"runs",
            {{"rls", run({segment(true, 0.3), segment(true, 0.65)})},
-            {"fixed", run({segment(true, 0.3), segment(false, json())})}}}}}}}};
+            {"fixed",
+             run({segment(true, 0.3), segment(false, std::nullopt)})}}}}}}}};
   const std::string path = ::testing::TempDir() + "html_report_kf.html";
   WriteIndexHtml(results, path);
   std::ifstream in(path);
@@ -190,10 +196,10 @@ TEST(HtmlReportTest, OnlineEstimationOfKf) {
         "<tr><td>rls</td><td>1 of 1</td><td>0.65</td><td>recovered</td>",
         "<tr><td>fixed</td><td>0 of 1</td><td>never (out of band at the "
         "end)</td><td>recovered</td>",
-        "Change 1 at t = 5 s: material 1000 → 10000",
+        "Change 1 at t = 5 s: material 1000 → 1e+04",
         "<tr><td>fixed</td><td>–</td><td>no</td>", "1e+04 (5e-05, converged)"})
     EXPECT_NE(html.find(text), std::string::npos) << text;
 }
 
 }  // namespace
-}  // namespace mfstudy::report
+}  // namespace mfstudy::study

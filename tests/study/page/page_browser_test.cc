@@ -1,4 +1,4 @@
-// Tests for report/html_report.h in a real browser: headless Chromium opens a
+// Tests for study/page/html_page.h in a real browser: headless Chromium opens a
 // study's index.html from file://; every image must have loaded
 // (naturalWidth > 0), be shown at least 600 px wide and carry a caption, the
 // summary must come before the cases, every local link must resolve, and a
