@@ -16,8 +16,8 @@ struct AdaptiveOptions {
   /// The depth [m] and force [N] the regressor is normalised by: φ̄ = [d/d₀,
   /// 1], θ̄ = [k_f d₀, b], so both gains act on forces.
   double depth_scale_m{1e-3};
-  /// One tick [s].
-  double dt_s{1e-3};
+
+  bool IsValid(std::string* why) const;
 };
 
 /// The indirect adaptive law: the normalised gradient of the prediction
@@ -27,12 +27,15 @@ struct AdaptiveOptions {
 /// claims no uncertainty (NaN).
 class AdaptiveKfEstimator : public KfEstimator {
  public:
-  AdaptiveKfEstimator(const KfPrior& prior, const AdaptiveOptions& options);
+  /// `tick_s`: the time between samples [s].
+  AdaptiveKfEstimator(const KfPrior& prior, const AdaptiveOptions& options,
+                      double tick_s);
   const KfEstimate& Update(const ContactSample& sample) override;
   const KfEstimate& estimate() const override { return estimate_; }
 
  private:
   AdaptiveOptions options_;
+  double tick_s_;
   Eigen::Vector2d theta_;  // [k_f d₀, b]
   DepthRange depths_;
   KfEstimate estimate_;

@@ -5,10 +5,10 @@
 #include <limits>
 #include <stdexcept>
 
+#include "model/contact_law.h"
+
 namespace mfstudy::control {
 namespace {
-
-constexpr double kMinExponent = 0.5, kMaxExponent = 3.0;
 
 // The residuals' weighted variance with `unknowns` parameters (NaN while
 // there are too few samples to tell).
@@ -19,15 +19,28 @@ double ResidualVariance(double ss, double weight, int unknowns) {
 
 }  // namespace
 
+bool HuntCrossleyOptions::IsValid(std::string* why) const {
+  if (!(forgetting > 0 && forgetting <= 1))
+    return Broken(why, "forgetting must be in (0, 1]");
+  if (!(exponent >= model::kMinHuntCrossleyExponent &&
+        exponent <= model::kMaxHuntCrossleyExponent))
+    return Broken(why, "exponent must be in [0.5, 3]");
+  for (double v : {depth_scale_m, exponent_sd, damping_sd_Ns_per_m})
+    if (!(v > 0) || !std::isfinite(v))
+      return Broken(why,
+                    "depth_scale_m, exponent_sd and damping_sd_Ns_per_m must "
+                    "be > 0 and finite");
+  if (!(reset_innovation_N >= 0))
+    return Broken(why, "reset_innovation_N must be >= 0");
+  return true;
+}
+
 HuntCrossleyKfEstimator::HuntCrossleyKfEstimator(
     const KfPrior& prior, const HuntCrossleyOptions& options)
     : options_(options), n_(options.exponent) {
-  if (!(options.forgetting > 0 && options.forgetting <= 1))
-    throw std::invalid_argument("Hunt-Crossley forgetting must be in (0, 1]");
-  if (!(options.depth_scale_m > 0) || !(options.exponent_sd > 0) ||
-      !(options.damping_sd_Ns_per_m > 0) ||
-      !(options.exponent >= kMinExponent && options.exponent <= kMaxExponent))
-    throw std::invalid_argument("Hunt-Crossley prior out of range");
+  std::string why;
+  if (!options.IsValid(&why))
+    throw std::invalid_argument("Hunt-Crossley estimator: " + why);
   // The prior's k_f is the tangent n K / d₀ at s = 1.
   const double d0 = options.depth_scale_m;
   theta_ = {prior.k_f_N_per_m * d0 / n_, 0.0};
@@ -84,7 +97,8 @@ const KfEstimate& HuntCrossleyKfEstimator::Update(const ContactSample& x) {
   if (x.force_N > 0 && static_part > 0) {
     const double y = std::log(x.force_N) - std::log(static_part);
     const double g = p_n_ * log_s / (lambda + log_s * p_n_ * log_s);
-    n_ = std::clamp(n_ + g * (y - n_ * log_s), kMinExponent, kMaxExponent);
+    n_ = std::clamp(n_ + g * (y - n_ * log_s), model::kMinHuntCrossleyExponent,
+                    model::kMaxHuntCrossleyExponent);
     p_n_ -= g * log_s * p_n_;
     if (p_n_ <= options_.max_covariance_growth * prior_p_n_) p_n_ /= lambda;
     const double r2 = y - n_ * log_s;

@@ -24,6 +24,10 @@ struct HuntCrossleyOptions {
   double min_relative_depth_span{0.05};
   /// Covariance resetting of both stages, as RlsOptions::reset_innovation_N.
   double reset_innovation_N{0};
+
+  /// The exponent's prior within the contact laws' range
+  /// (model::kMinHuntCrossleyExponent..kMaxHuntCrossleyExponent).
+  bool IsValid(std::string* why) const;
 };
 
 /// Real-time Hunt–Crossley identification, F = k δⁿ + c δⁿ δ̇, in two
@@ -32,7 +36,7 @@ struct HuntCrossleyOptions {
 /// with s = δ/d₀, K = k d₀ⁿ, C = c d₀ⁿ,
 ///   stage 1, linear in [K, C] at the current n̂:  F = [sⁿ̂, sⁿ̂ δ̇] · [K, C],
 ///   stage 2, linear in n at the new K̂, Ĉ:        ln F − ln(K̂ + Ĉ δ̇) = n ln s,
-/// n̂ kept within [0.5, 3]. The controller's force row needs the local
+/// n̂ kept within the contact laws' range of exponents [0.5, 3]. The controller's force row needs the local
 /// slope of the force in depth, so the estimate is the tangent stiffness
 /// at the last depth, k_f = ∂F/∂δ = n̂ K̂ sⁿ̂⁻¹ / d₀ (offset 0), its claimed
 /// deviation propagated from both stages' covariances, each scaled by its

@@ -6,17 +6,30 @@
 
 namespace mfstudy::control {
 
+bool KalmanOptions::IsValid(std::string* why) const {
+  if (!(force_sd_N > 0) || !std::isfinite(force_sd_N))
+    return Broken(why, "force_sd_N must be > 0 and finite");
+  if (!(k_f_walk_N_per_m_per_sqrt_s >= 0) ||
+      !std::isfinite(k_f_walk_N_per_m_per_sqrt_s) ||
+      !(offset_walk_N_per_sqrt_s >= 0) ||
+      !std::isfinite(offset_walk_N_per_sqrt_s))
+    return Broken(why, "the random walks must be >= 0 and finite");
+  return true;
+}
+
 KalmanKfEstimator::KalmanKfEstimator(const KfPrior& prior,
-                                     const KalmanOptions& options)
+                                     const KalmanOptions& options,
+                                     double tick_s)
     : options_(options) {
-  if (!(options.force_sd_N > 0) || !(options.dt_s > 0))
-    throw std::invalid_argument("Kalman: force_sd_N and dt_s must be > 0");
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("Kalman: " + why);
+  if (!(tick_s > 0)) throw std::invalid_argument("Kalman: tick_s must be > 0");
   theta_ = PriorMean(prior);
   P_ = PriorCovariance(prior);
   Q_ = Eigen::Vector2d(std::pow(options.k_f_walk_N_per_m_per_sqrt_s, 2),
                        std::pow(options.offset_walk_N_per_sqrt_s, 2))
            .asDiagonal();
-  Q_ *= options.dt_s;
+  Q_ *= tick_s;
   estimate_ = {prior.k_f_N_per_m, 0, prior.k_f_sd_N_per_m,
                EstimatorStatus::kPrior};
 }

@@ -13,8 +13,8 @@ struct KalmanOptions {
   double offset_walk_N_per_sqrt_s{0.01};
   /// The force sensor's noise (one standard deviation).
   double force_sd_N{0.05};
-  /// One tick [s].
-  double dt_s{1e-3};
+
+  bool IsValid(std::string* why) const;
 };
 
 /// A Kalman filter on θ = [k_f, b] with a random-walk model, measuring
@@ -24,7 +24,9 @@ struct KalmanOptions {
 /// The claimed deviation of k_f is √P₀₀.
 class KalmanKfEstimator : public KfEstimator {
  public:
-  KalmanKfEstimator(const KfPrior& prior, const KalmanOptions& options);
+  /// `tick_s`: the time between samples [s].
+  KalmanKfEstimator(const KfPrior& prior, const KalmanOptions& options,
+                    double tick_s);
   const KfEstimate& Update(const ContactSample& sample) override;
   const KfEstimate& estimate() const override { return estimate_; }
 

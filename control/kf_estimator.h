@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <limits>
+#include <string>
 #include <string_view>
 
 namespace mfstudy::control {
@@ -48,6 +49,13 @@ struct KfPrior {
   double k_f_sd_N_per_m{1000};
   double offset_sd_N{1};
 };
+
+/// The rule an option breaks, in `why` (if given): false. The options'
+/// IsValid say what they need with it.
+inline bool Broken(std::string* why, const std::string& rule) {
+  if (why) *why = rule;
+  return false;
+}
 
 /// The prior as θ = [k_f, offset] and its covariance diag(σ_k², σ_b²).
 Eigen::Vector2d PriorMean(const KfPrior& prior);

@@ -7,10 +7,21 @@
 
 namespace mfstudy::control {
 
+bool RlsOptions::IsValid(std::string* why) const {
+  if (!(forgetting > 0 && forgetting <= 1))
+    return Broken(why, "forgetting must be in (0, 1]");
+  if (!(max_covariance_growth >= 1))
+    return Broken(why, "max_covariance_growth must be >= 1");
+  if (!(min_excitation >= 0)) return Broken(why, "min_excitation must be >= 0");
+  if (!(reset_innovation_N >= 0))
+    return Broken(why, "reset_innovation_N must be >= 0");
+  return true;
+}
+
 RlsKfEstimator::RlsKfEstimator(const KfPrior& prior, const RlsOptions& options)
     : options_(options) {
-  if (!(options.forgetting > 0 && options.forgetting <= 1))
-    throw std::invalid_argument("RLS forgetting must be in (0, 1]");
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("RLS: " + why);
   theta_ = PriorMean(prior);
   P_ = P_prior_ = PriorCovariance(prior);
   prior_trace_ = P_.trace();

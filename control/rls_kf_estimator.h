@@ -22,6 +22,9 @@ struct RlsOptions {
   /// an old material and a new one make one line, whose slope can be far
   /// off, even negative, for about a memory after a step.
   double reset_innovation_N{0};
+
+  /// False, with the rule broken in `why`, unless every option is in range.
+  bool IsValid(std::string* why) const;
 };
 
 /// Recursive least squares with exponential forgetting on F = k_f·d + b,

@@ -26,6 +26,15 @@
 
 namespace mfstudy::model {
 
+/// The Hunt–Crossley exponents an online estimate or an offline fit of a log
+/// may take: softer than a spring's square root or stiffer than a cube is no
+/// contact these laws describe.
+inline constexpr double kMinHuntCrossleyExponent = 0.5;
+inline constexpr double kMaxHuntCrossleyExponent = 3.0;
+/// The contact stiffnesses k_f a controller may be given or estimate [N/m].
+inline constexpr double kMinKf_N_per_m = 1.0;
+inline constexpr double kMaxKf_N_per_m = 1e12;
+
 enum class ContactLaw { kLinear, kKelvinVoigt, kHuntCrossley };
 
 /// Every law, in the order of the enum; the names are the study files' and

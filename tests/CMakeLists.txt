@@ -50,6 +50,7 @@ add_mfstudy_tests(control_tests
     control/adaptive_kf_estimator_test.cc
     control/hunt_crossley_kf_estimator_test.cc
     control/jmpi_controller_test.cc
+    control/kf_estimator_factory_test.cc
     control/kalman_kf_estimator_test.cc
     control/motion_force_qp_test.cc
     control/primal_dual_certificate_test.cc

@@ -123,7 +123,7 @@ PendingEntry::PendingEntry(fs::path dir, std::string hash, const RunConfig& cfg)
   if (cfg.log.csv)
     csv_.emplace((tmp_ / (cfg.log.gzip ? "run.csv.gz" : "run.csv")).string(),
                  cfg.robot_model().num_dofs(),
-                 CsvOptions{cfg.log.every_ticks, cfg.log.gzip});
+                 cfg.log);
   // The report reads no log of a large sweep's runs (unless one asks):
   // keeping them would be most of the output's size.
   if (ReportReadsLog(cfg))

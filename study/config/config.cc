@@ -41,9 +41,6 @@ constexpr std::array<control::Formulation, 2> kFormulations = {
     control::Formulation::kConditioned, control::Formulation::kLiteral};
 constexpr std::array<model::Tracking, 2> kTrackings = {
     model::Tracking::kPrescribed, model::Tracking::kServo};
-constexpr std::array<KfEstimatorType, 4> kKfEstimatorTypes = {
-    KfEstimatorType::kRls, KfEstimatorType::kKalman, KfEstimatorType::kAdaptive,
-    KfEstimatorType::kHuntCrossley};
 constexpr std::array<model::TaskSpace, 2> kTaskSpaces = {
     model::TaskSpace::kXY, model::TaskSpace::kXYZ};
 
@@ -309,7 +306,7 @@ void ReadJmpi(Reader r, control::JmpiParams* p) {
 // `controller.k_f_estimator`: the type and its options, each bounded.
 KfEstimatorConfig ReadKfEstimator(Reader r, double prior_k_f) {
   KfEstimatorConfig e;
-  e.type = r.Enum("type", std::nullopt, kKfEstimatorTypes);
+  e.type = r.Enum("type", std::nullopt, control::kKfEstimatorTypes);
   e.prior.k_f_N_per_m = prior_k_f;
   e.prior.k_f_sd_N_per_m = r.Positive("prior_sd_N_per_m", prior_k_f);
   e.prior.offset_sd_N = r.Positive("offset_sd_N", e.prior.offset_sd_N);
@@ -342,7 +339,8 @@ KfEstimatorConfig ReadKfEstimator(Reader r, double prior_k_f) {
   e.rls.reset_innovation_N = e.hunt_crossley.reset_innovation_N =
       r.NonNegative("reset_innovation_N", e.rls.reset_innovation_N);
   e.hunt_crossley.exponent = r.Positive("exponent", e.hunt_crossley.exponent);
-  if (e.hunt_crossley.exponent < 0.5 || e.hunt_crossley.exponent > 3)
+  if (e.hunt_crossley.exponent < model::kMinHuntCrossleyExponent ||
+      e.hunt_crossley.exponent > model::kMaxHuntCrossleyExponent)
     r.Fail("exponent", "must be in [0.5, 3]");
   e.hunt_crossley.exponent_sd =
       r.Positive("exponent_sd", e.hunt_crossley.exponent_sd);
@@ -367,6 +365,9 @@ KfEstimatorConfig ReadKfEstimator(Reader r, double prior_k_f) {
         {"exponent_sd", e.hunt_crossley.exponent_sd},
         {"damping_sd_Ns_per_m", e.hunt_crossley.damping_sd_Ns_per_m}})
     if (v > 1e12) r.Fail(key, "must be <= 1e12");
+  // What the keys above do not name (a rule between options, say).
+  std::string error;
+  r.Require(e.IsValid(&error), error);
   r.Finish();
   return e;
 }
@@ -408,7 +409,8 @@ void ReadController(Reader r, double plant_k_f, ControllerConfig* c) {
       r.Integer("max_newton_iterations", c->rnn.max_newton_iterations);
   r.Require(c->rnn.IsValid(&error), error);
   c->k_f_N_per_m = r.Positive("k_f_N_per_m", plant_k_f);
-  if (!(c->k_f_N_per_m >= 1 && c->k_f_N_per_m <= 1e12))
+  if (!(c->k_f_N_per_m >= model::kMinKf_N_per_m &&
+        c->k_f_N_per_m <= model::kMaxKf_N_per_m))
     r.Fail("k_f_N_per_m", "must be >= 1 and <= 1e12");
   if (r.Has("k_f_estimator"))
     c->k_f_estimator =
@@ -857,20 +859,6 @@ bool IsRnn(Variant variant) {
       return false;
   }
   return false;
-}
-
-std::string_view ToString(KfEstimatorType type) {
-  switch (type) {
-    case KfEstimatorType::kRls:
-      return "rls";
-    case KfEstimatorType::kKalman:
-      return "kalman";
-    case KfEstimatorType::kAdaptive:
-      return "adaptive";
-    case KfEstimatorType::kHuntCrossley:
-      return "hunt_crossley";
-  }
-  return "unknown";
 }
 
 std::string_view ToString(RnnMode mode) {

@@ -13,12 +13,9 @@
 #include <string_view>
 #include <vector>
 
-#include "control/adaptive_kf_estimator.h"
-#include "control/hunt_crossley_kf_estimator.h"
 #include "control/jmpi_controller.h"
-#include "control/kalman_kf_estimator.h"
+#include "control/kf_estimator_factory.h"
 #include "control/motion_force_qp.h"
-#include "control/rls_kf_estimator.h"
 #include "control/rnn_solver.h"
 #include "model/plant.h"
 #include "model/robot_model.h"
@@ -98,19 +95,11 @@ enum class RnnMode {
 std::string_view ToString(RnnMode mode);
 
 /// Study key `controller.k_f_estimator` (docs/identify.md, "Online
-/// estimators"): which online estimator gives the controller k̂_f(t).
-enum class KfEstimatorType { kRls, kKalman, kAdaptive, kHuntCrossley };
-std::string_view ToString(KfEstimatorType type);
-
-struct KfEstimatorConfig {
-  KfEstimatorType type{KfEstimatorType::kRls};
-  /// The prior's k_f is the controller's k_f_N_per_m.
-  control::KfPrior prior;
-  control::RlsOptions rls;
-  /// dt_s: one control tick (set by the run).
-  control::KalmanOptions kalman;
-  control::AdaptiveOptions adaptive;
-  control::HuntCrossleyOptions hunt_crossley;
+/// estimators"): which online estimator gives the controller k̂_f(t), with
+/// its options (the prior's k_f is the controller's k_f_N_per_m), and what
+/// the run gives it.
+using control::KfEstimatorType;
+struct KfEstimatorConfig : control::KfEstimatorOptions {
   /// A tick whose sensed normal force is at most this [N] is given to the
   /// estimator as out of contact: a touch the sensor cannot tell from its
   /// noise says nothing of k_f (0: every tick with positive depth counts).

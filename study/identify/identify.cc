@@ -194,8 +194,10 @@ std::unique_ptr<FitProblem> BuildProblem(const ContactLog& log, ContactLaw law,
     fp->problem.SetManifold(p->data(),
                             new ceres::SubsetManifold(kNumParams, fixed));
   if (law == ContactLaw::kHuntCrossley) {
-    fp->problem.SetParameterLowerBound(p->data(), 3, 0.5);
-    fp->problem.SetParameterUpperBound(p->data(), 3, 3.0);
+    fp->problem.SetParameterLowerBound(p->data(), 3,
+                                       model::kMinHuntCrossleyExponent);
+    fp->problem.SetParameterUpperBound(p->data(), 3,
+                                       model::kMaxHuntCrossleyExponent);
   }
   return fp;
 }

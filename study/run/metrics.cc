@@ -241,12 +241,12 @@ struct RunAnalysis::State {
   }
   void AddChattering(const TickRecord& r) {
     if (count == 0) return;
-    const double step = (r.w - last_w).lpNorm<1>();
+    const double step = (r.omega - last_w).lpNorm<1>();
     tv += step;
     if (r.t_s > cfg.settle_s) {
       tv_settled += step;
       if (count > 1) {
-        const Eigen::ArrayXd d1 = (r.w - last_w).array(),
+        const Eigen::ArrayXd d1 = (r.omega - last_w).array(),
                              d0 = (last_w - before_last_w).array();
         // A reversal counts only above round-off (1e-9 rad/s per tick).
         reversals +=
@@ -313,7 +313,7 @@ void RunAnalysis::Add(const TickRecord& r) {
   s.AddKf(r);
   s.last = State::Previous{r.t_s, r.tau_norm_Nm};
   s.before_last_w.swap(s.last_w);  // no allocation once both are sized
-  s.last_w = r.w;
+  s.last_w = r.omega;
   ++s.count;
 }
 

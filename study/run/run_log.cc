@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
+#include <type_traits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -27,17 +29,68 @@ void Put(std::string* line, double v) {
 
 }  // namespace
 
+const std::vector<TickColumn>& TickColumns() {
+  using R = TickRecord;
+  using F = CsvForm;
+  static const std::vector<TickColumn> kColumns = {
+      {"t", "t_s", "s", &R::t_s},
+      {"q", "q", "rad", &R::q, F::kPerJoint},
+      {"omega", "omega", "rad/s", &R::omega, F::kPerJoint},
+      {"dq", "dq", "rad/s", &R::dq, F::kPerJoint},
+      {"p", "p_W", "m", &R::p_W, F::kXyz},
+      {"f", "f_W", "N", &R::f_W, F::kXyz},
+      {"depth", "depth_m", "m", &R::depth_m},
+      {"tau", "tau", "N m", &R::tau, F::kPerJoint},
+      {"motor", "motor", "N m", &R::motor, F::kPerJoint},
+      {"force", "force_N", "N", &R::force_N},
+      {"force_desired", "force_desired_N", "N", &R::force_desired_N},
+      {"depth_rate", "depth_rate_m_per_s", "m/s", &R::depth_rate_m_per_s},
+      {"position_error", "position_error_m", "m", &R::position_error_m},
+      {"force_error", "force_error_N", "N", &R::force_error_N},
+      {"tau_norm", "tau_norm_Nm", "N m", &R::tau_norm_Nm},
+      {"solver_status", "solver_status", "", &R::solver_status},
+      {"kkt_residual", "kkt_residual", "", &R::kkt_residual},
+      {"iterations", "iterations", "", &R::iterations},
+      {"rnn_gap", "rnn_gap", "rad/s", &R::rnn_gap, F::kValue, true},
+      {"rnn_gap_bound", "rnn_gap_bound", "rad/s", &R::rnn_gap_bound, F::kValue,
+       true},
+      {"g_max", "g_max", "N m/s", &R::g_max},
+      {"damping", "damping", "", &R::damping},
+      {"orientation_error", "orientation_error_rad", "rad",
+       &R::orientation_error_rad},
+      {"normal_force_error", "normal_force_error_N", "N",
+       &R::normal_force_error_N},
+      {"link_depth", "link_depths_m", "m", &R::link_depths_m, F::kDeepest},
+      {"k_f_hat", "k_f_hat_N_per_m", "N/m", &R::k_f_hat_N_per_m},
+      {"k_f_hat_sd", "k_f_hat_sd_N_per_m", "N/m", &R::k_f_hat_sd_N_per_m,
+       F::kValue, true},
+      {"k_f_true", "k_f_true_N_per_m", "N/m", &R::k_f_true_N_per_m},
+      {"k_material", "k_material", "N/m (N/mⁿ for Hunt–Crossley)",
+       &R::k_material},
+      {"k_f_offset_hat", "k_f_offset_hat_N", "N", &R::k_f_offset_hat_N},
+      {"k_f_status", "k_f_status", "", &R::k_f_status},
+  };
+  return kColumns;
+}
+
 bool IsFinite(const TickRecord& r) {
-  for (const double v :
-       {r.t_s, r.depth_m, r.force_N, r.force_desired_N, r.depth_rate_m_per_s,
-        r.position_error_m, r.force_error_N, r.normal_force_error_N,
-        r.tau_norm_Nm, r.orientation_error_rad, r.kkt_residual, r.g_max,
-        r.damping, r.k_f_hat_N_per_m, r.k_f_true_N_per_m, r.k_material,
-        r.k_f_offset_hat_N})
-    if (!std::isfinite(v)) return false;
-  return r.q.allFinite() && r.w.allFinite() && r.dq.allFinite() &&
-         r.tau.allFinite() && r.motor.allFinite() && r.p_W.allFinite() &&
-         r.f_W.allFinite() && r.link_depths_m.allFinite();
+  for (const TickColumn& c : TickColumns()) {
+    if (c.may_be_nan) continue;
+    const bool finite = std::visit(
+        [&](auto member) {
+          const auto& v = r.*member;
+          using V = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<V, double>)
+            return std::isfinite(v);
+          else if constexpr (std::is_base_of_v<Eigen::MatrixBase<V>, V>)
+            return v.allFinite();
+          else
+            return true;  // a count or a status
+        },
+        c.member);
+    if (!finite) return false;
+  }
+  return true;
 }
 
 // Where the CSV's text goes: a plain file or a gzip stream.
@@ -87,67 +140,70 @@ class CsvSink {
 namespace {
 
 std::string CsvHeader(int n) {
-  std::string header = "t";
-  for (const char* group : {"q", "w", "dq"})
-    for (int i = 1; i <= n; ++i)
-      header += "," + std::string(group) + std::to_string(i);
-  header += ",px,py,pz,fx,fy,fz,depth";
-  for (const char* group : {"tau", "motor"})
-    for (int i = 1; i <= n; ++i)
-      header += "," + std::string(group) + std::to_string(i);
-  header +=
-      ",force,force_desired,depth_rate,position_error,force_error,tau_norm,"
-      "solver_status,kkt_residual,"
-      "iterations,rnn_gap,rnn_gap_bound,"
-      "g_max,damping,orientation_error,normal_force_error,link_depth,"
-      "k_f_hat,k_f_hat_sd,k_f_true,k_material,k_f_offset_hat,k_f_status";
+  std::string header;
+  auto add = [&](const std::string& name) {
+    header += (header.empty() ? "" : ",") + name;
+  };
+  for (const TickColumn& c : TickColumns()) {
+    const std::string name(c.csv);
+    switch (c.form) {
+      case CsvForm::kValue:
+      case CsvForm::kDeepest:
+        add(name);
+        break;
+      case CsvForm::kPerJoint:
+        for (int i = 1; i <= n; ++i) add(name + std::to_string(i));
+        break;
+      case CsvForm::kXyz:
+        for (const char* axis : {"x", "y", "z"}) add(name + axis);
+        break;
+    }
+  }
   return header + '\n';
 }
 
+// One column's fields of a row, each after a comma.
+struct CsvFields {
+  std::string* line;
+  CsvForm form;
+  int n;
+  void operator()(double v) const { Put(line, v); }
+  void operator()(int v) const { *line += "," + std::to_string(v); }
+  void operator()(control::SolveStatus s) const {
+    *line += "," + std::string(control::ToString(s));
+  }
+  void operator()(control::EstimatorStatus s) const {
+    *line += "," + std::string(control::ToString(s));
+  }
+  void operator()(const Eigen::Vector3d& v) const {
+    for (int i = 0; i < 3; ++i) Put(line, v[i]);
+  }
+  void operator()(const Eigen::VectorXd& v) const {
+    if (form == CsvForm::kDeepest) {
+      Put(line, v.size() ? v.maxCoeff() : 0.0);
+      return;
+    }
+    for (int i = 0; i < n; ++i) Put(line, v[i]);
+  }
+};
+
 void AppendCsvRow(const TickRecord& r, int n, std::string* chunk) {
   std::string line;
-  char buf[32];
-  line.assign(buf, std::to_chars(buf, buf + sizeof buf, r.t_s).ptr);
-  for (const Eigen::VectorXd* v : {&r.q, &r.w, &r.dq})
-    for (int i = 0; i < n; ++i) Put(&line, (*v)[i]);
-  for (int i = 0; i < 3; ++i) Put(&line, r.p_W[i]);
-  for (int i = 0; i < 3; ++i) Put(&line, r.f_W[i]);
-  Put(&line, r.depth_m);
-  for (const Eigen::VectorXd* v : {&r.tau, &r.motor})
-    for (int i = 0; i < n; ++i) Put(&line, (*v)[i]);
-  Put(&line, r.force_N);
-  Put(&line, r.force_desired_N);
-  Put(&line, r.depth_rate_m_per_s);
-  Put(&line, r.position_error_m);
-  Put(&line, r.force_error_N);
-  Put(&line, r.tau_norm_Nm);
-  line += "," + std::string(control::ToString(r.solver_status));
-  Put(&line, r.kkt_residual);
-  line += "," + std::to_string(r.iterations);
-  Put(&line, r.rnn_gap);
-  Put(&line, r.rnn_gap_bound);
-  Put(&line, r.g_max);
-  Put(&line, r.damping);
-  Put(&line, r.orientation_error_rad);
-  Put(&line, r.normal_force_error_N);
-  Put(&line, r.link_depths_m.size() ? r.link_depths_m.maxCoeff() : 0.0);
-  Put(&line, r.k_f_hat_N_per_m);
-  Put(&line, r.k_f_hat_sd_N_per_m);
-  Put(&line, r.k_f_true_N_per_m);
-  Put(&line, r.k_material);
-  Put(&line, r.k_f_offset_hat_N);
-  line += "," + std::string(control::ToString(r.k_f_status));
-  *chunk += line;
+  for (const TickColumn& c : TickColumns())
+    std::visit([&](auto member) { CsvFields{&line, c.form, n}(r.*member); },
+               c.member);
+  // The first field has no comma before it.
+  chunk->append(line, 1, std::string::npos);
   *chunk += '\n';
 }
 
 }  // namespace
 
 RunCsvWriter::RunCsvWriter(std::string path, int num_dofs,
-                           const CsvOptions& options)
+                           const LogConfig& options)
     : path_(std::move(path)), num_dofs_(num_dofs), options_(options) {
   if (options.every_ticks < 1)
-    throw std::invalid_argument("CsvOptions::every_ticks must be >= 1");
+    throw std::invalid_argument("log.every_ticks must be >= 1");
   Open();
 }
 
@@ -191,43 +247,7 @@ namespace {
 
 using nlohmann::json;
 
-// The log's fields, each read and written through one accessor, so the
-// encoder and the decoder cannot disagree on a field.
-using Scalar = double TickRecord::*;
-constexpr std::pair<const char*, Scalar> kScalars[] = {
-    {"t_s", &TickRecord::t_s},
-    {"depth_m", &TickRecord::depth_m},
-    {"force_N", &TickRecord::force_N},
-    {"force_desired_N", &TickRecord::force_desired_N},
-    {"depth_rate_m_per_s", &TickRecord::depth_rate_m_per_s},
-    {"position_error_m", &TickRecord::position_error_m},
-    {"force_error_N", &TickRecord::force_error_N},
-    {"normal_force_error_N", &TickRecord::normal_force_error_N},
-    {"tau_norm_Nm", &TickRecord::tau_norm_Nm},
-    {"orientation_error_rad", &TickRecord::orientation_error_rad},
-    {"kkt_residual", &TickRecord::kkt_residual},
-    {"rnn_gap", &TickRecord::rnn_gap},
-    {"rnn_gap_bound", &TickRecord::rnn_gap_bound},
-    {"g_max", &TickRecord::g_max},
-    {"damping", &TickRecord::damping},
-    {"k_f_hat_N_per_m", &TickRecord::k_f_hat_N_per_m},
-    {"k_f_hat_sd_N_per_m", &TickRecord::k_f_hat_sd_N_per_m},
-    {"k_f_true_N_per_m", &TickRecord::k_f_true_N_per_m},
-    {"k_material", &TickRecord::k_material},
-    {"k_f_offset_hat_N", &TickRecord::k_f_offset_hat_N},
-};
-using Vector = Eigen::VectorXd TickRecord::*;
-constexpr std::pair<const char*, Vector> kVectors[] = {
-    {"q", &TickRecord::q},
-    {"w", &TickRecord::w},
-    {"dq", &TickRecord::dq},
-    {"tau", &TickRecord::tau},
-    {"motor", &TickRecord::motor},
-    {"link_depths_m", &TickRecord::link_depths_m},
-};
-using Vector3 = Eigen::Vector3d TickRecord::*;
-constexpr std::pair<const char*, Vector3> kVector3s[] = {
-    {"p_W", &TickRecord::p_W}, {"f_W", &TickRecord::f_W}};
+constexpr const char* kLogFormat = "mfstudy run log 4";
 
 json::binary_t Bytes(const std::vector<double>& values) {
   std::vector<std::uint8_t> bytes(values.size() * sizeof(double));
@@ -246,88 +266,113 @@ std::vector<double> Doubles(const json& column, size_t count) {
 
 }  // namespace
 
+namespace {
+
+// One column of the log: its values, tick after tick, as doubles (a vector's
+// `size` values per tick).
+struct LogColumn {
+  std::vector<double> values;
+  Eigen::Index size{1};
+};
+
+LogColumn EncodeColumn(const std::vector<TickRecord>& ticks,
+                       const TickColumn& c) {
+  LogColumn out;
+  std::visit(
+      [&](auto member) {
+        using V = std::decay_t<decltype(TickRecord{}.*member)>;
+        if constexpr (std::is_base_of_v<Eigen::MatrixBase<V>, V>) {
+          constexpr Eigen::Index kFixed = V::SizeAtCompileTime;
+          out.size = kFixed != Eigen::Dynamic ? kFixed
+                     : ticks.empty()         ? 0
+                                             : (ticks[0].*member).size();
+          for (const TickRecord& r : ticks) {
+            const V& v = r.*member;
+            if (v.size() != out.size)
+              throw std::invalid_argument("run log: " + std::string(c.log) +
+                                          " changes size between ticks");
+            out.values.insert(out.values.end(), v.data(), v.data() + v.size());
+          }
+        } else {
+          for (const TickRecord& r : ticks)
+            out.values.push_back(static_cast<double>(r.*member));
+        }
+      },
+      c.member);
+  return out;
+}
+
+// A status or count read back: an integer in [0, count).
+template <class E>
+E FromDouble(double v, int count, std::string_view column) {
+  if (!(v >= 0 && v < count && v == std::floor(v)))
+    throw std::runtime_error("run log: " + std::string(column) +
+                             " is out of range");
+  return static_cast<E>(static_cast<int>(v));
+}
+
+void DecodeColumn(const json& j, const TickColumn& c,
+                  std::vector<TickRecord>* ticks) {
+  const size_t n = ticks->size();
+  const std::string key(c.log);
+  std::visit(
+      [&](auto member) {
+        using V = std::decay_t<decltype(TickRecord{}.*member)>;
+        if constexpr (std::is_base_of_v<Eigen::MatrixBase<V>, V>) {
+          const size_t size = j.at(key + "_size").get<size_t>();
+          if (V::SizeAtCompileTime != Eigen::Dynamic &&
+              size != static_cast<size_t>(V::SizeAtCompileTime))
+            throw std::runtime_error("run log: " + key + " has the wrong size");
+          const std::vector<double> v = Doubles(j.at(key), size * n);
+          for (size_t k = 0; k < n; ++k)
+            (*ticks)[k].*member = Eigen::Map<const Eigen::VectorXd>(
+                v.data() + size * k, static_cast<Eigen::Index>(size));
+        } else {
+          const std::vector<double> v = Doubles(j.at(key), n);
+          for (size_t k = 0; k < n; ++k) {
+            if constexpr (std::is_same_v<V, double>)
+              (*ticks)[k].*member = v[k];
+            else if constexpr (std::is_same_v<V, int>)
+              (*ticks)[k].*member = FromDouble<int>(
+                  v[k], std::numeric_limits<int>::max(), key);
+            else if constexpr (std::is_same_v<V, control::SolveStatus>)
+              (*ticks)[k].*member =
+                  FromDouble<V>(v[k], control::kNumSolveStatus, key);
+            else
+              (*ticks)[k].*member = FromDouble<V>(v[k], 3, key);
+          }
+        }
+      },
+      c.member);
+}
+
+}  // namespace
+
 std::vector<std::uint8_t> EncodeRunLog(const RunLog& log) {
-  const size_t n = log.ticks.size();
-  json j = {{"format", "mfstudy run log 3"},
+  json j = {{"format", kLogFormat},
             {"num_dofs", log.num_dofs},
-            {"ticks", n}};
-  std::vector<double> column;
-  for (const auto& [name, field] : kScalars) {
-    column.clear();
-    for (const TickRecord& r : log.ticks) column.push_back(r.*field);
-    j[name] = Bytes(column);
+            {"ticks", log.ticks.size()}};
+  for (const TickColumn& c : TickColumns()) {
+    const LogColumn column = EncodeColumn(log.ticks, c);
+    if (std::holds_alternative<Eigen::VectorXd TickRecord::*>(c.member) ||
+        std::holds_alternative<Eigen::Vector3d TickRecord::*>(c.member))
+      j[std::string(c.log) + "_size"] = column.size;
+    j[std::string(c.log)] = Bytes(column.values);
   }
-  for (const auto& [name, field] : kVector3s) {
-    column.clear();
-    for (const TickRecord& r : log.ticks)
-      column.insert(column.end(), (r.*field).data(), (r.*field).data() + 3);
-    j[name] = Bytes(column);
-  }
-  for (const auto& [name, field] : kVectors) {
-    const Eigen::Index size = n ? (log.ticks[0].*field).size() : 0;
-    column.clear();
-    for (const TickRecord& r : log.ticks) {
-      if ((r.*field).size() != size)
-        throw std::invalid_argument(std::string("run log: ") + name +
-                                    " changes size between ticks");
-      column.insert(column.end(), (r.*field).data(), (r.*field).data() + size);
-    }
-    j[std::string(name) + "_size"] = size;
-    j[name] = Bytes(column);
-  }
-  column.clear();
-  std::vector<double> iterations, k_f_status;
-  for (const TickRecord& r : log.ticks) {
-    column.push_back(static_cast<double>(r.solver_status));
-    iterations.push_back(r.iterations);
-    k_f_status.push_back(static_cast<double>(r.k_f_status));
-  }
-  j["solver_status"] = Bytes(column);
-  j["iterations"] = Bytes(iterations);
-  j["k_f_status"] = Bytes(k_f_status);
   return json::to_msgpack(j);
 }
 
 RunLog DecodeRunLog(const std::vector<std::uint8_t>& bytes) {
   try {
     const json j = json::from_msgpack(bytes);
-    if (j.value("format", "") != "mfstudy run log 3")
+    if (j.value("format", "") != kLogFormat)
       throw std::runtime_error("run log: not an mfstudy run log");
     RunLog log;
     log.num_dofs = j.at("num_dofs").get<int>();
     const size_t n = j.at("ticks").get<size_t>();
+    Doubles(j.at("t_s"), n);  // the count checked before it is allocated
     log.ticks.resize(n);
-    for (const auto& [name, field] : kScalars) {
-      const std::vector<double> v = Doubles(j.at(name), n);
-      for (size_t k = 0; k < n; ++k) log.ticks[k].*field = v[k];
-    }
-    for (const auto& [name, field] : kVector3s) {
-      const std::vector<double> v = Doubles(j.at(name), 3 * n);
-      for (size_t k = 0; k < n; ++k)
-        log.ticks[k].*field = Eigen::Map<const Eigen::Vector3d>(&v[3 * k]);
-    }
-    for (const auto& [name, field] : kVectors) {
-      const size_t size = j.at(std::string(name) + "_size").get<size_t>();
-      const std::vector<double> v = Doubles(j.at(name), size * n);
-      for (size_t k = 0; k < n; ++k)
-        log.ticks[k].*field = Eigen::Map<const Eigen::VectorXd>(
-            v.data() + size * k, static_cast<Eigen::Index>(size));
-    }
-    const std::vector<double> status = Doubles(j.at("solver_status"), n),
-                              iterations = Doubles(j.at("iterations"), n),
-                              k_f_status = Doubles(j.at("k_f_status"), n);
-    for (size_t k = 0; k < n; ++k) {
-      if (!(status[k] >= 0 && status[k] < control::kNumSolveStatus))
-        throw std::runtime_error("run log: a solver status is out of range");
-      if (!(k_f_status[k] >= 0 && k_f_status[k] <= 2))
-        throw std::runtime_error(
-            "run log: an estimator status is out of range");
-      log.ticks[k].k_f_status = static_cast<control::EstimatorStatus>(
-          static_cast<int>(k_f_status[k]));
-      log.ticks[k].solver_status =
-          static_cast<control::SolveStatus>(static_cast<int>(status[k]));
-      log.ticks[k].iterations = static_cast<int>(iterations[k]);
-    }
+    for (const TickColumn& c : TickColumns()) DecodeColumn(j, c, &log.ticks);
     return log;
   } catch (const json::exception& e) {
     throw std::runtime_error(std::string("run log: ") + e.what());

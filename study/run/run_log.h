@@ -5,10 +5,13 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 #include "control/kf_estimator.h"
 #include "control/rnn_solver.h"
+#include "study/config/config.h"
 
 struct gzFile_s;  // zlib's, whose header stays out of this one
 
@@ -18,7 +21,7 @@ namespace mfstudy::study {
 struct TickRecord {
   double t_s{};
   /// Joint angles [rad], commanded ω [rad/s], plant speeds [rad/s].
-  Eigen::VectorXd q, w, dq;
+  Eigen::VectorXd q, omega, dq;
   /// Tool point [m], contact force on the tool [N].
   Eigen::Vector3d p_W, f_W;
   double depth_m{};
@@ -78,19 +81,42 @@ struct RunLog {
   std::vector<TickRecord> ticks;
 };
 
-/// Whether every value of the record is finite, rnn_gap, rnn_gap_bound and
-/// k_f_hat_sd_N_per_m apart (NaN where they do not exist; the CSV writes an
-/// empty field). A run logs
-/// only finite records: it stops at the first that is not.
-bool IsFinite(const TickRecord& r);
+/// A member of TickRecord that a column holds.
+using TickMember =
+    std::variant<double TickRecord::*, Eigen::VectorXd TickRecord::*,
+                 Eigen::Vector3d TickRecord::*, int TickRecord::*,
+                 control::SolveStatus TickRecord::*,
+                 control::EstimatorStatus TickRecord::*>;
 
-/// Which ticks a run's CSV keeps and how it is stored (study key `log`).
-struct CsvOptions {
-  /// Every k-th tick from the first, and the last tick always.
-  int every_ticks{1};
-  /// gzip-compressed (zlib; `pandas.read_csv` reads a `.csv.gz` as is).
-  bool gzip{false};
+/// How the CSV writes a column's member: one field; one per joint (q1..qn);
+/// x, y, z (px, py, pz); the largest of a vector (the deepest link).
+enum class CsvForm { kValue, kPerJoint, kXyz, kDeepest };
+
+/// One column of a run's log.
+struct TickColumn {
+  /// The CSV's header: the name, or the prefix of its per-joint or x, y, z
+  /// fields.
+  std::string_view csv;
+  /// Its key in the binary log (EncodeRunLog).
+  std::string_view log;
+  /// As docs/outputs.md writes it ("" where it has none).
+  std::string_view unit;
+  TickMember member;
+  CsvForm form{CsvForm::kValue};
+  /// NaN where the value does not exist for the tick (an empty CSV field);
+  /// every other number of a logged record is finite.
+  bool may_be_nan{false};
 };
+
+/// Every column of a tick record, in the CSV's order. The CSV writer, the
+/// log's encoder and decoder and IsFinite read this table, and
+/// docs/outputs.md lists it (tests/study/run/run_log_test.cc compares the
+/// two).
+const std::vector<TickColumn>& TickColumns();
+
+/// Whether every value of the record is finite, the columns that may be NaN
+/// apart. A run logs only finite records: it stops at the first that is not.
+bool IsFinite(const TickRecord& r);
 
 class CsvSink;
 
@@ -99,7 +125,9 @@ class CsvSink;
 /// kept. @throws std::runtime_error if a write fails (at Add or Close).
 class RunCsvWriter {
  public:
-  RunCsvWriter(std::string path, int num_dofs, const CsvOptions& options);
+  /// `options`: which ticks the CSV keeps and whether it is gzipped (its
+  /// `csv` flag is the caller's).
+  RunCsvWriter(std::string path, int num_dofs, const LogConfig& options);
   ~RunCsvWriter();
   void Add(const TickRecord& record);
   /// Starts the file again, empty but for its header.
@@ -111,7 +139,7 @@ class RunCsvWriter {
   void Open();
   std::string path_;
   int num_dofs_;
-  CsvOptions options_;
+  LogConfig options_;
   std::unique_ptr<CsvSink> sink_;
   std::string chunk_;
   size_t count_{0};

@@ -14,6 +14,7 @@
 #include "control/motion_force_qp.h"
 #include "control/primal_dual_certificate.h"
 #include "control/rnn_solver.h"
+#include "model/contact_law.h"
 #include "model/kinematics.h"
 #include "model/plant.h"
 #include "study/certify/qp_certificate.h"
@@ -127,7 +128,7 @@ TickRecord MakeTickRecord(
   TickRecord rec;
   rec.t_s = t;
   rec.q = s.q;
-  rec.w = ctl.omega;
+  rec.omega = ctl.omega;
   rec.dq = s.dq;
   rec.p_W = s.p_WT;
   rec.f_W = s.f_W;
@@ -168,23 +169,7 @@ std::string At(double t) { return "t = " + std::to_string(t) + " s: "; }
 // The run's online estimator of k_f, or null (k̂_f fixed).
 std::unique_ptr<control::KfEstimator> MakeKfEstimator(const RunConfig& cfg) {
   if (!cfg.controller.k_f_estimator) return nullptr;
-  KfEstimatorConfig e = *cfg.controller.k_f_estimator;
-  const double dt = cfg.tick_s();
-  switch (e.type) {
-    case KfEstimatorType::kRls:
-      return std::make_unique<control::RlsKfEstimator>(e.prior, e.rls);
-    case KfEstimatorType::kKalman:
-      e.kalman.dt_s = dt;
-      return std::make_unique<control::KalmanKfEstimator>(e.prior, e.kalman);
-    case KfEstimatorType::kAdaptive:
-      e.adaptive.dt_s = dt;
-      return std::make_unique<control::AdaptiveKfEstimator>(e.prior,
-                                                            e.adaptive);
-    case KfEstimatorType::kHuntCrossley:
-      return std::make_unique<control::HuntCrossleyKfEstimator>(
-          e.prior, e.hunt_crossley);
-  }
-  return nullptr;
+  return control::MakeKfEstimator(*cfg.controller.k_f_estimator, cfg.tick_s());
 }
 
 // A tick solved as its controller solves: the equilibrium, a network read
@@ -323,7 +308,8 @@ class RunLoop {
     const double min_force = cfg_.controller.k_f_estimator->min_force_N;
     control::KfEstimate e = estimator_->Update(
         {min_force > 0 && !(force > min_force) ? -1.0 : depth, rate, force});
-    e.k_f_N_per_m = std::clamp(e.k_f_N_per_m, 1.0, 1e12);
+    e.k_f_N_per_m = std::clamp(e.k_f_N_per_m, model::kMinKf_N_per_m,
+                               model::kMaxKf_N_per_m);
     return e;
   }
 

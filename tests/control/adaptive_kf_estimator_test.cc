@@ -15,8 +15,8 @@ namespace {
 
 TEST(AdaptiveKfEstimatorTest, LyapunovDecreasesAndTheEstimateConverges) {
   testing::SyntheticContact c;  // k 2000 N/m, offset 0.3 N, d 1–3 mm
-  const AdaptiveOptions o{50, 20, 1e-3, 1e-3};
-  AdaptiveKfEstimator a({500, 0, 0}, o);
+  const AdaptiveOptions o{50, 20, 1e-3};
+  AdaptiveKfEstimator a({500, 0, 0}, o, 1e-3);
   auto lyapunov = [&](const KfEstimate& e) {
     const double dk = (e.k_f_N_per_m - 2000) * o.depth_scale_m,
                  db = e.offset_N - 0.3;
@@ -35,7 +35,7 @@ TEST(AdaptiveKfEstimatorTest, LyapunovDecreasesAndTheEstimateConverges) {
 }
 
 TEST(AdaptiveKfEstimatorTest, SamplesOutOfContactChangeNothing) {
-  AdaptiveKfEstimator a({1234, 0, 0}, {});
+  AdaptiveKfEstimator a({1234, 0, 0}, {}, 1e-3);
   a.Update({0.0, 0, 5});
   EXPECT_EQ(a.estimate().k_f_N_per_m, 1234);
   EXPECT_EQ(a.estimate().status, EstimatorStatus::kPrior);
@@ -48,7 +48,7 @@ TEST(AdaptiveKfEstimatorTest, SamplesOutOfContactChangeNothing) {
 // up each change of force before the slope can.
 TEST(AdaptiveKfEstimatorTest, OnAHuntCrossleyContactFindsTheTangentStiffness) {
   const testing::SyntheticContact c = testing::HuntCrossleyPress(0.3, 0);
-  AdaptiveKfEstimator a({1000, 0, 0}, {3, 3, 2e-3, 1e-3});
+  AdaptiveKfEstimator a({1000, 0, 0}, {3, 3, 2e-3}, 1e-3);
   for (const ContactSample& s : c.Make(120000)) a.Update(s);
   const double tangent = c.TangentStiffness();
   EXPECT_NEAR(a.estimate().k_f_N_per_m, tangent, 0.01 * tangent);

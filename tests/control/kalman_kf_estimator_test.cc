@@ -22,7 +22,7 @@ TEST(KalmanKfEstimatorTest, ConvergesAndItsUncertaintyIsCalibrated) {
     c.noise_sd_N = 0.05;
     c.seed = seed;
     // No walk: the model is then exact, and so must be its claim.
-    KalmanKfEstimator kf({1500, 1000, 1}, {0, 0, 0.05, 1e-3});
+    KalmanKfEstimator kf({1500, 1000, 1}, {0, 0, 0.05}, 1e-3);
     for (const ContactSample& s : c.Make(1000)) kf.Update(s);
     const KfEstimate& e = kf.estimate();
     EXPECT_EQ(e.status, EstimatorStatus::kTracking);
@@ -39,7 +39,7 @@ TEST(KalmanKfEstimatorTest, TracksAStepInStiffness) {
   soft.k_N_per_m = 1000;
   hard.k_N_per_m = 10000;
   soft.noise_sd_N = hard.noise_sd_N = 0.02;
-  KalmanKfEstimator kf({1000, 500, 1}, {2000, 0.01, 0.02, 1e-3});
+  KalmanKfEstimator kf({1000, 500, 1}, {2000, 0.01, 0.02}, 1e-3);
   for (const ContactSample& s : soft.Make(2000)) kf.Update(s);
   EXPECT_NEAR(kf.estimate().k_f_N_per_m, 1000, 50);
   for (const ContactSample& s : hard.Make(2000, 2000)) kf.Update(s);
@@ -50,7 +50,7 @@ TEST(KalmanKfEstimatorTest, AConstantDepthIsNotExciting) {
   testing::SyntheticContact c;
   c.depth_amplitude = 0;
   c.noise_sd_N = 0.01;
-  KalmanKfEstimator kf({500, 2000, 1}, {100, 0.01, 0.01, 1e-3});
+  KalmanKfEstimator kf({500, 2000, 1}, {100, 0.01, 0.01}, 1e-3);
   for (const ContactSample& s : c.Make(20000)) kf.Update(s);
   const KfEstimate& e = kf.estimate();
   EXPECT_EQ(e.status, EstimatorStatus::kNotExciting);
@@ -63,7 +63,7 @@ TEST(KalmanKfEstimatorTest, AConstantDepthIsNotExciting) {
 // n k d₀ⁿ⁻¹.
 TEST(KalmanKfEstimatorTest, OnAHuntCrossleyContactFindsTheTangentStiffness) {
   const testing::SyntheticContact c = testing::HuntCrossleyPress(0.1, 0.002);
-  KalmanKfEstimator kf({1000, 3000, 1}, {30, 0.005, 0.002, 1e-3});
+  KalmanKfEstimator kf({1000, 3000, 1}, {30, 0.005, 0.002}, 1e-3);
   for (const ContactSample& s : c.Make(8000)) kf.Update(s);
   const double tangent = c.TangentStiffness();
   EXPECT_NEAR(kf.estimate().k_f_N_per_m, tangent, 0.01 * tangent);

@@ -144,7 +144,7 @@ TEST_F(CliTest, RunWritesResultsCsvAndFigure) {
   std::getline(csv, header);
   EXPECT_EQ(
       header.rfind(
-          "t,q1,q2,q3,q4,w1,w2,w3,w4,dq1,dq2,dq3,dq4,px,py,pz,fx,fy,fz,depth,"
+          "t,q1,q2,q3,q4,omega1,omega2,omega3,omega4,dq1,dq2,dq3,dq4,px,py,pz,fx,fy,fz,depth,"
           "tau1,tau2,tau3,tau4,motor1,motor2,motor3,motor4",
           0),
       0u)

@@ -22,7 +22,7 @@ inline study::RunOutcome StillLog(
     study::TickRecord r;
     r.t_s = k / cfg.control_rate_hz;
     r.q = cfg.q0;
-    r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(n);
+    r.omega = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(n);
     r.p_W = model::CalcChainPose(cfg.robot_model(), cfg.q0).X_WT.translation();
     r.f_W = f_W;
     out.log.ticks.push_back(r);

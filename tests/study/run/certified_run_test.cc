@@ -60,7 +60,7 @@ TEST(CertifiedRunTest, TheExactSolverSeesTheSampleWhereBoundsPass) {
   for (long k = 0; k < ticks; ++k) {
     const TickRecord& r = sampled.log.ticks[k];
     EXPECT_EQ(std::isnan(r.rnn_gap), k % 100 != 0) << "tick " << k;
-    EXPECT_EQ(r.w, every.log.ticks[k].w) << "tick " << k;
+    EXPECT_EQ(r.omega, every.log.ticks[k].omega) << "tick " << k;
   }
 }
 

@@ -17,7 +17,7 @@ namespace {
 
 // A whole log written as a run writes it, record by record.
 void WriteRunCsv(const RunLog& log, const std::string& path,
-                 const CsvOptions& options = {}) {
+                 const LogConfig& options = {}) {
   RunCsvWriter writer(path, log.num_dofs, options);
   for (const TickRecord& r : log.ticks) writer.Add(r);
   writer.Close();
@@ -37,7 +37,7 @@ TEST(RunLogTest, MissingGapsAreEmptyAndValuesRoundTrip) {
   log.num_dofs = 2;
   TickRecord r;
   r.q = Eigen::Vector2d(0.1, -1.0 / 3.0);
-  r.w = r.dq = r.tau = r.motor = Eigen::Vector2d::Zero();
+  r.omega = r.dq = r.tau = r.motor = Eigen::Vector2d::Zero();
   r.p_W = Eigen::Vector3d(1, 2, 3);
   r.f_W = Eigen::Vector3d::Zero();
   r.rnn_gap = std::numeric_limits<double>::quiet_NaN();
@@ -77,7 +77,7 @@ TEST(RunLogTest, MissingGapsAreEmptyAndValuesRoundTrip) {
 // value of the record, rnn_gap and rnn_gap_bound apart.
 TEST(RunLogTest, IsFiniteLooksAtEveryValueButTheGap) {
   TickRecord r;
-  r.q = r.w = r.dq = r.tau = r.motor = Eigen::Vector2d::Zero();
+  r.q = r.omega = r.dq = r.tau = r.motor = Eigen::Vector2d::Zero();
   r.p_W = r.f_W = Eigen::Vector3d::Zero();
   r.rnn_gap = r.rnn_gap_bound = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(IsFinite(r));
@@ -94,7 +94,7 @@ TEST(RunLogTest, IsFiniteLooksAtEveryValueButTheGap) {
     EXPECT_FALSE(IsFinite(bad));
   }
   for (Eigen::VectorXd TickRecord::*v :
-       {&TickRecord::q, &TickRecord::w, &TickRecord::dq, &TickRecord::tau,
+       {&TickRecord::q, &TickRecord::omega, &TickRecord::dq, &TickRecord::tau,
         &TickRecord::motor}) {
     TickRecord bad = r;
     (bad.*v)[1] = std::nan("");
@@ -113,15 +113,15 @@ TEST(RunLogTest, EveryKthTickAndGzip) {
   for (int k = 0; k < 11; ++k) {
     TickRecord r;
     r.t_s = k;
-    r.q = r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(1);
+    r.q = r.omega = r.dq = r.tau = r.motor = Eigen::VectorXd::Zero(1);
     r.p_W = r.f_W = Eigen::Vector3d::Zero();
     r.rnn_gap = r.rnn_gap_bound = 0;
     log.ticks.push_back(r);
   }
   const std::string plain = ::testing::TempDir() + "every.csv",
                     packed = ::testing::TempDir() + "every.csv.gz";
-  WriteRunCsv(log, plain, {3, false});
-  WriteRunCsv(log, packed, {3, true});
+  WriteRunCsv(log, plain, {true, 3, false});
+  WriteRunCsv(log, packed, {true, 3, true});
   std::ifstream in(plain, std::ios::binary);
   const std::string text(std::istreambuf_iterator<char>(in), {});
   std::vector<std::string> times;
@@ -174,7 +174,7 @@ TEST(RunLogTest, EncodedLogsDecodeBitForBit) {
   for (int k = 0; k < 257; ++k) {
     TickRecord r;
     r.t_s = 1e-3 * k;
-    r.q = vec(3), r.w = vec(3), r.dq = vec(3), r.tau = vec(3), r.motor = vec(3);
+    r.q = vec(3), r.omega = vec(3), r.dq = vec(3), r.tau = vec(3), r.motor = vec(3);
     r.p_W = vec(3), r.f_W = vec(3);
     r.link_depths_m = vec(2);
     for (double* v :
@@ -225,7 +225,7 @@ TEST(RunLogTest, LogFilesAndCsvsWrittenAsTheRunGoes) {
        k < 2 * static_cast<int>(RunLogFileWriter::kTicksPerChunk) + 5; ++k) {
     TickRecord r;
     r.t_s = 1e-3 * k;
-    r.q = r.w = r.dq = r.tau = r.motor = Eigen::VectorXd::Constant(2, 0.5 * k);
+    r.q = r.omega = r.dq = r.tau = r.motor = Eigen::VectorXd::Constant(2, 0.5 * k);
     r.p_W = r.f_W = Eigen::Vector3d::Constant(-k);
     r.link_depths_m = Eigen::VectorXd::Constant(1, 1e-6 * k);
     r.rnn_gap = std::numeric_limits<double>::quiet_NaN();
@@ -257,7 +257,7 @@ TEST(RunLogTest, LogFilesAndCsvsWrittenAsTheRunGoes) {
   EXPECT_THROW(ReadRunLogFile(file), std::runtime_error);
   // CSV: a discarded start, then every 4th tick of 10 and the last.
   const std::string csv = ::testing::TempDir() + "streamed.csv";
-  RunCsvWriter w(csv, 2, {4, false});
+  RunCsvWriter w(csv, 2, {true, 4, false});
   w.Add(log.ticks[100]);
   w.Discard();
   for (int k = 0; k < 10; ++k) w.Add(log.ticks[k]);
@@ -270,6 +270,48 @@ TEST(RunLogTest, LogFilesAndCsvsWrittenAsTheRunGoes) {
   EXPECT_EQ(times,
             (std::vector<std::string>{"0", "0.004", "0.008",
                                       "0.009000000000000001"}));  // 9 * 1e-3
+}
+
+
+// docs/outputs.md's column table is the CSV's: its columns, expanded for two
+// joints, are the header a run's CSV has, and its units the table's.
+TEST(RunLogTest, TheDocumentedColumnsAreTheCsvs) {
+  std::ifstream docs(std::string(MFSTUDY_SOURCE_DIR) + "/docs/outputs.md");
+  ASSERT_TRUE(docs);
+  std::string line;
+  while (std::getline(docs, line) && line != "| column | unit | meaning |") {
+  }
+  std::getline(docs, line);  // | --- | --- | --- |
+  std::vector<std::string> header, units;
+  while (std::getline(docs, line) && line.rfind("| `", 0) == 0) {
+    // | `name` or `a, b, c` or `q1..qn` | unit | meaning |: the first two
+    // cells hold no '|'.
+    const size_t end = line.find('|', 1), unit_end = line.find('|', end + 1);
+    std::string name, unit = line.substr(end + 1, unit_end - end - 1);
+    for (char c : line.substr(1, end - 1))
+      if (c != '`' && c != ' ') name += c;
+    unit.erase(0, unit.find_first_not_of(' '));
+    unit.erase(unit.find_last_not_of(' ') + 1);
+    units.push_back(unit);
+    if (const size_t dots = name.find("1.."); dots != std::string::npos) {
+      for (const char* i : {"1", "2"}) header.push_back(name.substr(0, dots) + i);
+    } else {
+      std::istringstream parts(name);
+      std::string part;
+      while (std::getline(parts, part, ',')) header.push_back(part);
+    }
+  }
+  ASSERT_FALSE(header.empty()) << "docs/outputs.md has no column table";
+  RunLog log;
+  log.num_dofs = 2;
+  const std::string path = ::testing::TempDir() + "columns.csv";
+  WriteRunCsv(log, path);
+  std::ifstream csv(path);
+  std::getline(csv, line);
+  EXPECT_EQ(SplitCsvLine(line), header);
+  std::vector<std::string> table_units;
+  for (const TickColumn& c : TickColumns()) table_units.emplace_back(c.unit);
+  EXPECT_EQ(units, table_units);
 }
 
 }  // namespace

@@ -33,9 +33,9 @@ TEST(SensorsTest, SameSeedSameRunOtherSeedOtherRun) {
   double same = 0, other = 0;
   for (size_t k = 0; k < a.log.ticks.size(); ++k) {
     same = std::max(
-        same, (a.log.ticks[k].w - b.log.ticks[k].w).lpNorm<Eigen::Infinity>());
+        same, (a.log.ticks[k].omega - b.log.ticks[k].omega).lpNorm<Eigen::Infinity>());
     other = std::max(
-        other, (a.log.ticks[k].w - c.log.ticks[k].w).lpNorm<Eigen::Infinity>());
+        other, (a.log.ticks[k].omega - c.log.ticks[k].omega).lpNorm<Eigen::Infinity>());
   }
   EXPECT_EQ(same, 0.0);
   EXPECT_GT(other, 0.0);
