@@ -428,19 +428,8 @@ void ReadSensors(Reader r, SensorConfig* s) {
   s->encoder_bias_rad = r.Number("encoder_bias_rad", s->encoder_bias_rad);
   s->encoder_quantization_rad =
       r.NonNegative("encoder_quantization_rad", s->encoder_quantization_rad);
-  // A quantum is 0 (none) or a resolution a sensor can have: value/quantum
-  // must not overflow.
-  for (const auto& [key, q] :
-       {std::pair<const char*, double>{"force_quantization_N",
-                                       s->force_quantization_N},
-        {"encoder_quantization_rad", s->encoder_quantization_rad}})
-    if (q != 0 && q < 1e-12) r.Fail(key, "must be 0 or >= 1e-12");
-  for (const auto& [key, v] :
-       {std::pair<const char*, double>{"force_noise_N", s->force_noise_N},
-        {"force_bias_N", s->force_bias_N},
-        {"encoder_noise_rad", s->encoder_noise_rad},
-        {"encoder_bias_rad", s->encoder_bias_rad}})
-    if (!(std::abs(v) <= 1e3)) r.Fail(key, "must be at most 1e3 in magnitude");
+  std::string error;
+  r.Require(s->IsValid(&error), error);
   r.Finish();
 }
 
@@ -859,6 +848,32 @@ bool IsRnn(Variant variant) {
       return false;
   }
   return false;
+}
+
+bool SensorConfig::IsValid(std::string* why) const {
+  auto fail = [&](const char* key, const char* rule) {
+    if (why) *why = std::string(key) + ": " + rule;
+    return false;
+  };
+  for (const auto& [key, v] : {std::pair<const char*, double>{
+                                   "force_noise_N", force_noise_N},
+                               {"force_quantization_N", force_quantization_N},
+                               {"encoder_noise_rad", encoder_noise_rad},
+                               {"encoder_quantization_rad",
+                                encoder_quantization_rad}})
+    if (!(v >= 0)) return fail(key, "must be >= 0");
+  for (const auto& [key, q] : {std::pair<const char*, double>{
+                                   "force_quantization_N", force_quantization_N},
+                               {"encoder_quantization_rad",
+                                encoder_quantization_rad}})
+    if (q != 0 && q < 1e-12) return fail(key, "must be 0 or >= 1e-12");
+  for (const auto& [key, v] :
+       {std::pair<const char*, double>{"force_noise_N", force_noise_N},
+        {"force_bias_N", force_bias_N},
+        {"encoder_noise_rad", encoder_noise_rad},
+        {"encoder_bias_rad", encoder_bias_rad}})
+    if (!(std::abs(v) <= 1e3)) return fail(key, "must be at most 1e3 in magnitude");
+  return true;
 }
 
 std::string_view ToString(RnnMode mode) {

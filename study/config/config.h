@@ -145,6 +145,12 @@ struct SensorConfig {
   double force_noise_N{0}, force_bias_N{0}, force_quantization_N{0};
   /// Per joint [rad].
   double encoder_noise_rad{0}, encoder_bias_rad{0}, encoder_quantization_rad{0};
+
+  /// False, with "key: rule" in `why`, unless the noises and quanta are
+  /// non-negative, every value at most 1e3 in magnitude, and each quantum 0
+  /// (none) or a resolution a sensor can have (>= 1e-12: value/quantum must
+  /// not overflow).
+  bool IsValid(std::string* why) const;
 };
 
 /// Study key `report`: the run's own figures and animation.

@@ -117,53 +117,6 @@ void Certify(long tick, const ControllerConfig& cc, const TickControl& ctl,
   }
 }
 
-// One CSV row: the plant's truth, not the sensed values, and the errors
-// against the reference.
-TickRecord MakeTickRecord(
-    const model::RobotModel& robot, const model::PlantSample& s,
-    const SensedState& sensed, const model::ChainPose& sensed_pose,
-    const control::TaskState& task, const control::TaskReference& ref,
-    const TickControl& ctl, bool orientation, double t,
-    const surfaces::Surface& surface, double link_radius_m) {
-  TickRecord rec;
-  rec.t_s = t;
-  rec.q = s.q;
-  rec.omega = ctl.omega;
-  rec.dq = s.dq;
-  rec.p_W = s.p_WT;
-  rec.f_W = s.f_W;
-  rec.depth_m = std::max(0.0, s.depth_m);
-  rec.force_N = sensed.f_W.dot(s.n_W);  // the force sensor's normal reading
-  rec.depth_rate_m_per_s = s.depth_m > 0 ? s.depth_rate_m_per_s : 0.0;
-  // The plant's pose: the sensed one when the sensors are exact (no copy).
-  std::optional<model::ChainPose> computed;
-  if (!sensed.exact) computed = model::CalcChainPose(robot, s.q);
-  const model::ChainPose& true_pose = sensed.exact ? sensed_pose : *computed;
-  rec.link_depths_m =
-      CalcLinkDepths(robot, s.q, true_pose, surface, link_radius_m);
-  const Eigen::MatrixXd J_true =
-      model::CalcToolJacobian3(true_pose).topRows(robot.task_dim());
-  const Eigen::VectorXd x_true =
-      model::WorldToTask(robot, true_pose.X_WT.translation());
-  const Eigen::VectorXd F_true = -model::WorldToTask(robot, s.f_W);
-  rec.tau = J_true.transpose() * F_true;
-  rec.motor = s.motor_Nm;
-  rec.position_error_m =
-      (control::CalcMotionSelector(task.S_t) * (x_true - ref.x_d)).norm();
-  rec.force_error_N = (F_true - ref.F_d).norm();
-  const Eigen::VectorXd n_task = task.S_t.row(task.S_t.rows() - 1).transpose();
-  rec.normal_force_error_N = std::abs(n_task.dot(F_true - ref.F_d));
-  rec.force_desired_N = -n_task.dot(ref.F_d);
-  rec.tau_norm_Nm = rec.tau.norm();
-  rec.orientation_error_rad =
-      orientation ? control::CalcOrientationError(task, ref) : 0.0;
-  rec.solver_status = ctl.status;
-  rec.kkt_residual = ctl.kkt_residual;
-  rec.iterations = ctl.iterations;
-  rec.damping = ctl.damping;
-  return rec;
-}
-
 std::string At(double t) { return "t = " + std::to_string(t) + " s: "; }
 
 // The run's online estimator of k_f, or null (k̂_f fixed).
@@ -240,52 +193,138 @@ class RunLoop {
         estimator_(MakeKfEstimator(cfg)),
         rng_(cfg.seed) {}  // every draw of the run comes from its seed
 
-  // One control tick at time t, logged: sense, reference, task state, QP,
-  // solve, record, certify.
+  // One control tick at time t, logged: sense, reference, task state, k̂_f,
+  // QP, solve, record, certify.
   TickControl Tick(double t, const std::function<void(TickRecord&&)>& log) {
     const model::PlantSample s = sim_.Sample();
     const SensedState sensed = Sense(s, cfg_.sensors, &rng_);
     const model::ChainPose pose = model::CalcChainPose(robot_, sensed.q);
     const control::TaskReference ref =
         CalcReference(cfg_.reference, cfg_.orientation, robot_, *surface_, t);
+    const control::TaskState task = MakeTask(sensed, pose, ref);
+    const control::KfEstimate k_f = EstimateKf(sensed, pose);
+    control::VelocityQp qp =
+        control::MakeVelocityQp(task, ref, cfg_.gains, cfg_.bounds,
+                                k_f.k_f_N_per_m, cfg_.controller.formulation);
+    if (observe_qp_) observe_qp_(qp);
+    const TickControl ctl = Solve(qp);
+    TickRecord rec = MakeTickRecord({t, s, sensed, pose, task, ref, ctl, k_f});
+    CheckCommand(ctl, &qp, &rec);
+    finite_ = IsFinite(rec);
+    if (finite_) log(std::move(rec));
+    return ctl;
+  }
+
+  // The task state (20b)-(20c) read at the sensed state, its Jacobians at
+  // the tick's midpoint where the study asks.
+  control::TaskState MakeTask(const SensedState& sensed,
+                              const model::ChainPose& pose,
+                              const control::TaskReference& ref) const {
     control::TaskState task = MakeTaskState(
         robot_, sensed.q, pose, ref.F_d,
         -model::WorldToTask(robot_, sensed.f_W),  // the tool's force, as sensed
         CalcTaskToolFrame(robot_, *surface_, pose.X_WT.translation()),
         cfg_.orientation.enabled);
     if (cfg_.controller.midpoint_jacobian && last_omega_.size() > 0)
-      UseMidpointJacobians(robot_, last_omega_, cfg_.tick_s(),
-                           &task);
-    const control::KfEstimate k_f = EstimateKf(sensed, pose);
-    control::VelocityQp qp =
-        control::MakeVelocityQp(task, ref, cfg_.gains, cfg_.bounds,
-                                k_f.k_f_N_per_m, cfg_.controller.formulation);
-    if (observe_qp_) observe_qp_(qp);
-    const TickControl ctl = controller_->Step(qp, cfg_.tick_s());
+      UseMidpointJacobians(robot_, last_omega_, cfg_.tick_s(), &task);
+    return task;
+  }
+
+  // The controller's command for the QP, held over the tick.
+  TickControl Solve(const control::VelocityQp& qp) {
+    TickControl ctl = controller_->Step(qp, cfg_.tick_s());
     last_omega_ = ctl.omega;
     stats_.AddSolve(ctl);
-    TickRecord rec = MakeTickRecord(robot_, s, sensed, pose, task, ref, ctl,
-                                    cfg_.orientation.enabled, t, *surface_,
-                                    cfg_.robot.link_radius_m);
-    rec.k_f_hat_N_per_m = k_f.k_f_N_per_m;
-    rec.k_f_hat_sd_N_per_m = k_f.k_f_sd_N_per_m;
-    rec.k_f_offset_hat_N = k_f.offset_N;
-    rec.k_f_status = k_f.status;
+    return ctl;
+  }
+
+  // What a tick's record is made of.
+  struct TickInputs {
+    double t_s;
+    const model::PlantSample& sample;
+    const SensedState& sensed;
+    const model::ChainPose& sensed_pose;
+    const control::TaskState& task;
+    const control::TaskReference& ref;
+    const TickControl& control;
+    const control::KfEstimate& k_f;
+  };
+
+  // One CSV row: the plant's truth, not the sensed values, and the errors
+  // against the reference; the certificate's columns NaN until CheckCommand.
+  TickRecord MakeTickRecord(const TickInputs& in) const {
+    const model::PlantSample& s = in.sample;
+    TickRecord rec;
+    rec.t_s = in.t_s;
+    rec.q = s.q;
+    rec.omega = in.control.omega;
+    rec.dq = s.dq;
+    rec.p_W = s.p_WT;
+    rec.f_W = s.f_W;
+    rec.depth_m = std::max(0.0, s.depth_m);
+    rec.force_N = in.sensed.f_W.dot(s.n_W);  // the force sensor's normal reading
+    rec.depth_rate_m_per_s = s.depth_m > 0 ? s.depth_rate_m_per_s : 0.0;
+    // The plant's pose: the sensed one when the sensors are exact (no copy).
+    std::optional<model::ChainPose> computed;
+    if (!in.sensed.exact) computed = model::CalcChainPose(robot_, s.q);
+    const model::ChainPose& true_pose =
+        in.sensed.exact ? in.sensed_pose : *computed;
+    rec.link_depths_m = CalcLinkDepths(robot_, s.q, true_pose, *surface_,
+                                       cfg_.robot.link_radius_m);
+    RecordErrors(s, true_pose, in.task, in.ref, &rec);
+    rec.orientation_error_rad =
+        cfg_.orientation.enabled ? control::CalcOrientationError(in.task, in.ref)
+                                 : 0.0;
+    rec.solver_status = in.control.status;
+    rec.kkt_residual = in.control.kkt_residual;
+    rec.iterations = in.control.iterations;
+    rec.damping = in.control.damping;
+    rec.k_f_hat_N_per_m = in.k_f.k_f_N_per_m;
+    rec.k_f_hat_sd_N_per_m = in.k_f.k_f_sd_N_per_m;
+    rec.k_f_offset_hat_N = in.k_f.offset_N;
+    rec.k_f_status = in.k_f.status;
     rec.k_material = s.depth_m > 0 ? s.stiffness_N_per_m : 0.0;
     rec.k_f_true_N_per_m = model::CalcTangentStiffness(
         cfg_.plant.contact, rec.k_material, s.depth_m);
     rec.rnn_gap = std::numeric_limits<double>::quiet_NaN();
     rec.rnn_gap_bound = std::numeric_limits<double>::quiet_NaN();
-    if (certify_) Certify(tick_++, cfg_.controller, ctl, &qp, &rec, &stats_);
-    rec.g_max = (qp.G * ctl.omega - qp.h).maxCoeff();
+    return rec;
+  }
+
+  // The contact torque and the errors against the reference, at the plant's
+  // true pose.
+  void RecordErrors(const model::PlantSample& s,
+                    const model::ChainPose& true_pose,
+                    const control::TaskState& task,
+                    const control::TaskReference& ref, TickRecord* rec) const {
+    const Eigen::MatrixXd J_true =
+        model::CalcToolJacobian3(true_pose).topRows(robot_.task_dim());
+    const Eigen::VectorXd x_true =
+        model::WorldToTask(robot_, true_pose.X_WT.translation());
+    const Eigen::VectorXd F_true = -model::WorldToTask(robot_, s.f_W);
+    rec->tau = J_true.transpose() * F_true;
+    rec->motor = s.motor_Nm;
+    rec->position_error_m =
+        (control::CalcMotionSelector(task.S_t) * (x_true - ref.x_d)).norm();
+    rec->force_error_N = (F_true - ref.F_d).norm();
+    const Eigen::VectorXd n_task =
+        task.S_t.row(task.S_t.rows() - 1).transpose();
+    rec->normal_force_error_N = std::abs(n_task.dot(F_true - ref.F_d));
+    rec->force_desired_N = -n_task.dot(ref.F_d);
+    rec->tau_norm_Nm = rec->tau.norm();
+  }
+
+  // The command against its QP: certified (where the run certifies), g(ω)
+  // of (18) and whether it left the speed bounds.
+  void CheckCommand(const TickControl& ctl, control::VelocityQp* qp,
+                    TickRecord* rec) {
+    if (certify_) Certify(tick_++, cfg_.controller, ctl, qp, rec, &stats_);
+    rec->g_max = (qp->G * ctl.omega - qp->h).maxCoeff();
     if (controller_->certifiable())
-      stats_.g_max = std::max(stats_.g_max, rec.g_max);
-    stats_.outside += ((ctl.omega.array() < qp.w_min.array()) ||
-                       (ctl.omega.array() > qp.w_max.array()))
+      stats_.g_max = std::max(stats_.g_max, rec->g_max);
+    stats_.outside += ((ctl.omega.array() < qp->w_min.array()) ||
+                       (ctl.omega.array() > qp->w_max.array()))
                           .any();
-    finite_ = IsFinite(rec);
-    if (finite_) log(std::move(rec));
-    return ctl;
   }
 
   // The k̂_f for this tick's QP: the configured value, or the estimator's
