@@ -167,28 +167,22 @@ OsMesaRenderer::~OsMesaRenderer() = default;
 OsMesaRenderer::OsMesaRenderer(OsMesaRenderer&&) noexcept = default;
 OsMesaRenderer& OsMesaRenderer::operator=(OsMesaRenderer&&) noexcept = default;
 
-Image OsMesaRenderer::Render(const Scene& s) {
-  Impl& m = *impl_;
-  if (!OSMesaMakeCurrent(m.context, m.buffer.data(), GL_UNSIGNED_BYTE, m.width,
-                         m.height))
-    throw std::runtime_error("OSMesaMakeCurrent failed");
-  glViewport(0, 0, m.width, m.height);
-  glClearColor(s.background.r, s.background.g, s.background.b, 1);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
+namespace {
+
+// The camera's projection and view, and a headlight from behind its right
+// shoulder plus ambient.
+void SetCameraAndLight(const Scene::Camera& cam, int width, int height) {
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
-  const double dist = (s.camera.eye - s.camera.target).norm();
-  gluPerspective(s.camera.fov_deg, double(m.width) / m.height, 0.01 * dist,
-                 100 * dist);
+  const double dist = (cam.eye - cam.target).norm();
+  gluPerspective(cam.fov_deg, double(width) / height, 0.01 * dist, 100 * dist);
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
-  gluLookAt(s.camera.eye.x(), s.camera.eye.y(), s.camera.eye.z(),
-            s.camera.target.x(), s.camera.target.y(), s.camera.target.z(),
-            s.camera.up.x(), s.camera.up.y(), s.camera.up.z());
-  // A headlight from behind the camera's right shoulder, plus ambient.
-  const Eigen::Vector3d light = (s.camera.eye - s.camera.target).normalized() +
-                                0.3 * s.camera.up.normalized();
+  gluLookAt(cam.eye.x(), cam.eye.y(), cam.eye.z(), cam.target.x(),
+            cam.target.y(), cam.target.z(), cam.up.x(), cam.up.y(),
+            cam.up.z());
+  const Eigen::Vector3d light =
+      (cam.eye - cam.target).normalized() + 0.3 * cam.up.normalized();
   const GLfloat position[] = {float(light.x()), float(light.y()),
                               float(light.z()), 0.0f};
   const GLfloat ambient[] = {0.35f, 0.35f, 0.35f, 1},
@@ -203,7 +197,10 @@ Image OsMesaRenderer::Render(const Scene& s) {
   glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
   glEnable(GL_NORMALIZE);
   glShadeModel(GL_SMOOTH);
+}
 
+// The lit solids: meshes, capsules, spheres.
+void DrawSolids(const Scene& s, GLUquadric* q) {
   for (const Scene::Mesh& mesh : s.meshes) {
     Color(mesh.color);
     glBegin(GL_TRIANGLES);
@@ -218,19 +215,22 @@ Image OsMesaRenderer::Render(const Scene& s) {
   }
   for (const Scene::Capsule& c : s.capsules) {
     Color(c.color);
-    DrawCylinder(m.quadric, c.p0, c.p1, c.radius, c.radius);
-    DrawSphere(m.quadric, c.p0, c.radius);
-    DrawSphere(m.quadric, c.p1, c.radius);
+    DrawCylinder(q, c.p0, c.p1, c.radius, c.radius);
+    DrawSphere(q, c.p0, c.radius);
+    DrawSphere(q, c.p1, c.radius);
   }
   for (const Scene::Sphere& sp : s.spheres) {
     Color(sp.color);
-    DrawSphere(m.quadric, sp.center, sp.radius);
+    DrawSphere(q, sp.center, sp.radius);
   }
-  // Over the scene, in this order: the lines (paths lie on or a hair inside
-  // surfaces, and on each other: each drawn over what came before), then the
-  // arrows, on a cleared depth buffer so that each still hides its own back
-  // (the force at the tool would otherwise be inside the tool's link, the
-  // surface, or under the path it came along).
+}
+
+// Over the scene, in this order: the lines (paths lie on or a hair inside
+// surfaces, and on each other: each drawn over what came before), then the
+// arrows, on a cleared depth buffer so that each still hides its own back
+// (the force at the tool would otherwise be inside the tool's link, the
+// surface, or under the path it came along).
+void DrawOverlays(const Scene& s, GLUquadric* q) {
   glDisable(GL_LIGHTING);
   glDisable(GL_DEPTH_TEST);
   for (const Scene::Polyline& l : s.lines) {
@@ -245,65 +245,100 @@ Image OsMesaRenderer::Render(const Scene& s) {
   glClear(GL_DEPTH_BUFFER_BIT);
   for (const Scene::Arrow& a : s.arrows) {
     Color(a.color);
-    DrawArrow(m.quadric, a.base, a.vector, a.radius);
+    DrawArrow(q, a.base, a.vector, a.radius);
   }
-  std::array<Eigen::Vector2d, 3> triad_tips;
-  if (s.axes_triad) {
-    triad_tips = DrawTriad(m.quadric, s.camera, m.width, m.height);
-  }
-  glFinish();
+}
+
+// The RGBA buffer as an RGB image, top row first (GL's row 0 is the bottom).
+Image ReadImage(const std::vector<unsigned char>& rgba, int width, int height) {
   Image img;
-  img.width = m.width;
-  img.height = m.height;
-  img.rgb.resize(static_cast<size_t>(m.width) * m.height * 3);
-  // GL's row 0 is the bottom row.
-  for (int y = 0; y < m.height; ++y)
-    for (int x = 0; x < m.width; ++x)
+  img.width = width;
+  img.height = height;
+  img.rgb.resize(static_cast<size_t>(width) * height * 3);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
       for (int c = 0; c < 3; ++c)
-        img.rgb[3 * (static_cast<size_t>(y) * m.width + x) + c] =
-            m.buffer[4 * (static_cast<size_t>(m.height - 1 - y) * m.width + x) +
-                     c];
-  if (s.texts.empty() && !s.axes_triad) return img;
-  if (!m.text) m.text.emplace();
-  // The triad's labels at a text's default size.
-  const int size_px = CalcTextPixels(Scene::Text{}.size, m.height);
+        img.rgb[3 * (static_cast<size_t>(y) * width + x) + c] =
+            rgba[4 * (static_cast<size_t>(height - 1 - y) * width + x) + c];
+  return img;
+}
+
+// Where a text's box goes: beside or above its anchor (away from the point
+// it points away from), or at its corner of the image; nullopt where its
+// anchor is behind the camera.
+std::optional<std::pair<int, int>> PlaceText(const Scene::Text& t,
+                                             const Scene::Camera& cam,
+                                             int width, int height, int px,
+                                             int w, int h) {
+  int x = static_cast<int>(std::lround(t.corner.x() * width)),
+      y = static_cast<int>(std::lround(t.corner.y() * height));
+  if (!t.anchor_W) {
+    if (t.corner.x() < 0) x += width - w;
+    if (t.corner.y() < 0) y += height - h;
+    return std::pair{x, y};
+  }
+  const std::optional<Eigen::Vector2d> at =
+      CalcPixel(cam, width, height, *t.anchor_W);
+  if (!at) return std::nullopt;
+  const std::optional<Eigen::Vector2d> away =
+      t.away_from_W ? CalcPixel(cam, width, height, *t.away_from_W)
+                    : std::nullopt;
+  const Eigen::Vector2d d =
+      away ? Eigen::Vector2d(*at - *away) : Eigen::Vector2d(1, 0);
+  const int gap = px / 2, ax = static_cast<int>(at->x()),
+            ay = static_cast<int>(at->y());
+  if (std::abs(d.x()) >= std::abs(d.y())) {  // beside, left or right
+    x = d.x() >= 0 ? ax + gap : ax - gap - w;
+    y = ay - h / 2;
+  } else {  // above or below, centred
+    x = ax - w / 2;
+    y = d.y() > 0 ? ay + gap : ay - gap - h;
+  }
+  return std::pair{x, y};
+}
+
+// The triad's labels at a text's default size, then the scene's texts.
+void DrawTexts(const Scene& s, const std::array<Eigen::Vector2d, 3>& triad_tips,
+               TextOverlay* text, Image* img) {
+  const int size_px = CalcTextPixels(Scene::Text{}.size, img->height);
   if (s.axes_triad) {
     const char* names[3] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k)
-      m.text->Draw(img, names[k],
-                   static_cast<int>(triad_tips[k].x()) - size_px / 4,
-                   static_cast<int>(triad_tips[k].y()) - size_px / 2, size_px,
-                   {0.1f, 0.1f, 0.1f}, 0.0f);
+      text->Draw(*img, names[k],
+                 static_cast<int>(triad_tips[k].x()) - size_px / 4,
+                 static_cast<int>(triad_tips[k].y()) - size_px / 2, size_px,
+                 {0.1f, 0.1f, 0.1f}, 0.0f);
   }
   for (const Scene::Text& t : s.texts) {
-    const int px = CalcTextPixels(t.size, m.height);
-    const auto [w, h] = m.text->CalcTextSize(t.text, px);
-    int x = static_cast<int>(std::lround(t.corner.x() * m.width)),
-        y = static_cast<int>(std::lround(t.corner.y() * m.height));
-    if (t.anchor_W) {
-      const std::optional<Eigen::Vector2d> at =
-          CalcPixel(s.camera, m.width, m.height, *t.anchor_W);
-      if (!at) continue;
-      const std::optional<Eigen::Vector2d> away =
-          t.away_from_W ? CalcPixel(s.camera, m.width, m.height, *t.away_from_W)
-                        : std::nullopt;
-      const Eigen::Vector2d d =
-          away ? Eigen::Vector2d(*at - *away) : Eigen::Vector2d(1, 0);
-      const int gap = px / 2, ax = static_cast<int>(at->x()),
-                ay = static_cast<int>(at->y());
-      if (std::abs(d.x()) >= std::abs(d.y())) {  // beside, left or right
-        x = d.x() >= 0 ? ax + gap : ax - gap - w;
-        y = ay - h / 2;
-      } else {  // above or below, centred
-        x = ax - w / 2;
-        y = d.y() > 0 ? ay + gap : ay - gap - h;
-      }
-    } else {
-      if (t.corner.x() < 0) x += m.width - w;
-      if (t.corner.y() < 0) y += m.height - h;
-    }
-    m.text->Draw(img, t.text, x, y, px, t.color);
+    const int px = CalcTextPixels(t.size, img->height);
+    const auto [w, h] = text->CalcTextSize(t.text, px);
+    if (const auto at =
+            PlaceText(t, s.camera, img->width, img->height, px, w, h))
+      text->Draw(*img, t.text, at->first, at->second, px, t.color);
   }
+}
+
+}  // namespace
+
+Image OsMesaRenderer::Render(const Scene& s) {
+  Impl& m = *impl_;
+  if (!OSMesaMakeCurrent(m.context, m.buffer.data(), GL_UNSIGNED_BYTE, m.width,
+                         m.height))
+    throw std::runtime_error("OSMesaMakeCurrent failed");
+  glViewport(0, 0, m.width, m.height);
+  glClearColor(s.background.r, s.background.g, s.background.b, 1);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  SetCameraAndLight(s.camera, m.width, m.height);
+  DrawSolids(s, m.quadric);
+  DrawOverlays(s, m.quadric);
+  std::array<Eigen::Vector2d, 3> triad_tips;
+  if (s.axes_triad) triad_tips = DrawTriad(m.quadric, s.camera, m.width, m.height);
+  glFinish();
+  Image img = ReadImage(m.buffer, m.width, m.height);
+  if (s.texts.empty() && !s.axes_triad) return img;
+  if (!m.text) m.text.emplace();
+  DrawTexts(s, triad_tips, &*m.text, &img);
   return img;
 }
 

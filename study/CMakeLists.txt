@@ -4,7 +4,7 @@
 
 # The loader: study files, their blocks and the inputs they name.
 add_library(mfstudy_config
-  config/config.cc config/experiment_spec.cc config/paper_spec.cc
+  config/config.cc config/experiment_spec.cc config/paper_spec.cc config/run_blocks.cc
   config/surface_config.cc config/sweep.cc)
 target_include_directories(mfstudy_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_config
