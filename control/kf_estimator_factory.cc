@@ -45,8 +45,8 @@ std::unique_ptr<KfEstimator> MakeKfEstimator(const KfEstimatorOptions& o,
                                              double tick_s) {
   std::string why;
   if (!o.IsValid(&why))
-    throw std::invalid_argument("k_f estimator " + std::string(ToString(o.type)) +
-                                ": " + why);
+    throw std::invalid_argument("k_f estimator " +
+                                std::string(ToString(o.type)) + ": " + why);
   switch (o.type) {
     case KfEstimatorType::kRls:
       return std::make_unique<RlsKfEstimator>(o.prior, o.rls);

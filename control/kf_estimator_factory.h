@@ -24,8 +24,8 @@ namespace mfstudy::control {
 /// Study key `controller.k_f_estimator.type`.
 enum class KfEstimatorType { kRls, kKalman, kAdaptive, kHuntCrossley };
 inline constexpr std::array<KfEstimatorType, 4> kKfEstimatorTypes = {
-    KfEstimatorType::kRls, KfEstimatorType::kKalman,
-    KfEstimatorType::kAdaptive, KfEstimatorType::kHuntCrossley};
+    KfEstimatorType::kRls, KfEstimatorType::kKalman, KfEstimatorType::kAdaptive,
+    KfEstimatorType::kHuntCrossley};
 std::string_view ToString(KfEstimatorType type);
 
 /// An estimator's options: its type, the prior every estimator starts from,

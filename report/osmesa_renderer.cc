@@ -179,8 +179,7 @@ void SetCameraAndLight(const Scene::Camera& cam, int width, int height) {
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
   gluLookAt(cam.eye.x(), cam.eye.y(), cam.eye.z(), cam.target.x(),
-            cam.target.y(), cam.target.z(), cam.up.x(), cam.up.y(),
-            cam.up.z());
+            cam.target.y(), cam.target.z(), cam.up.x(), cam.up.y(), cam.up.z());
   const Eigen::Vector3d light =
       (cam.eye - cam.target).normalized() + 0.3 * cam.up.normalized();
   const GLfloat position[] = {float(light.x()), float(light.y()),
@@ -333,7 +332,8 @@ Image OsMesaRenderer::Render(const Scene& s) {
   DrawSolids(s, m.quadric);
   DrawOverlays(s, m.quadric);
   std::array<Eigen::Vector2d, 3> triad_tips;
-  if (s.axes_triad) triad_tips = DrawTriad(m.quadric, s.camera, m.width, m.height);
+  if (s.axes_triad)
+    triad_tips = DrawTriad(m.quadric, s.camera, m.width, m.height);
   glFinish();
   Image img = ReadImage(m.buffer, m.width, m.height);
   if (s.texts.empty() && !s.axes_triad) return img;

@@ -198,7 +198,8 @@ std::vector<ComparisonRow> ComparisonRowsFromJson(const json& j) {
       if (!e.at("band").is_null()) r.band = e.at("band").get<double>();
       const std::string verdict = e.at("verdict").get<std::string>();
       const std::optional<Verdict> v = ParseVerdict(verdict);
-      if (!v) throw std::runtime_error("verdict \"" + verdict + "\" is unknown");
+      if (!v)
+        throw std::runtime_error("verdict \"" + verdict + "\" is unknown");
       r.verdict = *v;
       if (e.contains("note")) r.note = e.at("note").get<std::string>();
       if (e.contains("run")) {
@@ -217,7 +218,9 @@ std::vector<ComparisonRow> ComparisonRowsFromJson(const json& j) {
 }
 
 json SummarizeComparisons(const std::vector<CaseComparison>& cases) {
-  json summary = {{"reproduced", 0}, {"deviates", 0}, {"not_comparable", 0},
+  json summary = {{"reproduced", 0},
+                  {"deviates", 0},
+                  {"not_comparable", 0},
                   {"deviating", json::array()},
                   {"not_comparable_figures", json::array()},
                   {"not_ok_as_the_paper_shows", json::array()},

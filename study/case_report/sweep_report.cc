@@ -24,14 +24,14 @@ struct Measure {
   bool log;
   std::optional<ScalarMetric> metric;
 };
-const Measure kForceMeasure = {
-    "max_normal_force_error_N", "max normal force error after settle [N]",
-    "largest normal force error after settle_s", true,
-    ScalarMetric::kMaxNormalForceError};
-const Measure kPositionMeasure = {
-    "max_position_error_m", "max position error after settle [m]",
-    "largest position error after settle_s", true,
-    ScalarMetric::kMaxPositionError};
+const Measure kForceMeasure = {"max_normal_force_error_N",
+                               "max normal force error after settle [N]",
+                               "largest normal force error after settle_s",
+                               true, ScalarMetric::kMaxNormalForceError};
+const Measure kPositionMeasure = {"max_position_error_m",
+                                  "max position error after settle [m]",
+                                  "largest position error after settle_s", true,
+                                  ScalarMetric::kMaxPositionError};
 const Measure kReductionMeasure = {
     "torque_reduction",
     "torque reduction 1 - J_{/Symbol t}/J_{/Symbol t,no opt}",
@@ -155,10 +155,11 @@ json ExplainLimitException(const RunConfig& c, const RunResult& r) {
   char detail[400];
   json e = {{"run", c.run_name}};
   if (infeasible > 0) {
-    std::snprintf(detail, sizeof detail,
-                  "the QP had no feasible point on %ld ticks (the least-squares "
-                  "command is used there)",
-                  infeasible);
+    std::snprintf(
+        detail, sizeof detail,
+        "the QP had no feasible point on %ld ticks (the least-squares "
+        "command is used there)",
+        infeasible);
     e["explanation"] = "infeasible";
   } else if (speed == 0 && torque == 0 && overshoot > 0 &&
              overshoot <= encoder_error) {

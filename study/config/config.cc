@@ -31,7 +31,6 @@ using internal::StudyInputs;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-
 // Where the reference starts, x_d(0), in task components.
 Eigen::VectorXd CalcReferenceStart(const ReferenceConfig& ref) {
   switch (ref.type) {
@@ -59,8 +58,9 @@ void CheckLastLinkMoves(Reader plant, const RobotConfig& robot) {
   const model::BodyInertia& b = model.bodies().back();
   const Eigen::Vector3d& a = model.joints().back().axis_J;
   const Eigen::Matrix3d I_origin =
-      b.I_com + b.mass_kg * (b.p_com.squaredNorm() * Eigen::Matrix3d::Identity() -
-                             b.p_com * b.p_com.transpose());
+      b.I_com +
+      b.mass_kg * (b.p_com.squaredNorm() * Eigen::Matrix3d::Identity() -
+                   b.p_com * b.p_com.transpose());
   if (a.dot(I_origin * a) > 0) return;
   plant.Fail("tracking",
              "the servo plant integrates the arm's dynamics, and the last "
@@ -386,10 +386,9 @@ void ReadCase(const json& c, size_t ci, const std::string& path,
     json run_base = base;
     run_base.merge_patch(patch);
     for (const SweepPoint& point : points)
-      study->runs.push_back(ReadCaseRun(runs[ri], ri, run_base, point,
-                                        ri == 0 && &point == &points.front(),
-                                        rr, path, rwhere, h, study->name,
-                                        inputs));
+      study->runs.push_back(ReadCaseRun(
+          runs[ri], ri, run_base, point, ri == 0 && &point == &points.front(),
+          rr, path, rwhere, h, study->name, inputs));
   }
 }
 
@@ -462,24 +461,24 @@ bool SensorConfig::IsValid(std::string* why) const {
     if (why) *why = std::string(key) + ": " + rule;
     return false;
   };
-  for (const auto& [key, v] : {std::pair<const char*, double>{
-                                   "force_noise_N", force_noise_N},
-                               {"force_quantization_N", force_quantization_N},
-                               {"encoder_noise_rad", encoder_noise_rad},
-                               {"encoder_quantization_rad",
-                                encoder_quantization_rad}})
+  for (const auto& [key, v] :
+       {std::pair<const char*, double>{"force_noise_N", force_noise_N},
+        {"force_quantization_N", force_quantization_N},
+        {"encoder_noise_rad", encoder_noise_rad},
+        {"encoder_quantization_rad", encoder_quantization_rad}})
     if (!(v >= 0)) return fail(key, "must be >= 0");
-  for (const auto& [key, q] : {std::pair<const char*, double>{
-                                   "force_quantization_N", force_quantization_N},
-                               {"encoder_quantization_rad",
-                                encoder_quantization_rad}})
+  for (const auto& [key, q] :
+       {std::pair<const char*, double>{"force_quantization_N",
+                                       force_quantization_N},
+        {"encoder_quantization_rad", encoder_quantization_rad}})
     if (q != 0 && q < 1e-12) return fail(key, "must be 0 or >= 1e-12");
   for (const auto& [key, v] :
        {std::pair<const char*, double>{"force_noise_N", force_noise_N},
         {"force_bias_N", force_bias_N},
         {"encoder_noise_rad", encoder_noise_rad},
         {"encoder_bias_rad", encoder_bias_rad}})
-    if (!(std::abs(v) <= 1e3)) return fail(key, "must be at most 1e3 in magnitude");
+    if (!(std::abs(v) <= 1e3))
+      return fail(key, "must be at most 1e3 in magnitude");
   return true;
 }
 

@@ -34,8 +34,8 @@ void WritePaperTable(const std::vector<ComparisonRow>& rows,
   for (const ComparisonRow& row : rows) {
     const std::string v(ToString(row.verdict));
     out << "<tr><td>" << Format(json(row.figure)) << "</td><td>"
-        << with_reasons(row.paper, row.paper_reasons.value_or(
-                                       std::vector<std::string>{}))
+        << with_reasons(row.paper,
+                        row.paper_reasons.value_or(std::vector<std::string>{}))
         << "</td><td>" << with_reasons(row.ours, row.ours_reasons)
         << "</td><td>" << percent(row.deviation, "%+.1f %%") << "</td><td>"
         << percent(row.band ? json(*row.band) : json(), "±%.0f %%")
@@ -51,10 +51,11 @@ std::string RunCell(const std::string& name, const json& run) {
   std::string cell = Escape(name);
   if (run.contains("description"))
     cell += "<br><small>" + Format(run["description"]) + "</small>";
-  const json sweep = run.value("sweep", json::object());  // items() keeps no copy
+  const json sweep =
+      run.value("sweep", json::object());  // items() keeps no copy
   for (const auto& item : sweep.items())
-    cell += "<br><small>" + Escape(item.key()) + " = " +
-            Format(item.value()) + "</small>";
+    cell += "<br><small>" + Escape(item.key()) + " = " + Format(item.value()) +
+            "</small>";
   return cell;
 }
 
@@ -108,9 +109,8 @@ void WriteRunsTable(const std::string& case_name, const json& cs,
         << Format(json(m.contact.lost_s)) << ")</td><td>"
         << Format(json(v.joint_position)) << " / "
         << Format(json(v.joint_velocity)) << " / "
-        << Format(json(v.joint_torque)) << "</td><td>"
-        << Format(m.rnn_gap_max) << "</td><td>"
-        << Format(json(m.kkt_residual_max)) << "</td><td>"
+        << Format(json(v.joint_torque)) << "</td><td>" << Format(m.rnn_gap_max)
+        << "</td><td>" << Format(json(m.kkt_residual_max)) << "</td><td>"
         << Format(json(m.chattering.settled_total_variation_rad_per_s2))
         << "</td><td>" << Escape(StatusCounts(r.solver)) << "</td><td>"
         << Format(json(m.wall_s)) << "</td><td>"

@@ -36,8 +36,7 @@ constexpr int kMaxListedOnFront = 50;
 // The run cache's entries that failed their check (results.json
 // `cache_entries_replaced`): their runs were simulated again.
 void WriteReplacedEntries(const json& results, std::ostream& out) {
-  const json replaced =
-      results.value("cache_entries_replaced", json::array());
+  const json replaced = results.value("cache_entries_replaced", json::array());
   if (!replaced.is_array() || replaced.empty()) return;
   out << "<p>Run cache: " << replaced.size()
       << " entries failed their check and their runs were simulated "

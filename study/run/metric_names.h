@@ -75,7 +75,7 @@ inline std::optional<ScalarMetric> ParseScalarMetric(std::string_view name) {
 enum class JointBound { kQMin, kQMax, kDqMin, kDqMax, kTauMin, kTauMax };
 
 inline constexpr std::array<JointBound, 6> kJointBounds = {
-    JointBound::kQMin,   JointBound::kQMax,   JointBound::kDqMin,
+    JointBound::kQMin,  JointBound::kQMax,   JointBound::kDqMin,
     JointBound::kDqMax, JointBound::kTauMin, JointBound::kTauMax};
 
 inline std::string_view ToString(JointBound b) {

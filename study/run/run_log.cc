@@ -7,9 +7,9 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
-#include <type_traits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
+#include <type_traits>
 
 namespace mfstudy::study {
 namespace {
@@ -190,8 +190,11 @@ struct CsvFields {
 void AppendCsvRow(const TickRecord& r, int n, std::string* chunk) {
   std::string line;
   for (const TickColumn& c : TickColumns())
-    std::visit([&](auto member) { CsvFields{&line, c.form, n}(r.*member); },
-               c.member);
+    std::visit(
+        [&](auto member) {
+          CsvFields{&line, c.form, n}(r.*member);
+        },
+        c.member);
   // The first field has no comma before it.
   chunk->append(line, 1, std::string::npos);
   *chunk += '\n';
@@ -284,8 +287,8 @@ LogColumn EncodeColumn(const std::vector<TickRecord>& ticks,
         if constexpr (std::is_base_of_v<Eigen::MatrixBase<V>, V>) {
           constexpr Eigen::Index kFixed = V::SizeAtCompileTime;
           out.size = kFixed != Eigen::Dynamic ? kFixed
-                     : ticks.empty()         ? 0
-                                             : (ticks[0].*member).size();
+                     : ticks.empty()          ? 0
+                                              : (ticks[0].*member).size();
           for (const TickRecord& r : ticks) {
             const V& v = r.*member;
             if (v.size() != out.size)
@@ -333,8 +336,8 @@ void DecodeColumn(const json& j, const TickColumn& c,
             if constexpr (std::is_same_v<V, double>)
               (*ticks)[k].*member = v[k];
             else if constexpr (std::is_same_v<V, int>)
-              (*ticks)[k].*member = FromDouble<int>(
-                  v[k], std::numeric_limits<int>::max(), key);
+              (*ticks)[k].*member =
+                  FromDouble<int>(v[k], std::numeric_limits<int>::max(), key);
             else if constexpr (std::is_same_v<V, control::SolveStatus>)
               (*ticks)[k].*member =
                   FromDouble<V>(v[k], control::kNumSolveStatus, key);

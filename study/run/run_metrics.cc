@@ -41,7 +41,9 @@ long Count(const json& j) {
 
 // A time that JSON writes as null when it never happened (negative here).
 json TimeOrNull(double t) { return t >= 0 ? json(t) : json(); }
-double TimeFromJson(const json& j) { return j.is_null() ? -1.0 : j.get<double>(); }
+double TimeFromJson(const json& j) {
+  return j.is_null() ? -1.0 : j.get<double>();
+}
 
 json ToJson(const ContactSummary& c) {
   return {{"first_contact_s", TimeOrNull(c.first_contact_s)},
@@ -56,7 +58,8 @@ ContactSummary ContactFromJson(const json& j) {
   ContactSummary c;
   c.first_contact_s = TimeFromJson(j.at("first_contact_s"));
   c.initial_depth_m = Real(j.at("initial_depth_m"));
-  c.losses = static_cast<int>(std::clamp<long>(Count(j.at("losses")), 0, std::numeric_limits<int>::max()));
+  c.losses = static_cast<int>(std::clamp<long>(
+      Count(j.at("losses")), 0, std::numeric_limits<int>::max()));
   c.lost_s = Real(j.at("lost_s"));
   c.longest_loss_s = Real(j.at("longest_loss_s"));
   c.first_loss_s = TimeFromJson(j.at("first_loss_s"));
@@ -82,11 +85,10 @@ OfflineFit OfflineFitFromJson(const json& j) {
   f.status = j.at("status").get<std::string>();
   if (j.contains("message")) f.message = j.at("message").get<std::string>();
   if (j.contains("k_f_N_per_m"))
-    f.values = OfflineFit::Values{Nullable(j.at("k_f_N_per_m")),
-                                  Nullable(j.at("k_f_sd_N_per_m")),
-                                  Nullable(j.at("true_k_f_N_per_m")),
-                                  Nullable(j.at("relative_error")),
-                                  Nullable(j.at("rms_N"))};
+    f.values = OfflineFit::Values{
+        Nullable(j.at("k_f_N_per_m")), Nullable(j.at("k_f_sd_N_per_m")),
+        Nullable(j.at("true_k_f_N_per_m")), Nullable(j.at("relative_error")),
+        Nullable(j.at("rms_N"))};
   return f;
 }
 
@@ -134,7 +136,8 @@ KfEstimateMetrics KfEstimateFromJson(const json& j) {
   k.within_2sd_fraction = Nullable(j.at("within_2sd_fraction"));
   k.recovery_band_N = Real(j.at("recovery_band_N"));
   k.recovery_s = Real(j.at("recovery_s"));
-  for (const json& s : j.at("segments")) k.segments.push_back(SegmentFromJson(s));
+  for (const json& s : j.at("segments"))
+    k.segments.push_back(SegmentFromJson(s));
   return k;
 }
 
@@ -250,8 +253,7 @@ SolverSummary SolverSummaryFromJson(const json& j) {
   if (s.solver.empty()) throw std::runtime_error("solver name is empty");
   s.kkt_residual_max = Real(j.at("kkt_residual_max"));
   s.bounds_repaired_ticks = Count(j.at("bounds_repaired_ticks"));
-  s.command_outside_bounds_ticks =
-      Count(j.at("command_outside_bounds_ticks"));
+  s.command_outside_bounds_ticks = Count(j.at("command_outside_bounds_ticks"));
   s.newton_iterations_mean = Real(j.at("newton_iterations_mean"));
   if (j.contains("g_max")) s.g_max = Number(j.at("g_max"), -kInf);
   if (j.contains("rnn_gap_max")) {
@@ -355,8 +357,7 @@ RunMetrics RunMetricsFromJson(const json& j) {
   }
   m.contact = ContactFromJson(j.at("contact"));
   const json& v = j.at("violations");
-  m.violations = {Count(v.at("joint_position")),
-                  Count(v.at("joint_velocity")),
+  m.violations = {Count(v.at("joint_position")), Count(v.at("joint_velocity")),
                   Count(v.at("joint_torque"))};
   for (const json& p : j.at("link_penetrations"))
     m.link_penetrations.push_back(
@@ -366,8 +367,7 @@ RunMetrics RunMetricsFromJson(const json& j) {
   m.chattering = {Real(ch.at("total_variation_rad_per_s2")),
                   Real(ch.at("settled_total_variation_rad_per_s2")),
                   Real(ch.at("settled_reversals_per_s"))};
-  if (j.contains("rnn_gap_max"))
-    m.rnn_gap_max = Real(j.at("rnn_gap_max"));
+  if (j.contains("rnn_gap_max")) m.rnn_gap_max = Real(j.at("rnn_gap_max"));
   if (j.contains("rnn_gap_bound_max"))
     m.rnn_gap_bound_max = Number(j.at("rnn_gap_bound_max"), kInf);
   m.kkt_residual_max = Real(j.at("kkt_residual_max"));
@@ -378,12 +378,13 @@ RunMetrics RunMetricsFromJson(const json& j) {
 }
 
 json ToJson(const LimitEvent& e) {
-  return {{"joint", e.joint},
-          {"bound", std::string(ToString(e.bound))},
-          {"kind", e.kind == LimitEventKind::kExceeded ? "exceeded" : "reached"},
-          {"t_start_s", e.t_start_s},
-          {"t_end_s", e.t_end_s},
-          {"extreme", e.extreme}};
+  return {
+      {"joint", e.joint},
+      {"bound", std::string(ToString(e.bound))},
+      {"kind", e.kind == LimitEventKind::kExceeded ? "exceeded" : "reached"},
+      {"t_start_s", e.t_start_s},
+      {"t_end_s", e.t_end_s},
+      {"extreme", e.extreme}};
 }
 
 json ToJson(const std::vector<LimitEvent>& events) {

@@ -129,8 +129,8 @@ struct StiffnessSegment {
 
 /// k̂_f against the material over the ticks in contact.
 struct KfEstimateMetrics {
-  std::optional<double> final_N_per_m, final_true_N_per_m,
-      final_relative_error, within_5pct_since_s, within_2sd_fraction;
+  std::optional<double> final_N_per_m, final_true_N_per_m, final_relative_error,
+      within_5pct_since_s, within_2sd_fraction;
   double recovery_band_N{0}, recovery_s{0};
   std::vector<StiffnessSegment> segments;
 };

@@ -24,8 +24,8 @@ std::vector<ReasonTag> ReasonKindsFromJson(const nlohmann::json& j) {
         e.is_object() && e.value("kind", nlohmann::json()).is_string()
             ? ParseReasonKind(e["kind"].get<std::string>())
             : std::nullopt;
-    const nlohmann::json worst = e.is_object() ? e.value("worst", nlohmann::json())
-                                               : nlohmann::json();
+    const nlohmann::json worst =
+        e.is_object() ? e.value("worst", nlohmann::json()) : nlohmann::json();
     if (!kind || !(worst.is_null() || worst.is_number()) ||
         !e.value("unit", nlohmann::json()).is_string())
       throw std::runtime_error("reason_kinds: not {kind, worst, unit}");

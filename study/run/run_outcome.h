@@ -3,8 +3,8 @@
 // How one run went, as the loop (runner.h) makes it and the analysis
 // (metrics.h), the run cache, the study driver and the report read it.
 
-#include <nlohmann/json.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 

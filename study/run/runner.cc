@@ -67,9 +67,9 @@ struct SolverStats {
     if (controller.certifiable()) {
       s.g_max = g_max;
       if (certify)
-        s.certificate = CertificateSummary{
-            gap_max,       gap_bound_max,    bound_failed,
-            exact_ticks,   exact_infeasible, exact_unsolved};
+        s.certificate =
+            CertificateSummary{gap_max,     gap_bound_max,    bound_failed,
+                               exact_ticks, exact_infeasible, exact_unsolved};
     }
     return s;
   }
@@ -157,10 +157,10 @@ std::vector<RunReason> FindReasons(const SolverStats& stats) {
   for (int i = 0; i < control::kNumSolveStatus; ++i) {
     const auto s = static_cast<control::SolveStatus>(i);
     if (!IsRegular(s) && stats.counts[i] > 0)
-      reasons.push_back({std::to_string(stats.counts[i]) + " ticks " +
-                             std::string(control::ToString(s)),
-                         {ReasonOfSolve(s),
-                          static_cast<double>(stats.counts[i]), "ticks"}});
+      reasons.push_back(
+          {std::to_string(stats.counts[i]) + " ticks " +
+               std::string(control::ToString(s)),
+           {ReasonOfSolve(s), static_cast<double>(stats.counts[i]), "ticks"}});
   }
   return reasons;
 }
@@ -262,7 +262,8 @@ class RunLoop {
     rec.p_W = s.p_WT;
     rec.f_W = s.f_W;
     rec.depth_m = std::max(0.0, s.depth_m);
-    rec.force_N = in.sensed.f_W.dot(s.n_W);  // the force sensor's normal reading
+    rec.force_N =
+        in.sensed.f_W.dot(s.n_W);  // the force sensor's normal reading
     rec.depth_rate_m_per_s = s.depth_m > 0 ? s.depth_rate_m_per_s : 0.0;
     // The plant's pose: the sensed one when the sensors are exact (no copy).
     std::optional<model::ChainPose> computed;
@@ -273,8 +274,9 @@ class RunLoop {
                                        cfg_.robot.link_radius_m);
     RecordErrors(s, true_pose, in.task, in.ref, &rec);
     rec.orientation_error_rad =
-        cfg_.orientation.enabled ? control::CalcOrientationError(in.task, in.ref)
-                                 : 0.0;
+        cfg_.orientation.enabled
+            ? control::CalcOrientationError(in.task, in.ref)
+            : 0.0;
     rec.solver_status = in.control.status;
     rec.kkt_residual = in.control.kkt_residual;
     rec.iterations = in.control.iterations;
@@ -347,8 +349,8 @@ class RunLoop {
     const double min_force = cfg_.controller.k_f_estimator->min_force_N;
     control::KfEstimate e = estimator_->Update(
         {min_force > 0 && !(force > min_force) ? -1.0 : depth, rate, force});
-    e.k_f_N_per_m = std::clamp(e.k_f_N_per_m, model::kMinKf_N_per_m,
-                               model::kMaxKf_N_per_m);
+    e.k_f_N_per_m =
+        std::clamp(e.k_f_N_per_m, model::kMinKf_N_per_m, model::kMaxKf_N_per_m);
     return e;
   }
 

@@ -42,7 +42,8 @@ TEST(KfEstimatorFactoryTest, EachTypeIsItsEstimatorWithTheTick) {
         by_hand = std::make_unique<RlsKfEstimator>(o.prior, o.rls);
         break;
       case KfEstimatorType::kKalman:
-        by_hand = std::make_unique<KalmanKfEstimator>(o.prior, o.kalman, tick_s);
+        by_hand =
+            std::make_unique<KalmanKfEstimator>(o.prior, o.kalman, tick_s);
         break;
       case KfEstimatorType::kAdaptive:
         by_hand =
@@ -71,8 +72,10 @@ TEST(KfEstimatorFactoryTest, OptionsOutOfRangeAreRefusedWithTheRule) {
     void (*change)(KfEstimatorOptions*);
   };
   const Case cases[] = {
-      {"prior's k_f", [](KfEstimatorOptions* o) { o->prior.k_f_N_per_m = 0.5; }},
-      {"prior's k_f", [](KfEstimatorOptions* o) { o->prior.k_f_N_per_m = 2e12; }},
+      {"prior's k_f",
+       [](KfEstimatorOptions* o) { o->prior.k_f_N_per_m = 0.5; }},
+      {"prior's k_f",
+       [](KfEstimatorOptions* o) { o->prior.k_f_N_per_m = 2e12; }},
       {"deviations", [](KfEstimatorOptions* o) { o->prior.offset_sd_N = 0; }},
       {"forgetting", [](KfEstimatorOptions* o) { o->rls.forgetting = 0; }},
       {"force_sd_N",

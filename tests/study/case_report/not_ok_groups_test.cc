@@ -37,17 +37,19 @@ TEST(NotOkGroupsTest, EachRunInTheGroupOfItsFirstReason) {
       NotOkRun(RunStatus::kOk, {}),
       NotOkRun(RunStatus::kFailed, {{ReasonKind::kFailed, none, ""}}),
       // Its later reason does not count twice.
-      NotOkRun(RunStatus::kDegraded, {{ReasonKind::kLostContact, 9.0, "s"},
-                                      {ReasonKind::kInfeasibleTicks, 5, "ticks"}}),
+      NotOkRun(RunStatus::kDegraded,
+               {{ReasonKind::kLostContact, 9.0, "s"},
+                {ReasonKind::kInfeasibleTicks, 5, "ticks"}}),
       NotOkRun(RunStatus::kDegraded, {{ReasonKind::kLostContact, 0.2, "s"}}),
-      NotOkRun(RunStatus::kDegraded, {{ReasonKind::kLostContact, 0.5, "s"},
-                                      {ReasonKind::kJointVelocity, 3, "rad/s"}}),
+      NotOkRun(RunStatus::kDegraded,
+               {{ReasonKind::kLostContact, 0.5, "s"},
+                {ReasonKind::kJointVelocity, 3, "rad/s"}}),
       NotOkRun(RunStatus::kDegraded,
                {{ReasonKind::kJointPosition, 1e-4, "rad"}})};
   RunResult& encoder = runs[5];
   encoder.metrics.violations.joint_position = 2;
-  encoder.limit_events = {{1, JointBound::kQMax, LimitEventKind::kExceeded,
-                           0.0, 0.0, 1.0001}};
+  encoder.limit_events = {
+      {1, JointBound::kQMax, LimitEventKind::kExceeded, 0.0, 0.0, 1.0001}};
   std::vector<const RunConfig*> c;
   std::vector<const RunResult*> r;
   for (size_t i = 0; i < 6; ++i) {

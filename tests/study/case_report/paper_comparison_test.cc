@@ -54,7 +54,8 @@ TEST(PaperComparisonTest, StatusFiguresCompareStatusAndReasons) {
   EXPECT_EQ(rows[0].ours_reasons,
             (std::vector<std::string>{"joint_position", "lost_contact"}));
   EXPECT_EQ(rows[1].verdict, Verdict::kReproduced);
-  EXPECT_EQ(rows[2].verdict, Verdict::kDeviates);  // the degradation did not happen
+  EXPECT_EQ(rows[2].verdict,
+            Verdict::kDeviates);  // the degradation did not happen
   EXPECT_EQ(rows[2].deviation, "other status");
   EXPECT_EQ(rows[3].verdict, Verdict::kReproduced);  // no reasons listed: any
   // The rows as results.json has them read back as they were.
@@ -73,8 +74,8 @@ TEST(PaperComparisonTest, StatusFiguresCompareStatusAndReasons) {
   EXPECT_TRUE(summary["not_ok_unexpected"].empty());
   // Without the figure that lists both of a's reasons, a is unexpected.
   rows.erase(rows.begin() + 1);
-  EXPECT_EQ(SummarizeComparisons({{"k", {"a", "b", "c"}, &runs, rows}})
-                ["not_ok_unexpected"],
+  EXPECT_EQ(SummarizeComparisons(
+                {{"k", {"a", "b", "c"}, &runs, rows}})["not_ok_unexpected"],
             json::array({"k/a"}));
 }
 

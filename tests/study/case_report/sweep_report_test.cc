@@ -66,7 +66,8 @@ Sweep MakeSweep() {
   s.configs[2].report.force_band_N = 0.05;  // rnn-r1's own, tighter band
   // rnn: J_τ 8, 9, 3; noopt: 10, 10, 4 → reductions 0.2, 0.1, 0.25.
   s.runs["rnn-r0"] = Result(RunStatus::kOk, 0.1, 0.001, 8, 0, 0);
-  s.runs["rnn-r1"] = Result(RunStatus::kOk, 0.1, 0.001, 9, 0, 0);  // outside 0.05 N
+  s.runs["rnn-r1"] =
+      Result(RunStatus::kOk, 0.1, 0.001, 9, 0, 0);  // outside 0.05 N
   s.runs["rnn-r2"] = Result(RunStatus::kDegraded, 2.0, 0.01, 3, 1, 4);
   s.runs["noopt-r0"] = Result(RunStatus::kOk, 0.2, 0.002, 10, 0, 0);
   s.runs["noopt-r1"] = Result(RunStatus::kFailed, 0.3, 0.02, 10, 0, 0);
@@ -144,8 +145,8 @@ TEST(SweepReportTest, LimitExceptionsAreExplainedByRule) {
   c.plant.contact.friction_coefficient = 0;
   c.controller.k_f_N_per_m = 2000;
   EXPECT_EQ(explain(c, torque)["explanation"], "force_model");
-  torque.solver.status_counts[static_cast<int>(
-      control::SolveStatus::kInfeasible)] = 4;
+  torque.solver
+      .status_counts[static_cast<int>(control::SolveStatus::kInfeasible)] = 4;
   EXPECT_EQ(explain(c, torque)["explanation"], "infeasible");
   EXPECT_NE(explain(c, torque)["detail"].get<std::string>().find("4 ticks"),
             std::string::npos);

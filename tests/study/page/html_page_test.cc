@@ -38,13 +38,12 @@ size_t Count(const std::string& text, const std::string& what) {
   return n;
 }
 
-TEST(HtmlReportTest, FrontSummaryAndCaptions) {
+TEST(HtmlPageTest, FrontSummaryAndCaptions) {
   json run_ok = MakeRun(RunStatus::kOk, {}, "config/c/a.json");
   run_ok["csv"] = "runs/c/a.csv";
-  json run_bad =
-      MakeRun(RunStatus::kDegraded,
-              {"link forearm went up to 0.1 m into the surface"},
-              "config/c/a.json");
+  json run_bad = MakeRun(RunStatus::kDegraded,
+                         {"link forearm went up to 0.1 m into the surface"},
+                         "config/c/a.json");
   run_bad["sweep"] = {{"gains.k", 8}};
   const json results = {
       {"study", "s"},
@@ -63,15 +62,16 @@ TEST(HtmlReportTest, FrontSummaryAndCaptions) {
              {"source", "Fig. 6, Sec. V-D"}}}},
           {"figures", {"figures/c_tau_norm.png", "figures/c_b_joints.png"}},
           {"frames", {"frames/c_a_0_t1.0s.png", "frames/c_a.gif"}}}}}}};
-  const std::string path = ::testing::TempDir() + "html_report_test.html";
+  const std::string path = ::testing::TempDir() + "html_page_test.html";
   WriteIndexHtml(results, path);
   std::ifstream in(path);
   const std::string html(std::istreambuf_iterator<char>(in), {});
   EXPECT_NE(html.find("<b>Summary:</b> 1 cases, 2 runs: 1 degraded, 1 ok."),
             std::string::npos);
-  EXPECT_NE(html.find("<a href=\"#c/b\">c/b</a>: degraded (link forearm went up "
-                      "to 0.1 m into the surface)"),
-            std::string::npos);
+  EXPECT_NE(
+      html.find("<a href=\"#c/b\">c/b</a>: degraded (link forearm went up "
+                "to 0.1 m into the surface)"),
+      std::string::npos);
   // In the case, the status links to the reasons listed under the runs'
   // table.
   EXPECT_NE(html.find("degraded <a href=\"#c/b\">(why)</a>"),
@@ -102,7 +102,7 @@ TEST(HtmlReportTest, FrontSummaryAndCaptions) {
 // joint bound under its explanation (the unexplained open), the torque
 // reduction, the runs not ok linking to their configs, the sweep's figures
 // with their captions.
-TEST(HtmlReportTest, ASweepsSummary) {
+TEST(HtmlPageTest, ASweepsSummary) {
   const json run =
       MakeRun(RunStatus::kDegraded, {"why"}, "config/c/rnn-r0.json");
   const json summary = json::parse(R"({
@@ -133,7 +133,7 @@ TEST(HtmlReportTest, ASweepsSummary) {
                             {"sweep_figures",
                              {{{"src", "figures/c_sweep_x_cdf.png"},
                                {"caption", "Distribution of x"}}}}}}}}};
-  const std::string path = ::testing::TempDir() + "html_report_sweep.html";
+  const std::string path = ::testing::TempDir() + "html_page_sweep.html";
   WriteIndexHtml(results, path);
   std::ifstream in(path);
   const std::string html(std::istreambuf_iterator<char>(in), {});
@@ -151,7 +151,7 @@ TEST(HtmlReportTest, ASweepsSummary) {
 
 // A case whose runs estimate k_f: one line per run counting the changes it
 // recovered from, then a table per segment with the run's numbers.
-TEST(HtmlReportTest, OnlineEstimationOfKf) {
+TEST(HtmlPageTest, OnlineEstimationOfKf) {
   auto segment = [](bool recovered, std::optional<double> after) {
     StiffnessSegment s;
     s.start_s = 5.0;
@@ -186,7 +186,7 @@ TEST(HtmlReportTest, OnlineEstimationOfKf) {
            {{"rls", run({segment(true, 0.3), segment(true, 0.65)})},
             {"fixed",
              run({segment(true, 0.3), segment(false, std::nullopt)})}}}}}}}};
-  const std::string path = ::testing::TempDir() + "html_report_kf.html";
+  const std::string path = ::testing::TempDir() + "html_page_kf.html";
   WriteIndexHtml(results, path);
   std::ifstream in(path);
   const std::string html(std::istreambuf_iterator<char>(in), {});

@@ -164,7 +164,7 @@ fs::path FreshDir(const std::string& name) {
   return dir;
 }
 
-TEST(ReportBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
+TEST(PageBrowserTest, EveryImageLoadsAndEveryLinkResolves) {
   ASSERT_EQ(std::system("command -v chromium >/dev/null"), 0)
       << "Debian's chromium is needed (scripts/deps.sh installs it)";
   const fs::path dir = FreshDir("mfstudy_browser_test");
@@ -226,7 +226,7 @@ fs::path RunShippedStudy(const fs::path& dir, const std::string& study,
 // runs not ok by reason and says nothing of a paper. CheckPage checks in
 // the browser that the groups hold each run not ok once and that the paper
 // line is there exactly when a case was compared.
-TEST(ReportBrowserTest, ThePaperAndRobustnessPagesOpenWithTheirFronts) {
+TEST(PageBrowserTest, ThePaperAndRobustnessPagesOpenWithTheirFronts) {
   ASSERT_EQ(std::system("command -v chromium >/dev/null"), 0);
   const fs::path dir = FreshDir("mfstudy_browser_shipped_test");
   const fs::path paper = RunShippedStudy(dir, "paper.json", "", "paper");
@@ -260,7 +260,7 @@ TEST(ReportBrowserTest, ThePaperAndRobustnessPagesOpenWithTheirFronts) {
 
 // A large sweep's page: its summary, its figures (lazily loaded), every run
 // in a folded table, its runs not ok with links to their configs.
-TEST(ReportBrowserTest, ALargeSweepsPage) {
+TEST(PageBrowserTest, ALargeSweepsPage) {
   ASSERT_EQ(std::system("command -v chromium >/dev/null"), 0);
   const fs::path dir = FreshDir("mfstudy_browser_sweep_test");
   const fs::path out = RunStudy(

@@ -174,7 +174,8 @@ TEST(RunLogTest, EncodedLogsDecodeBitForBit) {
   for (int k = 0; k < 257; ++k) {
     TickRecord r;
     r.t_s = 1e-3 * k;
-    r.q = vec(3), r.omega = vec(3), r.dq = vec(3), r.tau = vec(3), r.motor = vec(3);
+    r.q = vec(3), r.omega = vec(3), r.dq = vec(3), r.tau = vec(3),
+    r.motor = vec(3);
     r.p_W = vec(3), r.f_W = vec(3);
     r.link_depths_m = vec(2);
     for (double* v :
@@ -225,7 +226,8 @@ TEST(RunLogTest, LogFilesAndCsvsWrittenAsTheRunGoes) {
        k < 2 * static_cast<int>(RunLogFileWriter::kTicksPerChunk) + 5; ++k) {
     TickRecord r;
     r.t_s = 1e-3 * k;
-    r.q = r.omega = r.dq = r.tau = r.motor = Eigen::VectorXd::Constant(2, 0.5 * k);
+    r.q = r.omega = r.dq = r.tau = r.motor =
+        Eigen::VectorXd::Constant(2, 0.5 * k);
     r.p_W = r.f_W = Eigen::Vector3d::Constant(-k);
     r.link_depths_m = Eigen::VectorXd::Constant(1, 1e-6 * k);
     r.rnn_gap = std::numeric_limits<double>::quiet_NaN();
@@ -272,7 +274,6 @@ TEST(RunLogTest, LogFilesAndCsvsWrittenAsTheRunGoes) {
                                       "0.009000000000000001"}));  // 9 * 1e-3
 }
 
-
 // docs/outputs.md's column table is the CSV's: its columns, expanded for two
 // joints, are the header a run's CSV has, and its units the table's.
 TEST(RunLogTest, TheDocumentedColumnsAreTheCsvs) {
@@ -294,7 +295,8 @@ TEST(RunLogTest, TheDocumentedColumnsAreTheCsvs) {
     unit.erase(unit.find_last_not_of(' ') + 1);
     units.push_back(unit);
     if (const size_t dots = name.find("1.."); dots != std::string::npos) {
-      for (const char* i : {"1", "2"}) header.push_back(name.substr(0, dots) + i);
+      for (const char* i : {"1", "2"})
+        header.push_back(name.substr(0, dots) + i);
     } else {
       std::istringstream parts(name);
       std::string part;

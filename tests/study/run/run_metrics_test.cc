@@ -35,8 +35,8 @@ RunResult FullResult() {
   s.command_outside_bounds_ticks = 3;
   s.newton_iterations_mean = 4.5;
   s.g_max = -std::numeric_limits<double>::infinity();  // no tick: null
-  s.certificate = CertificateSummary{1e-9, std::numeric_limits<double>::infinity(),
-                                     1, 2, 3, 4};
+  s.certificate = CertificateSummary{
+      1e-9, std::numeric_limits<double>::infinity(), 1, 2, 3, 4};
   RunMetrics& m = r.metrics;
   m.steady_tau_norm_Nm = 1.5;
   m.J_tau_Nms = 2.5;
@@ -63,8 +63,8 @@ RunResult FullResult() {
   m.k_f_estimate.segments = {seg, too_few};
   m.simulated_s = 1;
   m.wall_s = 0.5;
-  r.limit_events = {{3, JointBound::kQMin, LimitEventKind::kExceeded, 1, 2,
-                     -1.01}};
+  r.limit_events = {
+      {3, JointBound::kQMin, LimitEventKind::kExceeded, 1, 2, -1.01}};
   return r;
 }
 
@@ -92,7 +92,8 @@ TEST(RunMetricsTest, EachTypeReadsBackAsWritten) {
   EXPECT_FALSE(b["metrics"].contains("max_orientation_error_rad"));
   EXPECT_TRUE(b["metrics"]["max_position_error_since_contact_m"].is_null());
   EXPECT_FALSE(b["metrics"].contains("rnn_gap_max"));
-  EXPECT_EQ(b["solver"], (json{{"ticks", 0}, {"status_counts", json::object()}}));
+  EXPECT_EQ(b["solver"],
+            (json{{"ticks", 0}, {"status_counts", json::object()}}));
   EXPECT_EQ(ToJson(RunResultFromJson(b)), b);
 }
 
