@@ -295,6 +295,32 @@ const PlantOptions& Plant::options() const { return impl_->options; }
       impl_->tool_body().findStationLocationInGround(s, impl_->tool_station));
 }
 
+::Eigen::MatrixXd Plant::CalcMassMatrix(const ::Eigen::VectorXd& q) const {
+  const State s = impl_->MakeState(q);
+  Matrix M;
+  impl_->matter.calcM(s, M);
+  ::Eigen::MatrixXd out(M.nrow(), M.ncol());
+  for (int r = 0; r < M.nrow(); ++r)
+    for (int c = 0; c < M.ncol(); ++c) out(r, c) = M(r, c);
+  return out;
+}
+
+::Eigen::VectorXd Plant::CalcInverseDynamics(
+    const ::Eigen::VectorXd& q, const ::Eigen::VectorXd& dq,
+    const ::Eigen::VectorXd& ddq) const {
+  const Impl& m = *impl_;
+  State s = m.MakeState(q);
+  Vector u(static_cast<int>(dq.size())), udot(static_cast<int>(ddq.size()));
+  for (::Eigen::Index i = 0; i < dq.size(); ++i) u[i] = dq[i], udot[i] = ddq[i];
+  s.updU() = u;
+  m.system.realize(s, Stage::Velocity);
+  // Gravity as the applied forces; the residual is what the joints supply.
+  Vector tau;
+  m.matter.calcResidualForceIgnoringConstraints(
+      s, Vector(), m.gravity.getBodyForces(s), udot, tau);
+  return ToEigen(tau);
+}
+
 // With prescribed speeds the joints' motion over a tick is known exactly (u =
 // ω, u̇ = 0, q moves by ω Δt; the revolute joints' q̇ is u) and nothing else
 // has a continuous state: the run sets q and u and realizes the forces

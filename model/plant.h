@@ -76,6 +76,17 @@ class Plant {
   /// Simbody's own tool point location in W.
   Eigen::Vector3d CalcSimbodyToolPosition(const Eigen::VectorXd& q) const;
 
+  /// The arm's rigid-body dynamics as Simbody computes them, with the
+  /// plant's gravity and no contact, servo or other force: to check them
+  /// against an independent implementation. The mass matrix M(q) (n × n).
+  Eigen::MatrixXd CalcMassMatrix(const Eigen::VectorXd& q) const;
+  /// The joint torques τ = M(q) θ̈ + c(q, θ̇) + g(q) [N m] that give the
+  /// accelerations θ̈ at (q, θ̇): inverse dynamics (θ̈ = 0: the Coriolis,
+  /// centrifugal and gravity torques; θ̇ = θ̈ = 0: gravity's).
+  Eigen::VectorXd CalcInverseDynamics(const Eigen::VectorXd& q,
+                                      const Eigen::VectorXd& dq,
+                                      const Eigen::VectorXd& ddq) const;
+
   struct Impl;
 
  private:

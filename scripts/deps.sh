@@ -12,6 +12,7 @@ packages=(
   gnuplot-nox fonts-dejavu-core libgif-dev chromium jq
   slurm-wlm slurm-client munge parallel
   clang libclang-rt-14-dev
+  liborocos-kdl-dev libkdl-parser-dev
 )
 
 missing=()

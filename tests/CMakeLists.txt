@@ -72,6 +72,27 @@ add_mfstudy_tests(model_tests
     model/plant_test.cc
   LIBS mfstudy_contact_law mfstudy_ik mfstudy_model)
 
+# The dynamics against Orocos KDL, built from the URDFs by KDL's own parser
+# (test-only dependencies: liborocos-kdl-dev, libkdl-parser-dev). Where they
+# are missing the test says so and is reported skipped.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OROCOS_KDL IMPORTED_TARGET orocos_kdl)
+find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp)
+find_library(KDL_PARSER_LIBRARY kdl_parser)
+if(OROCOS_KDL_FOUND AND KDL_PARSER_INCLUDE_DIR AND KDL_PARSER_LIBRARY)
+  add_mfstudy_executable(kdl_dynamics_test model/kdl_dynamics_test.cc)
+  target_include_directories(kdl_dynamics_test PRIVATE ${KDL_PARSER_INCLUDE_DIR})
+  target_link_libraries(kdl_dynamics_test PRIVATE mfstudy_model PkgConfig::OROCOS_KDL
+                        ${KDL_PARSER_LIBRARY} GTest::gtest_main)
+  gtest_discover_tests(kdl_dynamics_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS model)
+else()
+  add_test(NAME kdl_dynamics_test
+           COMMAND ${CMAKE_COMMAND} -E echo
+                   "skipped: Orocos KDL or kdl_parser not found (scripts/deps.sh installs them)")
+  set_tests_properties(kdl_dynamics_test PROPERTIES LABELS model SKIP_REGULAR_EXPRESSION "skipped:")
+endif()
+
 add_mfstudy_tests(surfaces_tests
   SOURCES
     surfaces/cylinder_surface_test.cc
