@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <initializer_list>
 #include <limits>
 
@@ -11,6 +12,7 @@
 namespace mfstudy::study::internal {
 
 using nlohmann::json;
+namespace fs = std::filesystem;
 
 namespace {
 
