@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -352,6 +353,32 @@ void BM_ClosedLoop(benchmark::State& state, const std::string& case_name,
                          benchmark::Counter::kInvert);
 }
 
+// A run's records written as the run cache writes them, reported per record
+// (`per_record`): the CSV (RunCsvWriter into a file under the temporary
+// folder, every tick kept) or the binary log's encoding (EncodeRunLog).
+void BM_LogRecords(benchmark::State& state, bool csv) {
+  study::RunConfig cfg = PaperRun("planar_fixed_point");
+  cfg.duration_s = 0.5;
+  cfg.controller.certify = false;
+  const study::RunOutcome out = study::SimulateRun(cfg);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "mfstudy_bench_log.csv")
+          .string();
+  for (auto _ : state) {
+    if (csv) {
+      study::RunCsvWriter writer(path, out.log.num_dofs, cfg.log);
+      for (const study::TickRecord& r : out.log.ticks) writer.Add(r);
+      writer.Close();
+    } else {
+      benchmark::DoNotOptimize(study::EncodeRunLog(out.log).data());
+    }
+  }
+  std::filesystem::remove(path);
+  state.counters["per_record"] = benchmark::Counter(
+      static_cast<double>(out.log.ticks.size()),
+      benchmark::Counter::kIsIterationInvariantRate |
+          benchmark::Counter::kInvert);
+}
 
 // The converged RNN on a run's own QPs, replayed in order, each warm-started
 // from the previous solution with one workspace: the median and mean time of
@@ -437,6 +464,10 @@ const int kRegistered = [] {
   benchmark::RegisterBenchmark("rnn/study_qps/iiwa_circle_1501", BM_StudyQps,
                                "iiwa_circle", 0, 1501)
       ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("log/csv_records/planar_fixed_point",
+                               BM_LogRecords, true);
+  benchmark::RegisterBenchmark("log/encoded_records/planar_fixed_point",
+                               BM_LogRecords, false);
   benchmark::RegisterBenchmark("plant/prescribed_tick/planar_fixed_point",
                                BM_PlantTick, "planar_fixed_point");
   benchmark::RegisterBenchmark("plant/prescribed_tick/iiwa_set_point",
