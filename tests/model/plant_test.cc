@@ -1,9 +1,12 @@
 // Tests for model/plant.h against closed forms: prescribed speeds integrate
 // exactly, the penalty force is k·depth, the static motor torques balance
-// gravity and contact, and the servo follows a speed command.
+// gravity and contact, the servo follows a speed command, and an unforced
+// arm conserves energy.
 #include "model/plant.h"
 
 #include <gtest/gtest.h>
+
+#include <sstream>
 
 #include "model/kinematics.h"
 
@@ -165,6 +168,67 @@ TEST(PlantTest, RejectsBadInputs) {
   EXPECT_THROW(Plant(Planar(), Floor(0), options), std::invalid_argument);
   const Plant plant(Planar(), Floor(-1), PlantOptions{});
   EXPECT_THROW(PlantRun(plant, Eigen::Vector3d::Zero()), std::invalid_argument);
+}
+
+// An unforced arm conserves energy: the servo limited to 1e-300 N m moves
+// nothing, the surface is far below, and the arm swings under gravity alone
+// for 10 s from rest. Its energy, ½ θ̇ᵀ M(θ) θ̇ (Simbody's mass matrix,
+// checked against KDL in kdl_dynamics_test) plus Σ m g·height of each centre
+// of mass (our kinematics), drifts by at most 1e-6 of the potential energy
+// it swings through.
+TEST(PlantTest, AnUnforcedArmConservesEnergy) {
+  struct Arm {
+    const char* urdf;
+    TaskSpace task;
+    Eigen::Vector3d gravity;
+    Eigen::Vector3d floor_point, floor_normal;
+  };
+  const Arm arms[] = {
+      {"planar4.urdf", TaskSpace::kXY, {0, -9.81, 0}, {0, -100, 0}, {0, 1, 0}},
+      {"iiwa7.urdf", TaskSpace::kXYZ, {0, 0, -9.81}, {0, 0, -100}, {0, 0, 1}}};
+  for (const Arm& arm : arms) {
+    SCOPED_TRACE(arm.urdf);
+    const RobotModel robot = RobotModel::LoadUrdf(
+        std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/" + arm.urdf, "tool",
+        arm.task);
+    const int n = robot.num_dofs();
+    PlantOptions options;
+    options.tracking = Tracking::kServo;
+    options.motor_limit_Nm = Eigen::VectorXd::Constant(n, 1e-300);
+    options.gravity_W = arm.gravity;
+    options.integrator_accuracy = 1e-8;
+    const Plant plant(
+        robot, surfaces::MakePlaneSurface({arm.floor_point, arm.floor_normal}),
+        options);
+    auto energy = [&](const PlantSample& s) {
+      double potential = 0;
+      const std::vector<Eigen::Isometry3d> X = CalcBodyPoses(robot, s.q);
+      for (int i = 0; i < n; ++i)
+        potential -= robot.bodies()[i].mass_kg *
+                     arm.gravity.dot(X[i] * robot.bodies()[i].p_com);
+      return 0.5 * s.dq.dot(plant.CalcMassMatrix(s.q) * s.dq) + potential;
+    };
+    Eigen::VectorXd q0 = Eigen::VectorXd::Constant(n, 0.3);
+    PlantRun run(plant, q0);
+    run.SetCommand(Eigen::VectorXd::Zero(n));
+    const PlantSample start = run.Sample();
+    const double e0 = energy(start);
+    double drift = 0, lowest = e0, fastest = 0;
+    for (int k = 1; k <= 10000; ++k) {  // 10 s in 1 ms steps
+      run.AdvanceTo(1e-3 * k);
+      const PlantSample s = run.Sample();
+      drift = std::max(drift, std::abs(energy(s) - e0));
+      fastest = std::max(fastest, s.dq.norm());
+      lowest = std::min(lowest,
+                        e0 - 0.5 * s.dq.dot(plant.CalcMassMatrix(s.q) * s.dq));
+    }
+    const double swing = e0 - lowest;  // the kinetic energy it reached
+    ASSERT_GT(fastest, 1.0) << "the arm did not swing";
+    EXPECT_LE(drift, 1e-6 * swing) << "swing " << swing << " J";
+    std::ostringstream ratio;
+    ratio << drift / swing;
+    RecordProperty(std::string(arm.urdf) + "_drift_per_swing", ratio.str());
+  }
 }
 
 }  // namespace
