@@ -17,7 +17,6 @@
 
 #include "study/app/publish.h"
 #include "study/app/run_cache.h"
-#include "study/page/html_page.h"
 #include "study/app/version.h"
 #include "study/case_report/case_figures.h"
 #include "study/case_report/case_frames.h"
@@ -25,6 +24,7 @@
 #include "study/case_report/paper_comparison.h"
 #include "study/case_report/sweep_report.h"
 #include "study/experiments/experiments.h"
+#include "study/page/html_page.h"
 #include "study/run/metrics.h"
 #include "study/run/runner.h"
 
