@@ -30,6 +30,7 @@ enum class EstimatorStatus {
   /// changes): the estimate fits them, but k_f alone is not determined.
   kNotExciting,
 };
+inline constexpr int kNumEstimatorStatus = 3;
 
 std::string_view ToString(EstimatorStatus status);
 

@@ -342,7 +342,8 @@ void DecodeColumn(const json& j, const TickColumn& c,
               (*ticks)[k].*member =
                   FromDouble<V>(v[k], control::kNumSolveStatus, key);
             else
-              (*ticks)[k].*member = FromDouble<V>(v[k], 3, key);
+              (*ticks)[k].*member =
+                  FromDouble<V>(v[k], control::kNumEstimatorStatus, key);
           }
         }
       },
