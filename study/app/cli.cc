@@ -20,7 +20,7 @@
 #include "study/config/config.h"
 #include "study/config/config_error.h"
 #include "study/identify/identify.h"
-#include "study/run/run_outcome.h"
+#include "study/run/run_status.h"
 #include "surfaces/mesh_generators.h"
 
 namespace mfstudy::study {
@@ -215,7 +215,8 @@ int CountFailed(const nlohmann::json& results) {
   for (const auto& c : results["cases"].items()) {
     failed += c.value().contains("report_error");
     for (const auto& r : c.value()["runs"].items())
-      failed += RunResultFromJson(r.value()).status == RunStatus::kFailed;
+      failed += ParseRunStatus(r.value().at("status").get<std::string>()) ==
+                RunStatus::kFailed;
   }
   return failed;
 }
@@ -273,8 +274,7 @@ int DoMakeMesh(const MakeMeshArgs& a) {
                                 ": is a folder; name the mesh file to write");
   if (!std::filesystem::is_directory(out.parent_path(), ec))
     throw std::invalid_argument("--out " + a.out + ": the folder " +
-                                out.parent_path().string() +
-                                " does not exist");
+                                out.parent_path().string() + " does not exist");
   surfaces::WriteMeshOff(surfaces::MakeBumpyPlate(a.cells), a.out);
   return 0;
 }

@@ -125,6 +125,17 @@ void RefuseForceVector(const Reader& r) {
            "F_d [0, -10] on a plane of normal [0, 1, 0] is force_N 10)");
 }
 
+// The normal force of a fixed point or a trajectory: force_N, optionally
+// oscillating by force_amplitude at force_omega_rad_per_s.
+void ReadForceProfile(Reader* r, ReferenceConfig* cfg) {
+  RefuseForceVector(*r);
+  cfg->force_N = r->NonNegative("force_N");
+  cfg->force_amplitude =
+      r->NonNegative("force_amplitude", cfg->force_amplitude);
+  cfg->force_omega_rad_per_s =
+      r->NonNegative("force_omega_rad_per_s", cfg->force_omega_rad_per_s);
+}
+
 }  // namespace
 
 void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
@@ -138,12 +149,7 @@ void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
       break;
     case ReferenceType::kFixedPoint:
       cfg->x_d = r.Vector("x_d", m);
-      RefuseForceVector(r);
-      cfg->force_N = r.NonNegative("force_N");
-      cfg->force_amplitude =
-          r.NonNegative("force_amplitude", cfg->force_amplitude);
-      cfg->force_omega_rad_per_s =
-          r.NonNegative("force_omega_rad_per_s", cfg->force_omega_rad_per_s);
+      ReadForceProfile(&r, cfg);
       break;
     case ReferenceType::kTrajectory:
       cfg->center = r.Vector("center", m);
@@ -152,12 +158,7 @@ void ReadReference(Reader r, int m, ReferenceConfig* cfg) {
       cfg->sin_amplitude =
           r.Vector("sin_amplitude", m, Eigen::VectorXd::Zero(m));
       cfg->omega_rad_per_s = r.Number("omega_rad_per_s");
-      RefuseForceVector(r);
-      cfg->force_N = r.NonNegative("force_N");
-      cfg->force_amplitude =
-          r.NonNegative("force_amplitude", cfg->force_amplitude);
-      cfg->force_omega_rad_per_s =
-          r.NonNegative("force_omega_rad_per_s", cfg->force_omega_rad_per_s);
+      ReadForceProfile(&r, cfg);
       break;
     case ReferenceType::kArc:
       cfg->center = r.Vector("center", m);

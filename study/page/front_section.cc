@@ -95,7 +95,9 @@ void WriteAgainstThePaper(const json& results, std::ostream& out) {
   auto reasons = [&](const std::string& name) {
     const size_t slash = name.find('/');
     const json& cs = results.at("cases").at(name.substr(0, slash));
-    return Join(ReadCaseResults(cs).at(name.substr(slash + 1)).reasons, "; ");
+    return Join(
+        RunResultFromJson(cs.at("runs").at(name.substr(slash + 1))).reasons,
+        "; ");
   };
   if (shown.empty() && unexpected.empty()) return;
   out << "<p class=\"paper-not-ok\">Of the cases compared with the paper: "
