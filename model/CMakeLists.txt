@@ -3,7 +3,7 @@ add_library(mfstudy_contact_law contact_law.cc)
 target_include_directories(mfstudy_contact_law PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_contact_law PUBLIC Eigen3::Eigen)
 
-add_library(mfstudy_model robot_model.cc kinematics.cc plant.cc)
+add_library(mfstudy_model robot_model.cc kinematics.cc joint_servo.cc plant.cc)
 target_include_directories(mfstudy_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mfstudy_model
   PUBLIC Eigen3::Eigen mfstudy_surfaces mfstudy_contact_law

@@ -6,6 +6,7 @@
 #include <Simbody.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,6 +23,11 @@ Vec3 ToSimTK(const ::Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 ::Eigen::VectorXd ToEigen(const Vector& v) {
   ::Eigen::VectorXd out(v.size());
   for (int i = 0; i < v.size(); ++i) out[i] = v[i];
+  return out;
+}
+Vector ToSimTK(const ::Eigen::VectorXd& v) {
+  Vector out(static_cast<int>(v.size()));
+  for (int i = 0; i < out.size(); ++i) out[i] = v[i];
   return out;
 }
 Rotation ToSimTK(const ::Eigen::Matrix3d& R) {
@@ -106,61 +112,39 @@ class ContactForce : public Force::Custom::Implementation {
   ContactParams params_;
 };
 
-// Computed-torque velocity servo τ = M K_v (ω − u) + c(q,u) − g(q), clamped to
-// the motor limits; ω is a Dynamics-stage discrete variable of the State.
-class VelocityServo : public Force::Custom::Implementation {
+// Coulomb friction in each joint, τ_i = −F_c,i u_i / √(u_i² + v_s²): the
+// sign function made smooth below v_s, so the integrator sees a force that
+// is continuous in the speeds.
+class CoulombFriction : public Force::Custom::Implementation {
  public:
-  VelocityServo(const GeneralForceSubsystem& forces,
-                const SimbodyMatterSubsystem& matter,
-                const Force::Gravity& gravity, double gain,
-                const ::Eigen::VectorXd& limit)
-      : forces_(forces),
-        matter_(matter),
-        gravity_(gravity),
-        gain_(gain),
-        limit_(limit) {}
-
-  // Simbody allocates per-State variables during the const realizeTopology();
-  // the index is topology, the same for every State of this System.
-  void realizeTopology(State& s) const override {
-    command_index_ = forces_.allocateDiscreteVariable(
-        s, Stage::Dynamics,
-        new Value<Vector>(Vector(matter_.getNumMobilities(), 0.0)));
-  }
-
-  Vector& updCommand(State& s) const {
-    return Value<Vector>::updDowncast(
-        forces_.updDiscreteVariable(s, command_index_));
-  }
-
-  Vector CalcTorque(const State& s) const {
-    const Vector& w =
-        Value<Vector>::downcast(forces_.getDiscreteVariable(s, command_index_));
-    Vector tau;
-    matter_.calcResidualForceIgnoringConstraints(
-        s, Vector(), gravity_.getBodyForces(s), gain_ * (w - s.getU()), tau);
-    for (int i = 0; i < tau.size() && limit_.size() > 0; ++i) {
-      tau[i] = std::clamp<Real>(tau[i], -limit_[i], limit_[i]);
-    }
-    return tau;
-  }
+  CoulombFriction(const ::Eigen::VectorXd& coulomb_Nm, double v_s)
+      : coulomb_Nm_(coulomb_Nm), v_s_(v_s) {}
 
   void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
                  Vector& mobility_forces) const override {
-    mobility_forces += CalcTorque(s);
+    const Vector& u = s.getU();
+    for (int i = 0; i < u.size(); ++i)
+      mobility_forces[i] -=
+          coulomb_Nm_[i] * u[i] / std::sqrt(u[i] * u[i] + v_s_ * v_s_);
   }
   Real calcPotentialEnergy(const State&) const override { return 0; }
 
  private:
-  const GeneralForceSubsystem& forces_;
-  const SimbodyMatterSubsystem& matter_;
-  const Force::Gravity& gravity_;
-  double gain_;
-  ::Eigen::VectorXd limit_;
-  mutable DiscreteVariableIndex command_index_;
+  ::Eigen::VectorXd coulomb_Nm_;
+  double v_s_;
 };
 
 }  // namespace
+
+std::string_view ToString(IntegratorKind kind) {
+  switch (kind) {
+    case IntegratorKind::kSemiExplicitEuler:
+      return "semi_explicit_euler";
+    case IntegratorKind::kRungeKuttaMerson:
+      return "runge_kutta_merson";
+  }
+  return "unknown";
+}
 
 std::string_view ToString(Tracking tracking) {
   switch (tracking) {
@@ -178,10 +162,20 @@ bool PlantOptions::IsValid(int num_dofs, std::string* error) const {
     return false;
   };
   if (!contact.IsValid(error)) return false;
-  // Beyond 1e5/s the servo's pole is stiffer than the explicit integrator can
-  // follow within its step budget.
-  if (!(servo_gain_per_s > 0) || !(servo_gain_per_s <= 1e5))
-    return fail("servo_gain_per_s: must be > 0 and <= 1e5");
+  if (std::string why; !servo.IsValid(&why)) return fail("servo." + why);
+  for (const auto& [key, v] :
+       {std::pair{"friction.viscous_Nms_per_rad",
+                  &friction.viscous_Nms_per_rad},
+        std::pair{"friction.coulomb_Nm", &friction.coulomb_Nm}}) {
+    if (v->size() != 0 && v->size() != num_dofs)
+      return fail(std::string(key) + ": must have one entry per joint");
+    for (::Eigen::Index i = 0; i < v->size(); ++i)
+      if (!((*v)[i] >= 0 && (*v)[i] <= 1e6))
+        return fail(std::string(key) + ": entries must be in [0, 1e6]");
+  }
+  if (!(friction.regularization_rad_per_s >= 1e-6 &&
+        friction.regularization_rad_per_s <= 10))
+    return fail("friction.regularization_rad_per_s: must be in [1e-6, 10]");
   if (motor_limit_Nm.size() != 0 && motor_limit_Nm.size() != num_dofs)
     return fail("motor_limit_Nm: must have one entry per joint");
   // A loop, not an Eigen comparison: SimTK's catch-all operators would take it.
@@ -211,7 +205,8 @@ struct Plant::Impl {
   Vec3 tool_station{0};
   Rotation R_NT;
   const ContactForce* contact{nullptr};
-  const VelocityServo* servo{nullptr};
+  // The servo's torques, held between its updates (servo plant only).
+  std::optional<Force::DiscreteForces> motors;
   State default_state;
 
   Impl(const RobotModel& r, const PlantOptions& o) : robot(r), options(o) {}
@@ -224,6 +219,37 @@ struct Plant::Impl {
     return s;
   }
 };
+
+namespace {
+
+// The friction of each joint: the study's values, else the URDF's. No force
+// element where all are 0, so a frictionless plant's System is unchanged.
+void AddJointFriction(const RobotModel& robot, const JointFriction& friction,
+                      const std::vector<MobilizedBody::Pin>& pins,
+                      GeneralForceSubsystem* forces) {
+  const int n = robot.num_dofs();
+  ::Eigen::VectorXd viscous = friction.viscous_Nms_per_rad;
+  ::Eigen::VectorXd coulomb = friction.coulomb_Nm;
+  if (viscous.size() == 0) {
+    viscous.resize(n);
+    for (int i = 0; i < n; ++i)
+      viscous[i] = robot.joints()[i].dynamics.damping_Nms_per_rad;
+  }
+  if (coulomb.size() == 0) {
+    coulomb.resize(n);
+    for (int i = 0; i < n; ++i)
+      coulomb[i] = robot.joints()[i].dynamics.friction_Nm;
+  }
+  for (int i = 0; i < n; ++i)
+    if (viscous[i] > 0)
+      Force::MobilityLinearDamper(*forces, pins[i], MobilizerUIndex(0),
+                                  viscous[i]);
+  if (coulomb.maxCoeff() > 0)
+    Force::Custom(*forces, new CoulombFriction(
+                               coulomb, friction.regularization_rad_per_s));
+}
+
+}  // namespace
 
 Plant::Plant(const RobotModel& robot,
              std::shared_ptr<const surfaces::Surface> surface,
@@ -261,13 +287,9 @@ Plant::Plant(const RobotModel& robot,
       new ContactForce(m.tool_body(), m.tool_station, surface, options.contact);
   Force::Custom(m.forces, contact);  // the subsystem takes ownership
   m.contact = contact;
-  if (options.tracking == Tracking::kServo) {
-    auto* servo =
-        new VelocityServo(m.forces, m.matter, m.gravity,
-                          options.servo_gain_per_s, options.motor_limit_Nm);
-    Force::Custom(m.forces, servo);
-    m.servo = servo;
-  }
+  AddJointFriction(robot, options.friction, m.pins, &m.forces);
+  if (options.tracking == Tracking::kServo)
+    m.motors.emplace(m.forces, m.matter);
   m.default_state = m.system.realizeTopology();
   m.system.realizeModel(m.default_state);
 }
@@ -321,6 +343,67 @@ const PlantOptions& Plant::options() const { return impl_->options; }
   return ToEigen(tau);
 }
 
+namespace {
+
+// The arm's dynamics at one sampled State, for a servo's update: Simbody's
+// gravity and inverse dynamics, no contact, friction or motor force.
+class SimbodyArmDynamics : public ArmDynamics {
+ public:
+  SimbodyArmDynamics(const Plant::Impl& plant, const State& s)
+      : plant_(plant), s_(s) {}
+
+  ::Eigen::VectorXd CalcGravityTorques() const override {
+    Vector f;  // the generalized gravity force; the motors hold its negative
+    plant_.matter.multiplyBySystemJacobianTranspose(
+        s_, plant_.gravity.getBodyForces(s_), f);
+    return -ToEigen(f);
+  }
+
+  ::Eigen::VectorXd CalcInertiaTimes(
+      const ::Eigen::VectorXd& a) const override {
+    Vector Ma;
+    plant_.matter.multiplyByM(s_, ToSimTK(a), Ma);
+    return ToEigen(Ma);
+  }
+
+  ::Eigen::VectorXd CalcInertiaInverseTimes(
+      const ::Eigen::VectorXd& tau) const override {
+    Vector a;
+    plant_.matter.multiplyByMInv(s_, ToSimTK(tau), a);
+    return ToEigen(a);
+  }
+
+  ::Eigen::VectorXd CalcInverseDynamics(
+      const ::Eigen::VectorXd& ddq) const override {
+    Vector udot(static_cast<int>(ddq.size())), tau;
+    for (int i = 0; i < udot.size(); ++i) udot[i] = ddq[i];
+    plant_.matter.calcResidualForceIgnoringConstraints(
+        s_, Vector(), plant_.gravity.getBodyForces(s_), udot, tau);
+    return ToEigen(tau);
+  }
+
+ private:
+  const Plant::Impl& plant_;
+  const State& s_;
+};
+
+std::unique_ptr<Integrator> MakeIntegrator(const PlantOptions& o,
+                                           const System& system) {
+  switch (o.integrator) {
+    case IntegratorKind::kSemiExplicitEuler:
+      return std::make_unique<SemiExplicitEulerIntegrator>(
+          system, 1.0 / o.servo.rate_hz);
+    case IntegratorKind::kRungeKuttaMerson: {
+      auto integ = std::make_unique<RungeKuttaMersonIntegrator>(system);
+      integ->setAccuracy(o.integrator_accuracy);
+      return integ;
+    }
+  }
+  throw std::invalid_argument("unknown integrator");
+}
+
+}  // namespace
+
 // With prescribed speeds the joints' motion over a tick is known exactly (u =
 // ω, u̇ = 0, q moves by ω Δt; the revolute joints' q̇ is u) and nothing else
 // has a continuous state: the run sets q and u and realizes the forces
@@ -328,16 +411,22 @@ const PlantOptions& Plant::options() const { return impl_->options; }
 // are the inverse dynamics of u̇ = 0 under gravity and contact. No Simbody
 // Motion: its rate is an Instance-stage variable, and changing it every tick
 // re-realized the whole System from Instance on (two thirds of a tick). The
-// servo plant is integrated (RungeKuttaMerson).
+// servo plant is integrated between the servo's updates, at which the servo
+// reads the State and its torques go into the held DiscreteForces.
 struct PlantRun::Impl {
   const Plant::Impl& plant;
-  RungeKuttaMersonIntegrator integ;
   const bool prescribed;
   State state;  // the prescribed plant's; the servo's is the integrator's
   ::Eigen::VectorXd omega;
+  // The servo plant's.
+  std::unique_ptr<Integrator> integ;
+  std::unique_ptr<JointServo> servo;
+  ::Eigen::VectorXd q_command, motor_Nm;
+  long updates{0};        // the next update is at updates / rate_hz
+  bool saturated{false};  // since the last AdvanceTo began
 
   Impl(const Plant::Impl& p, const ::Eigen::VectorXd& q0)
-      : plant(p), integ(p.system), prescribed(!p.servo) {
+      : plant(p), prescribed(!p.motors) {
     if (q0.size() != p.robot.num_dofs() || !q0.allFinite()) {
       throw std::invalid_argument(
           "PlantRun: q0 must be finite with one entry per joint");
@@ -352,12 +441,62 @@ struct PlantRun::Impl {
       p.system.realize(state, Stage::Dynamics);
       return;
     }
-    integ.setAccuracy(p.options.integrator_accuracy);
-    integ.setInternalStepLimit(kStepsPerCall);
-    integ.initialize(s);
+    q_command = q0;
+    servo = MakeJointServo(p.options.servo, p.options.motor_limit_Nm);
+    integ = MakeIntegrator(p.options, p.system);
+    integ->setInternalStepLimit(kStepsPerCall);
+    integ->initialize(s);
+    UpdateServo();  // the drive holds the arm from t = 0; the first
+    updates = 0;    // AdvanceTo updates again with the first command
   }
+
   const State& getState() const {
-    return prescribed ? state : integ.getState();
+    return prescribed ? state : integ->getState();
+  }
+  double next_update_s() const {
+    return static_cast<double>(updates) / plant.options.servo.rate_hz;
+  }
+
+  // The servo reads the State now and its torques are held from now on.
+  void UpdateServo() {
+    const State& s = integ->getState();
+    plant.system.realize(s, Stage::Velocity);
+    const ::Eigen::VectorXd q = ToEigen(s.getQ()), dq = ToEigen(s.getU());
+    const ServoOutput out =
+        servo->Update({q, dq, omega, q_command}, SimbodyArmDynamics(plant, s));
+    motor_Nm = out.torque_Nm;
+    saturated |= out.saturated;
+    Vector tau(static_cast<int>(motor_Nm.size()));
+    for (int i = 0; i < tau.size(); ++i) tau[i] = motor_Nm[i];
+    plant.motors->setAllMobilityForces(integ->updAdvancedState(), tau);
+    integ->reinitialize(Stage::Dynamics, false);
+    ++updates;
+  }
+
+  // Integrates to t_s, updating the servo at each of its instants on the
+  // way; the command ω is held, and q_command follows it.
+  void AdvanceServoPlant(double t_s) {
+    const double h = 1.0 / plant.options.servo.rate_hz;
+    const int steps_before = integ->getNumStepsTaken();
+    while (integ->getTime() < t_s - 1e-12) {
+      if (integ->getTime() >= next_update_s() - 1e-9 * h) UpdateServo();
+      const double t0 = integ->getTime();
+      const double t1 = std::min(t_s, next_update_s());
+      // Each call returns at t1, after kStepsPerCall steps, or (the first
+      // after an update) at once.
+      while (integ->getTime() < t1 - 1e-12) {
+        if (integ->getNumStepsTaken() - steps_before >=
+            kCallsPerAdvance * kStepsPerCall)
+          throw std::runtime_error(
+              "more than " + std::to_string(kCallsPerAdvance * kStepsPerCall) +
+              " integrator steps for one control tick (stopped at t = " +
+              std::to_string(integ->getTime()) +
+              " s): the plant is too stiff for the integrator (contact "
+              "stiffness, friction or accuracy)");
+        integ->stepTo(t1, t1);
+      }
+      q_command += omega * (integ->getTime() - t0);
+    }
   }
 };
 
@@ -368,13 +507,16 @@ PlantRun::~PlantRun() = default;
 PlantSample PlantRun::Sample() const {
   const Plant::Impl& p = impl_->plant;
   const State& s = impl_->getState();
-  p.system.realize(s, p.servo ? Stage::Acceleration : Stage::Dynamics);
+  p.system.realize(s,
+                   impl_->prescribed ? Stage::Dynamics : Stage::Acceleration);
   PlantSample out;
   out.t_s = s.getTime();
   out.q = ToEigen(s.getQ());
   out.dq = ToEigen(s.getU());
-  if (p.servo) {
-    out.motor_Nm = ToEigen(p.servo->CalcTorque(s));
+  if (!impl_->prescribed) {
+    out.motor_Nm = impl_->motor_Nm;
+    out.q_command = impl_->q_command;
+    out.servo_saturated = impl_->saturated;
   } else {
     // The torques that keep u̇ = 0 against gravity, contact and the
     // velocity-dependent forces.
@@ -406,16 +548,11 @@ void PlantRun::SetCommand(const ::Eigen::VectorXd& omega) {
     throw std::invalid_argument(
         "PlantRun::SetCommand: omega has the wrong size");
   }
+  impl_->omega = omega;
   if (impl_->prescribed) {
-    impl_->omega = omega;
     Vector& u = impl_->state.updU();  // one speed per pin joint
     for (int i = 0; i < u.size(); ++i) u[i] = omega[i];
-    return;
   }
-  State& s = impl_->integ.updAdvancedState();
-  Vector& cmd = p.servo->updCommand(s);
-  for (int i = 0; i < omega.size(); ++i) cmd[i] = omega[i];
-  impl_->integ.reinitialize(Stage::Dynamics, false);
 }
 
 void PlantRun::AdvanceTo(double t_s) {
@@ -429,18 +566,9 @@ void PlantRun::AdvanceTo(double t_s) {
     s.setTime(t_s);  // u stays as SetCommand set it
     return;
   }
+  impl_->saturated = false;  // a sample tells of the updates since the last
   try {
-    // Each call returns at t_s, at an event, or after kStepsPerCall steps.
-    for (int call = 0; impl_->integ.getTime() < t_s - 1e-12; ++call) {
-      if (call == kCallsPerAdvance)
-        throw std::runtime_error(
-            "more than " + std::to_string(kCallsPerAdvance * kStepsPerCall) +
-            " integrator steps for one control tick (stopped at t = " +
-            std::to_string(impl_->integ.getTime()) +
-            " s): the plant is too stiff for the integrator (servo gain, "
-            "contact stiffness or accuracy)");
-      impl_->integ.stepTo(t_s, t_s);
-    }
+    impl_->AdvanceServoPlant(t_s);
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string("Simbody integrator failed: ") +
                              e.what());

@@ -2,11 +2,13 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <memory>
 #include <string>
 #include <string_view>
 
 #include "model/contact_law.h"
+#include "model/joint_servo.h"
 #include "model/robot_model.h"
 #include "surfaces/surface.h"
 
@@ -16,21 +18,46 @@ namespace mfstudy::model {
 enum class Tracking {
   /// Ideal: joint speeds prescribed (Motion::Steady), as the paper assumes.
   kPrescribed,
-  /// Computed-torque velocity servo with motor torque limits.
+  /// The arm's dynamics integrated, driven by a joint servo (ServoKind)
+  /// within the motor torque limits.
   kServo,
 };
 /// "prescribed", "servo": the study key `plant.tracking`.
 std::string_view ToString(Tracking tracking);
 
+/// How Simbody integrates a servo plant between the servo's updates.
+enum class IntegratorKind {
+  /// Fixed steps of one servo period (Simbody's SemiExplicitEuler): one
+  /// evaluation of the dynamics per update, as a physics engine steps.
+  kSemiExplicitEuler,
+  /// Error-controlled RungeKuttaMerson at `integrator_accuracy`.
+  kRungeKuttaMerson,
+};
+inline constexpr std::array<IntegratorKind, 2> kIntegratorKinds = {
+    IntegratorKind::kSemiExplicitEuler, IntegratorKind::kRungeKuttaMerson};
+/// "semi_explicit_euler", "runge_kutta_merson": `plant.integrator`.
+std::string_view ToString(IntegratorKind kind);
+
+/// The joints' friction, τ_f = −b θ̇ − F_c θ̇ / √(θ̇² + v_s²) per joint.
+struct JointFriction {
+  /// b [N m s/rad] and F_c [N m], one per joint; empty: the URDF's
+  /// `<dynamics damping friction>` (0 where it gives none).
+  Eigen::VectorXd viscous_Nms_per_rad, coulomb_Nm;
+  /// v_s [rad/s]: below it the Coulomb torque fades linearly to 0.
+  double regularization_rad_per_s{0.01};
+};
+
 struct PlantOptions {
   Tracking tracking{Tracking::kPrescribed};
-  /// K_v of τ = M K_v (ω − θ̇) + c(θ,θ̇) − g(θ) [1/s].
-  double servo_gain_per_s{100.0};
+  /// The servo plant's joint controller.
+  ServoOptions servo;
   /// Servo torque limits [N m], size n (empty: none).
   Eigen::VectorXd motor_limit_Nm;
+  JointFriction friction;
   /// Gravity [m/s²].
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};
   ContactParams contact;
+  IntegratorKind integrator{IntegratorKind::kSemiExplicitEuler};
   /// RungeKuttaMerson relative accuracy, in (0, 1e-2].
   double integrator_accuracy{1e-6};
 
@@ -43,8 +70,13 @@ struct PlantOptions {
 /// What the sensors read at one instant.
 struct PlantSample {
   double t_s{};
-  Eigen::VectorXd q, dq;        ///< joint angles [rad], speeds [rad/s]
-  Eigen::VectorXd motor_Nm;     ///< joint torques the motors apply
+  Eigen::VectorXd q, dq;     ///< joint angles [rad], speeds [rad/s]
+  Eigen::VectorXd motor_Nm;  ///< joint torques the motors apply
+  /// The servo plant's integrated command q0 + ∫ω dt [rad] (empty when
+  /// prescribed: there q is it).
+  Eigen::VectorXd q_command;
+  /// Whether a servo update since the last sample clamped a motor.
+  bool servo_saturated{false};
   Eigen::Vector3d p_WT, v_WT;   ///< tool point position [m] and velocity [m/s]
   Eigen::Matrix3d R_WT;         ///< tool frame orientation
   Eigen::Vector3d f_W;          ///< contact force on the tool [N]

@@ -5,10 +5,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -286,8 +286,8 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
       if (!model.joints_.empty()) {
         model.bodies_.back() =
             Merge(model.bodies_.back(), InertiaInFrame(*path[i], X_accum));
-        for (LinkCapsule& c : CapsulesInFrame(
-                 *path[i], model.num_dofs() - 1, X_accum))
+        for (LinkCapsule& c :
+             CapsulesInFrame(*path[i], model.num_dofs() - 1, X_accum))
           model.capsules_.push_back(std::move(c));
       }
       continue;
@@ -330,6 +330,15 @@ RobotModel RobotModel::LoadUrdf(const std::string& urdf_path,
     }
     if (!(j.limits.q_min_rad < j.limits.q_max_rad)) {
       Fail(urdf_path, "joint \"" + uj.name + "\": limit lower must be < upper");
+    }
+    if (uj.dynamics) {
+      j.dynamics = {uj.dynamics->damping, uj.dynamics->friction};
+      if (!(j.dynamics.damping_Nms_per_rad >= 0 &&
+            j.dynamics.damping_Nms_per_rad <= 1e6 &&
+            j.dynamics.friction_Nm >= 0 && j.dynamics.friction_Nm <= 1e6))
+        Fail(urdf_path, "joint \"" + uj.name +
+                            "\": dynamics damping and friction must be in "
+                            "[0, 1e6]");
     }
     model.joints_.push_back(j);
     model.bodies_.push_back(

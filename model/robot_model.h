@@ -16,6 +16,12 @@ struct JointLimits {
   double tau_max_Nm{};        ///< symmetric effort limit
 };
 
+/// A joint's friction as its URDF `<dynamics>` gives it (0 where absent).
+struct JointDynamics {
+  double damping_Nms_per_rad{};  ///< viscous
+  double friction_Nm{};          ///< Coulomb
+};
+
 /// One revolute (or continuous) joint of a serial chain. X_PJ places the joint frame J in the
 /// frame of the previous moving link P (or of the ground for the first joint);
 /// the joint rotates about axis_J, a unit vector in J.
@@ -26,6 +32,7 @@ struct Joint {
   Eigen::Isometry3d X_PJ{Eigen::Isometry3d::Identity()};
   Eigen::Vector3d axis_J{Eigen::Vector3d::UnitZ()};
   JointLimits limits;
+  JointDynamics dynamics;
 };
 
 /// Mass properties of the body moved by one joint, fixed descendants merged,

@@ -68,6 +68,7 @@ add_mfstudy_tests(model_tests
   SOURCES
     model/contact_law_test.cc
     model/inverse_kinematics_test.cc
+    model/joint_servo_test.cc
     model/kinematics_test.cc
     model/plant_test.cc
   LIBS mfstudy_contact_law mfstudy_ik mfstudy_model)
@@ -145,6 +146,7 @@ add_mfstudy_tests(study_tests
     mfstudy_identify mfstudy_certify mfstudy_run mfstudy_config ZLIB::ZLIB)
 
 add_mfstudy_suite(paper_study_test study/run/paper_study_test.cc mfstudy_run mfstudy_case_report)
+add_mfstudy_suite(dynamic_study_test study/run/dynamic_study_test.cc mfstudy_run)
 add_mfstudy_suite(planar_fixed_point_test study/run/planar_fixed_point_test.cc mfstudy_run)
 
 # The shipped scripts that run a study in shards on GNU parallel and on a

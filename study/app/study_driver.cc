@@ -214,7 +214,8 @@ void RefuseRejectedShardEntries(const StudyConfig& study,
       names + (count > 5 ? "\n  …" : ""));
 }
 
-std::string ListRuns(const StudyConfig& study, const std::vector<size_t>& runs) {
+std::string ListRuns(const StudyConfig& study,
+                     const std::vector<size_t>& runs) {
   std::string names;
   for (size_t k = 0; k < runs.size() && k < 10; ++k)
     names += (k ? ", " : "") + study.runs[runs[k]].case_name + "/" +
@@ -259,9 +260,9 @@ FoundEntries FindOrSimulate(const StudyConfig& study,
     for (const CacheRejection& r : lookups[i].rejected) {
       found.replaced.push_back({&study.runs[i], r});
       progress->Note(study.runs[i].case_name + "/" + study.runs[i].run_name +
-                      ": its cache entry is not used and the run is "
-                      "simulated again: " +
-                      r.reason);
+                     ": its cache entry is not used and the run is "
+                     "simulated again: " +
+                     r.reason);
     }
   if (found.entries.size() > to_simulate.size())
     progress->Stage(std::to_string(found.entries.size() - to_simulate.size()) +
@@ -305,6 +306,36 @@ struct CaseRuns {
   }
 };
 
+// The plant a run ran on, for results.json: nothing for the ideal joints
+// with exact timing (the paper's plant, and every output before servo plants
+// existed), else the servo, its rate, the delays and the force filter.
+json DescribePlant(const RunConfig& cfg) {
+  const model::PlantOptions& p = cfg.plant;
+  const bool servo = p.tracking == model::Tracking::kServo;
+  if (!servo && !cfg.delay.any() && cfg.sensors.force_cutoff_hz == 0)
+    return nullptr;
+  json j = {{"tracking", std::string(model::ToString(p.tracking))},
+            {"command_delay_ticks", cfg.delay.command_ticks},
+            {"measurement_delay_ticks", cfg.delay.measurement_ticks},
+            {"jitter_s", cfg.delay.jitter_s},
+            {"force_cutoff_hz", cfg.sensors.force_cutoff_hz}};
+  if (!servo) return j;
+  const model::ServoOptions& s = p.servo;
+  j["servo"] = std::string(model::ToString(s.kind));
+  j["rate_hz"] = s.rate_hz;
+  j["integrator"] = std::string(model::ToString(p.integrator));
+  if (s.kind == model::ServoKind::kComputedTorque) {
+    j["gain_per_s"] = s.gain_per_s;
+  } else {
+    j["bandwidth_hz"] = s.bandwidth_hz;
+  }
+  if (s.kind == model::ServoKind::kPiVelocity)
+    j["integral_time_s"] = s.CalcIntegralTime();
+  if (s.kind == model::ServoKind::kPosition)
+    j["damping_ratio"] = s.damping_ratio;
+  return j;
+}
+
 struct Cases {
   std::vector<std::string> order;
   std::map<std::string, CaseRuns> runs;
@@ -341,6 +372,7 @@ Cases WriteRuns(const StudyConfig& study,
     r["hash"] = hashes[i];
     r["csv"] = csv;
     r["config"] = "config/" + cfg.case_name + "/" + cfg.run_name + ".json";
+    if (json plant = DescribePlant(cfg); !plant.is_null()) r["plant"] = plant;
     if (!cases.runs.count(cfg.case_name)) {
       cases.order.push_back(cfg.case_name);
       if (!cfg.case_description.empty())

@@ -160,13 +160,15 @@ RunConfig ReadRun(const json& merged, const std::string& file,
                        std::to_string(cfg.bounds.q_min[i]) + ", " +
                        std::to_string(cfg.bounds.q_max[i]) + "]");
   }
-  ReadPlant(r.Object("plant"), n, &cfg.plant);
+  cfg.control_rate_hz = r.Positive("control_rate_hz", cfg.control_rate_hz);
+  ReadPlant(r.Object("plant"), n, cfg.tick_s(), &cfg.plant,
+            &cfg.servo_tracking_bound_rad, &cfg.delay);
   if (cfg.plant.tracking == model::Tracking::kServo)
     CheckLastLinkMoves(r.Object("plant"), cfg.robot);
   ReadSensors(r.Object("sensors"), &cfg.sensors);
   ReadController(r.Object("controller"), cfg.plant.contact.stiffness_N_per_m,
                  &cfg.controller);
-  cfg.control_rate_hz = r.Positive("control_rate_hz", cfg.control_rate_hz);
+
   // The continuous mode checks its active set every max_substep_s: below a
   // thousandth of a tick it would take a thousand pieces per tick.
   const double substep = cfg.controller.max_substep_s;
@@ -456,6 +458,21 @@ bool IsRnn(Variant variant) {
   return false;
 }
 
+bool DelayConfig::IsValid(double tick_s, std::string* why) const {
+  auto fail = [&](const char* key, const char* rule) {
+    if (why) *why = std::string(key) + ": " + rule;
+    return false;
+  };
+  for (const auto& [key, v] :
+       {std::pair<const char*, int>{"command_ticks", command_ticks},
+        {"measurement_ticks", measurement_ticks}})
+    if (!(v >= 0 && v <= 1000)) return fail(key, "must be in [0, 1000]");
+  if (!(jitter_s >= 0 && jitter_s < tick_s))
+    return fail("jitter_s",
+                "must be >= 0 and < one tick (1 / control_rate_hz)");
+  return true;
+}
+
 bool SensorConfig::IsValid(std::string* why) const {
   auto fail = [&](const char* key, const char* rule) {
     if (why) *why = std::string(key) + ": " + rule;
@@ -479,6 +496,8 @@ bool SensorConfig::IsValid(std::string* why) const {
         {"encoder_bias_rad", encoder_bias_rad}})
     if (!(std::abs(v) <= 1e3))
       return fail(key, "must be at most 1e3 in magnitude");
+  if (!(force_cutoff_hz >= 0 && force_cutoff_hz <= 1e6))
+    return fail("force_cutoff_hz", "must be in [0, 1e6] (0: no filter)");
   return true;
 }
 

@@ -145,12 +145,33 @@ struct SensorConfig {
   double force_noise_N{0}, force_bias_N{0}, force_quantization_N{0};
   /// Per joint [rad].
   double encoder_noise_rad{0}, encoder_bias_rad{0}, encoder_quantization_rad{0};
+  /// The force sensor's first-order low-pass cutoff [Hz], applied to the
+  /// force before noise and quantization; 0: none.
+  double force_cutoff_hz{0};
 
   /// False, with "key: rule" in `why`, unless the noises and quanta are
   /// non-negative, every value at most 1e3 in magnitude, and each quantum 0
   /// (none) or a resolution a sensor can have (>= 1e-12: value/quantum must
   /// not overflow).
   bool IsValid(std::string* why) const;
+};
+
+/// Study key `plant.delay`: the time between the controller and the arm.
+struct DelayConfig {
+  /// The controller's command reaches the servo this many ticks late.
+  int command_ticks{0};
+  /// The controller reads the sensors as they were this many ticks ago.
+  int measurement_ticks{0};
+  /// Each command arrives a further uniform draw from [0, jitter_s) after
+  /// its tick (seeded from the run's seed); < one tick.
+  double jitter_s{0};
+
+  /// False, with "key: rule" in `why`, unless the delays are at most 1000
+  /// ticks and the jitter in [0, tick_s).
+  bool IsValid(double tick_s, std::string* why) const;
+  bool any() const {
+    return command_ticks > 0 || measurement_ticks > 0 || jitter_s > 0;
+  }
 };
 
 /// Study key `report`: the run's own figures and animation.
@@ -198,6 +219,11 @@ struct RunConfig {
   control::JointBounds bounds;
   ControllerConfig controller;
   model::PlantOptions plant;
+  /// A servo plant's joint tracking bound [rad] (plant.servo
+  /// .tracking_bound_rad): a run whose joint strays further from its
+  /// integrated command is degraded.
+  double servo_tracking_bound_rad{0.05};
+  DelayConfig delay;
   SensorConfig sensors;
   double control_rate_hz{1000.0};
   double duration_s{};

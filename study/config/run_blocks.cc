@@ -259,7 +259,48 @@ void ReadStiffnessChanges(Reader* r, model::ContactParams* c) {
 
 }  // namespace
 
-void ReadPlant(Reader r, int n, model::PlantOptions* p) {
+namespace {
+
+// `plant.servo`: the joint controller of a servo plant.
+void ReadServo(Reader r, model::ServoOptions* s, double* tracking_bound_rad) {
+  s->kind = r.Enum("kind", s->kind, model::kServoKinds);
+  *tracking_bound_rad = r.Positive("tracking_bound_rad", *tracking_bound_rad);
+  s->rate_hz = r.Number("rate_hz", s->rate_hz);
+  s->bandwidth_hz = r.Number("bandwidth_hz", s->bandwidth_hz);
+  s->integral_time_s = r.Number("integral_time_s", s->integral_time_s);
+  s->damping_ratio = r.Number("damping_ratio", s->damping_ratio);
+  s->gain_per_s = r.Number("gain_per_s", s->gain_per_s);
+  std::string error;
+  r.Require(s->IsValid(&error), error);
+  r.Finish();
+}
+
+// `plant.friction`: per-joint values replace the URDF's.
+void ReadFriction(Reader r, int n, model::JointFriction* f) {
+  f->viscous_Nms_per_rad =
+      r.Vector("viscous_Nms_per_rad", n, f->viscous_Nms_per_rad);
+  f->coulomb_Nm = r.Vector("coulomb_Nm", n, f->coulomb_Nm);
+  f->regularization_rad_per_s =
+      r.Number("regularization_rad_per_s", f->regularization_rad_per_s);
+  r.Finish();
+}
+
+// `plant.delay`; `tick_s` bounds the jitter.
+DelayConfig ReadDelay(Reader r, double tick_s) {
+  DelayConfig d;
+  d.command_ticks = r.Integer("command_ticks", d.command_ticks, 0);
+  d.measurement_ticks = r.Integer("measurement_ticks", d.measurement_ticks, 0);
+  d.jitter_s = r.NonNegative("jitter_s", d.jitter_s);
+  std::string error;
+  r.Require(d.IsValid(tick_s, &error), error);
+  r.Finish();
+  return d;
+}
+
+}  // namespace
+
+void ReadPlant(Reader r, int n, double tick_s, model::PlantOptions* p,
+               double* tracking_bound_rad, DelayConfig* delay) {
   p->tracking = r.Enum("tracking", p->tracking, kTrackings);
   p->contact.law = r.Enum("contact_law", p->contact.law, model::kContactLaws);
   p->contact.stiffness_N_per_m = r.Number("stiffness_N_per_m");
@@ -273,10 +314,17 @@ void ReadPlant(Reader r, int n, model::PlantOptions* p) {
                p->contact.friction_regularization_m_per_s);
   ReadStiffnessChanges(&r, &p->contact);
   p->gravity_W = r.Vector("gravity_m_per_s2", 3, p->gravity_W);
-  p->servo_gain_per_s = r.Number("servo_gain_per_s", p->servo_gain_per_s);
+  const bool servo = p->tracking == model::Tracking::kServo;
+  for (const char* key : {"servo", "integrator", "integrator_accuracy"})
+    if (r.Has(key) && !servo)
+      r.Fail(key, "belongs to a servo plant (tracking \"servo\")");
+  ReadServo(r.Object("servo"), &p->servo, tracking_bound_rad);
+  ReadFriction(r.Object("friction"), n, &p->friction);
+  *delay = ReadDelay(r.Object("delay"), tick_s);
   // A study's servo is limited unless it says otherwise, far above any arm.
   p->motor_limit_Nm =
       r.Vector("motor_limit_Nm", n, Eigen::VectorXd::Constant(n, 1e6));
+  p->integrator = r.Enum("integrator", p->integrator, model::kIntegratorKinds);
   p->integrator_accuracy =
       r.Number("integrator_accuracy", p->integrator_accuracy);
   std::string error;
@@ -422,6 +470,7 @@ void ReadSensors(Reader r, SensorConfig* s) {
   s->encoder_bias_rad = r.Number("encoder_bias_rad", s->encoder_bias_rad);
   s->encoder_quantization_rad =
       r.NonNegative("encoder_quantization_rad", s->encoder_quantization_rad);
+  s->force_cutoff_hz = r.NonNegative("force_cutoff_hz", s->force_cutoff_hz);
   std::string error;
   r.Require(s->IsValid(&error), error);
   r.Finish();

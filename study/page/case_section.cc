@@ -56,6 +56,14 @@ std::string RunCell(const std::string& name, const json& run) {
   for (const auto& item : sweep.items())
     cell += "<br><small>" + Escape(item.key()) + " = " + Format(item.value()) +
             "</small>";
+  // The plant, where it is not the prescribed joints with exact timing
+  // (results.json names it only then, so the paper's pages are unchanged).
+  std::string plant;
+  const json plant_keys = run.value("plant", json::object());
+  for (const auto& item : plant_keys.items())
+    plant += (plant.empty() ? "" : ", ") + Escape(item.key()) + " " +
+             Format(item.value());
+  if (!plant.empty()) cell += "<br><small>plant: " + plant + "</small>";
   return cell;
 }
 

@@ -329,6 +329,12 @@ json ToJson(const RunMetrics& m) {
   if (m.rnn_gap_bound_max) j["rnn_gap_bound_max"] = *m.rnn_gap_bound_max;
   j["kkt_residual_max"] = m.kkt_residual_max;
   j["k_f_estimate"] = ToJson(m.k_f_estimate);
+  if (const std::optional<ServoMetrics>& s = m.servo)
+    j["servo"] = {{"tracking_error_max_rad", s->tracking_error_max_rad},
+                  {"tracking_error_max_at_s", s->tracking_error_max_at_s},
+                  {"tracking_bound_rad", s->tracking_bound_rad},
+                  {"saturated_ticks", s->saturated_ticks},
+                  {"first_saturated_s", s->first_saturated_s}};
   j["simulated_s"] = m.simulated_s;
   j["wall_s"] = m.wall_s;
   return j;
@@ -372,6 +378,13 @@ RunMetrics RunMetricsFromJson(const json& j) {
     m.rnn_gap_bound_max = Number(j.at("rnn_gap_bound_max"), kInf);
   m.kkt_residual_max = Real(j.at("kkt_residual_max"));
   m.k_f_estimate = KfEstimateFromJson(j.at("k_f_estimate"));
+  if (j.contains("servo")) {
+    const json& s = j.at("servo");
+    m.servo = ServoMetrics{
+        Real(s.at("tracking_error_max_rad")),
+        Real(s.at("tracking_error_max_at_s")), Real(s.at("tracking_bound_rad")),
+        Count(s.at("saturated_ticks")), Real(s.at("first_saturated_s"))};
+  }
   m.simulated_s = Real(j.at("simulated_s"));
   m.wall_s = Real(j.at("wall_s"));
   return m;

@@ -136,6 +136,19 @@ struct KfEstimateMetrics {
 };
 
 /// results.json's `metrics` of a run.
+/// How a servo plant's joints followed their command: each tick's largest
+/// |q_c − q| over the joints, q_c = q0 + ∫ω dt the command as the servo got
+/// it, and the ticks on which an update since the last clamped a motor.
+struct ServoMetrics {
+  double tracking_error_max_rad{0};
+  double tracking_error_max_at_s{0};
+  /// The run's bound (plant.servo.tracking_bound_rad).
+  double tracking_bound_rad{0};
+  long saturated_ticks{0};
+  /// The first, where saturated_ticks > 0.
+  double first_saturated_s{0};
+};
+
 struct RunMetrics {
   double steady_tau_norm_Nm{0}, mean_tau_norm_Nm{0}, J_tau_Nms{0};
   /// After settle_s.
@@ -152,6 +165,8 @@ struct RunMetrics {
   std::optional<double> rnn_gap_bound_max;
   double kkt_residual_max{0};
   KfEstimateMetrics k_f_estimate;
+  /// A servo plant's; nullopt when the joints were prescribed.
+  std::optional<ServoMetrics> servo;
   double simulated_s{0}, wall_s{0};
 };
 

@@ -42,8 +42,12 @@ enum class ReasonKind {
   kJointPosition,
   kJointVelocity,
   kJointTorque,
+  /// A servo update clamped a motor to its torque limit.
+  kServoSaturated,
+  /// A joint strayed from its integrated command by more than the bound.
+  kServoTracking,
 };
-inline constexpr std::array<ReasonKind, 11> kReasonKinds = {
+inline constexpr std::array<ReasonKind, 13> kReasonKinds = {
     ReasonKind::kFailed,
     ReasonKind::kInfeasibleTicks,
     ReasonKind::kMaxIterationsTicks,
@@ -54,7 +58,9 @@ inline constexpr std::array<ReasonKind, 11> kReasonKinds = {
     ReasonKind::kLinkInSurface,
     ReasonKind::kJointPosition,
     ReasonKind::kJointVelocity,
-    ReasonKind::kJointTorque};
+    ReasonKind::kJointTorque,
+    ReasonKind::kServoSaturated,
+    ReasonKind::kServoTracking};
 
 // The names are the file format (results.json, a study's paper block):
 // header-only, so the study reader checks them without the run's library.
@@ -100,6 +106,10 @@ inline std::string_view ToString(ReasonKind kind) {
       return "joint_velocity";
     case ReasonKind::kJointTorque:
       return "joint_torque";
+    case ReasonKind::kServoSaturated:
+      return "servo_saturated";
+    case ReasonKind::kServoTracking:
+      return "servo_tracking";
   }
   return "unknown";
 }

@@ -4,6 +4,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <deque>
 #include <exception>
 #include <functional>
 #include <limits>
@@ -165,6 +167,55 @@ std::vector<RunReason> FindReasons(const SolverStats& stats) {
   return reasons;
 }
 
+// A value for a reason's text, to four significant digits.
+std::string Short(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+// How a servo plant's joints followed their command over a run.
+struct ServoStats {
+  bool servo{false};
+  ServoMetrics metrics;
+
+  void Add(const model::PlantSample& s, double bound_rad) {
+    if (s.q_command.size() == 0) return;
+    servo = true;
+    metrics.tracking_bound_rad = bound_rad;
+    const double e = (s.q_command - s.q).lpNorm<Eigen::Infinity>();
+    if (e > metrics.tracking_error_max_rad) {
+      metrics.tracking_error_max_rad = e;
+      metrics.tracking_error_max_at_s = s.t_s;
+    }
+    if (s.servo_saturated && metrics.saturated_ticks++ == 0)
+      metrics.first_saturated_s = s.t_s;
+  }
+
+  // Why the servo makes the run not ok: it saturated, or a joint strayed
+  // beyond the bound from its command.
+  std::vector<RunReason> Reasons() const {
+    std::vector<RunReason> reasons;
+    if (!servo) return reasons;
+    const ServoMetrics& m = metrics;
+    if (m.saturated_ticks > 0)
+      reasons.push_back(
+          {"the servo clamped a motor to its torque limit on " +
+               std::to_string(m.saturated_ticks) +
+               " ticks (first at t = " + Short(m.first_saturated_s) + " s)",
+           {ReasonKind::kServoSaturated, static_cast<double>(m.saturated_ticks),
+            "ticks"}});
+    if (m.tracking_error_max_rad > m.tracking_bound_rad)
+      reasons.push_back(
+          {"a joint strayed " + Short(m.tracking_error_max_rad) +
+               " rad from its integrated command (at t = " +
+               Short(m.tracking_error_max_at_s) + " s), more than the " +
+               Short(m.tracking_bound_rad) + " rad bound",
+           {ReasonKind::kServoTracking, m.tracking_error_max_rad, "rad"}});
+    return reasons;
+  }
+};
+
 // A reason the run failed for: no amount.
 void SetFailed(const std::string& text, RunOutcome* out) {
   out->reasons = {text};
@@ -191,13 +242,18 @@ class RunLoop {
         controller_(MakeTickController(cfg.controller, robot_.num_dofs())),
         certify_(cfg.controller.certify && controller_->certifiable()),
         estimator_(MakeKfEstimator(cfg)),
-        rng_(cfg.seed) {}  // every draw of the run comes from its seed
+        sensor_front_(cfg.sensors, cfg.delay.measurement_ticks, cfg.tick_s()),
+        rng_(cfg.seed),  // every draw of the run comes from its seed
+        jitter_rng_(cfg.seed ^ 0x9E3779B97F4A7C15ull) {}
 
   // One control tick at time t, logged: sense, reference, task state, k̂_f,
   // QP, solve, record, certify.
   TickControl Tick(double t, const std::function<void(TickRecord&&)>& log) {
     const model::PlantSample s = sim_.Sample();
-    const SensedState sensed = Sense(s, cfg_.sensors, &rng_);
+    servo_.Add(s, cfg_.servo_tracking_bound_rad);
+    const model::PlantSample& seen = sensor_front_.Read(s);
+    SensedState sensed = Sense(seen, cfg_.sensors, &rng_);
+    sensed.exact &= &seen == &s;
     const model::ChainPose pose = model::CalcChainPose(robot_, sensed.q);
     const control::TaskReference ref =
         CalcReference(cfg_.reference, cfg_.orientation, robot_, *surface_, t);
@@ -357,16 +413,37 @@ class RunLoop {
   // Whether the last tick's record was finite (it was logged only then).
   bool finite() const { return finite_; }
 
-  // Holds the command until t_next; the plant's error if it cannot go on.
+  // Sends the command, which reaches the servo after the configured delay
+  // and jitter (zero until the first arrives), and integrates to t_next;
+  // the plant's error if it cannot go on.
   std::optional<std::string> Advance(const TickControl& ctl, double t_next) {
+    const DelayConfig& delay = cfg_.delay;
     try {
-      sim_.SetCommand(ctl.omega);
+      if (!delay.any()) {
+        sim_.SetCommand(ctl.omega);
+        sim_.AdvanceTo(t_next);
+        return std::nullopt;
+      }
+      pending_.push_back(ctl.omega);
+      Eigen::VectorXd arriving = Eigen::VectorXd::Zero(ctl.omega.size());
+      if (static_cast<int>(pending_.size()) > delay.command_ticks) {
+        arriving = std::move(pending_.front());
+        pending_.pop_front();
+      }
+      if (delay.jitter_s > 0) {
+        const double late = std::uniform_real_distribution<double>(
+            0.0, delay.jitter_s)(jitter_rng_);
+        sim_.AdvanceTo(t_next - cfg_.tick_s() + late);
+      }
+      sim_.SetCommand(arriving);
       sim_.AdvanceTo(t_next);
     } catch (const std::exception& e) {
       return std::string(e.what());
     }
     return std::nullopt;
   }
+
+  const ServoStats& servo() const { return servo_; }
 
   const SolverStats& stats() const { return stats_; }
   SolverSummary CalcSolverSummary(size_t ticks) const {
@@ -384,7 +461,14 @@ class RunLoop {
   const bool certify_;
   const std::unique_ptr<control::KfEstimator> estimator_;
   std::optional<double> last_depth_;
+  SensorFrontEnd sensor_front_;
+  // Commands sent and not yet arrived.
+  std::deque<Eigen::VectorXd> pending_;
+  ServoStats servo_;
   std::mt19937_64 rng_;
+  // The command jitter's draws: their own stream, so the sensors' draws do
+  // not depend on whether there is jitter.
+  std::mt19937_64 jitter_rng_;
   SolverStats stats_;
   bool finite_{true};
   // Ticks taken so far (the exact solve's sampling counts them).
@@ -481,6 +565,8 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
     std::vector<RunReason> reasons = FindReasons(loop.stats());
     for (RunReason& reason : analysis->physical_reasons())
       reasons.push_back(std::move(reason));
+    for (RunReason& reason : loop.servo().Reasons())
+      reasons.push_back(std::move(reason));
     for (RunReason& reason : reasons) {
       out.reasons.push_back(std::move(reason.text));
       out.reason_kinds.push_back(std::move(reason.tag));
@@ -488,6 +574,7 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
     out.status = out.reasons.empty() ? RunStatus::kOk : RunStatus::kDegraded;
   }
   out.solver = loop.CalcSolverSummary(analysis->ticks());
+  if (loop.servo().servo) out.metrics.servo = loop.servo().metrics;
   return out;
 }
 
@@ -511,7 +598,9 @@ RunOutcome Run(const RunConfig& cfg, const ProgressFn& progress,
   out.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();
+  const std::optional<ServoMetrics> servo = out.metrics.servo;
   out.metrics = analysis.metrics(out.solver, out.wall_s);
+  out.metrics.servo = servo;
   out.limit_events = analysis.limit_events();
   return out;
 }

@@ -29,4 +29,34 @@ SensedState Sense(const model::PlantSample& s, const SensorConfig& c,
   return out;
 }
 
+ForceFilter::ForceFilter(double cutoff_hz, double tick_s)
+    : gain_(cutoff_hz > 0 ? -std::expm1(-2.0 * M_PI * cutoff_hz * tick_s)
+                          : 1.0) {}
+
+Eigen::Vector3d ForceFilter::Filter(const Eigen::Vector3d& f_W) {
+  if (!started_) {
+    started_ = true;
+    y_ = f_W;
+  } else {
+    y_ += gain_ * (f_W - y_);
+  }
+  return y_;
+}
+
+SensorFrontEnd::SensorFrontEnd(const SensorConfig& sensors, int delay_ticks,
+                               double tick_s)
+    : filter_(sensors.force_cutoff_hz, tick_s),
+      delay_ticks_(delay_ticks),
+      pass_through_(sensors.force_cutoff_hz == 0 && delay_ticks == 0) {}
+
+const model::PlantSample& SensorFrontEnd::Read(
+    const model::PlantSample& truth) {
+  if (pass_through_) return truth;
+  samples_.push_back(truth);
+  samples_.back().f_W = filter_.Filter(truth.f_W);
+  if (static_cast<int>(samples_.size()) > delay_ticks_ + 1)
+    samples_.pop_front();
+  return samples_.front();
+}
+
 }  // namespace mfstudy::study

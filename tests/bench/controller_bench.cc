@@ -307,14 +307,22 @@ study::RunConfig PaperRun(const std::string& case_name) {
   throw std::runtime_error("no such case: " + case_name);
 }
 
-void BM_PlantTick(benchmark::State& state, const std::string& case_name) {
-  const study::RunConfig cfg = PaperRun(case_name);
+// The paper's case on the default servo plant (the PI velocity loop).
+study::RunConfig ServoRun(const std::string& case_name) {
+  study::RunConfig cfg = PaperRun(case_name);
+  cfg.plant.tracking = model::Tracking::kServo;
+  return cfg;
+}
+
+void BM_PlantTick(benchmark::State& state, const std::string& case_name,
+                  bool servo) {
+  const study::RunConfig cfg =
+      servo ? ServoRun(case_name) : PaperRun(case_name);
   const model::Plant plant(cfg.robot_model(), study::MakeSurface(cfg.surface),
                            cfg.plant);
   auto run = std::make_unique<model::PlantRun>(plant, cfg.q0);
   const double dt = 1.0 / cfg.control_rate_hz;
-  const Eigen::VectorXd omega =
-      Eigen::VectorXd::Constant(cfg.q0.size(), 0.01);
+  const Eigen::VectorXd omega = Eigen::VectorXd::Constant(cfg.q0.size(), 0.01);
   double t = 0;
   for (auto _ : state) {
     run->SetCommand(t < 1.0 ? omega : -omega);  // stays near q0
@@ -334,8 +342,8 @@ void BM_PlantTick(benchmark::State& state, const std::string& case_name) {
 // planar_fixed_point (the approach, then contact from 0.54 s) or 3 s of
 // iiwa_set_point (in contact throughout).
 void BM_ClosedLoop(benchmark::State& state, const std::string& case_name,
-                   double duration_s, bool certify) {
-  study::RunConfig cfg = PaperRun(case_name);
+                   double duration_s, bool certify, bool servo) {
+  study::RunConfig cfg = servo ? ServoRun(case_name) : PaperRun(case_name);
   cfg.duration_s = duration_s;
   cfg.settle_s = 0;
   cfg.controller.certify = certify;
@@ -374,10 +382,10 @@ void BM_LogRecords(benchmark::State& state, bool csv) {
     }
   }
   std::filesystem::remove(path);
-  state.counters["per_record"] = benchmark::Counter(
-      static_cast<double>(out.log.ticks.size()),
-      benchmark::Counter::kIsIterationInvariantRate |
-          benchmark::Counter::kInvert);
+  state.counters["per_record"] =
+      benchmark::Counter(static_cast<double>(out.log.ticks.size()),
+                         benchmark::Counter::kIsIterationInvariantRate |
+                             benchmark::Counter::kInvert);
 }
 
 // The converged RNN on a run's own QPs, replayed in order, each warm-started
@@ -404,8 +412,8 @@ void BM_StudyQps(benchmark::State& state, const std::string& case_name,
       control::SolveRnnEquilibrium(qp, options, &ws, &xi, &sum);
       const study::ExactQpSolution exact = study::SolveQpExactly(qp);
       if (exact.status == study::ExactQpSolution::Status::kOptimal)
-        gap_max = std::max(
-            gap_max, (xi.omega - exact.omega).lpNorm<Eigen::Infinity>());
+        gap_max = std::max(gap_max,
+                           (xi.omega - exact.omega).lpNorm<Eigen::Infinity>());
     }
   }
   std::vector<double> times_s;
@@ -450,12 +458,21 @@ const int kRegistered = [] {
     const std::string tag = certify ? "/certified" : "/uncertified";
     benchmark::RegisterBenchmark(("loop/planar_fixed_point_1kHz" + tag).c_str(),
                                  BM_ClosedLoop, "planar_fixed_point", 1.0,
-                                 certify)
+                                 certify, false)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("loop/iiwa_set_point_100Hz" + tag).c_str(),
-                                 BM_ClosedLoop, "iiwa_set_point", 3.0, certify)
+                                 BM_ClosedLoop, "iiwa_set_point", 3.0, certify,
+                                 false)
         ->Unit(benchmark::kMillisecond);
   }
+  // The same runs on the default dynamic plant.
+  benchmark::RegisterBenchmark("loop/planar_fixed_point_1kHz/pi_servo",
+                               BM_ClosedLoop, "planar_fixed_point", 1.0, true,
+                               true)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("loop/iiwa_set_point_100Hz/pi_servo",
+                               BM_ClosedLoop, "iiwa_set_point", 3.0, true, true)
+      ->Unit(benchmark::kMillisecond);
   // The yardstick: 2000 consecutive ticks of planar_line in contact,
   // all 1501 of iiwa_circle.
   benchmark::RegisterBenchmark("rnn/study_qps/planar_line_2000", BM_StudyQps,
@@ -469,9 +486,13 @@ const int kRegistered = [] {
   benchmark::RegisterBenchmark("log/encoded_records/planar_fixed_point",
                                BM_LogRecords, false);
   benchmark::RegisterBenchmark("plant/prescribed_tick/planar_fixed_point",
-                               BM_PlantTick, "planar_fixed_point");
+                               BM_PlantTick, "planar_fixed_point", false);
   benchmark::RegisterBenchmark("plant/prescribed_tick/iiwa_set_point",
-                               BM_PlantTick, "iiwa_set_point");
+                               BM_PlantTick, "iiwa_set_point", false);
+  benchmark::RegisterBenchmark("plant/pi_servo_tick/planar_fixed_point",
+                               BM_PlantTick, "planar_fixed_point", true);
+  benchmark::RegisterBenchmark("plant/pi_servo_tick/iiwa_set_point",
+                               BM_PlantTick, "iiwa_set_point", true);
   for (int n : {4, 7}) {
     const std::string tag = "/n" + std::to_string(n);
     benchmark::RegisterBenchmark(("tick/exact_certificate" + tag).c_str(),

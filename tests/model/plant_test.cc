@@ -1,7 +1,6 @@
 // Tests for model/plant.h against closed forms: prescribed speeds integrate
 // exactly, the penalty force is k·depth, the static motor torques balance
-// gravity and contact, the servo follows a speed command, and an unforced
-// arm conserves energy.
+// gravity and contact, and an unforced arm conserves energy.
 #include "model/plant.h"
 
 #include <gtest/gtest.h>
@@ -145,23 +144,6 @@ TEST(PlantTest, ContactForceFollowsEachLaw) {
   EXPECT_EQ(CalcNormalForce(hc, hc.stiffness_N_per_m, -1e-3, 0.1), 0.0);
 }
 
-TEST(PlantTest, ServoFollowsSpeedCommand) {
-  PlantOptions options;
-  options.tracking = Tracking::kServo;
-  options.servo_gain_per_s = 100.0;
-  options.integrator_accuracy = 1e-8;
-  const Plant plant(Planar(), Floor(-1.0), options);
-  PlantRun run(plant, Eigen::Vector4d(0.1, 0.2, 0.3, 0.4));
-  const Eigen::Vector4d w(0.5, -0.5, 0.2, 0.1);
-  run.SetCommand(w);
-  run.AdvanceTo(0.05);
-  // Computed torque makes each speed error decay as e^{−K_v t}: e^{−5} of the
-  // step.
-  const PlantSample s = run.Sample();
-  EXPECT_LT((s.dq - w).norm(), std::exp(-5.0) * w.norm() * 1.01 + 1e-6);
-  EXPECT_GT((s.dq - w).norm(), std::exp(-5.0) * w.norm() * 0.99 - 1e-6);
-}
-
 TEST(PlantTest, RejectsBadInputs) {
   PlantOptions options;
   options.contact.stiffness_N_per_m = -1;
@@ -170,7 +152,7 @@ TEST(PlantTest, RejectsBadInputs) {
   EXPECT_THROW(PlantRun(plant, Eigen::Vector3d::Zero()), std::invalid_argument);
 }
 
-// An unforced arm conserves energy: the servo limited to 1e-300 N m moves
+// An unforced arm conserves energy: the motors limited to 1e-300 N m move
 // nothing, the surface is far below, and the arm swings under gravity alone
 // for 10 s from rest. Its energy, ½ θ̇ᵀ M(θ) θ̇ (Simbody's mass matrix,
 // checked against KDL in kdl_dynamics_test) plus Σ m g·height of each centre
@@ -196,6 +178,7 @@ TEST(PlantTest, AnUnforcedArmConservesEnergy) {
     options.tracking = Tracking::kServo;
     options.motor_limit_Nm = Eigen::VectorXd::Constant(n, 1e-300);
     options.gravity_W = arm.gravity;
+    options.integrator = IntegratorKind::kRungeKuttaMerson;
     options.integrator_accuracy = 1e-8;
     const Plant plant(
         robot, surfaces::MakePlaneSurface({arm.floor_point, arm.floor_normal}),

@@ -124,10 +124,9 @@ TEST(ConfigTest, DirectionsOfAnyMagnitude) {
   }
   j["cases"][0]["surface"]["normal"] = {0, 1e-160, 0};
   const StudyConfig s = ParseStudy(j.dump(), kStudyPath);
-  EXPECT_EQ(MakeSurface(s.runs[0].surface)
-                ->Project(Eigen::Vector3d(0, 1, 0))
-                .n_W,
-            Eigen::Vector3d::UnitY());
+  EXPECT_EQ(
+      MakeSurface(s.runs[0].surface)->Project(Eigen::Vector3d(0, 1, 0)).n_W,
+      Eigen::Vector3d::UnitY());
   j["cases"][0]["surface"]["normal"] = {0, 0, 0};
   ExpectError(j, {"surface.normal", "must be a non-zero vector"});
   j = PaperStudy();
@@ -167,7 +166,6 @@ TEST(ConfigTest, RulesNameTheKeyAsWritten) {
   iiwa["orientation"]["gain_per_s"] = 1e308;
   ExpectError(j, {"orientation.gain_per_s = 1e+308", "<= 1e6"});
 }
-
 
 TEST(ConfigTest, MissingRequiredKeyAndBadJson) {
   nlohmann::json j = PaperStudy();
@@ -247,8 +245,49 @@ TEST(ConfigTest, OneSpellingAndOneSourceOfEachRule) {
   j["cases"][0]["controller"]["certify_tolerance_rad_per_s"] = -1e-7;
   ExpectError(j, {"controller.certify_tolerance_rad_per_s", "must be > 0"});
   j = PaperStudy();
+  j["cases"][0]["plant"]["tracking"] = "servo";
   j["cases"][0]["plant"]["integrator_accuracy"] = 0.1;
   ExpectError(j, {"plant.integrator_accuracy", "<= 1e-2"});
+}
+
+// The servo plant's blocks: each key checked where the user wrote it, and a
+// servo's keys refused on a plant that has none.
+TEST(ConfigTest, ServoPlantKeysAreChecked) {
+  auto servo_study = [] {
+    nlohmann::json j = PaperStudy();
+    j["cases"][0]["plant"]["tracking"] = "servo";
+    return j;
+  };
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["plant"]["servo"]["kind"] = "position";
+  ExpectError(j, {"plant.servo", "belongs to a servo plant"});
+  j = servo_study();
+  j["cases"][0]["plant"]["servo"]["kind"] = "pid";
+  ExpectError(j, {"plant.servo.kind", "pi_velocity"});
+  j = servo_study();
+  j["cases"][0]["plant"]["servo"]["bandwidth_hz"] = 100;  // at 1 kHz
+  ExpectError(j, {"plant.servo.bandwidth_hz", "<= rate_hz / (5 π)"});
+  j = servo_study();
+  j["cases"][0]["plant"]["servo"]["rate_hz"] = 5;
+  ExpectError(j, {"plant.servo.rate_hz", "[10, 1e5]"});
+  j = servo_study();
+  j["cases"][0]["plant"]["servo"]["tracking_bound_rad"] = 0;
+  ExpectError(j, {"plant.servo.tracking_bound_rad", "must be > 0"});
+  j = servo_study();
+  j["cases"][0]["plant"]["friction"]["coulomb_Nm"] = {0.1, 0.1, 0.1};
+  ExpectError(j, {"plant.friction.coulomb_Nm", "array of 4 numbers"});
+  j = servo_study();
+  j["cases"][0]["plant"]["friction"]["viscous_Nms_per_rad"] = {0, 0, -1, 0};
+  ExpectError(j, {"plant.friction.viscous_Nms_per_rad", "[0, 1e6]"});
+  j = servo_study();
+  j["cases"][0]["plant"]["delay"]["command_ticks"] = 1.5;
+  ExpectError(j, {"plant.delay.command_ticks", "must be an integer"});
+  j = servo_study();
+  j["cases"][0]["plant"]["delay"]["jitter_s"] = 1e-3;  // one whole tick
+  ExpectError(j, {"plant.delay.jitter_s", "< one tick"});
+  j = PaperStudy();
+  j["cases"][0]["sensors"]["force_cutoff_hz"] = -1;
+  ExpectError(j, {"sensors.force_cutoff_hz", "must be >= 0"});
 }
 
 // The sphere, added as docs/architecture.md's worked example, reads its keys.
@@ -390,8 +429,9 @@ TEST(ConfigTest, DuplicateKeysHugeNumbersEmptyRunsUnknownMetrics) {
 TEST(ConfigTest, SettingsThatWouldHangAreRefused) {
   nlohmann::json j = PaperStudy();
   j["cases"][0]["plant"]["tracking"] = "servo";
-  j["cases"][0]["plant"]["servo_gain_per_s"] = 1e12;
-  ExpectError(j, {"plant.servo_gain_per_s", "<= 1e5"});
+  j["cases"][0]["plant"]["servo"]["kind"] = "computed_torque";
+  j["cases"][0]["plant"]["servo"]["gain_per_s"] = 1e12;
+  ExpectError(j, {"plant.servo.gain_per_s", "<= rate_hz"});
   j = PaperStudy();
   j["cases"][0]["controller"]["mode"] = "continuous";
   j["cases"][0]["controller"]["max_substep_s"] = 1e-300;

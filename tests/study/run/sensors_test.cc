@@ -1,5 +1,7 @@
 // Tests for the sensor imperfections of a run (config `sensors`): seeded and
 // reproducible, and of the configured size.
+#include "study/run/sensors.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -32,10 +34,10 @@ TEST(SensorsTest, SameSeedSameRunOtherSeedOtherRun) {
   ASSERT_EQ(a.log.ticks.size(), b.log.ticks.size());
   double same = 0, other = 0;
   for (size_t k = 0; k < a.log.ticks.size(); ++k) {
-    same = std::max(
-        same, (a.log.ticks[k].omega - b.log.ticks[k].omega).lpNorm<Eigen::Infinity>());
-    other = std::max(
-        other, (a.log.ticks[k].omega - c.log.ticks[k].omega).lpNorm<Eigen::Infinity>());
+    same = std::max(same, (a.log.ticks[k].omega - b.log.ticks[k].omega)
+                              .lpNorm<Eigen::Infinity>());
+    other = std::max(other, (a.log.ticks[k].omega - c.log.ticks[k].omega)
+                                .lpNorm<Eigen::Infinity>());
   }
   EXPECT_EQ(same, 0.0);
   EXPECT_GT(other, 0.0);
@@ -62,6 +64,42 @@ TEST(SensorsTest, ForceReadingCarriesTheConfiguredNoise) {
   // room for the quantisation (±0.005 N) and the loop's response to the noise.
   EXPECT_NEAR(sd, 0.1, 0.03);
   EXPECT_LT(std::abs(mean), 0.05);
+}
+
+// A force step through the first-order low-pass sampled at the tick: after k
+// ticks y = f (1 − e^(−2π f_c k Δt)), the continuous filter's step response
+// at the ticks (the filter starts at the first reading, 0 here).
+TEST(SensorsTest, ForceFilterFollowsTheFirstOrderStepResponse) {
+  const double f_c = 30, dt = 1e-3;
+  ForceFilter filter(f_c, dt);
+  filter.Filter(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d f(0, 10, -2);
+  for (int k = 1; k <= 50; ++k) {
+    const Eigen::Vector3d y = filter.Filter(f);
+    const double share = -std::expm1(-2 * M_PI * f_c * k * dt);
+    EXPECT_LT((y - share * f).norm(), 1e-12 * f.norm()) << "tick " << k;
+  }
+  ForceFilter none(0, dt);  // no cutoff: the reading passes
+  none.Filter(Eigen::Vector3d::Zero());
+  EXPECT_EQ(none.Filter(f), f);
+}
+
+// The controller reads each sample `delay` ticks late (the first one until
+// there is an older one), its force filtered.
+TEST(SensorsTest, FrontEndDelaysTheWholeSample) {
+  SensorConfig sensors;
+  SensorFrontEnd front(sensors, 2, 1e-3);
+  for (int k = 0; k < 6; ++k) {
+    model::PlantSample s;
+    s.t_s = k * 1e-3;
+    s.q = Eigen::VectorXd::Constant(2, k);
+    s.f_W = Eigen::Vector3d::Constant(k);
+    const model::PlantSample& seen = front.Read(s);
+    const int expected = std::max(0, k - 2);
+    EXPECT_EQ(seen.q[0], expected);
+    EXPECT_EQ(seen.f_W[0], expected);
+    EXPECT_DOUBLE_EQ(seen.t_s, expected * 1e-3);
+  }
 }
 
 }  // namespace
