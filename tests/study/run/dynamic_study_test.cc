@@ -91,7 +91,15 @@ std::string Reduction(const std::map<std::string, DynamicRun>& runs,
 std::string PlantName(const RunConfig& cfg) {
   if (cfg.plant.tracking == model::Tracking::kPrescribed) return "prescribed";
   std::string name(model::ToString(cfg.plant.servo.kind));
-  return name + " " + Num(cfg.plant.servo.bandwidth_hz) + " Hz";
+  name += " " + Num(cfg.plant.servo.bandwidth_hz) + " Hz";
+  if (cfg.plant.friction.coulomb_Nm.size() > 0) name += ", friction";
+  if (cfg.delay.any())
+    name += ", delay " + std::to_string(cfg.delay.command_ticks) + "+" +
+            std::to_string(cfg.delay.measurement_ticks) + " ticks, jitter " +
+            Num(1e3 * cfg.delay.jitter_s) + " ms";
+  if (cfg.sensors.force_cutoff_hz > 0)
+    name += ", force filter " + Num(cfg.sensors.force_cutoff_hz) + " Hz";
+  return name;
 }
 
 // Checks the block of docs/dynamics.md between `<!-- results: NAME -->` and

@@ -149,5 +149,48 @@ TEST(RunnerTest, AnEstimatorGivesTheControllerItsEstimate) {
               2.0 / 3.0, 1e-12);
 }
 
+// On prescribed joints a command delayed by d ticks moves the joints by the
+// command of d ticks before: q_k = q0 + Δt Σ_{j < k−d} ω_j, zero speed
+// before the first arrives; a controller reading samples d' ticks old starts
+// as the undelayed one and then commands differently.
+TEST(RunnerTest, ACommandDelayShiftsTheJointsMotionByItsTicks) {
+  RunConfig cfg = FixedPoint(0.2);
+  cfg.delay.command_ticks = 3;
+  const RunOutcome out = SimulateRun(cfg);
+  const std::vector<TickRecord>& t = out.log.ticks;
+  ASSERT_GT(t.size(), 100u);
+  const double dt = cfg.tick_s();
+  Eigen::VectorXd q = t[0].q;
+  double worst = 0;
+  for (size_t k = 1; k < t.size(); ++k) {
+    if (k >= 4) q += dt * t[k - 4].omega;  // the command that arrived at k − 1
+    worst = std::max(worst, (t[k].q - q).lpNorm<Eigen::Infinity>());
+    if (k <= 3) {
+      EXPECT_EQ(t[k].dq.norm(), 0.0) << "tick " << k;
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  RunConfig late = FixedPoint(0.2);
+  late.delay.measurement_ticks = 2;
+  const RunOutcome read_late = SimulateRun(late);
+  const RunOutcome now = SimulateRun(FixedPoint(0.2));
+  EXPECT_EQ(read_late.log.ticks[0].omega, now.log.ticks[0].omega);
+  EXPECT_NE(read_late.log.ticks[50].omega, now.log.ticks[50].omega);
+}
+
+// The jitter's draws come from the run's seed: the same seed gives the same
+// run, another seed another, and the sensors' draws are not disturbed.
+TEST(RunnerTest, CommandJitterIsSeeded) {
+  RunConfig cfg = FixedPoint(0.2);
+  cfg.delay.jitter_s = 0.5 * cfg.tick_s();
+  const RunOutcome a = SimulateRun(cfg), b = SimulateRun(cfg);
+  cfg.seed += 1;
+  const RunOutcome c = SimulateRun(cfg);
+  const RunOutcome none = SimulateRun(FixedPoint(0.2));
+  EXPECT_EQ(a.log.ticks.back().q, b.log.ticks.back().q);
+  EXPECT_NE(a.log.ticks.back().q, c.log.ticks.back().q);
+  EXPECT_NE(a.log.ticks.back().q, none.log.ticks.back().q);
+}
+
 }  // namespace
 }  // namespace mfstudy::study
