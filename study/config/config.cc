@@ -192,6 +192,11 @@ RunConfig ReadRun(const json& merged, const std::string& file,
   if (cfg.duration_s * cfg.control_rate_hz > 1e8) {
     r.Fail("duration_s", "duration_s * control_rate_hz must be <= 1e8 ticks");
   }
+  // Each servo update is an integrator restart and a step (tens of µs).
+  if (cfg.plant.tracking == model::Tracking::kServo &&
+      cfg.duration_s * cfg.plant.servo.rate_hz > 1e8)
+    r.Fail("duration_s",
+           "duration_s * plant.servo.rate_hz must be <= 1e8 servo updates");
   if (cfg.controller.mode == RnnMode::kSampled &&
       cfg.duration_s * cfg.control_rate_hz * cfg.controller.updates_per_tick >
           kMaxUpdatesPerRun)

@@ -285,6 +285,10 @@ TEST(ConfigTest, ServoPlantKeysAreChecked) {
   j = servo_study();
   j["cases"][0]["plant"]["delay"]["jitter_s"] = 1e-3;  // one whole tick
   ExpectError(j, {"plant.delay.jitter_s", "< one tick"});
+  j = servo_study();
+  j["cases"][0]["plant"]["servo"]["rate_hz"] = 1e5;
+  j["cases"][0]["duration_s"] = 2e3;  // 2e6 ticks, 2e8 servo updates
+  ExpectError(j, {"duration_s", "<= 1e8 servo updates"});
   j = PaperStudy();
   j["cases"][0]["sensors"]["force_cutoff_hz"] = -1;
   ExpectError(j, {"sensors.force_cutoff_hz", "must be >= 0"});
