@@ -507,8 +507,7 @@ PlantRun::~PlantRun() = default;
 PlantSample PlantRun::Sample() const {
   const Plant::Impl& p = impl_->plant;
   const State& s = impl_->getState();
-  p.system.realize(s,
-                   impl_->prescribed ? Stage::Dynamics : Stage::Acceleration);
+  p.system.realize(s, Stage::Dynamics);  // the contact force's stage
   PlantSample out;
   out.t_s = s.getTime();
   out.q = ToEigen(s.getQ());

@@ -162,7 +162,7 @@ RunConfig ReadRun(const json& merged, const std::string& file,
   }
   cfg.control_rate_hz = r.Positive("control_rate_hz", cfg.control_rate_hz);
   ReadPlant(r.Object("plant"), n, cfg.tick_s(), &cfg.plant,
-            &cfg.servo_tracking_bound_rad, &cfg.delay);
+            &cfg.servo_speed_bound_rad_per_s, &cfg.delay);
   if (cfg.plant.tracking == model::Tracking::kServo)
     CheckLastLinkMoves(r.Object("plant"), cfg.robot);
   ReadSensors(r.Object("sensors"), &cfg.sensors);

@@ -219,10 +219,10 @@ struct RunConfig {
   control::JointBounds bounds;
   ControllerConfig controller;
   model::PlantOptions plant;
-  /// A servo plant's joint tracking bound [rad] (plant.servo
-  /// .tracking_bound_rad): a run whose joint strays further from its
-  /// integrated command is degraded.
-  double servo_tracking_bound_rad{0.05};
+  /// A servo plant's bound on a joint's speed error over a tick after
+  /// settle_s [rad/s] (plant.servo.speed_error_bound_rad_per_s): a run that
+  /// exceeds it is degraded.
+  double servo_speed_bound_rad_per_s{0.1};
   DelayConfig delay;
   SensorConfig sensors;
   double control_rate_hz{1000.0};

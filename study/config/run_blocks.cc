@@ -262,9 +262,11 @@ void ReadStiffnessChanges(Reader* r, model::ContactParams* c) {
 namespace {
 
 // `plant.servo`: the joint controller of a servo plant.
-void ReadServo(Reader r, model::ServoOptions* s, double* tracking_bound_rad) {
+void ReadServo(Reader r, model::ServoOptions* s,
+               double* speed_bound_rad_per_s) {
   s->kind = r.Enum("kind", s->kind, model::kServoKinds);
-  *tracking_bound_rad = r.Positive("tracking_bound_rad", *tracking_bound_rad);
+  *speed_bound_rad_per_s =
+      r.Positive("speed_error_bound_rad_per_s", *speed_bound_rad_per_s);
   s->rate_hz = r.Number("rate_hz", s->rate_hz);
   s->bandwidth_hz = r.Number("bandwidth_hz", s->bandwidth_hz);
   s->integral_time_s = r.Number("integral_time_s", s->integral_time_s);
@@ -300,7 +302,7 @@ DelayConfig ReadDelay(Reader r, double tick_s) {
 }  // namespace
 
 void ReadPlant(Reader r, int n, double tick_s, model::PlantOptions* p,
-               double* tracking_bound_rad, DelayConfig* delay) {
+               double* speed_bound_rad_per_s, DelayConfig* delay) {
   p->tracking = r.Enum("tracking", p->tracking, kTrackings);
   p->contact.law = r.Enum("contact_law", p->contact.law, model::kContactLaws);
   p->contact.stiffness_N_per_m = r.Number("stiffness_N_per_m");
@@ -318,7 +320,7 @@ void ReadPlant(Reader r, int n, double tick_s, model::PlantOptions* p,
   for (const char* key : {"servo", "integrator", "integrator_accuracy"})
     if (r.Has(key) && !servo)
       r.Fail(key, "belongs to a servo plant (tracking \"servo\")");
-  ReadServo(r.Object("servo"), &p->servo, tracking_bound_rad);
+  ReadServo(r.Object("servo"), &p->servo, speed_bound_rad_per_s);
   ReadFriction(r.Object("friction"), n, &p->friction);
   *delay = ReadDelay(r.Object("delay"), tick_s);
   // A study's servo is limited unless it says otherwise, far above any arm.

@@ -39,7 +39,7 @@ void ReadLimits(Reader r, const model::RobotModel& robot,
                 control::JointBounds* b);
 /// `n`: the robot's joints; `tick_s` bounds `plant.delay.jitter_s`.
 void ReadPlant(Reader r, int n, double tick_s, model::PlantOptions* p,
-               double* tracking_bound_rad, DelayConfig* delay);
+               double* speed_bound_rad_per_s, DelayConfig* delay);
 /// `plant_k_f`: the controller's k_f where the study gives none.
 void ReadController(Reader r, double plant_k_f, ControllerConfig* c);
 void ReadSensors(Reader r, SensorConfig* s);

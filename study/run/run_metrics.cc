@@ -330,11 +330,12 @@ json ToJson(const RunMetrics& m) {
   j["kkt_residual_max"] = m.kkt_residual_max;
   j["k_f_estimate"] = ToJson(m.k_f_estimate);
   if (const std::optional<ServoMetrics>& s = m.servo)
-    j["servo"] = {{"tracking_error_max_rad", s->tracking_error_max_rad},
-                  {"tracking_error_max_at_s", s->tracking_error_max_at_s},
-                  {"tracking_bound_rad", s->tracking_bound_rad},
-                  {"saturated_ticks", s->saturated_ticks},
-                  {"first_saturated_s", s->first_saturated_s}};
+    j["servo"] = {
+        {"speed_error_max_rad_per_s", s->speed_error_max_rad_per_s},
+        {"speed_error_max_at_s", s->speed_error_max_at_s},
+        {"speed_error_bound_rad_per_s", s->speed_error_bound_rad_per_s},
+        {"saturated_ticks", s->saturated_ticks},
+        {"first_saturated_s", s->first_saturated_s}};
   j["simulated_s"] = m.simulated_s;
   j["wall_s"] = m.wall_s;
   return j;
@@ -380,10 +381,11 @@ RunMetrics RunMetricsFromJson(const json& j) {
   m.k_f_estimate = KfEstimateFromJson(j.at("k_f_estimate"));
   if (j.contains("servo")) {
     const json& s = j.at("servo");
-    m.servo = ServoMetrics{
-        Real(s.at("tracking_error_max_rad")),
-        Real(s.at("tracking_error_max_at_s")), Real(s.at("tracking_bound_rad")),
-        Count(s.at("saturated_ticks")), Real(s.at("first_saturated_s"))};
+    m.servo = ServoMetrics{Real(s.at("speed_error_max_rad_per_s")),
+                           Real(s.at("speed_error_max_at_s")),
+                           Real(s.at("speed_error_bound_rad_per_s")),
+                           Count(s.at("saturated_ticks")),
+                           Real(s.at("first_saturated_s"))};
   }
   m.simulated_s = Real(j.at("simulated_s"));
   m.wall_s = Real(j.at("wall_s"));

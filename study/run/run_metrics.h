@@ -136,14 +136,16 @@ struct KfEstimateMetrics {
 };
 
 /// results.json's `metrics` of a run.
-/// How a servo plant's joints followed their command: each tick's largest
-/// |q_c − q| over the joints, q_c = q0 + ∫ω dt the command as the servo got
-/// it, and the ticks on which an update since the last clamped a motor.
+/// How a servo plant's joints followed their command: after settle_s, the
+/// largest speed error over a tick, |Δq − Δq_c| / Δt over the joints, q_c =
+/// q0 + ∫ω dt the command as the servo got it (delays and jitter included);
+/// and the ticks on which an update since the last clamped a motor.
 struct ServoMetrics {
-  double tracking_error_max_rad{0};
-  double tracking_error_max_at_s{0};
-  /// The run's bound (plant.servo.tracking_bound_rad).
-  double tracking_bound_rad{0};
+  double speed_error_max_rad_per_s{0};
+  /// The end of the tick it was on.
+  double speed_error_max_at_s{0};
+  /// The run's bound (plant.servo.speed_error_bound_rad_per_s).
+  double speed_error_bound_rad_per_s{0};
   long saturated_ticks{0};
   /// The first, where saturated_ticks > 0.
   double first_saturated_s{0};

@@ -44,7 +44,8 @@ enum class ReasonKind {
   kJointTorque,
   /// A servo update clamped a motor to its torque limit.
   kServoSaturated,
-  /// A joint strayed from its integrated command by more than the bound.
+  /// After settle_s a joint's speed over a tick missed its command by more
+  /// than the bound.
   kServoTracking,
 };
 inline constexpr std::array<ReasonKind, 13> kReasonKinds = {

@@ -178,22 +178,34 @@ std::string Short(double x) {
 struct ServoStats {
   bool servo{false};
   ServoMetrics metrics;
+  // The last sample's joints and integrated command.
+  Eigen::VectorXd q, q_command;
+  double t_s{0};
 
-  void Add(const model::PlantSample& s, double bound_rad) {
+  // `settle_s`: the speed errors of ticks that start before it are the
+  // approach's transients, not the servo's tracking.
+  void Add(const model::PlantSample& s, double settle_s, double bound) {
     if (s.q_command.size() == 0) return;
-    servo = true;
-    metrics.tracking_bound_rad = bound_rad;
-    const double e = (s.q_command - s.q).lpNorm<Eigen::Infinity>();
-    if (e > metrics.tracking_error_max_rad) {
-      metrics.tracking_error_max_rad = e;
-      metrics.tracking_error_max_at_s = s.t_s;
+    metrics.speed_error_bound_rad_per_s = bound;
+    if (servo && t_s >= settle_s && s.t_s > t_s) {
+      const double e =
+          ((s.q - q) - (s.q_command - q_command)).lpNorm<Eigen::Infinity>() /
+          (s.t_s - t_s);
+      if (e > metrics.speed_error_max_rad_per_s) {
+        metrics.speed_error_max_rad_per_s = e;
+        metrics.speed_error_max_at_s = s.t_s;
+      }
     }
+    servo = true;
+    q = s.q;
+    q_command = s.q_command;
+    t_s = s.t_s;
     if (s.servo_saturated && metrics.saturated_ticks++ == 0)
       metrics.first_saturated_s = s.t_s;
   }
 
-  // Why the servo makes the run not ok: it saturated, or a joint strayed
-  // beyond the bound from its command.
+  // Why the servo makes the run not ok: it saturated, or after settle_s a
+  // joint's speed over a tick missed its command by more than the bound.
   std::vector<RunReason> Reasons() const {
     std::vector<RunReason> reasons;
     if (!servo) return reasons;
@@ -205,13 +217,14 @@ struct ServoStats {
                " ticks (first at t = " + Short(m.first_saturated_s) + " s)",
            {ReasonKind::kServoSaturated, static_cast<double>(m.saturated_ticks),
             "ticks"}});
-    if (m.tracking_error_max_rad > m.tracking_bound_rad)
+    if (m.speed_error_max_rad_per_s > m.speed_error_bound_rad_per_s)
       reasons.push_back(
-          {"a joint strayed " + Short(m.tracking_error_max_rad) +
-               " rad from its integrated command (at t = " +
-               Short(m.tracking_error_max_at_s) + " s), more than the " +
-               Short(m.tracking_bound_rad) + " rad bound",
-           {ReasonKind::kServoTracking, m.tracking_error_max_rad, "rad"}});
+          {"after settle_s a joint's speed over a tick missed its command by " +
+               Short(m.speed_error_max_rad_per_s) +
+               " rad/s (tick ending at t = " + Short(m.speed_error_max_at_s) +
+               " s), more than the " + Short(m.speed_error_bound_rad_per_s) +
+               " rad/s bound",
+           {ReasonKind::kServoTracking, m.speed_error_max_rad_per_s, "rad/s"}});
     return reasons;
   }
 };
@@ -250,7 +263,7 @@ class RunLoop {
   // QP, solve, record, certify.
   TickControl Tick(double t, const std::function<void(TickRecord&&)>& log) {
     const model::PlantSample s = sim_.Sample();
-    servo_.Add(s, cfg_.servo_tracking_bound_rad);
+    servo_.Add(s, cfg_.settle_s, cfg_.servo_speed_bound_rad_per_s);
     const model::PlantSample& seen = sensor_front_.Read(s);
     SensedState sensed = Sense(seen, cfg_.sensors, &rng_);
     sensed.exact &= &seen == &s;

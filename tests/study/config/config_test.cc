@@ -271,8 +271,8 @@ TEST(ConfigTest, ServoPlantKeysAreChecked) {
   j["cases"][0]["plant"]["servo"]["rate_hz"] = 5;
   ExpectError(j, {"plant.servo.rate_hz", "[10, 1e5]"});
   j = servo_study();
-  j["cases"][0]["plant"]["servo"]["tracking_bound_rad"] = 0;
-  ExpectError(j, {"plant.servo.tracking_bound_rad", "must be > 0"});
+  j["cases"][0]["plant"]["servo"]["speed_error_bound_rad_per_s"] = 0;
+  ExpectError(j, {"plant.servo.speed_error_bound_rad_per_s", "must be > 0"});
   j = servo_study();
   j["cases"][0]["plant"]["friction"]["coulomb_Nm"] = {0.1, 0.1, 0.1};
   ExpectError(j, {"plant.friction.coulomb_Nm", "array of 4 numbers"});

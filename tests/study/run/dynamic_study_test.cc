@@ -115,7 +115,9 @@ void ExpectDocumented(const std::string& name, const std::string& expected) {
   ASSERT_TRUE(a != std::string::npos && b != std::string::npos)
       << "docs/dynamics.md lacks\n"
       << begin << expected << "<!-- end results -->";
-  EXPECT_EQ(docs.substr(a + begin.size(), b - a - begin.size()), expected);
+  EXPECT_EQ(docs.substr(a + begin.size(), b - a - begin.size()), expected)
+      << "the runs give\n"
+      << begin << expected << "<!-- end results -->";
 }
 
 constexpr const char* kHeader =

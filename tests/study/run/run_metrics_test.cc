@@ -61,6 +61,7 @@ RunResult FullResult() {
   too_few.offline_fit = {"linear", "too_few_samples", std::nullopt,
                          std::nullopt};
   m.k_f_estimate.segments = {seg, too_few};
+  m.servo = ServoMetrics{0.2, 3.5, 0.1, 4, 0.25};
   m.simulated_s = 1;
   m.wall_s = 0.5;
   r.limit_events = {
@@ -83,6 +84,7 @@ TEST(RunMetricsTest, EachTypeReadsBackAsWritten) {
   EXPECT_EQ(back.solver.count(control::SolveStatus::kInfeasible), 1);
   EXPECT_EQ(back.metrics.since_contact->orientation_rad, 0.02);
   EXPECT_EQ(back.limit_events.at(0).bound, JointBound::kQMin);
+  EXPECT_EQ(back.metrics.servo->saturated_ticks, 4);
   EXPECT_FALSE(back.metrics.k_f_estimate.segments[1].offline_fit.values);
   EXPECT_FALSE(back.metrics.k_f_estimate.segments[0]
                    .offline_fit.values->rms_N.has_value());
@@ -92,6 +94,7 @@ TEST(RunMetricsTest, EachTypeReadsBackAsWritten) {
   EXPECT_FALSE(b["metrics"].contains("max_orientation_error_rad"));
   EXPECT_TRUE(b["metrics"]["max_position_error_since_contact_m"].is_null());
   EXPECT_FALSE(b["metrics"].contains("rnn_gap_max"));
+  EXPECT_FALSE(b["metrics"].contains("servo"));  // prescribed joints
   EXPECT_EQ(b["solver"],
             (json{{"ticks", 0}, {"status_counts", json::object()}}));
   EXPECT_EQ(ToJson(RunResultFromJson(b)), b);
