@@ -118,18 +118,24 @@ bool ServoOptions::IsValid(std::string* error) const {
   // A drive updates at most at 100 kHz; below 10 Hz it is no servo.
   if (!(rate_hz >= 10 && rate_hz <= 1e5))
     return fail("rate_hz: must be in [10, 1e5]");
-  // The sampled loop K_p/J = 2π f_b per update must stay below 2 (it is
-  // unstable beyond): f_b < rate / π; a fifth of that keeps a margin for
-  // the joints' coupling.
-  if (!(bandwidth_hz > 0 && bandwidth_hz <= rate_hz / (5 * 3.14159265)))
+  // Each kind's own gains only: another kind's defaults do not bind it.
+  // The sampled loop's 2π f_b per update must stay below 2 (it is unstable
+  // beyond): f_b < rate / π; a fifth of that keeps a margin.
+  if (kind != ServoKind::kComputedTorque &&
+      !(bandwidth_hz > 0 && bandwidth_hz <= rate_hz / (5 * 3.14159265)))
     return fail("bandwidth_hz: must be > 0 and <= rate_hz / (5 π)");
-  if (!(integral_time_s >= 0 && integral_time_s <= 1e3))
-    return fail("integral_time_s: must be in [0, 1e3] (0: 4 / (2π f_b))");
-  if (integral_time_s > 0 && !(integral_time_s * rate_hz >= 1))
-    return fail("integral_time_s: must be at least one update (1 / rate_hz)");
-  if (!(damping_ratio > 0 && damping_ratio <= 10))
+  if (kind == ServoKind::kPiVelocity) {
+    if (!(integral_time_s >= 0 && integral_time_s <= 1e3))
+      return fail("integral_time_s: must be in [0, 1e3] (0: 4 / (2π f_b))");
+    if (integral_time_s > 0 && !(integral_time_s * rate_hz >= 1))
+      return fail("integral_time_s: must be at least one update (1 / rate_hz)");
+  }
+  if (kind == ServoKind::kPosition &&
+      !(damping_ratio > 0 && damping_ratio <= 10))
     return fail("damping_ratio: must be in (0, 10]");
-  if (!(gain_per_s > 0 && gain_per_s <= rate_hz))
+  // K_v h <= 1: the sampled proportional loop does not overshoot.
+  if (kind == ServoKind::kComputedTorque &&
+      !(gain_per_s > 0 && gain_per_s <= rate_hz))
     return fail("gain_per_s: must be > 0 and <= rate_hz");
   return true;
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
+#include <utility>
 
 #include "model/contact_law.h"
 
@@ -272,6 +273,22 @@ void ReadServo(Reader r, model::ServoOptions* s,
   s->integral_time_s = r.Number("integral_time_s", s->integral_time_s);
   s->damping_ratio = r.Number("damping_ratio", s->damping_ratio);
   s->gain_per_s = r.Number("gain_per_s", s->gain_per_s);
+  using Kind = model::ServoKind;
+  const std::pair<const char*, std::vector<Kind>> kOwners[] = {
+      {"bandwidth_hz", {Kind::kPiVelocity, Kind::kPosition}},
+      {"integral_time_s", {Kind::kPiVelocity}},
+      {"damping_ratio", {Kind::kPosition}},
+      {"gain_per_s", {Kind::kComputedTorque}}};
+  for (const auto& [key, kinds] : kOwners) {
+    if (!r.Has(key) ||
+        std::find(kinds.begin(), kinds.end(), s->kind) != kinds.end())
+      continue;
+    std::string names;
+    for (Kind k : kinds)
+      names += (names.empty() ? "\"" : " or \"") +
+               std::string(model::ToString(k)) + "\"";
+    r.Fail(key, "belongs to kind " + names);
+  }
   std::string error;
   r.Require(s->IsValid(&error), error);
   r.Finish();

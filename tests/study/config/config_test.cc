@@ -268,6 +268,14 @@ TEST(ConfigTest, ServoPlantKeysAreChecked) {
   j["cases"][0]["plant"]["servo"]["bandwidth_hz"] = 100;  // at 1 kHz
   ExpectError(j, {"plant.servo.bandwidth_hz", "<= rate_hz / (5 π)"});
   j = servo_study();
+  j["cases"][0]["plant"]["servo"]["gain_per_s"] = 50;  // the PI loop's
+  ExpectError(
+      j, {"plant.servo.gain_per_s", "belongs to kind \"computed_torque\""});
+  j = servo_study();  // a slow computed-torque servo: no bandwidth binds it
+  j["cases"][0]["plant"]["servo"] = {
+      {"kind", "computed_torque"}, {"rate_hz", 100}, {"gain_per_s", 50}};
+  EXPECT_NO_THROW(ParseStudy(j.dump(), kStudyPath));
+  j = servo_study();
   j["cases"][0]["plant"]["servo"]["rate_hz"] = 5;
   ExpectError(j, {"plant.servo.rate_hz", "[10, 1e5]"});
   j = servo_study();
