@@ -135,8 +135,9 @@ TEST_P(KdlDynamicsTest, SimbodyAgreesWithKdl) {
   EXPECT_LE(e.inverse_dynamics, kTolerance);
 }
 
-// The check can fail: KDL given a URDF whose heaviest moving link's mass is
-// 1 % larger disagrees far beyond the tolerance.
+// The check can fail: KDL given a URDF whose heaviest moving link's mass, or
+// its principal moments of inertia, are 1 % larger disagrees far beyond the
+// tolerance.
 TEST_P(KdlDynamicsTest, APerturbedInertiaIsToldApart) {
   const std::string urdf =
       std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/" + GetParam();
@@ -154,13 +155,31 @@ TEST_P(KdlDynamicsTest, APerturbedInertiaIsToldApart) {
       heaviest = *it;
     }
   ASSERT_GT(most, 0) << "no link with mass in " << urdf;
+  const size_t at = (first_joint - text.begin()) + heaviest.position(0);
   std::ostringstream scaled;
   scaled.precision(17);
   scaled << "<mass value=\"" << 1.01 * most << "\"";
-  text.replace((first_joint - text.begin()) + heaviest.position(0),
-               heaviest.length(0), scaled.str());
-  const Errors e = Compare(urdf, text, 50);
-  EXPECT_GT(e.max(), 1e3 * kTolerance);
+  std::string heavier = text;
+  heavier.replace(at, heaviest.length(0), scaled.str());
+  EXPECT_GT(Compare(urdf, heavier, 50).max(), 1e3 * kTolerance) << "mass";
+  // The same link's rotational inertia: its principal moments 1 % larger
+  // (still a valid inertia).
+  const size_t begin = text.find("<inertia ", at);
+  const size_t end = text.find("/>", begin);
+  ASSERT_NE(begin, std::string::npos);
+  std::string tag = text.substr(begin, end - begin);
+  for (const char* key : {"ixx", "iyy", "izz"}) {
+    const std::regex moment(std::string(key) + "=\"([0-9.eE+-]+)\"");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(tag, m, moment)) << key << " in " << tag;
+    std::ostringstream value;
+    value.precision(17);
+    value << key << "=\"" << 1.01 * std::stod(m[1]) << "\"";
+    tag.replace(m.position(0), m.length(0), value.str());
+  }
+  std::string wider = text;
+  wider.replace(begin, end - begin, tag);
+  EXPECT_GT(Compare(urdf, wider, 50).max(), 1e3 * kTolerance) << "inertia";
 }
 
 INSTANTIATE_TEST_SUITE_P(Robots, KdlDynamicsTest,
