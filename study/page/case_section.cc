@@ -47,6 +47,38 @@ void WritePaperTable(const std::vector<ComparisonRow>& rows,
 }
 
 // A run's name with its description and swept values, by key path.
+// A run's plant block of results.json in words: "pi_velocity servo at 1000
+// Hz, bandwidth 40 Hz, semi_explicit_euler; delay 1 + 1 ticks, jitter
+// 0.0002 s; force filter 30 Hz".
+std::string DescribePlant(const json& plant) {
+  auto number = [&](const char* key) {
+    return plant.contains(key) ? Format(plant[key]) : std::string("?");
+  };
+  auto positive = [&](const char* key) {
+    return plant.contains(key) && plant[key].is_number() &&
+           plant[key].get<double>() > 0;
+  };
+  std::string text;
+  if (plant.value("tracking", "") == "servo") {
+    text = Escape(plant.value("servo", "?")) + " servo at " +
+           number("rate_hz") + " Hz";
+    if (plant.contains("bandwidth_hz"))
+      text += ", bandwidth " + number("bandwidth_hz") + " Hz";
+    if (plant.contains("gain_per_s"))
+      text += ", K_v " + number("gain_per_s") + " /s";
+    text += ", " + Escape(plant.value("integrator", "?"));
+  } else {
+    text = "prescribed joints";
+  }
+  if (positive("command_delay_ticks") || positive("measurement_delay_ticks"))
+    text += "; delay " + number("command_delay_ticks") + " + " +
+            number("measurement_delay_ticks") + " ticks";
+  if (positive("jitter_s")) text += ", jitter " + number("jitter_s") + " s";
+  if (positive("force_cutoff_hz"))
+    text += "; force filter " + number("force_cutoff_hz") + " Hz";
+  return text;
+}
+
 std::string RunCell(const std::string& name, const json& run) {
   std::string cell = Escape(name);
   if (run.contains("description"))
@@ -58,12 +90,8 @@ std::string RunCell(const std::string& name, const json& run) {
             "</small>";
   // The plant, where it is not the prescribed joints with exact timing
   // (results.json names it only then, so the paper's pages are unchanged).
-  std::string plant;
-  const json plant_keys = run.value("plant", json::object());
-  for (const auto& item : plant_keys.items())
-    plant += (plant.empty() ? "" : ", ") + Escape(item.key()) + " " +
-             Format(item.value());
-  if (!plant.empty()) cell += "<br><small>plant: " + plant + "</small>";
+  if (run.contains("plant") && run["plant"].is_object())
+    cell += "<br><small>plant: " + DescribePlant(run["plant"]) + "</small>";
   return cell;
 }
 

@@ -45,6 +45,15 @@ TEST(HtmlPageTest, FrontSummaryAndCaptions) {
                          {"link forearm went up to 0.1 m into the surface"},
                          "config/c/a.json");
   run_bad["sweep"] = {{"gains.k", 8}};
+  run_bad["plant"] = {{"tracking", "servo"},
+                      {"servo", "pi_velocity"},
+                      {"rate_hz", 1000},
+                      {"bandwidth_hz", 40},
+                      {"integrator", "semi_explicit_euler"},
+                      {"command_delay_ticks", 1},
+                      {"measurement_delay_ticks", 0},
+                      {"jitter_s", 0},
+                      {"force_cutoff_hz", 30}};
   const json results = {
       {"study", "s"},
       {"case_order", {"c"}},
@@ -82,8 +91,14 @@ TEST(HtmlPageTest, FrontSummaryAndCaptions) {
   EXPECT_NE(why, std::string::npos);
   EXPECT_GT(why,
             html.find("</table>", html.find("<th>run</th><th>status</th>")));
-  // A swept run's values under its name.
+  // A swept run's values under its name, and its plant in words; the run on
+  // prescribed joints (no plant block) names none.
   EXPECT_NE(html.find("<br><small>gains.k = 8</small>"), std::string::npos);
+  EXPECT_NE(html.find("<br><small>plant: pi_velocity servo at 1000 Hz, "
+                      "bandwidth 40 Hz, semi_explicit_euler; delay 1 + 0 "
+                      "ticks; force filter 30 Hz</small>"),
+            std::string::npos);
+  EXPECT_EQ(Count(html, "plant: "), 1u);
   // The summary comes before the first case.
   EXPECT_LT(html.find("Summary:"),
             html.find("<section class=\"case\" id=\"c\">"));
