@@ -29,6 +29,7 @@ class PiVelocityServo : public JointServo {
   PiVelocityServo(const ServoOptions& o, const Eigen::VectorXd& limit)
       : k_p_(kTwoPi * o.bandwidth_hz),
         k_i_dt_(k_p_ / (o.CalcIntegralTime() * o.rate_hz)),
+        b_(o.setpoint_weight),
         limit_(limit) {}
 
   ServoOutput Update(const ServoInputs& in, const ArmDynamics& arm) override {
@@ -36,7 +37,8 @@ class PiVelocityServo : public JointServo {
       integral_ = arm.CalcInertiaInverseTimes(arm.CalcGravityTorques());
     const Eigen::VectorXd e = in.omega - in.dq;
     const Eigen::VectorXd integral = integral_ + k_i_dt_ * e;
-    ServoOutput out{arm.CalcInertiaTimes(k_p_ * e + integral), false};
+    ServoOutput out{
+        arm.CalcInertiaTimes(k_p_ * (b_ * in.omega - in.dq) + integral), false};
     const Eigen::VectorXd wanted = out.torque_Nm;
     out.saturated = Clamp(limit_, &out.torque_Nm);
     for (Eigen::Index i = 0; i < e.size(); ++i) {
@@ -48,7 +50,7 @@ class PiVelocityServo : public JointServo {
   }
 
  private:
-  const double k_p_, k_i_dt_;
+  const double k_p_, k_i_dt_, b_;
   const Eigen::VectorXd limit_;
   Eigen::VectorXd integral_;  // [rad/s²]
 };
@@ -129,6 +131,8 @@ bool ServoOptions::IsValid(std::string* error) const {
       return fail("integral_time_s: must be in [0, 1e3] (0: 4 / (2π f_b))");
     if (integral_time_s > 0 && !(integral_time_s * rate_hz >= 1))
       return fail("integral_time_s: must be at least one update (1 / rate_hz)");
+    if (!(setpoint_weight >= 0 && setpoint_weight <= 1))
+      return fail("setpoint_weight: must be in [0, 1]");
   }
   if (kind == ServoKind::kPosition &&
       !(damping_ratio > 0 && damping_ratio <= 10))

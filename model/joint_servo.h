@@ -17,8 +17,9 @@ namespace mfstudy::model {
 /// Which joint controller turns the command ω into motor torques.
 enum class ServoKind {
   /// PI velocity loop, the interface of velocity-commanded arms:
-  /// τ = M(q) [K_p (ω − θ̇) + K_i ∫(ω − θ̇) dt], K_p = 2π f_b, K_i = K_p/T_i;
-  /// the integral takes up gravity, friction and contact.
+  /// τ = M(q) [K_p (b ω − θ̇) + K_i ∫(ω − θ̇) dt], K_p = 2π f_b, K_i = K_p/T_i,
+  /// b the setpoint weight; the integral takes up gravity, friction and
+  /// contact.
   kPiVelocity,
   /// PD position loop on the integrated command q_c = q0 + ∫ω dt, with
   /// gravity compensation, the interface of position-commanded arms:
@@ -53,6 +54,11 @@ struct ServoOptions {
   /// pi_velocity: the integral time T_i [s]; 0 gives 4 / (2π f_b), where the
   /// PI loop on an inertia is critically damped.
   double integral_time_s{0.0};
+  /// pi_velocity: the setpoint weight b in [0, 1] of the proportional term.
+  /// 1 is the textbook PI loop, whose zero makes a step overshoot by 13.5 %
+  /// (T_i = 4/(2π f_b)); 0 (an I-P loop) takes the zero out: no overshoot,
+  /// a slower rise.
+  double setpoint_weight{1.0};
   /// position: the damping ratio ζ.
   double damping_ratio{1.0};
   /// computed_torque: K_v [1/s].

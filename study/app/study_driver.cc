@@ -329,8 +329,10 @@ json DescribePlant(const RunConfig& cfg) {
   } else {
     j["bandwidth_hz"] = s.bandwidth_hz;
   }
-  if (s.kind == model::ServoKind::kPiVelocity)
+  if (s.kind == model::ServoKind::kPiVelocity) {
     j["integral_time_s"] = s.CalcIntegralTime();
+    j["setpoint_weight"] = s.setpoint_weight;
+  }
   if (s.kind == model::ServoKind::kPosition)
     j["damping_ratio"] = s.damping_ratio;
   return j;

@@ -272,11 +272,13 @@ void ReadServo(Reader r, model::ServoOptions* s,
   s->bandwidth_hz = r.Number("bandwidth_hz", s->bandwidth_hz);
   s->integral_time_s = r.Number("integral_time_s", s->integral_time_s);
   s->damping_ratio = r.Number("damping_ratio", s->damping_ratio);
+  s->setpoint_weight = r.Number("setpoint_weight", s->setpoint_weight);
   s->gain_per_s = r.Number("gain_per_s", s->gain_per_s);
   using Kind = model::ServoKind;
   const std::pair<const char*, std::vector<Kind>> kOwners[] = {
       {"bandwidth_hz", {Kind::kPiVelocity, Kind::kPosition}},
       {"integral_time_s", {Kind::kPiVelocity}},
+      {"setpoint_weight", {Kind::kPiVelocity}},
       {"damping_ratio", {Kind::kPosition}},
       {"gain_per_s", {Kind::kComputedTorque}}};
   for (const auto& [key, kinds] : kOwners) {

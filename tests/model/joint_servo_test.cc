@@ -111,6 +111,30 @@ TEST(JointServoTest, PiLoopAtAFastRateIsTheContinuousLoop) {
   EXPECT_LT(worst, 2 * w_b / rate * w);
 }
 
+// With the setpoint weight 0 (an I-P loop) the proportional term acts on the
+// speed alone: u obeys ü + ω_b u̇ + ω_b²/4 u = ω_b²/4 ω, u(0) = u̇(0) = 0, so
+// u(t) = ω − ω e^(−ω_b t / 2)(1 + ω_b t / 2), which never overshoots.
+TEST(JointServoTest, IpLoopAtAFastRateRisesWithoutOvershoot) {
+  const double rate = 1e5, w = 1.0, f_b = 20, w_b = kTwoPi * f_b;
+  PlantOptions o = ServoPlant(ServoKind::kPiVelocity, rate);
+  o.servo.bandwidth_hz = f_b;
+  o.servo.setpoint_weight = 0;
+  const Plant plant(OneJoint(), FarFloor(), o);
+  PlantRun run(plant, One(0.0));
+  run.SetCommand(One(w));
+  double worst = 0, fastest = 0;
+  for (int k = 1; k <= 200; ++k) {
+    const double t = 1e-3 * k;
+    run.AdvanceTo(t);
+    const double u = run.Sample().dq[0];
+    worst = std::max(worst, std::abs(u - (w - w * std::exp(-w_b * t / 2) *
+                                                  (1 + w_b * t / 2))));
+    fastest = std::max(fastest, u);
+  }
+  EXPECT_LT(worst, 2 * w_b / rate * w);
+  EXPECT_LE(fastest, w * (1 + 1e-9));
+}
+
 // The position loop on the integrated command q_c = ωt, critically damped:
 // e = q_c − q obeys ë + 2ω_n ė + ω_n² e = 0, e(0) = 0, ė(0) = ω, so
 // e(t) = ω t e^(−ω_n t).
