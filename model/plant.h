@@ -16,7 +16,8 @@ namespace mfstudy::model {
 
 /// How the joints follow the commanded ω between control ticks.
 enum class Tracking {
-  /// Ideal: joint speeds prescribed (Motion::Steady), as the paper assumes.
+  /// Ideal: the joints move at exactly the commanded speeds, as the paper
+  /// assumes.
   kPrescribed,
   /// The arm's dynamics integrated, driven by a joint servo (ServoKind)
   /// within the motor torque limits.
