@@ -25,6 +25,12 @@ Vec3 ToSimTK(const ::Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
   for (int i = 0; i < v.size(); ++i) out[i] = v[i];
   return out;
 }
+::Eigen::MatrixXd ToEigen(const Matrix& m) {
+  ::Eigen::MatrixXd out(m.nrow(), m.ncol());
+  for (int r = 0; r < m.nrow(); ++r)
+    for (int c = 0; c < m.ncol(); ++c) out(r, c) = m(r, c);
+  return out;
+}
 Vector ToSimTK(const ::Eigen::VectorXd& v) {
   Vector out(static_cast<int>(v.size()));
   for (int i = 0; i < out.size(); ++i) out[i] = v[i];
@@ -304,10 +310,7 @@ const PlantOptions& Plant::options() const { return impl_->options; }
   Matrix J;
   impl_->matter.calcStationJacobian(
       s, impl_->tool_body().getMobilizedBodyIndex(), impl_->tool_station, J);
-  ::Eigen::MatrixXd out(J.nrow(), J.ncol());
-  for (int r = 0; r < J.nrow(); ++r)
-    for (int c = 0; c < J.ncol(); ++c) out(r, c) = J(r, c);
-  return out;
+  return ToEigen(J);
 }
 
 ::Eigen::Vector3d Plant::CalcSimbodyToolPosition(
@@ -321,26 +324,7 @@ const PlantOptions& Plant::options() const { return impl_->options; }
   const State s = impl_->MakeState(q);
   Matrix M;
   impl_->matter.calcM(s, M);
-  ::Eigen::MatrixXd out(M.nrow(), M.ncol());
-  for (int r = 0; r < M.nrow(); ++r)
-    for (int c = 0; c < M.ncol(); ++c) out(r, c) = M(r, c);
-  return out;
-}
-
-::Eigen::VectorXd Plant::CalcInverseDynamics(
-    const ::Eigen::VectorXd& q, const ::Eigen::VectorXd& dq,
-    const ::Eigen::VectorXd& ddq) const {
-  const Impl& m = *impl_;
-  State s = m.MakeState(q);
-  Vector u(static_cast<int>(dq.size())), udot(static_cast<int>(ddq.size()));
-  for (::Eigen::Index i = 0; i < dq.size(); ++i) u[i] = dq[i], udot[i] = ddq[i];
-  s.updU() = u;
-  m.system.realize(s, Stage::Velocity);
-  // Gravity as the applied forces; the residual is what the joints supply.
-  Vector tau;
-  m.matter.calcResidualForceIgnoringConstraints(
-      s, Vector(), m.gravity.getBodyForces(s), udot, tau);
-  return ToEigen(tau);
+  return ToEigen(M);
 }
 
 namespace {
@@ -375,10 +359,10 @@ class SimbodyArmDynamics : public ArmDynamics {
 
   ::Eigen::VectorXd CalcInverseDynamics(
       const ::Eigen::VectorXd& ddq) const override {
-    Vector udot(static_cast<int>(ddq.size())), tau;
-    for (int i = 0; i < udot.size(); ++i) udot[i] = ddq[i];
+    // Gravity as the applied forces; the residual is what the joints supply.
+    Vector tau;
     plant_.matter.calcResidualForceIgnoringConstraints(
-        s_, Vector(), plant_.gravity.getBodyForces(s_), udot, tau);
+        s_, Vector(), plant_.gravity.getBodyForces(s_), ToSimTK(ddq), tau);
     return ToEigen(tau);
   }
 
@@ -403,6 +387,16 @@ std::unique_ptr<Integrator> MakeIntegrator(const PlantOptions& o,
 }
 
 }  // namespace
+
+::Eigen::VectorXd Plant::CalcInverseDynamics(
+    const ::Eigen::VectorXd& q, const ::Eigen::VectorXd& dq,
+    const ::Eigen::VectorXd& ddq) const {
+  const Impl& m = *impl_;
+  State s = m.MakeState(q);
+  s.updU() = ToSimTK(dq);
+  m.system.realize(s, Stage::Velocity);
+  return SimbodyArmDynamics(m, s).CalcInverseDynamics(ddq);
+}
 
 // With prescribed speeds the joints' motion over a tick is known exactly (u =
 // ω, u̇ = 0, q moves by ω Δt; the revolute joints' q̇ is u) and nothing else
@@ -466,9 +460,8 @@ struct PlantRun::Impl {
         servo->Update({q, dq, omega, q_command}, SimbodyArmDynamics(plant, s));
     motor_Nm = out.torque_Nm;
     saturated |= out.saturated;
-    Vector tau(static_cast<int>(motor_Nm.size()));
-    for (int i = 0; i < tau.size(); ++i) tau[i] = motor_Nm[i];
-    plant.motors->setAllMobilityForces(integ->updAdvancedState(), tau);
+    plant.motors->setAllMobilityForces(integ->updAdvancedState(),
+                                       ToSimTK(motor_Nm));
     integ->reinitialize(Stage::Dynamics, false);
     ++updates;
   }

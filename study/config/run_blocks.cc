@@ -31,6 +31,21 @@ constexpr std::array<model::Tracking, 2> kTrackings = {
 constexpr std::array<model::TaskSpace, 2> kTaskSpaces = {
     model::TaskSpace::kXY, model::TaskSpace::kXYZ};
 
+// Refuses `key` where the block gives it but its `what` (the key choosing
+// the block's variant, e.g. "type") is `chosen`, none of `owners`.
+template <typename E>
+void RequireOwner(Reader* r, const char* key, const char* what, E chosen,
+                  std::initializer_list<E> owners) {
+  if (!r->Has(key) ||
+      std::find(owners.begin(), owners.end(), chosen) != owners.end())
+    return;
+  std::string names;
+  for (E owner : owners)
+    names +=
+        (names.empty() ? "\"" : " or \"") + std::string(ToString(owner)) + "\"";
+  r->Fail(key, std::string("belongs to ") + what + " " + names);
+}
+
 }  // namespace
 
 void ReadRobot(Reader r, StudyInputs* inputs, RobotConfig* cfg) {
@@ -275,22 +290,12 @@ void ReadServo(Reader r, model::ServoOptions* s,
   s->setpoint_weight = r.Number("setpoint_weight", s->setpoint_weight);
   s->gain_per_s = r.Number("gain_per_s", s->gain_per_s);
   using Kind = model::ServoKind;
-  const std::pair<const char*, std::vector<Kind>> kOwners[] = {
-      {"bandwidth_hz", {Kind::kPiVelocity, Kind::kPosition}},
-      {"integral_time_s", {Kind::kPiVelocity}},
-      {"setpoint_weight", {Kind::kPiVelocity}},
-      {"damping_ratio", {Kind::kPosition}},
-      {"gain_per_s", {Kind::kComputedTorque}}};
-  for (const auto& [key, kinds] : kOwners) {
-    if (!r.Has(key) ||
-        std::find(kinds.begin(), kinds.end(), s->kind) != kinds.end())
-      continue;
-    std::string names;
-    for (Kind k : kinds)
-      names += (names.empty() ? "\"" : " or \"") +
-               std::string(model::ToString(k)) + "\"";
-    r.Fail(key, "belongs to kind " + names);
-  }
+  RequireOwner(&r, "bandwidth_hz", "kind", s->kind,
+               {Kind::kPiVelocity, Kind::kPosition});
+  for (const char* key : {"integral_time_s", "setpoint_weight"})
+    RequireOwner(&r, key, "kind", s->kind, {Kind::kPiVelocity});
+  RequireOwner(&r, "damping_ratio", "kind", s->kind, {Kind::kPosition});
+  RequireOwner(&r, "gain_per_s", "kind", s->kind, {Kind::kComputedTorque});
   std::string error;
   r.Require(s->IsValid(&error), error);
   r.Finish();
@@ -375,14 +380,7 @@ KfEstimatorConfig ReadKfEstimator(Reader r, double prior_k_f) {
   if (e.min_force_N > 1e6) r.Fail("min_force_N", "must be <= 1e6");
   using Type = KfEstimatorType;
   auto only_for = [&](const char* key, std::initializer_list<Type> types) {
-    if (!r.Has(key) ||
-        std::find(types.begin(), types.end(), e.type) != types.end())
-      return;
-    std::string names;
-    for (Type t : types)
-      names +=
-          (names.empty() ? "\"" : " or \"") + std::string(ToString(t)) + "\"";
-    r.Fail(key, "belongs to type " + names);
+    RequireOwner(&r, key, "type", e.type, types);
   };
   for (const char* key : {"forgetting", "reset_innovation_N"})
     only_for(key, {Type::kRls, Type::kHuntCrossley});
