@@ -48,6 +48,7 @@ endfunction()
 add_mfstudy_tests(control_tests
   SOURCES
     control/adaptive_kf_estimator_test.cc
+    control/force_loop_model_test.cc
     control/hunt_crossley_kf_estimator_test.cc
     control/jmpi_controller_test.cc
     control/kf_estimator_factory_test.cc
