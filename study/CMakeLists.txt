@@ -23,6 +23,7 @@ target_link_libraries(mfstudy_identify PUBLIC mfstudy_contact_law PRIVATE Ceres:
 
 # One run: the loop, its controllers, sensors, reference, log and metrics.
 add_library(mfstudy_run
+  run/force_loop_prediction.cc run/force_stability.cc
   run/jmpi_tick_controller.cc run/link_clearance.cc run/metrics.cc run/reference.cc
   run/rnn_tick_controller.cc run/run_log.cc run/run_metrics.cc run/run_outcome.cc run/runner.cc run/sensors.cc
   run/stiffness_segments.cc run/task_state.cc run/tick_controller.cc)

@@ -131,6 +131,7 @@ add_mfstudy_tests(study_tests
     study/page/html_page_test.cc
     study/page/page_browser_test.cc
     study/run/certified_run_test.cc
+    study/run/force_stability_test.cc
     study/run/hostile_runs_test.cc
     study/run/link_clearance_test.cc
     study/run/online_kf_study_test.cc
@@ -148,6 +149,7 @@ add_mfstudy_tests(study_tests
 
 add_mfstudy_suite(paper_study_test study/run/paper_study_test.cc mfstudy_run mfstudy_case_report)
 add_mfstudy_suite(dynamic_study_test study/run/dynamic_study_test.cc mfstudy_run)
+add_mfstudy_suite(stability_study_test study/run/stability_study_test.cc mfstudy_run mfstudy_case_report)
 add_mfstudy_suite(planar_fixed_point_test study/run/planar_fixed_point_test.cc mfstudy_run)
 
 # The shipped scripts that run a study in shards on GNU parallel and on a

@@ -22,6 +22,7 @@ constexpr const char* kWithinEncoderError =
 std::string Label(const std::string& group) {
   static const std::map<std::string, std::string> kLabels = {
       {"failed", "failed (could not start or go on)"},
+      {"force_stability", "the force loop did not converge"},
       {"infeasible_ticks",
        "ticks with no feasible command (least squares used)"},
       {"max_iterations_ticks", "ticks whose solve ran out of iterations"},
@@ -33,6 +34,8 @@ std::string Label(const std::string& group) {
       {"joint_position", "joint position beyond its bounds"},
       {"joint_velocity", "joint velocity beyond its bounds"},
       {"joint_torque", "contact torque beyond its bounds"},
+      {"servo_saturated", "the servo clamped a motor"},
+      {"servo_tracking", "a joint missed its commanded speed"},
       {kWithinEncoderError,
        "joint position past its bounds within the encoders' error only"}};
   const auto it = kLabels.find(group);
@@ -84,8 +87,8 @@ json GroupNotOkRuns(const std::vector<const RunConfig*>& configs,
     if (worst && (g["worst"].is_null() || *worst > g["worst"].get<double>()))
       g["worst"] = *worst;
     for (const ReasonTag& t : run.reason_kinds)
-      if (ToString(t.kind) == group ||
-          (group == kWithinEncoderError && t.kind == ReasonKind::kJointPosition))
+      if (ToString(t.kind) == group || (group == kWithinEncoderError &&
+                                        t.kind == ReasonKind::kJointPosition))
         g["unit"] = t.unit;
   }
   json out = json::array();

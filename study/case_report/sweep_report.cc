@@ -139,7 +139,126 @@ std::string Stem(const std::string& key) {
   return s;
 }
 
+json ToJson(const StabilityRow& r) {
+  auto value = [](const std::optional<double>& v) {
+    return v ? json(*v) : json();
+  };
+  return {{"delay_ticks", r.delay_ticks},
+          {"runs", r.runs},
+          {"converging", r.converging},
+          {"limit_cycle", r.limit_cycle},
+          {"diverging", r.diverging},
+          {"predicted_critical_ratio", value(r.predicted_critical_ratio)},
+          {"last_converging_ratio", value(r.last_converging_ratio)},
+          {"first_not_converging_ratio", value(r.first_not_converging_ratio)}};
+}
+
+// The stability map: each run a dot at its ratio and delay, coloured by
+// verdict; the model's boundary dashed over it.
+report::LinePlot MakeStabilityMap(const std::string& case_name,
+                                  const std::vector<StabilityCell>& cells,
+                                  const std::vector<StabilityRow>& rows) {
+  report::LinePlot p;
+  p.title = case_name + ": stability map";
+  p.x_label = "k_f / estimated k_f";
+  p.y_label = "delay [ticks]";
+  p.log_x = true;
+  const std::pair<StabilityVerdict, const char*> kColors[] = {
+      {StabilityVerdict::kConverging, "#2ca02c"},
+      {StabilityVerdict::kLimitCycle, "#ff7f0e"},
+      {StabilityVerdict::kDiverging, "#d62728"}};
+  for (const auto& [verdict, color] : kColors) {
+    report::Series s;
+    s.label = std::string(ToString(verdict));
+    for (const StabilityCell& c : cells) {
+      if (c.verdict != verdict) continue;
+      s.x.push_back(c.ratio);
+      s.y.push_back(c.delay_ticks);
+    }
+    if (s.x.empty()) continue;
+    p.series.push_back(std::move(s));
+    p.points.push_back(true);
+    p.point_colors.push_back(color);
+  }
+  report::Series boundary;
+  boundary.label = "loop model's boundary";
+  for (const StabilityRow& r : rows) {
+    if (!r.predicted_critical_ratio ||
+        !std::isfinite(*r.predicted_critical_ratio))
+      continue;
+    boundary.x.push_back(*r.predicted_critical_ratio);
+    boundary.y.push_back(r.delay_ticks);
+  }
+  if (!boundary.x.empty()) {
+    p.series.push_back(std::move(boundary));
+    p.points.push_back(false);
+    p.dashed_tail = 1;
+  }
+  // A margin round the cells, so the first and last rows and columns are not
+  // drawn on the frame.
+  double lo = INFINITY, hi = 0;
+  int top = 0;
+  for (const StabilityCell& c : cells) {
+    lo = std::min(lo, c.ratio);
+    hi = std::max(hi, c.ratio);
+    top = std::max(top, c.delay_ticks);
+  }
+  p.axes_range = {lo / 1.5, hi * 1.5, -0.5, top + 0.5};
+  return p;
+}
+
 }  // namespace
+
+std::vector<StabilityCell> CollectStabilityCells(
+    const std::vector<const RunConfig*>& configs, const CaseResults& runs) {
+  std::vector<StabilityCell> cells;
+  for (const RunConfig* c : configs) {
+    const std::optional<ForceStabilityMetrics>& f =
+        runs.at(c->run_name).metrics.force_stability;
+    if (!f) continue;
+    StabilityCell cell;
+    cell.ratio = c->plant.contact.stiffness_N_per_m / c->controller.k_f_N_per_m;
+    cell.delay_ticks = c->delay.command_ticks + c->delay.measurement_ticks;
+    cell.verdict = f->verdict;
+    if (f->predicted) cell.critical_ratio = f->predicted->critical_ratio;
+    cells.push_back(cell);
+  }
+  return cells;
+}
+
+std::vector<StabilityRow> CalcStabilityRows(
+    const std::vector<StabilityCell>& cells) {
+  std::set<double> ratios;
+  std::map<int, std::vector<const StabilityCell*>> by_delay;
+  for (const StabilityCell& c : cells) {
+    ratios.insert(c.ratio);
+    by_delay[c.delay_ticks].push_back(&c);
+  }
+  std::vector<StabilityRow> rows;
+  if (ratios.size() < 2) return rows;
+  for (auto& [delay, members] : by_delay) {
+    std::sort(members.begin(), members.end(),
+              [](const StabilityCell* a, const StabilityCell* b) {
+                return a->ratio < b->ratio;
+              });
+    StabilityRow row;
+    row.delay_ticks = delay;
+    for (const StabilityCell* c : members) {
+      ++row.runs;
+      row.converging += c->verdict == StabilityVerdict::kConverging;
+      row.limit_cycle += c->verdict == StabilityVerdict::kLimitCycle;
+      row.diverging += c->verdict == StabilityVerdict::kDiverging;
+      if (c->critical_ratio) row.predicted_critical_ratio = c->critical_ratio;
+      if (row.first_not_converging_ratio) continue;
+      if (c->verdict == StabilityVerdict::kConverging)
+        row.last_converging_ratio = c->ratio;
+      else
+        row.first_not_converging_ratio = c->ratio;
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
 
 json ExplainLimitException(const RunConfig& c, const RunResult& r) {
   const ViolationTicks& v = r.metrics.violations;
@@ -287,6 +406,13 @@ json SummarizeSweep(const std::vector<const RunConfig*>& configs,
   }
   summary["torque_reduction"] = reduction;
   summary["failing"] = failing;
+  const std::vector<StabilityRow> rows =
+      CalcStabilityRows(CollectStabilityCells(configs, runs));
+  if (!rows.empty()) {
+    json j = json::array();
+    for (const StabilityRow& r : rows) j.push_back(ToJson(r));
+    summary["stability"] = {{"rows", j}};
+  }
   return summary;
 }
 
@@ -376,6 +502,14 @@ json WriteSweepFigures(const std::string& case_name,
                 ", by status");
     }
   }
+  const std::vector<StabilityCell> cells = CollectStabilityCells(configs, runs);
+  const std::vector<StabilityRow> rows = CalcStabilityRows(cells);
+  if (!rows.empty())
+    write(MakeStabilityMap(case_name, cells, rows),
+          case_name + "_sweep_stability_map",
+          "Stability map: each run at its k_f / k̂_f and delay, green "
+          "converging, orange limit cycle, red diverging; dashed, the loop "
+          "model's boundary (docs/stability.md)");
   report::DrawPlots(dir.string(), stems);
   return figures;
 }

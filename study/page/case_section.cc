@@ -109,6 +109,13 @@ std::string StatusCounts(const SolverSummary& s) {
   return counts;
 }
 
+// The force loop's verdict and growth rate; empty for a run without one.
+std::string ForceLoopCell(const std::optional<ForceStabilityMetrics>& f) {
+  if (!f) return "";
+  return Escape(std::string(ToString(f->verdict))) + " (" +
+         Format(json(f->growth_rate_per_s)) + ")";
+}
+
 void WriteRunsTable(const std::string& case_name, const json& cs,
                     const CaseResults& runs, std::ostream& out) {
   out << "<div class=\"wide\"><table><tr><th>run</th><th>status</th>"
@@ -117,7 +124,8 @@ void WriteRunsTable(const std::string& case_name, const json& cs,
          "<th>max position error [m]</th><th>max force error [N]</th>"
          "<th>same since first contact [m], [N]</th>"
          "<th>first contact [s]</th><th>contact losses (time lost [s])</th>"
-         "<th>violations q / q̇ / τ [ticks]</th>"
+         "<th>force loop (growth [1/s])</th><th>violations q / q̇ / τ "
+         "[ticks]</th>"
          "<th>RNN–exact gap [rad/s]</th><th>KKT residual</th>"
          "<th>settled TV of ω [rad/s²]</th><th>solver ticks</th>"
          "<th>wall [s]</th><th>files</th></tr>\n";
@@ -143,6 +151,7 @@ void WriteRunsTable(const std::string& case_name, const json& cs,
         << Format(GetScalarMetric(m, ScalarMetric::kFirstContact))
         << "</td><td>" << Format(json(m.contact.losses)) << " ("
         << Format(json(m.contact.lost_s)) << ")</td><td>"
+        << ForceLoopCell(m.force_stability) << "</td><td>"
         << Format(json(v.joint_position)) << " / "
         << Format(json(v.joint_velocity)) << " / "
         << Format(json(v.joint_torque)) << "</td><td>" << Format(m.rnn_gap_max)

@@ -87,6 +87,27 @@ void WriteTorqueReduction(json s, std::ostream& out) {
         << " to " << Format(t["max"]) << ".</p>\n";
 }
 
+// Per delay of a stability map: the verdicts, the loop model's boundary and
+// the simulated one (docs/stability.md).
+void WriteStabilityRows(const json& s, std::ostream& out) {
+  if (!s.contains("stability")) return;
+  out << "<p>The force loop's stability, by delay: the loop model's critical "
+         "k<sub>f</sub>/k̂<sub>f</sub> and the simulated boundary, between "
+         "the largest ratio that converged and the smallest that did "
+         "not.</p>\n<table><tr><th>delay [ticks]</th><th>runs</th>"
+         "<th>converging</th><th>limit cycle</th><th>diverging</th>"
+         "<th>model's boundary</th><th>simulated boundary</th></tr>\n";
+  for (json r : s["stability"].value("rows", json::array()))
+    out << "<tr><td>" << Format(r["delay_ticks"]) << "</td><td>"
+        << Format(r["runs"]) << "</td><td>" << Format(r["converging"])
+        << "</td><td>" << Format(r["limit_cycle"]) << "</td><td>"
+        << Format(r["diverging"]) << "</td><td>"
+        << Format(r["predicted_critical_ratio"]) << "</td><td>"
+        << Format(r["last_converging_ratio"]) << " – "
+        << Format(r["first_not_converging_ratio"]) << "</td></tr>\n";
+  out << "</table>\n";
+}
+
 void WriteFailing(const json& s, std::ostream& out) {
   const json failing = s.value("failing", json::array());
   if (!failing.empty()) {
@@ -129,6 +150,7 @@ void WriteSweep(const std::string& case_name, const json& cs,
   WriteNotOkGroups(cs.value("not_ok_by_reason", json::array()), out);
   WriteLimitExceptions(case_name, s, out);
   WriteTorqueReduction(s, out);
+  WriteStabilityRows(s, out);
   WriteFailing(s, out);
   WriteFigures(cs, out);
 }

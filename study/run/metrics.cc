@@ -7,6 +7,8 @@
 #include <map>
 #include <optional>
 
+#include "study/run/force_loop_prediction.h"
+#include "study/run/force_stability.h"
 #include "study/run/stiffness_segments.h"
 
 namespace mfstudy::study {
@@ -34,16 +36,13 @@ struct BoundChannel {
 };
 const BoundChannel kBoundChannels[] = {
     {&ViolationTicks::joint_position, "joint position", "rad",
-     JointBound::kQMin, JointBound::kQMax,
-     &TickRecord::q, &control::JointBounds::q_min,
-     &control::JointBounds::q_max},
+     JointBound::kQMin, JointBound::kQMax, &TickRecord::q,
+     &control::JointBounds::q_min, &control::JointBounds::q_max},
     {&ViolationTicks::joint_velocity, "joint velocity", "rad/s",
-     JointBound::kDqMin, JointBound::kDqMax,
-     &TickRecord::dq, &control::JointBounds::dq_min,
-     &control::JointBounds::dq_max},
-    {&ViolationTicks::joint_torque, "joint torque", "N m",
-     JointBound::kTauMin, JointBound::kTauMax,
-     &TickRecord::tau, &control::JointBounds::tau_min,
+     JointBound::kDqMin, JointBound::kDqMax, &TickRecord::dq,
+     &control::JointBounds::dq_min, &control::JointBounds::dq_max},
+    {&ViolationTicks::joint_torque, "joint torque", "N m", JointBound::kTauMin,
+     JointBound::kTauMax, &TickRecord::tau, &control::JointBounds::tau_min,
      &control::JointBounds::tau_max}};
 
 std::string Format(const char* format, double a, double b = 0, double c = 0) {
@@ -112,6 +111,26 @@ struct BoundSide {
   std::vector<LimitEvent> events;  // at most kMaxLimitEvents
 };
 
+// A target that does not move on a material that does not change: the only
+// runs whose lasting oscillation is the loop's own rather than its answer to
+// the reference or the material.
+bool HasConstantTarget(const RunConfig& cfg) {
+  const model::ContactParams& law = cfg.plant.contact;
+  return cfg.reference.type == ReferenceType::kFixedPoint &&
+         cfg.reference.force_amplitude == 0 && law.stiffness_schedule.empty() &&
+         law.stiffness_regions.empty();
+}
+
+// The verdict's floor is what the force sensor cannot resolve (4 σ of its
+// noise and its quantum); a growth counts above the run's force band.
+StabilityOptions MakeStabilityOptions(const RunConfig& cfg) {
+  StabilityOptions o;
+  o.floor_N = std::max(o.floor_N, 4 * cfg.sensors.force_noise_N +
+                                      cfg.sensors.force_quantization_N);
+  o.growth_band_N = cfg.report.force_band_N;
+  return o;
+}
+
 }  // namespace
 
 struct RunAnalysis::State {
@@ -122,6 +141,8 @@ struct RunAnalysis::State {
     if (cfg.controller.k_f_estimator || !law.stiffness_schedule.empty() ||
         !law.stiffness_regions.empty() || cfg.report.k_f_segments)
       segments.emplace(cfg);
+    if (HasConstantTarget(cfg))
+      stability.emplace(MakeStabilityOptions(cfg), cfg.tick_s());
   }
   const RunConfig& cfg;
   size_t count{0};
@@ -137,6 +158,8 @@ struct RunAnalysis::State {
   std::optional<Previous> last;
   Eigen::VectorXd last_w, before_last_w;
   ContactTracker contact;
+  // The force loop's verdict, for a run with a constant target.
+  std::optional<ForceStabilityMonitor> stability;
   // ‖τ‖: its sum, its integral, its sum over the steady part.
   double sum_tau{0}, j_tau{0}, steady_sum{0};
   long steady_count{0};
@@ -311,6 +334,8 @@ void RunAnalysis::Add(const TickRecord& r) {
   s.AddChattering(r);
   s.AddLimitEvents(&r);
   s.AddKf(r);
+  if (s.stability)
+    s.stability->Add(r.t_s, r.depth_m > 0, r.force_N - r.force_desired_N);
   s.last = State::Previous{r.t_s, r.tau_norm_Nm};
   s.before_last_w.swap(s.last_w);  // no allocation once both are sized
   s.last_w = r.omega;
@@ -318,6 +343,10 @@ void RunAnalysis::Add(const TickRecord& r) {
 }
 
 size_t RunAnalysis::ticks() const { return state_->count; }
+
+bool RunAnalysis::force_diverged() const {
+  return state_->stability && state_->stability->diverged();
+}
 
 ContactSummary RunAnalysis::contact() const {
   return state_->contact.Summary();
@@ -327,6 +356,10 @@ std::vector<RunReason> RunAnalysis::physical_reasons() const {
   const State& s = *state_;
   std::vector<RunReason> reasons;
   if (s.count == 0) return reasons;
+  if (s.stability)
+    if (const auto verdict = s.stability->Calc())
+      if (auto reason = StabilityReason(*verdict))
+        reasons.push_back(std::move(*reason));
   const ContactSummary c = contact();
   if (c.first_contact_s < 0)
     reasons.push_back({"never touched the surface",
@@ -378,7 +411,7 @@ std::vector<RunReason> RunAnalysis::physical_reasons() const {
 }
 
 RunMetrics RunAnalysis::metrics(const SolverSummary& solver,
-                               double wall_s) const {
+                                double wall_s) const {
   const State& s = *state_;
   const RunConfig& cfg = s.cfg;
   RunMetrics m;
@@ -420,6 +453,8 @@ RunMetrics RunAnalysis::metrics(const SolverSummary& solver,
   k.recovery_band_N = cfg.report.recovery_band_N;
   k.recovery_s = cfg.report.recovery_s;
   if (s.segments) k.segments = s.segments->segments();
+  if (s.stability) m.force_stability = s.stability->Calc();
+  if (m.force_stability) m.force_stability->predicted = PredictForceLoop(cfg);
   m.simulated_s = t_end;
   m.wall_s = wall_s;
   return m;

@@ -24,13 +24,17 @@ class RunAnalysis {
 
   /// Records added.
   size_t ticks() const;
+  /// Whether the force loop has diverged (study/run/force_stability.h): the
+  /// run stops there.
+  bool force_diverged() const;
   ContactSummary contact() const;
   /// Why a run whose every tick was solved is still not ok
   /// (docs/outputs.md): it never touched the surface; it started inside it,
   /// pressing harder than twice the desired normal force plus 1 N (a start
   /// that already presses about as asked is a start in contact, not a
   /// mistake); it lost contact after the first; a link went into the
-  /// surface; or it left a joint bound by more than kViolationTolerance.
+  /// surface; or it left a joint bound by more than kViolationTolerance; or,
+  /// for a constant target, its force loop did not converge.
   /// Empty when none holds.
   std::vector<RunReason> physical_reasons() const;
   /// The metrics of the records added (documented in docs/outputs.md), with

@@ -290,6 +290,73 @@ json ToJson(const StiffnessSegment& s) {
           {"offline_fit", ToJson(s.offline_fit)}};
 }
 
+std::string_view ToString(StabilityVerdict verdict) {
+  switch (verdict) {
+    case StabilityVerdict::kConverging:
+      return "converging";
+    case StabilityVerdict::kLimitCycle:
+      return "limit_cycle";
+    case StabilityVerdict::kDiverging:
+      return "diverging";
+  }
+  return "unknown";
+}
+
+std::optional<StabilityVerdict> ParseStabilityVerdict(std::string_view name) {
+  for (StabilityVerdict v :
+       {StabilityVerdict::kConverging, StabilityVerdict::kLimitCycle,
+        StabilityVerdict::kDiverging})
+    if (ToString(v) == name) return v;
+  return std::nullopt;
+}
+
+json ToJson(const ForceStabilityMetrics& f) {
+  json j = {{"verdict", std::string(ToString(f.verdict))},
+            {"growth_rate_per_s", f.growth_rate_per_s},
+            {"frequency_hz", OrNull(f.frequency_hz)},
+            {"first_envelope_N", f.first_envelope_N},
+            {"last_envelope_N", f.last_envelope_N},
+            {"windows", f.windows},
+            {"window_ticks", f.window_ticks},
+            {"floor_N", f.floor_N},
+            {"since_s", f.since_s},
+            {"stopped_at_s", OrNull(f.stopped_at_s)},
+            {"predicted", json()}};
+  if (const auto& p = f.predicted)
+    j["predicted"] = {
+        {"ratio", p->ratio},
+        {"root_radius", p->root_radius},
+        {"growth_rate_per_s", p->growth_rate_per_s},
+        {"critical_ratio", OrNull(std::isfinite(p->critical_ratio)
+                                      ? std::optional<double>(p->critical_ratio)
+                                      : std::nullopt)}};
+  return j;
+}
+
+ForceStabilityMetrics ForceStabilityFromJson(const json& j) {
+  ForceStabilityMetrics f;
+  const std::string name = j.at("verdict").get<std::string>();
+  const std::optional<StabilityVerdict> verdict = ParseStabilityVerdict(name);
+  if (!verdict) throw std::runtime_error("unknown stability verdict " + name);
+  f.verdict = *verdict;
+  f.growth_rate_per_s = Real(j.at("growth_rate_per_s"));
+  f.frequency_hz = Nullable(j.at("frequency_hz"));
+  f.first_envelope_N = Real(j.at("first_envelope_N"));
+  f.last_envelope_N = Real(j.at("last_envelope_N"));
+  f.windows = Count(j.at("windows"));
+  f.window_ticks = Count(j.at("window_ticks"));
+  f.floor_N = Real(j.at("floor_N"));
+  f.since_s = Real(j.at("since_s"));
+  f.stopped_at_s = Nullable(j.at("stopped_at_s"));
+  if (const json& p = j.at("predicted"); !p.is_null())
+    f.predicted = ForceStabilityMetrics::Prediction{
+        Real(p.at("ratio")), Real(p.at("root_radius")),
+        Real(p.at("growth_rate_per_s")),
+        Number(p.at("critical_ratio"),
+               std::numeric_limits<double>::infinity())};
+  return f;
+}
+
 json ToJson(const RunMetrics& m) {
   json j;
   j["steady_tau_norm_Nm"] = m.steady_tau_norm_Nm;
@@ -336,6 +403,8 @@ json ToJson(const RunMetrics& m) {
         {"speed_error_bound_rad_per_s", s->speed_error_bound_rad_per_s},
         {"saturated_ticks", s->saturated_ticks},
         {"first_saturated_s", s->first_saturated_s}};
+  if (const std::optional<ForceStabilityMetrics>& f = m.force_stability)
+    j["force_stability"] = ToJson(*f);
   j["simulated_s"] = m.simulated_s;
   j["wall_s"] = m.wall_s;
   return j;
@@ -387,6 +456,8 @@ RunMetrics RunMetricsFromJson(const json& j) {
                            Count(s.at("saturated_ticks")),
                            Real(s.at("first_saturated_s"))};
   }
+  if (j.contains("force_stability"))
+    m.force_stability = ForceStabilityFromJson(j.at("force_stability"));
   m.simulated_s = Real(j.at("simulated_s"));
   m.wall_s = Real(j.at("wall_s"));
   return m;

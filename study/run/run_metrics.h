@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "control/rnn_solver.h"
@@ -151,6 +152,40 @@ struct ServoMetrics {
   double first_saturated_s{0};
 };
 
+/// How the force loop behaved after the first contact, from the logged
+/// normal force error (study/run/force_stability.h has the rule); present
+/// for runs with a constant target (a fixed point, no force variation).
+enum class StabilityVerdict { kConverging, kLimitCycle, kDiverging };
+std::string_view ToString(StabilityVerdict verdict);
+std::optional<StabilityVerdict> ParseStabilityVerdict(std::string_view name);
+
+struct ForceStabilityMetrics {
+  StabilityVerdict verdict{StabilityVerdict::kConverging};
+  /// The slope of ln(envelope) against time over the fitted windows [1/s].
+  double growth_rate_per_s{0};
+  /// From the error's turning points in the windows above the floor; nullopt
+  /// where there were fewer than two.
+  std::optional<double> frequency_hz;
+  /// The envelope (half the error's range) of the first and last windows [N].
+  double first_envelope_N{0}, last_envelope_N{0};
+  /// The windows analysed, their length [ticks], and the floor below which a
+  /// window counts as settled [N].
+  long windows{0};
+  long window_ticks{0};
+  double floor_N{0};
+  /// The first contact: where the analysis starts.
+  double since_s{0};
+  /// Where the run was stopped because the loop diverged.
+  std::optional<double> stopped_at_s;
+  /// The loop model's prediction (control/force_loop_model.h) at the run's
+  /// r = k_f / k̂_f; nullopt where the run's loop is not modelled (docs/
+  /// stability.md).
+  struct Prediction {
+    double ratio{0}, root_radius{0}, growth_rate_per_s{0}, critical_ratio{0};
+  };
+  std::optional<Prediction> predicted;
+};
+
 struct RunMetrics {
   double steady_tau_norm_Nm{0}, mean_tau_norm_Nm{0}, J_tau_Nms{0};
   /// After settle_s.
@@ -169,6 +204,8 @@ struct RunMetrics {
   KfEstimateMetrics k_f_estimate;
   /// A servo plant's; nullopt when the joints were prescribed.
   std::optional<ServoMetrics> servo;
+  /// nullopt where the run's target moves or the tool never touched.
+  std::optional<ForceStabilityMetrics> force_stability;
   double simulated_s{0}, wall_s{0};
 };
 
@@ -194,11 +231,13 @@ nlohmann::json ToJson(const RunMetrics& m);
 nlohmann::json ToJson(const LimitEvent& e);
 nlohmann::json ToJson(const std::vector<LimitEvent>& events);
 nlohmann::json ToJson(const StiffnessSegment& s);
+nlohmann::json ToJson(const ForceStabilityMetrics& f);
 
 // Each throws std::runtime_error (or nlohmann::json's exceptions) on a key
 // missing or of the wrong type.
 SolverSummary SolverSummaryFromJson(const nlohmann::json& j);
 RunMetrics RunMetricsFromJson(const nlohmann::json& j);
+ForceStabilityMetrics ForceStabilityFromJson(const nlohmann::json& j);
 LimitEvent LimitEventFromJson(const nlohmann::json& j);
 std::vector<LimitEvent> LimitEventsFromJson(const nlohmann::json& j);
 

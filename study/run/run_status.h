@@ -26,6 +26,8 @@ enum class RunStatus { kOk, kDegraded, kFailed };
 enum class ReasonKind {
   /// The run could not start or go on.
   kFailed,
+  /// The force loop kept oscillating or diverged (metrics.force_stability).
+  kForceStability,
   /// Ticks the controller's QP had no feasible point on.
   kInfeasibleTicks,
   /// Ticks whose solve spent its iteration budget.
@@ -48,20 +50,14 @@ enum class ReasonKind {
   /// than the bound.
   kServoTracking,
 };
-inline constexpr std::array<ReasonKind, 13> kReasonKinds = {
-    ReasonKind::kFailed,
-    ReasonKind::kInfeasibleTicks,
-    ReasonKind::kMaxIterationsTicks,
-    ReasonKind::kNonFiniteTicks,
-    ReasonKind::kNeverTouched,
-    ReasonKind::kStartsInside,
-    ReasonKind::kLostContact,
-    ReasonKind::kLinkInSurface,
-    ReasonKind::kJointPosition,
-    ReasonKind::kJointVelocity,
-    ReasonKind::kJointTorque,
-    ReasonKind::kServoSaturated,
-    ReasonKind::kServoTracking};
+inline constexpr std::array<ReasonKind, 14> kReasonKinds = {
+    ReasonKind::kFailed,          ReasonKind::kForceStability,
+    ReasonKind::kInfeasibleTicks, ReasonKind::kMaxIterationsTicks,
+    ReasonKind::kNonFiniteTicks,  ReasonKind::kNeverTouched,
+    ReasonKind::kStartsInside,    ReasonKind::kLostContact,
+    ReasonKind::kLinkInSurface,   ReasonKind::kJointPosition,
+    ReasonKind::kJointVelocity,   ReasonKind::kJointTorque,
+    ReasonKind::kServoSaturated,  ReasonKind::kServoTracking};
 
 // The names are the file format (results.json, a study's paper block):
 // header-only, so the study reader checks them without the run's library.
@@ -87,6 +83,8 @@ inline std::string_view ToString(ReasonKind kind) {
   switch (kind) {
     case ReasonKind::kFailed:
       return "failed";
+    case ReasonKind::kForceStability:
+      return "force_stability";
     case ReasonKind::kInfeasibleTicks:
       return "infeasible_ticks";
     case ReasonKind::kMaxIterationsTicks:

@@ -565,6 +565,11 @@ RunOutcome Simulate(const RunConfig& cfg, const ProgressFn& progress,
     if (!IsRegular(ctl.status) && out.message.empty())
       out.message = At(t) + std::string(control::ToString(ctl.status)) + " " +
                     ctl.message;
+    if (analysis->force_diverged()) {
+      if (out.message.empty())
+        out.message = At(t) + "the force loop diverged; the run stops there";
+      break;
+    }
     if (k == num_ticks) break;
     if (const auto error = loop.Advance(ctl, (k + 1) * dt)) {
       failed = true;
