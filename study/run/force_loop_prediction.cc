@@ -56,6 +56,8 @@ std::optional<ForceStabilityMetrics::Prediction> PredictForceLoop(
   p.root_radius = control::CalcRootRadius(*o, p.ratio);
   p.growth_rate_per_s = std::log(p.root_radius) / o->tick_s;
   p.critical_ratio = control::CalcCriticalRatio(*o);
+  if (o->servo)
+    p.contact_frequency_rad_per_s = o->servo_loop.contact_frequency_rad_per_s;
   return p;
 }
 

@@ -322,14 +322,16 @@ json ToJson(const ForceStabilityMetrics& f) {
             {"since_s", f.since_s},
             {"stopped_at_s", OrNull(f.stopped_at_s)},
             {"predicted", json()}};
-  if (const auto& p = f.predicted)
+  if (const auto& p = f.predicted) {
+    const bool bounded = std::isfinite(p->critical_ratio);
     j["predicted"] = {
         {"ratio", p->ratio},
         {"root_radius", p->root_radius},
         {"growth_rate_per_s", p->growth_rate_per_s},
-        {"critical_ratio", OrNull(std::isfinite(p->critical_ratio)
-                                      ? std::optional<double>(p->critical_ratio)
-                                      : std::nullopt)}};
+        {"critical_ratio", bounded ? json(p->critical_ratio) : json()},
+        {"contact_frequency_rad_per_s",
+         OrNull(p->contact_frequency_rad_per_s)}};
+  }
   return j;
 }
 
@@ -352,8 +354,8 @@ ForceStabilityMetrics ForceStabilityFromJson(const json& j) {
     f.predicted = ForceStabilityMetrics::Prediction{
         Real(p.at("ratio")), Real(p.at("root_radius")),
         Real(p.at("growth_rate_per_s")),
-        Number(p.at("critical_ratio"),
-               std::numeric_limits<double>::infinity())};
+        Number(p.at("critical_ratio"), std::numeric_limits<double>::infinity()),
+        Nullable(p.at("contact_frequency_rad_per_s"))};
   return f;
 }
 

@@ -182,6 +182,8 @@ struct ForceStabilityMetrics {
   /// stability.md).
   struct Prediction {
     double ratio{0}, root_radius{0}, growth_rate_per_s{0}, critical_ratio{0};
+    /// A servo plant's: the contact's spring through the arm's inertia.
+    std::optional<double> contact_frequency_rad_per_s;
   };
   std::optional<Prediction> predicted;
 };

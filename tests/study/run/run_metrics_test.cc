@@ -62,6 +62,18 @@ RunResult FullResult() {
                          std::nullopt};
   m.k_f_estimate.segments = {seg, too_few};
   m.servo = ServoMetrics{0.2, 3.5, 0.1, 4, 0.25};
+  ForceStabilityMetrics f;
+  f.verdict = StabilityVerdict::kLimitCycle;
+  f.growth_rate_per_s = -0.5;
+  f.first_envelope_N = 10;
+  f.last_envelope_N = 9;
+  f.windows = 80;
+  f.window_ticks = 25;
+  f.floor_N = 1e-6;
+  f.since_s = 0.01;
+  f.predicted = ForceStabilityMetrics::Prediction{
+      300, 1.05, 48.8, std::numeric_limits<double>::infinity(), 577};
+  m.force_stability = f;
   m.simulated_s = 1;
   m.wall_s = 0.5;
   r.limit_events = {
@@ -85,6 +97,13 @@ TEST(RunMetricsTest, EachTypeReadsBackAsWritten) {
   EXPECT_EQ(back.metrics.since_contact->orientation_rad, 0.02);
   EXPECT_EQ(back.limit_events.at(0).bound, JointBound::kQMin);
   EXPECT_EQ(back.metrics.servo->saturated_ticks, 4);
+  EXPECT_EQ(back.metrics.force_stability->verdict,
+            StabilityVerdict::kLimitCycle);
+  EXPECT_FALSE(back.metrics.force_stability->frequency_hz);
+  EXPECT_TRUE(
+      j["metrics"]["force_stability"]["predicted"]["critical_ratio"].is_null());
+  EXPECT_EQ(back.metrics.force_stability->predicted->critical_ratio,
+            std::numeric_limits<double>::infinity());
   EXPECT_FALSE(back.metrics.k_f_estimate.segments[1].offline_fit.values);
   EXPECT_FALSE(back.metrics.k_f_estimate.segments[0]
                    .offline_fit.values->rms_N.has_value());
@@ -95,6 +114,7 @@ TEST(RunMetricsTest, EachTypeReadsBackAsWritten) {
   EXPECT_TRUE(b["metrics"]["max_position_error_since_contact_m"].is_null());
   EXPECT_FALSE(b["metrics"].contains("rnn_gap_max"));
   EXPECT_FALSE(b["metrics"].contains("servo"));  // prescribed joints
+  EXPECT_FALSE(b["metrics"].contains("force_stability"));
   EXPECT_EQ(b["solver"],
             (json{{"ticks", 0}, {"status_counts", json::object()}}));
   EXPECT_EQ(ToJson(RunResultFromJson(b)), b);
