@@ -372,8 +372,11 @@ json SummarizeSweep(const std::vector<const RunConfig*>& configs,
         const std::string why = exceptions.back()["explanation"];
         explained[why] = explained[why].get<int>() + 1;
       }
-      force += m.settled.normal_force_N <= c->report.force_band_N;
-      position += m.settled.position_m <= c->report.position_band_m;
+      // A run that ended before settle_s (failed, or stopped diverging) has
+      // no settled error to be within a band.
+      const bool settled = m.simulated_s >= c->settle_s;
+      force += settled && m.settled.normal_force_N <= c->report.force_band_N;
+      position += settled && m.settled.position_m <= c->report.position_band_m;
       contact += m.contact.first_contact_s >= 0 && m.contact.losses == 0;
     }
     groups.push_back(

@@ -197,5 +197,55 @@ TEST(SweepReportTest, FiguresForNumericKeys) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(SweepReportTest, StabilityRowsBracketTheSimulatedBoundary) {
+  // Delay 0: converging at r = 1, 2, 4, not at 8 (a later converging run at
+  // 16 does not move the boundary); delay 1: not converging from r = 2.
+  using V = StabilityVerdict;
+  const std::vector<StabilityCell> cells = {
+      {1, 0, V::kConverging, 6.0},  {2, 0, V::kConverging, 6.0},
+      {4, 0, V::kConverging, 6.0},  {8, 0, V::kLimitCycle, 6.0},
+      {16, 0, V::kConverging, 6.0}, {1, 1, V::kConverging, 3.0},
+      {2, 1, V::kDiverging, 3.0},   {4, 1, V::kDiverging, 3.0}};
+  const std::vector<StabilityRow> rows = CalcStabilityRows(cells);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].delay_ticks, 0);
+  EXPECT_EQ(*rows[0].last_converging_ratio, 4);
+  EXPECT_EQ(*rows[0].first_not_converging_ratio, 8);
+  EXPECT_EQ(*rows[0].predicted_critical_ratio, 6);
+  EXPECT_EQ(rows[0].converging, 4);
+  EXPECT_EQ(rows[0].limit_cycle, 1);
+  EXPECT_EQ(*rows[1].last_converging_ratio, 1);
+  EXPECT_EQ(*rows[1].first_not_converging_ratio, 2);
+  EXPECT_EQ(rows[1].diverging, 2);
+  // One ratio is no map.
+  EXPECT_TRUE(CalcStabilityRows({cells[0], cells[5]}).empty());
+
+  // From results: the summary's rows and the map among the figures.
+  Sweep s = MakeSweep();
+  for (size_t i = 0; i < s.configs.size(); ++i) {
+    RunConfig& c = s.configs[i];
+    c.plant.contact.stiffness_N_per_m = 1000;
+    c.controller.k_f_N_per_m = 1000.0 / (1 + i);
+    ForceStabilityMetrics f;
+    f.verdict = i < 3 ? V::kConverging : V::kDiverging;
+    f.predicted =
+        ForceStabilityMetrics::Prediction{1.0 + i, 1, 0, 3.5, std::nullopt};
+    s.runs.at(c.run_name).metrics.force_stability = f;
+  }
+  const json sum = SummarizeSweep(s.pointers(), s.runs);
+  const json row = sum.at("stability").at("rows").at(0);
+  EXPECT_EQ(row["last_converging_ratio"], 3.0);
+  EXPECT_EQ(row["first_not_converging_ratio"], 4.0);
+  EXPECT_EQ(row["predicted_critical_ratio"], 3.5);
+  const std::filesystem::path dir =
+      testing::UniqueTempDir("mfstudy_sweep_report_test");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const json figures = WriteSweepFigures("c", s.pointers(), s.runs, sum, dir);
+  EXPECT_EQ(figures.back()["src"], "figures/c_sweep_stability_map.png");
+  EXPECT_TRUE(std::filesystem::exists(dir / "c_sweep_stability_map.png"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace mfstudy::study
