@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.22)
 project(mfstudy VERSION 0.1.0 LANGUAGES CXX)
+# The static libraries are linked into the Python module (python/) as well as
+# the program: position independent code.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Simbody 3.7's headers do not compile as C++20 with g++ 12.
 set(CMAKE_CXX_STANDARD 17)
@@ -64,6 +67,11 @@ add_subdirectory(surfaces)
 add_subdirectory(model)
 add_subdirectory(report)
 add_subdirectory(study)
+
+option(MFSTUDY_PYTHON "Build the Python module where pybind11 is found" ON)
+if(MFSTUDY_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # libFuzzer targets: a clang build with -fsanitize=fuzzer-no-link (scripts/fuzz.sh).
 option(MFSTUDY_FUZZ "Build the libFuzzer targets (clang only)" OFF)

@@ -167,3 +167,29 @@ find_package(benchmark REQUIRED)
 add_executable(controller_bench bench/controller_bench.cc)
 target_link_libraries(controller_bench PRIVATE mfstudy_run mfstudy_certify mfstudy_identify benchmark::benchmark)
 target_compile_definitions(controller_bench PRIVATE MFSTUDY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The Python module's tests (pytest, Debian's interpreter), where the module
+# is built and numpy, pandas and pytest import; else reported skipped with
+# the reason.
+set(python_skip "")
+if(NOT MFSTUDY_PYTHON_MODULE)
+  set(python_skip "the Python module is not built (pybind11-dev, python3-dev)")
+else()
+  execute_process(COMMAND ${MFSTUDY_PYTHON_EXECUTABLE} -c "import numpy, pandas, pytest"
+                  RESULT_VARIABLE python_imports OUTPUT_QUIET ERROR_QUIET)
+  if(NOT python_imports EQUAL 0)
+    set(python_skip "numpy, pandas or pytest do not import in ${MFSTUDY_PYTHON_EXECUTABLE}")
+  endif()
+endif()
+if(python_skip STREQUAL "")
+  add_test(NAME python_module_test
+           COMMAND ${MFSTUDY_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module_test PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${MFSTUDY_PYTHON_DIR};MFSTUDY_SOURCE_DIR=${PROJECT_SOURCE_DIR};MFSTUDY_BINARY=$<TARGET_FILE:mfstudy>")
+else()
+  add_test(NAME python_module_test
+           COMMAND ${CMAKE_COMMAND} -E echo
+                   "skipped: ${python_skip} (scripts/deps.sh installs them)")
+  set_tests_properties(python_module_test PROPERTIES LABELS python SKIP_REGULAR_EXPRESSION "skipped:")
+endif()

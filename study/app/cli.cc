@@ -209,33 +209,21 @@ std::array<int, 2> FindShard(const std::string& option) {
   return {(task - first) / step + 1, count};
 }
 
-// Runs failed, plus cases whose report could not be drawn.
-int CountFailed(const nlohmann::json& results) {
-  int failed = 0;
-  for (const auto& c : results["cases"].items()) {
-    failed += c.value().contains("report_error");
-    for (const auto& r : c.value()["runs"].items())
-      failed += ParseRunStatus(r.value().at("status").get<std::string>()) ==
-                RunStatus::kFailed;
-  }
-  return failed;
-}
-
 int DoRun(const RunArgs& a) {
   const StudyConfig full = LoadStudy(a.study_path);
-  StudyConfig study = a.only.empty() ? full : SelectRuns(full, a.only);
-  const std::array<int, 2> shard = FindShard(a.shard);
-  if (shard[1] > 0) study = SelectShard(study, shard[0], shard[1]);
   StudyOptions options;
-  SetStudyIdentity(full, a.only, &options);
-  options.shard = shard;
   options.force = a.force;
-  options.out_dir = a.out_dir.empty() ? "out/" + study.name : a.out_dir;
+  options.out_dir = a.out_dir.empty() ? "out/" + full.name : a.out_dir;
   options.jobs = a.jobs;
   // A status line only where someone watches it: a terminal, not --quiet.
   options.status_line = !a.quiet && isatty(STDERR_FILENO);
-  const int failed = CountFailed(RunStudy(study, options));
-  std::cerr << "mfstudy: " << study.runs.size() << " runs, " << failed
+  const nlohmann::json results =
+      RunSelection(full, a.only, FindShard(a.shard), options);
+  size_t runs = 0;
+  for (const auto& c : results["cases"].items())
+    runs += c.value()["runs"].size();
+  const int failed = CountFailed(results);
+  std::cerr << "mfstudy: " << runs << " runs, " << failed
             << " failed; the report: " << options.out_dir << "/index.html\n";
   return failed > 0 ? 1 : 0;  // the others are published all the same
 }

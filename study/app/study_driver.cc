@@ -596,4 +596,24 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
   }
 }
 
+json RunSelection(const StudyConfig& full, const std::vector<std::string>& only,
+                  const std::array<int, 2>& shard, StudyOptions options) {
+  StudyConfig study = only.empty() ? full : SelectRuns(full, only);
+  if (shard[1] > 0) study = SelectShard(study, shard[0], shard[1]);
+  SetStudyIdentity(full, only, &options);
+  options.shard = shard;
+  return RunStudy(study, options);
+}
+
+int CountFailed(const json& results) {
+  int failed = 0;
+  for (const auto& c : results["cases"].items()) {
+    failed += c.value().contains("report_error");
+    for (const auto& r : c.value()["runs"].items())
+      failed += ParseRunStatus(r.value().at("status").get<std::string>()) ==
+                RunStatus::kFailed;
+  }
+  return failed;
+}
+
 }  // namespace mfstudy::study

@@ -53,4 +53,16 @@ void SetStudyIdentity(const StudyConfig& full,
 ///         is neither empty nor an earlier mfstudy output (publish.h).
 nlohmann::json RunStudy(const StudyConfig& study, const StudyOptions& options);
 
+/// `mfstudy run` of a whole study file: `full` narrowed to the runs `only`
+/// selects (none: all) and to shard {k, n} ({0, 0}: whole), its identity set
+/// from `full`, run by RunStudy. @throws ConfigError as the selection does.
+nlohmann::json RunSelection(const StudyConfig& full,
+                            const std::vector<std::string>& only,
+                            const std::array<int, 2>& shard,
+                            StudyOptions options);
+
+/// Runs that failed, plus cases whose report could not be drawn: what makes
+/// `mfstudy run` exit with 1.
+int CountFailed(const nlohmann::json& results);
+
 }  // namespace mfstudy::study

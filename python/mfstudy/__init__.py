@@ -1,0 +1,168 @@
+"""mfstudy from Python: studies as data, results as DataFrames.
+
+    import mfstudy
+    study = mfstudy.load_study("data/studies/paper.json")   # or a dict
+    results = study.run(out="out/paper", jobs=2)            # as `mfstudy run`
+    results.runs                                             # a DataFrame
+    one = study.simulate("planar_fixed_point/rnn")           # in memory
+    one.log                                                  # the CSV's columns
+
+docs/python.md has the whole of it. The study reader, the driver and the
+simulation are the program's own (the compiled module _mfstudy); a study
+that breaks a rule raises ConfigError with the file, key, value and rule.
+"""
+
+import json
+import os
+import re
+
+import pandas
+
+from . import _mfstudy
+
+__all__ = ["ConfigError", "Study", "Results", "Run", "load_study",
+           "open_results"]
+
+
+class ConfigError(ValueError):
+    """A study that breaks a rule: `file`, `key`, `value`, `rule` as the
+    message names them (None where the message has another form)."""
+
+    # "FILE: KEY = VALUE: RULE", the reader's form (docs/studies.md), or
+    # "FILE: KEY: RULE" where there is no value (a key missing).
+    _FORMS = (re.compile(r"^(?P<file>[^:]+): (?P<key>[^=:]+?) = "
+                         r"(?P<value>.*?): (?P<rule>.+)$", re.S),
+              re.compile(r"^(?P<file>[^:]+): (?P<key>[^=:]+?): "
+                         r"(?P<rule>.+)$", re.S))
+
+    def __init__(self, message):
+        super().__init__(message)
+        parts = {}
+        for form in self._FORMS:
+            match = form.match(message)
+            if match:
+                parts = match.groupdict()
+                break
+        self.file = parts.get("file")
+        self.key = parts.get("key")
+        self.value = parts.get("value")
+        self.rule = parts.get("rule")
+
+
+def _reading(call, *args):
+    try:
+        return call(*args)
+    except _mfstudy.ConfigError as e:
+        raise ConfigError(str(e)) from None
+
+
+def load_study(study, base_dir=None):
+    """A validated study from a path, or from a dict as the JSON file would
+    hold it; a dict's relative paths resolve against `base_dir` (default:
+    the working directory)."""
+    if isinstance(study, dict):
+        base = os.path.abspath(base_dir or os.getcwd())
+        name = str(study.get("study", "study"))
+        return Study(_reading(_mfstudy.parse_study, json.dumps(study),
+                              os.path.join(base, name + ".json")))
+    return Study(_reading(_mfstudy.load_study, os.fspath(study)))
+
+
+class Study:
+    """A study read and validated, every run resolved."""
+
+    def __init__(self, handle):
+        self._handle = handle
+
+    @property
+    def name(self):
+        return self._handle.name
+
+    @property
+    def description(self):
+        return self._handle.description
+
+    def runs(self):
+        """The resolved runs: a list of dicts with `case`, `run`,
+        `study_run` (the study file's run a sweep generated it from),
+        `config` (the run as a one-run study, docs/studies.md) and `sweep`
+        (the swept values)."""
+        return [{"case": r["case"], "run": r["run"],
+                 "study_run": r["study_run"],
+                 "config": json.loads(r["config_json"]),
+                 "sweep": json.loads(r["sweep_json"])}
+                for r in self._handle.runs()]
+
+    def run(self, out=None, jobs=1, only=(), shard=None, force=False):
+        """Runs the study as `mfstudy run STUDY --out OUT --jobs JOBS
+        --only ... --shard K/N [--force]` does (the same selection, run
+        cache, publishing and report) and returns its Results; the exit
+        code the program would give is Results.exit_code."""
+        k, n = shard if shard else (0, 0)
+        text, code = _reading(self._handle.run, out or "", int(jobs),
+                              list(only), [int(k), int(n)], bool(force))
+        folder = out or os.path.join("out", self.name)
+        return Results(folder, json.loads(text), code)
+
+    def simulate(self, name):
+        """One run, `CASE/RUN`, simulated in memory (no file written): the
+        same numbers as the program's run of it."""
+        return Run(name, self._handle.simulate(name))
+
+
+class Run:
+    """One run simulated in memory: `status`, `message`, `reasons`,
+    `metrics` and `solver` (as results.json has them) and `log`, a
+    DataFrame with the CSV's columns."""
+
+    def __init__(self, name, raw):
+        self.name = name
+        self.status = raw["status"]
+        self.message = raw["message"]
+        self.reasons = list(raw["reasons"])
+        self.metrics = json.loads(raw["metrics_json"])
+        self.solver = json.loads(raw["solver_json"])
+        self.log = pandas.DataFrame(raw["log"])
+
+
+class Results:
+    """A study's output folder: `json` (results.json), `runs` (a DataFrame,
+    one row per run: case, run, status, reasons, and each scalar metric),
+    `exit_code` (what `mfstudy run` would exit with; None when opened)."""
+
+    def __init__(self, folder, results, exit_code=None):
+        self.folder = folder
+        self.json = results
+        self.exit_code = exit_code
+        self.runs = _runs_frame(results)
+
+    def log(self, case, run):
+        """The run's CSV as a DataFrame (None if its `log` kept none)."""
+        entry = self.json["cases"][case]["runs"][run]
+        if not entry.get("csv"):
+            return None
+        return pandas.read_csv(os.path.join(self.folder, entry["csv"]))
+
+
+def open_results(folder):
+    """The Results of an output folder (`mfstudy run --out FOLDER`)."""
+    with open(os.path.join(folder, "results.json")) as f:
+        return Results(folder, json.load(f))
+
+
+def _runs_frame(results):
+    rows = []
+    for case in results.get("case_order", list(results["cases"])):
+        entry = results["cases"][case]
+        for run in entry.get("run_order", list(entry["runs"])):
+            r = entry["runs"][run]
+            row = {"case": case, "run": run, "status": r["status"],
+                   "reasons": list(r.get("reasons", []))}
+            for key, value in r.get("metrics", {}).items():
+                if value is None or isinstance(value, (int, float)):
+                    row[key] = value
+            stability = r.get("metrics", {}).get("force_stability")
+            if stability:
+                row["force_loop"] = stability["verdict"]
+            rows.append(row)
+    return pandas.DataFrame(rows)

@@ -1,0 +1,124 @@
+"""The Python module against the program: a study given as a dict is the
+study of its file, errors carry their key, a run simulated in memory is the
+program's run tick for tick, and a study run from Python publishes what
+`mfstudy run` publishes."""
+
+import json
+import os
+import subprocess
+
+import numpy
+import pandas
+import pytest
+
+import mfstudy
+
+SOURCE = os.environ["MFSTUDY_SOURCE_DIR"]
+BINARY = os.environ["MFSTUDY_BINARY"]
+PAPER = os.path.join(SOURCE, "data", "studies", "paper.json")
+ONE_RUN = "planar_fixed_point/rnn"
+
+
+def paper_dict():
+    with open(PAPER) as f:
+        return json.load(f)
+
+
+def without_wall_times(value):
+    """results.json as it is the same from one run of a config to the next
+    (docs/outputs.md): wall times apart."""
+    if isinstance(value, dict):
+        return {k: without_wall_times(v) for k, v in value.items()
+                if not k.endswith("wall_s")}
+    if isinstance(value, list):
+        return [without_wall_times(v) for v in value]
+    return value
+
+
+def test_a_study_as_a_dict_is_the_study_of_its_file():
+    from_file = mfstudy.load_study(PAPER)
+    from_dict = mfstudy.load_study(paper_dict(),
+                                   base_dir=os.path.dirname(PAPER))
+    assert from_dict.name == from_file.name == "paper"
+    assert from_dict.runs() == from_file.runs()
+    assert len(from_file.runs()) == 13
+
+
+def test_an_error_carries_the_key_value_and_rule():
+    study = paper_dict()
+    study["cases"][0]["plant"] = {"stiffness_N_per_m": -1000}
+    with pytest.raises(mfstudy.ConfigError) as error:
+        mfstudy.load_study(study, base_dir=os.path.dirname(PAPER))
+    e = error.value
+    assert e.key == ("cases[0](planar_fixed_point).runs[rnn]"
+                     ".plant.stiffness_N_per_m")
+    assert e.value == "-1000"
+    assert e.rule == "must be >= 1 and <= 1e12"
+    assert isinstance(e, ValueError)
+    with pytest.raises(mfstudy.ConfigError) as missing:
+        mfstudy.load_study({"study": "x", "cases": [{"name": "c"}]})
+    assert missing.value.key == "cases[0].runs"
+    assert missing.value.value is None
+
+
+def test_simulate_is_the_programs_run_tick_for_tick(tmp_path):
+    out = tmp_path / "cli"
+    subprocess.run([BINARY, "run", PAPER, "--only", ONE_RUN, "--out",
+                    str(out), "-q"], check=True)
+    csv = pandas.read_csv(out / "runs" / "planar_fixed_point" / "rnn.csv",
+                          float_precision="round_trip")
+    run = mfstudy.load_study(PAPER).simulate(ONE_RUN)
+    assert list(run.log.columns) == list(csv.columns)
+    assert len(run.log) == len(csv) == 5001
+    for column in csv.columns:
+        ours, theirs = run.log[column], csv[column]
+        if theirs.dtype == object:
+            assert list(ours) == list(theirs), column
+        else:
+            assert numpy.array_equal(ours.to_numpy(float),
+                                     theirs.to_numpy(float),
+                                     equal_nan=True), column
+    results = mfstudy.open_results(str(out))
+    entry = results.json["cases"]["planar_fixed_point"]["runs"]["rnn"]
+    assert run.status == entry["status"] == "ok"
+    assert without_wall_times(run.metrics) == \
+        without_wall_times(entry["metrics"])
+
+
+def test_a_study_run_from_python_publishes_what_the_program_does(tmp_path):
+    only = ["planar_fixed_point"]
+    cli = tmp_path / "cli"
+    subprocess.run([BINARY, "run", PAPER, "--out", str(cli), "-q", "--only",
+                    only[0]], check=True)
+    results = mfstudy.load_study(PAPER).run(out=str(tmp_path / "py"),
+                                            jobs=2, only=only)
+    assert results.exit_code == 0
+    with open(cli / "results.json") as f:
+        theirs = json.load(f)
+    assert without_wall_times(results.json) == without_wall_times(theirs)
+    for name in ("runs", "config", "figures"):
+        assert sorted(os.listdir(tmp_path / "py" / name)) == \
+            sorted(os.listdir(cli / name))
+    # One row per run, as results.json has them.
+    frame = mfstudy.open_results(str(tmp_path / "py")).runs
+    assert list(frame["run"]) == ["rnn", "rnn_noopt"]
+    for _, row in frame.iterrows():
+        entry = theirs["cases"][row["case"]]["runs"][row["run"]]
+        assert row["status"] == entry["status"]
+        assert row["steady_tau_norm_Nm"] == \
+            entry["metrics"]["steady_tau_norm_Nm"]
+        assert row["force_loop"] == \
+            entry["metrics"]["force_stability"]["verdict"]
+    csv = results.log("planar_fixed_point", "rnn")
+    assert len(csv) == 5001
+
+
+def test_a_shard_and_an_unknown_run_are_the_programs_rules(tmp_path):
+    study = mfstudy.load_study(PAPER)
+    with pytest.raises(mfstudy.ConfigError):
+        study.run(out=str(tmp_path / "none"), only=["no_such_case"])
+    assert not (tmp_path / "none").exists()
+    shard = study.run(out=str(tmp_path / "shard"), only=["planar_fixed_point"],
+                      shard=(2, 3))
+    assert shard.json["shard"] == {"k": 2, "n": 3}
+    assert list(shard.runs["run"]) == ["rnn_noopt"]
