@@ -126,15 +126,26 @@ py::dict Simulate(const StudyConfig& study, const std::string& name) {
 }
 
 // `mfstudy run` with the study already read: the same selection, cache,
-// publishing and exit code. Returns (results.json's text, exit code).
+// publishing and exit code. After each run simulated, Python's pending
+// signals are checked (Ctrl-C raises KeyboardInterrupt there, which stops
+// the study as an interruption does) and `progress(run, status, done,
+// total)` is called if given. Returns (results.json's text, exit code).
 std::pair<std::string, int> RunStudyFromPython(
     const StudyConfig& study, const std::string& out_dir, int jobs,
     const std::vector<std::string>& only, const std::array<int, 2>& shard,
-    bool force) {
+    bool force, const py::object& progress) {
   StudyOptions options;
   options.out_dir = out_dir.empty() ? "out/" + study.name : out_dir;
   options.jobs = jobs;
   options.force = force;
+  options.on_run_simulated = [&progress](const std::string& run,
+                                         RunStatus status, size_t done,
+                                         size_t total) {
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    if (!progress.is_none())
+      progress(run, std::string(ToString(status)), done, total);
+  };
   nlohmann::json results;
   {
     py::gil_scoped_release release;
@@ -157,7 +168,8 @@ PYBIND11_MODULE(_mfstudy, m) {
       .def("runs", &ListRuns)
       .def("simulate", &Simulate, py::arg("name"))
       .def("run", &RunStudyFromPython, py::arg("out"), py::arg("jobs"),
-           py::arg("only"), py::arg("shard"), py::arg("force"));
+           py::arg("only"), py::arg("shard"), py::arg("force"),
+           py::arg("progress"));
   m.def(
       "load_study",
       [](const std::string& path) {

@@ -93,14 +93,20 @@ class Study:
                  "sweep": json.loads(r["sweep_json"])}
                 for r in self._handle.runs()]
 
-    def run(self, out=None, jobs=1, only=(), shard=None, force=False):
+    def run(self, out=None, jobs=1, only=(), shard=None, force=False,
+            progress=None):
         """Runs the study as `mfstudy run STUDY --out OUT --jobs JOBS
         --only ... --shard K/N [--force]` does (the same selection, run
         cache, publishing and report) and returns its Results; the exit
-        code the program would give is Results.exit_code."""
+        code the program would give is Results.exit_code. `progress(run,
+        status, done, total)` is called after each run simulated. Ctrl-C
+        (or an exception from `progress`) stops the study after the runs in
+        flight: what finished stays in the run cache, nothing is published,
+        and the exception is raised here."""
         k, n = shard if shard else (0, 0)
         text, code = _reading(self._handle.run, out or "", int(jobs),
-                              list(only), [int(k), int(n)], bool(force))
+                              list(only), [int(k), int(n)], bool(force),
+                              progress)
         folder = out or os.path.join("out", self.name)
         return Results(folder, json.loads(text), code)
 
@@ -127,7 +133,9 @@ class Run:
 
 class Results:
     """A study's output folder: `json` (results.json), `runs` (a DataFrame,
-    one row per run: case, run, status, reasons, and each scalar metric),
+    one row per run: case, run, status, reasons, each swept value as
+    `sweep.<key path>`, each scalar metric, and `force_loop`, the stability
+    verdict where the run has one),
     `exit_code` (what `mfstudy run` would exit with; None when opened)."""
 
     def __init__(self, folder, results, exit_code=None):
@@ -158,6 +166,8 @@ def _runs_frame(results):
             r = entry["runs"][run]
             row = {"case": case, "run": run, "status": r["status"],
                    "reasons": list(r.get("reasons", []))}
+            for key, value in r.get("sweep", {}).items():
+                row["sweep." + key] = value
             for key, value in r.get("metrics", {}).items():
                 if value is None or isinstance(value, (int, float)):
                     row[key] = value

@@ -269,6 +269,7 @@ FoundEntries FindOrSimulate(const StudyConfig& study,
                     " of " + std::to_string(found.entries.size()) +
                     " runs from the run cache, " +
                     std::to_string(to_simulate.size()) + " to simulate");
+  std::atomic<size_t> simulated{0};
   ParallelFor(to_simulate.size(), options.jobs, [&](size_t k) {
     const size_t i = to_simulate[k];
     const RunConfig& cfg = study.runs[i];
@@ -278,6 +279,9 @@ FoundEntries FindOrSimulate(const StudyConfig& study,
         StreamRun(cfg, entry.get(), ReportReadsLog(cfg), progress->ForRun(i));
     found.entries[i] = entry->Commit(out);
     progress->Finished(i, cfg, out);
+    if (options.on_run_simulated)
+      options.on_run_simulated(cfg.case_name + "/" + cfg.run_name, out.status,
+                               ++simulated, to_simulate.size());
   });
   return found;
 }

@@ -1,12 +1,14 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "study/config/config.h"
+#include "study/run/run_status.h"
 
 namespace mfstudy::study {
 
@@ -34,6 +36,14 @@ struct StudyOptions {
   std::string study_hash;
   std::vector<std::string> selection;
   std::set<std::string> keep;
+  /// Called on the worker's thread after each run simulated and stored in
+  /// the run cache: its CASE/RUN, status, and the runs simulated so far of
+  /// how many. An exception it throws stops the study as an interruption
+  /// does: no run is started after it, the runs stored stay in the cache,
+  /// nothing is published, and RunStudy rethrows it.
+  std::function<void(const std::string& run, RunStatus status, size_t done,
+                     size_t total)>
+      on_run_simulated;
 };
 
 /// Fills options' study_hash, selection and keep from the whole study file

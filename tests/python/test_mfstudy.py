@@ -122,3 +122,24 @@ def test_a_shard_and_an_unknown_run_are_the_programs_rules(tmp_path):
                       shard=(2, 3))
     assert shard.json["shard"] == {"k": 2, "n": 3}
     assert list(shard.runs["run"]) == ["rnn_noopt"]
+
+
+def test_progress_is_told_and_an_exception_from_it_interrupts(tmp_path):
+    study = mfstudy.load_study(PAPER)
+    out = str(tmp_path / "out")
+
+    def stop(run, status, done, total):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        study.run(out=out, only=["planar_fixed_point"], progress=stop)
+    assert not os.path.exists(os.path.join(out, "results.json"))
+    # The run that finished is in the run cache: only the other runs now.
+    seen = []
+    results = study.run(out=out, only=["planar_fixed_point"],
+                        progress=lambda *told: seen.append(told))
+    assert len(seen) == 1
+    assert seen[0][1:] == ("ok", 1, 1)
+    assert seen[0][0] in ("planar_fixed_point/rnn",
+                          "planar_fixed_point/rnn_noopt")
+    assert list(results.runs["status"]) == ["ok", "ok"]
