@@ -9,6 +9,7 @@
 #include <string>
 #include <variant>
 
+#include "study/app/run_cache.h"
 #include "study/app/study_driver.h"
 #include "study/config/config.h"
 #include "study/config/config_error.h"
@@ -125,6 +126,19 @@ py::dict Simulate(const StudyConfig& study, const std::string& name) {
   return d;
 }
 
+// A run's whole log from its run cache entry, verified first (a cache entry
+// is untrusted input): None where the entry keeps no log.
+py::object ReadCachedLog(const std::string& entry_dir) {
+  RunOutcome outcome;
+  {
+    py::gil_scoped_release release;
+    const nlohmann::json entry = VerifyCacheEntry(entry_dir);
+    if (!entry.value("log", true)) return py::none();
+    outcome = ReadCachedOutcome(entry_dir);
+  }
+  return LogColumns(outcome.log);
+}
+
 // `mfstudy run` with the study already read: the same selection, cache,
 // publishing and exit code. After each run simulated, Python's pending
 // signals are checked (Ctrl-C raises KeyboardInterrupt there, which stops
@@ -170,6 +184,7 @@ PYBIND11_MODULE(_mfstudy, m) {
       .def("run", &RunStudyFromPython, py::arg("out"), py::arg("jobs"),
            py::arg("only"), py::arg("shard"), py::arg("force"),
            py::arg("progress"));
+  m.def("read_cached_log", &ReadCachedLog, py::arg("entry_dir"));
   m.def(
       "load_study",
       [](const std::string& path) {

@@ -16,9 +16,10 @@ import json
 import os
 import re
 
-import pandas
-
 from . import _mfstudy
+
+# pandas is imported where a DataFrame is made: a study run from a script
+# does not pay for it.
 
 __all__ = ["ConfigError", "Study", "Results", "Run", "load_study",
            "open_results"]
@@ -128,6 +129,7 @@ class Run:
         self.reasons = list(raw["reasons"])
         self.metrics = json.loads(raw["metrics_json"])
         self.solver = json.loads(raw["solver_json"])
+        import pandas
         self.log = pandas.DataFrame(raw["log"])
 
 
@@ -142,14 +144,32 @@ class Results:
         self.folder = folder
         self.json = results
         self.exit_code = exit_code
-        self.runs = _runs_frame(results)
+        self._runs = None
+
+    @property
+    def runs(self):
+        if self._runs is None:
+            self._runs = _runs_frame(self.json)
+        return self._runs
 
     def log(self, case, run):
-        """The run's CSV as a DataFrame (None if its `log` kept none)."""
+        """The run's whole log as a DataFrame with the CSV's columns: from
+        its run cache entry, verified and decoded (no text parsed), where
+        the entry keeps it; else from its CSV (every kept tick, docs/
+        outputs.md); None where there is neither."""
+        import pandas
         entry = self.json["cases"][case]["runs"][run]
+        digest = str(entry.get("hash", ""))
+        if re.fullmatch(r"[0-9a-f]{64}", digest):
+            cached = os.path.join(self.folder, ".cache", digest)
+            if os.path.isdir(cached):
+                columns = _mfstudy.read_cached_log(cached)
+                if columns is not None:
+                    return pandas.DataFrame(columns)
         if not entry.get("csv"):
             return None
-        return pandas.read_csv(os.path.join(self.folder, entry["csv"]))
+        return pandas.read_csv(os.path.join(self.folder, entry["csv"]),
+                               float_precision="round_trip")
 
 
 def open_results(folder):
@@ -159,6 +179,7 @@ def open_results(folder):
 
 
 def _runs_frame(results):
+    import pandas
     rows = []
     for case in results.get("case_order", list(results["cases"])):
         entry = results["cases"][case]

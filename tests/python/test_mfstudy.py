@@ -109,8 +109,16 @@ def test_a_study_run_from_python_publishes_what_the_program_does(tmp_path):
             entry["metrics"]["steady_tau_norm_Nm"]
         assert row["force_loop"] == \
             entry["metrics"]["force_stability"]["verdict"]
-    csv = results.log("planar_fixed_point", "rnn")
-    assert len(csv) == 5001
+    # The log from the run cache is the CSV's, value for value.
+    log = results.log("planar_fixed_point", "rnn")
+    csv = pandas.read_csv(cli / "runs" / "planar_fixed_point" / "rnn.csv",
+                          float_precision="round_trip")
+    assert list(log.columns) == list(csv.columns) and len(log) == 5001
+    for column in csv.columns:
+        if csv[column].dtype != object:
+            assert numpy.array_equal(log[column].to_numpy(float),
+                                     csv[column].to_numpy(float),
+                                     equal_nan=True), column
 
 
 def test_a_shard_and_an_unknown_run_are_the_programs_rules(tmp_path):
