@@ -22,7 +22,7 @@ set(MFSTUDY_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE)
 
 pybind11_add_module(_mfstudy mfstudy_module.cc)
 target_include_directories(_mfstudy PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(_mfstudy PRIVATE mfstudy_app mfstudy_run)
+target_link_libraries(_mfstudy PRIVATE mfstudy_app mfstudy_run mfstudy_identify)
 set_target_properties(_mfstudy PROPERTIES LIBRARY_OUTPUT_DIRECTORY
                                           ${CMAKE_BINARY_DIR}/python/mfstudy)
 # The Python half, copied whenever it changes, so the build tree imports as is.

@@ -6,9 +6,12 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <variant>
 
+#include "study/app/identify_command.h"
 #include "study/app/run_cache.h"
 #include "study/app/study_driver.h"
 #include "study/config/config.h"
@@ -139,6 +142,30 @@ py::object ReadCachedLog(const std::string& entry_dir) {
   return LogColumns(outcome.log);
 }
 
+// `mfstudy identify`'s fit of a log, nothing written: the log a CSV file
+// (`path`) or CSV text (`text`, named `source`); `model` a law or "auto".
+// Returns identify.json's text.
+std::string Identify(const std::string& path, const std::string& text,
+                     const std::string& source, const std::string& model) {
+  std::optional<model::ContactLaw> law;
+  if (model != "auto") {
+    law = model::ParseContactLaw(model);
+    if (!law)
+      throw std::invalid_argument("model = " + model +
+                                  ": must be linear, kelvin_voigt, "
+                                  "hunt_crossley or auto");
+  }
+  py::gil_scoped_release release;
+  ContactLog log;
+  if (path.empty()) {
+    std::istringstream in(text);
+    log = ParseContactLog(in, source);
+  } else {
+    log = LoadContactLog(path);
+  }
+  return IdentifyContactLog(log, law, true).json.dump();
+}
+
 // `mfstudy run` with the study already read: the same selection, cache,
 // publishing and exit code. After each run simulated, Python's pending
 // signals are checked (Ctrl-C raises KeyboardInterrupt there, which stops
@@ -185,6 +212,8 @@ PYBIND11_MODULE(_mfstudy, m) {
            py::arg("only"), py::arg("shard"), py::arg("force"),
            py::arg("progress"));
   m.def("read_cached_log", &ReadCachedLog, py::arg("entry_dir"));
+  m.def("identify", &Identify, py::arg("path"), py::arg("text"),
+        py::arg("source"), py::arg("model"));
   m.def(
       "load_study",
       [](const std::string& path) {

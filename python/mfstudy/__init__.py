@@ -21,7 +21,7 @@ from . import _mfstudy
 # pandas is imported where a DataFrame is made: a study run from a script
 # does not pay for it.
 
-__all__ = ["ConfigError", "Study", "Results", "Run", "load_study",
+__all__ = ["ConfigError", "Study", "Results", "Run", "identify", "load_study",
            "open_results"]
 
 
@@ -197,3 +197,21 @@ def _runs_frame(results):
                 row["force_loop"] = stability["verdict"]
             rows.append(row)
     return pandas.DataFrame(rows)
+
+
+def identify(log, model="auto"):
+    """`mfstudy identify` of a log, nothing written: `log` a CSV path or a
+    DataFrame with the columns `depth`, `force` and, if there, `depth_rate`
+    and `t` (a run's log qualifies); `model` "linear", "kelvin_voigt",
+    "hunt_crossley" or "auto". Returns identify.json's content as a dict:
+    the law, status, each parameter's value and standard error, rms_N, and
+    for "auto" every law's AIC and BIC. A log it cannot use raises
+    ValueError naming the column or row and the rule."""
+    if isinstance(log, (str, os.PathLike)):
+        text = _mfstudy.identify(os.fspath(log), "", "", model)
+    else:
+        columns = [c for c in ("t", "depth", "force", "depth_rate")
+                   if c in log.columns]
+        text = _mfstudy.identify("", log[columns].to_csv(index=False),
+                                 "<DataFrame>", model)
+    return json.loads(text)

@@ -71,26 +71,24 @@ std::string FormatParameters(const LawFit& fit) {
 
 }  // namespace
 
-nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
-  const fs::path target = ResolveOutputPath(options.out_dir);
-  CheckOutputTarget(target);
-  const ContactLog log = LoadContactLog(options.log_path);
+IdentifiedLaw IdentifyContactLog(const ContactLog& log,
+                                 std::optional<ContactLaw> law, bool quiet) {
   std::vector<ContactLaw> laws(model::kContactLaws.begin(),
                                model::kContactLaws.end());
-  if (options.law) laws = {*options.law};
-  if (!options.law && log.depth_rate_m_per_s.empty())
-    laws = {ContactLaw::kLinear};
-  std::vector<LawFit> fits;
-  for (ContactLaw law : laws) {
-    if (!options.quiet)
-      std::cerr << "mfstudy identify: fitting " << model::ToString(law)
-                << " to " << log.force_N.size() << " samples\n";
-    fits.push_back(FitContactLaw(log, law, IdentifyOptions{}));
-    if (!options.quiet) std::cerr << "  " << fits.back().message << "\n";
+  if (law) laws = {*law};
+  if (!law && log.depth_rate_m_per_s.empty()) laws = {ContactLaw::kLinear};
+  IdentifiedLaw result;
+  for (ContactLaw l : laws) {
+    if (!quiet)
+      std::cerr << "mfstudy identify: fitting " << model::ToString(l) << " to "
+                << log.force_N.size() << " samples\n";
+    result.fits.push_back(FitContactLaw(log, l, IdentifyOptions{}));
+    if (!quiet) std::cerr << "  " << result.fits.back().message << "\n";
   }
-  const LawFit& best = ChooseContactLaw(fits);
-  nlohmann::json out;
-  out["source"] = options.log_path;
+  const LawFit& best = ChooseContactLaw(result.fits);
+  result.best = static_cast<size_t>(&best - result.fits.data());
+  nlohmann::json& out = result.json;
+  out["source"] = log.source;
   out["model"] = model::ToString(best.law);
   out["status"] = ToString(best.status);
   if (best.status != LawFit::Status::kConverged) out["message"] = best.message;
@@ -103,11 +101,23 @@ nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
   out["rms_N"] = best.rms_N;
   out["samples"] = best.samples;
   out["contact_samples"] = best.contact_samples;
-  if (!options.law) {
-    for (const LawFit& f : fits)
+  if (!law) {
+    for (const LawFit& f : result.fits)
       out["models"][std::string(model::ToString(f.law))] = {
           {"aic", f.aic}, {"bic", f.bic}, {"rms_N", f.rms_N}};
   }
+  return result;
+}
+
+nlohmann::json RunIdentify(const IdentifyCommandOptions& options) {
+  const fs::path target = ResolveOutputPath(options.out_dir);
+  CheckOutputTarget(target);
+  const ContactLog log = LoadContactLog(options.log_path);
+  const IdentifiedLaw identified =
+      IdentifyContactLog(log, options.law, options.quiet);
+  const LawFit& best = identified.fits[identified.best];
+  nlohmann::json out = identified.json;
+  out["source"] = options.log_path;
   const fs::path tmp = MakeStagingDirectory(target);
   try {
     report::WriteLinePlot(MakeFitPlot(log, best, options.log_path),

@@ -151,3 +151,24 @@ def test_progress_is_told_and_an_exception_from_it_interrupts(tmp_path):
     assert seen[0][0] in ("planar_fixed_point/rnn",
                           "planar_fixed_point/rnn_noopt")
     assert list(results.runs["status"]) == ["ok", "ok"]
+
+
+def test_identify_is_the_programs_fit(tmp_path):
+    out = tmp_path / "cli"
+    subprocess.run([BINARY, "run", PAPER, "--only", ONE_RUN, "--out",
+                    str(out), "-q"], check=True)
+    csv = out / "runs" / "planar_fixed_point" / "rnn.csv"
+    subprocess.run([BINARY, "identify", str(csv), "--out",
+                    str(tmp_path / "fit"), "--model", "linear"], check=True,
+                   stderr=subprocess.DEVNULL)
+    with open(tmp_path / "fit" / "identify.json") as f:
+        theirs = json.load(f)
+    ours = mfstudy.identify(str(csv), model="linear")
+    assert ours == theirs
+    # From the DataFrame of the same log: the same fit to the last digit.
+    frame = mfstudy.load_study(PAPER).simulate(ONE_RUN).log
+    from_frame = mfstudy.identify(frame, model="linear")
+    assert from_frame["parameters"] == theirs["parameters"]
+    assert abs(theirs["parameters"]["k"]["value"] - 1000) < 1
+    with pytest.raises(ValueError):
+        mfstudy.identify(frame[["t", "force"]], model="linear")
