@@ -22,7 +22,7 @@ flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=float-cast-over
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DMFSTUDY_FUZZ=ON -DMFSTUDY_BUILD_TESTS=OFF >/dev/null
+  -DMFSTUDY_FUZZ=ON -DMFSTUDY_BUILD_TESTS=OFF -DMFSTUDY_PYTHON=OFF >/dev/null
 cmake --build build-fuzz -j "$(nproc)" --target study_reader_fuzz contact_log_fuzz urdf_fuzz mesh_fuzz \
   cache_entry_fuzz shard_header_fuzz
 work=$(mktemp -d)

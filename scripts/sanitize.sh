@@ -13,10 +13,12 @@ bash scripts/deps.sh
 # its hand-made aligned allocator, and the linker mixes the two (a buffer from
 # one freed by the other). glibc's and ASan's malloc align to 16 bytes.
 flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
+# No Python module: an instrumented one cannot load into Debian's
+# uninstrumented interpreter (its test is reported skipped, saying so).
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DMFSTUDY_UNITY_BUILD=OFF >/dev/null
+  -DMFSTUDY_UNITY_BUILD=OFF -DMFSTUDY_PYTHON=OFF >/dev/null
 cmake --build build-asan -j "$(nproc)"
 # Third-party libraries (Mesa's llvmpipe, urdfdom) keep allocations until exit:
 # leaks are not what this run looks for.

@@ -172,7 +172,9 @@ target_compile_definitions(controller_bench PRIVATE MFSTUDY_SOURCE_DIR="${PROJEC
 # is built and numpy, pandas and pytest import; else reported skipped with
 # the reason.
 set(python_skip "")
-if(NOT MFSTUDY_PYTHON_MODULE)
+if(NOT MFSTUDY_PYTHON)
+  set(python_skip "MFSTUDY_PYTHON is OFF in this build")
+elseif(NOT MFSTUDY_PYTHON_MODULE)
   set(python_skip "the Python module is not built (pybind11-dev, python3-dev)")
 else()
   execute_process(COMMAND ${MFSTUDY_PYTHON_EXECUTABLE} -c "import numpy, pandas, pytest"
