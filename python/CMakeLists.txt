@@ -33,3 +33,13 @@ add_custom_command(OUTPUT ${python_half}
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mfstudy/__init__.py)
 add_custom_target(mfstudy_python ALL DEPENDS ${python_half})
 add_dependencies(_mfstudy mfstudy_python)
+
+# `cmake --install build --component python [--prefix P]`: the package into
+# P/lib/python3.X/dist-packages, on Debian's module path for /usr/local.
+set(MFSTUDY_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "Where `cmake --install` puts the Python package, under the prefix")
+install(TARGETS _mfstudy LIBRARY DESTINATION ${MFSTUDY_PYTHON_INSTALL_DIR}/mfstudy
+        COMPONENT python)
+install(FILES mfstudy/__init__.py DESTINATION ${MFSTUDY_PYTHON_INSTALL_DIR}/mfstudy
+        COMPONENT python)

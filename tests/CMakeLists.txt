@@ -188,7 +188,7 @@ if(python_skip STREQUAL "")
            COMMAND ${MFSTUDY_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_module_test PROPERTIES LABELS python
-    ENVIRONMENT "PYTHONPATH=${MFSTUDY_PYTHON_DIR};MFSTUDY_SOURCE_DIR=${PROJECT_SOURCE_DIR};MFSTUDY_BINARY=$<TARGET_FILE:mfstudy>")
+    ENVIRONMENT "PYTHONPATH=${MFSTUDY_PYTHON_DIR};MFSTUDY_SOURCE_DIR=${PROJECT_SOURCE_DIR};MFSTUDY_BINARY=$<TARGET_FILE:mfstudy>;MFSTUDY_BUILD_DIR=${CMAKE_BINARY_DIR}")
 else()
   add_test(NAME python_module_test
            COMMAND ${CMAKE_COMMAND} -E echo

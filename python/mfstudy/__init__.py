@@ -152,6 +152,52 @@ class Results:
             self._runs = _runs_frame(self.json)
         return self._runs
 
+    @property
+    def comparison(self):
+        """The paper comparison, a row per figure compared: `case` and the
+        row's keys (`figure`, `source`, `paper`, `ours`, `deviation`,
+        `band`, `verdict`, `note`; docs/outputs.md)."""
+        return _frame([dict(case=case, **row)
+                       for case, entry in self._cases()
+                       for row in entry.get("comparison", [])])
+
+    @property
+    def limit_events(self):
+        """Every interval a joint reached or exceeded a bound: `case`,
+        `run`, `joint`, `bound`, `kind`, `t_start_s`, `t_end_s`,
+        `extreme`."""
+        return _frame([dict(case=case, run=run, **event)
+                       for case, run, r in self._runs_json()
+                       for event in r.get("limit_events", [])])
+
+    @property
+    def segments(self):
+        """The stretches of constant material of runs that have them
+        (metrics.k_f_estimate.segments): `case`, `run` and each scalar of
+        a segment; the offline fit's keys as `offline_fit.<key>`."""
+        rows = []
+        for case, run, r in self._runs_json():
+            estimate = r.get("metrics", {}).get("k_f_estimate", {})
+            for segment in estimate.get("segments", []):
+                row = {"case": case, "run": run}
+                for key, value in segment.items():
+                    if key != "offline_fit":
+                        row[key] = value
+                for key, value in (segment.get("offline_fit") or {}).items():
+                    row["offline_fit." + key] = value
+                rows.append(row)
+        return _frame(rows)
+
+    def _cases(self):
+        cases = self.json["cases"]
+        for case in self.json.get("case_order", list(cases)):
+            yield case, cases[case]
+
+    def _runs_json(self):
+        for case, entry in self._cases():
+            for run in entry.get("run_order", list(entry["runs"])):
+                yield case, run, entry["runs"][run]
+
     def log(self, case, run):
         """The run's whole log as a DataFrame with the CSV's columns: from
         its run cache entry, verified and decoded (no text parsed), where
@@ -176,6 +222,11 @@ def open_results(folder):
     """The Results of an output folder (`mfstudy run --out FOLDER`)."""
     with open(os.path.join(folder, "results.json")) as f:
         return Results(folder, json.load(f))
+
+
+def _frame(rows):
+    import pandas
+    return pandas.DataFrame(rows)
 
 
 def _runs_frame(results):

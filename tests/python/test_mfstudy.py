@@ -172,3 +172,29 @@ def test_identify_is_the_programs_fit(tmp_path):
     assert abs(theirs["parameters"]["k"]["value"] - 1000) < 1
     with pytest.raises(ValueError):
         mfstudy.identify(frame[["t", "force"]], model="linear")
+
+
+def test_comparison_limit_events_and_segments_are_frames(tmp_path):
+    study = paper_dict()
+    case = next(c for c in study["cases"]
+                if c["name"] == "planar_fixed_point")
+    case["report"] = {"k_f_segments": True}
+    results = mfstudy.load_study(study, base_dir=os.path.dirname(PAPER)).run(
+        out=str(tmp_path / "out"), jobs=2, only=["planar_fixed_point"])
+    entry = results.json["cases"]["planar_fixed_point"]
+    comparison = results.comparison
+    assert len(comparison) == len(entry["comparison"]) > 0
+    assert list(comparison["verdict"]) == \
+        [row["verdict"] for row in entry["comparison"]]
+    events = results.limit_events
+    expected = sum(len(r["limit_events"]) for r in entry["runs"].values())
+    assert len(events) == expected
+    segments = results.segments
+    runs = entry["runs"]
+    assert len(segments) == sum(
+        len(r["metrics"]["k_f_estimate"]["segments"]) for r in runs.values())
+    assert len(segments) >= 2
+    first = runs["rnn"]["metrics"]["k_f_estimate"]["segments"][0]
+    row = segments[segments["run"] == "rnn"].iloc[0]
+    assert row["recovered"] == first["recovered"]
+    assert row["offline_fit.status"] == first["offline_fit"]["status"]
