@@ -255,7 +255,8 @@ def identify(log, model="auto"):
     DataFrame with the columns `depth`, `force` and, if there, `depth_rate`
     and `t` (a run's log qualifies); `model` "linear", "kelvin_voigt",
     "hunt_crossley" or "auto". Returns identify.json's content as a dict:
-    the law, status, each parameter's value and standard error, rms_N, and
+    the law, status, each parameter's value and standard error, their
+    covariance (`covariance.parameters`, `covariance.matrix`), rms_N, and
     for "auto" every law's AIC and BIC. A log it cannot use raises
     ValueError naming the column or row and the rule."""
     if isinstance(log, (str, os.PathLike)):

@@ -98,6 +98,17 @@ IdentifiedLaw IdentifyContactLog(const ContactLog& log,
         {"stderr", std::isfinite(vs.second) ? nlohmann::json(vs.second)
                                             : nlohmann::json()}};
   }
+  if (best.covariance.size() > 0) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < best.covariance.rows(); ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (Eigen::Index j = 0; j < best.covariance.cols(); ++j)
+        row.push_back(best.covariance(i, j));
+      rows.push_back(row);
+    }
+    out["covariance"] = {{"parameters", best.covariance_names},
+                         {"matrix", rows}};
+  }
   out["rms_N"] = best.rms_N;
   out["samples"] = best.samples;
   out["contact_samples"] = best.contact_samples;

@@ -4,7 +4,6 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Dense>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -288,15 +287,14 @@ std::string CheckIdentifiable(FitProblem* fp, ContactLaw law) {
   Eigen::VectorXd scale(d);
   for (int j = 0; j < d; ++j) {
     if (!(JtJ(j, j) > 0))
-      return "the log does not determine " +
-             std::string(kParamNames[free[j]]) +
+      return "the log does not determine " + std::string(kParamNames[free[j]]) +
              " (the fit does not depend on it at any sample)";
     scale[j] = 1 / std::sqrt(JtJ(j, j));
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(
       scale.asDiagonal() * JtJ * scale.asDiagonal());
-  const double rcond = std::sqrt(
-      std::max(0.0, eig.eigenvalues()[0]) / eig.eigenvalues()[d - 1]);
+  const double rcond =
+      std::sqrt(std::max(0.0, eig.eigenvalues()[0]) / eig.eigenvalues()[d - 1]);
   if (rcond >= kMinReciprocalCondition) return "";
   int worst = 0;
   eig.eigenvectors().col(0).cwiseAbs().maxCoeff(&worst);
@@ -305,6 +303,29 @@ std::string CheckIdentifiable(FitProblem* fp, ContactLaw law) {
   return "the log does not determine " + std::string(kParamNames[free[worst]]) +
          " apart from the other parameters (reciprocal condition " + buf +
          " of the scaled Jacobian, below " + "1e-6)";
+}
+
+// The covariance of the reported parameters (k, offset, c, n) from the
+// solver's (log k, offset, c or α, n) by the delta method: k = e^(log k),
+// and for Hunt–Crossley c = k α.
+Eigen::MatrixXd CalcReportedCovariance(const Params& v, ContactLaw law,
+                                       const std::vector<int>& free,
+                                       const std::vector<double>& C,
+                                       double s2) {
+  const int d = static_cast<int>(free.size());
+  const double k = std::exp(v[0]);
+  Eigen::MatrixXd g = Eigen::MatrixXd::Identity(d, d);
+  for (int a = 0; a < d; ++a) {
+    if (free[a] == 0) g(a, a) = k;
+    if (free[a] == 2 && law == ContactLaw::kHuntCrossley)
+      for (int b = 0; b < d; ++b) {
+        if (free[b] == 0) g(a, b) = k * v[2];  // ∂c/∂log k = c
+        if (free[b] == 2) g(a, b) = k;         // ∂c/∂α = k
+      }
+  }
+  const Eigen::MatrixXd solver =
+      Eigen::Map<const Eigen::MatrixXd>(C.data(), d, d) * s2;
+  return g * solver * g.transpose();
 }
 
 // Standard errors: the Gauss–Newton covariance at the optimum (plain squared
@@ -332,6 +353,8 @@ void CalcStandardErrors(FitProblem* fp, Params* p, double rss, LawFit* fit) {
       se[free[a]] = std::sqrt(std::max(0.0, C[a * d + a] * s2));
     if (fit->law == ContactLaw::kHuntCrossley)
       cov_logk_alpha = C[0 * d + 2] * s2;
+    fit->covariance = CalcReportedCovariance(*p, fit->law, free, C, s2);
+    for (int j : free) fit->covariance_names.push_back(kParamNames[j]);
   }
   const Params& v = *p;
   const double k = std::exp(v[0]);

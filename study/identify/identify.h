@@ -1,5 +1,6 @@
 #pragma once
 
+#include <Eigen/Dense>
 #include <istream>
 #include <map>
 #include <string>
@@ -42,6 +43,11 @@ struct LawFit {
   std::string message{"FitContactLaw was not called"};
   /// name → (value, standard error): k, offset, and c, n where the law has them.
   std::map<std::string, std::pair<double, double>> parameters;
+  /// The covariance of the parameters named in `covariance_names` (in that
+  /// order, the fit's free parameters), from which the standard errors
+  /// are: empty where Ceres could not compute it.
+  std::vector<std::string> covariance_names;
+  Eigen::MatrixXd covariance;
   double rms_N{}, aic{}, bic{};
   /// Rows of the log, rows in contact (depth > 0), free parameters.
   int samples{}, contact_samples{}, unknowns{};

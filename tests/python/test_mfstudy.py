@@ -170,6 +170,10 @@ def test_identify_is_the_programs_fit(tmp_path):
     from_frame = mfstudy.identify(frame, model="linear")
     assert from_frame["parameters"] == theirs["parameters"]
     assert abs(theirs["parameters"]["k"]["value"] - 1000) < 1
+    names = ours["covariance"]["parameters"]
+    assert names == ["k", "offset"]
+    assert ours["covariance"]["matrix"][0][0] == pytest.approx(
+        ours["parameters"]["k"]["stderr"] ** 2, rel=1e-9)
     with pytest.raises(ValueError):
         mfstudy.identify(frame[["t", "force"]], model="linear")
 

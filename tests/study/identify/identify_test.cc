@@ -89,6 +89,29 @@ TEST_P(IdentifyLawTest, EstimatesCoverageAndModelChoice) {
   }
 }
 
+// The covariance of the reported parameters: symmetric, positive
+// semi-definite, and its diagonal the standard errors, which the fit
+// computes apart (for Hunt–Crossley's c by its own delta-method sum).
+TEST(IdentifyTest, CovarianceDiagonalIsTheStandardErrors) {
+  for (const Truth& truth : kTruths) {
+    const LawFit fit = FitContactLaw(Synthetic(truth, 1, Samples(truth)),
+                                     truth.law, IdentifyOptions{});
+    const Eigen::MatrixXd& c = fit.covariance;
+    ASSERT_EQ(c.rows(), static_cast<Eigen::Index>(fit.covariance_names.size()));
+    ASSERT_EQ(c.rows(), fit.unknowns);
+    EXPECT_LE((c - c.transpose()).norm(), 1e-12 * c.norm());
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(c)
+                  .eigenvalues()
+                  .minCoeff(),
+              -1e-12 * c.norm());
+    for (size_t i = 0; i < fit.covariance_names.size(); ++i) {
+      const double se = fit.parameters.at(fit.covariance_names[i]).second;
+      EXPECT_NEAR(std::sqrt(c(i, i)), se, 1e-9 * se)
+          << model::ToString(truth.law) << " " << fit.covariance_names[i];
+    }
+  }
+}
+
 // Noise-free logs of one law give that law under `auto`: round-off-level
 // residuals are not evidence for a more complex law.
 TEST(IdentifyTest, NoiseFreeLogsGiveTheirOwnLaw) {
