@@ -13,7 +13,7 @@ packages=(
   slurm-wlm slurm-client munge parallel
   clang libclang-rt-14-dev
   liborocos-kdl-dev libkdl-parser-dev
-  pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest
+  pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-matplotlib
 )
 
 missing=()

@@ -22,7 +22,7 @@ from . import _mfstudy
 # does not pay for it.
 
 __all__ = ["ConfigError", "Study", "Results", "Run", "identify", "load_study",
-           "open_results"]
+           "open_results", "simulate"]
 
 
 class ConfigError(ValueError):
@@ -67,6 +67,18 @@ def load_study(study, base_dir=None):
         return Study(_reading(_mfstudy.parse_study, json.dumps(study),
                               os.path.join(base, name + ".json")))
     return Study(_reading(_mfstudy.load_study, os.fspath(study)))
+
+
+def simulate(run_config, base_dir=None):
+    """One run simulated in memory from a one-run study: a path or a dict,
+    e.g. a run's `config` from Study.runs() or an output's
+    config/<case>/<run>.json. A study of several runs raises ValueError."""
+    study = load_study(run_config, base_dir)
+    runs = study.runs()
+    if len(runs) != 1:
+        raise ValueError("simulate: the study has %d runs, not one (use "
+                         "Study.simulate(\"CASE/RUN\"))" % len(runs))
+    return study.simulate(runs[0]["case"] + "/" + runs[0]["run"])
 
 
 class Study:

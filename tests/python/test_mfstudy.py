@@ -202,3 +202,31 @@ def test_comparison_limit_events_and_segments_are_frames(tmp_path):
     row = segments[segments["run"] == "rnn"].iloc[0]
     assert row["recovered"] == first["recovered"]
     assert row["offline_fit.status"] == first["offline_fit"]["status"]
+
+
+def test_runs_simulated_from_their_configs_on_threads_are_the_same():
+    # A resolved run config is a one-run study: simulated from it, twice at
+    # once on Python threads (the simulation releases the GIL), it is the
+    # run simulated from its study.
+    import threading
+    study = mfstudy.load_study(PAPER)
+    config = next(r["config"] for r in study.runs()
+                  if r["case"] + "/" + r["run"] == ONE_RUN)
+    reference = study.simulate(ONE_RUN)
+    runs = [None, None]
+
+    def work(i):
+        runs[i] = mfstudy.simulate(config)
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in (0, 1)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for run in runs:
+        assert run.status == reference.status
+        assert without_wall_times(run.metrics) == \
+            without_wall_times(reference.metrics)
+        assert run.log.equals(reference.log)
+    with pytest.raises(ValueError):
+        mfstudy.simulate(PAPER)
