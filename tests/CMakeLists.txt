@@ -37,6 +37,12 @@ function(add_mfstudy_tests name)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS ${module})
 endfunction()
+# A test whose optional dependency is missing: reported skipped, with why.
+function(add_skipped_test name label reason)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo
+                                "skipped: ${reason} (scripts/deps.sh installs them)")
+  set_tests_properties(${name} PROPERTIES LABELS ${label} SKIP_REGULAR_EXPRESSION "skipped:")
+endfunction()
 function(add_mfstudy_suite name source)
   add_mfstudy_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
@@ -89,10 +95,7 @@ if(OROCOS_KDL_FOUND AND KDL_PARSER_INCLUDE_DIR AND KDL_PARSER_LIBRARY)
   gtest_discover_tests(kdl_dynamics_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS model)
 else()
-  add_test(NAME kdl_dynamics_test
-           COMMAND ${CMAKE_COMMAND} -E echo
-                   "skipped: Orocos KDL or kdl_parser not found (scripts/deps.sh installs them)")
-  set_tests_properties(kdl_dynamics_test PROPERTIES LABELS model SKIP_REGULAR_EXPRESSION "skipped:")
+  add_skipped_test(kdl_dynamics_test model "Orocos KDL or kdl_parser not found")
 endif()
 
 add_mfstudy_tests(surfaces_tests
@@ -190,8 +193,5 @@ if(python_skip STREQUAL "")
   set_tests_properties(python_module_test PROPERTIES LABELS python
     ENVIRONMENT "PYTHONPATH=${MFSTUDY_PYTHON_DIR};MFSTUDY_SOURCE_DIR=${PROJECT_SOURCE_DIR};MFSTUDY_BINARY=$<TARGET_FILE:mfstudy>;MFSTUDY_BUILD_DIR=${CMAKE_BINARY_DIR}")
 else()
-  add_test(NAME python_module_test
-           COMMAND ${CMAKE_COMMAND} -E echo
-                   "skipped: ${python_skip} (scripts/deps.sh installs them)")
-  set_tests_properties(python_module_test PROPERTIES LABELS python SKIP_REGULAR_EXPRESSION "skipped:")
+  add_skipped_test(python_module_test python "${python_skip}")
 endif()
