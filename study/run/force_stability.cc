@@ -102,6 +102,8 @@ std::optional<ForceStabilityMetrics> ForceStabilityMonitor::Calc() const {
   if (count_ >= 2) {
     ForceStabilityMonitor closed = *this;
     closed.CloseWindow();
+    // Closing it is not a stop: the run went to its end or stopped already.
+    closed.stopped_at_s_ = stopped_at_s_;
     return closed.CalcClosed();
   }
   return CalcClosed();
