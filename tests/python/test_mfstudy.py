@@ -6,6 +6,7 @@ program's run tick for tick, and a study run from Python publishes what
 import json
 import os
 import subprocess
+import sys
 
 import numpy
 import pandas
@@ -230,3 +231,23 @@ def test_runs_simulated_from_their_configs_on_threads_are_the_same():
         assert run.log.equals(reference.log)
     with pytest.raises(ValueError):
         mfstudy.simulate(PAPER)
+
+
+def test_a_sigint_stops_the_study_with_nothing_published(tmp_path):
+    # Ctrl-C as a terminal sends it: SIGINT to the Python process while the
+    # study runs; KeyboardInterrupt is raised after the run in flight.
+    script = tmp_path / "interrupted.py"
+    out = tmp_path / "out"
+    script.write_text(
+        "import os, signal, sys, mfstudy\n"
+        "def told(run, status, done, total):\n"
+        "    if done == 1:\n"
+        "        os.kill(os.getpid(), signal.SIGINT)\n"
+        "try:\n"
+        "    mfstudy.load_study(%r).run(out=%r, only=['planar_fixed_point'],\n"
+        "                               progress=told)\n"
+        "except KeyboardInterrupt:\n"
+        "    sys.exit(130)\n" % (PAPER, str(out)))
+    done = subprocess.run([sys.executable, str(script)], env=os.environ)
+    assert done.returncode == 130
+    assert not (out / "results.json").exists()
