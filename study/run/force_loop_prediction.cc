@@ -10,6 +10,8 @@
 namespace mfstudy::study {
 namespace {
 
+constexpr int kMaxModelledDelayTicks = 50;
+
 // What the model needs of the run, or nullopt where it does not model it.
 std::optional<control::ForceLoopOptions> MakeLoopOptions(const RunConfig& cfg) {
   const model::PlantOptions& plant = cfg.plant;
@@ -26,6 +28,10 @@ std::optional<control::ForceLoopOptions> MakeLoopOptions(const RunConfig& cfg) {
   o.gain_k_per_s = cfg.gains.k;
   o.tick_s = cfg.tick_s();
   o.delay_ticks = cfg.delay.command_ticks + cfg.delay.measurement_ticks;
+  // The loop's matrix has a row per tick of delay, and the critical ratio
+  // takes some 200 eigen-decompositions of it: beyond this it would cost
+  // more than the run.
+  if (o.delay_ticks > kMaxModelledDelayTicks) return std::nullopt;
   o.filter_cutoff_hz = cfg.sensors.force_cutoff_hz;
   if (servo) {
     const model::RobotModel& robot = cfg.robot_model();
