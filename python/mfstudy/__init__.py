@@ -62,10 +62,11 @@ def load_study(study, base_dir=None):
     hold it; a dict's relative paths resolve against `base_dir` (default:
     the working directory)."""
     if isinstance(study, dict):
+        # The dict's own name stays out of the path: relative paths resolve
+        # against base_dir whatever the study calls itself.
         base = os.path.abspath(base_dir or os.getcwd())
-        name = str(study.get("study", "study"))
         return Study(_reading(_mfstudy.parse_study, json.dumps(study),
-                              os.path.join(base, name + ".json")))
+                              os.path.join(base, "<dict>")))
     return Study(_reading(_mfstudy.load_study, os.fspath(study)))
 
 
