@@ -153,6 +153,19 @@ json ToJson(const StabilityRow& r) {
           {"first_not_converging_ratio", value(r.first_not_converging_ratio)}};
 }
 
+// The colours of dots by how a run did: good, in between, bad.
+constexpr const char* kGoodColor = "#2ca02c";
+constexpr const char* kMiddleColor = "#ff7f0e";
+constexpr const char* kBadColor = "#d62728";
+
+// A series of dots in one colour, unless it has none.
+void AddDots(report::Series s, const char* color, report::LinePlot* p) {
+  if (s.x.empty()) return;
+  p->series.push_back(std::move(s));
+  p->points.push_back(true);
+  p->point_colors.push_back(color);
+}
+
 // The stability map: each run a dot at its ratio and delay, coloured by
 // verdict; the model's boundary dashed over it.
 report::LinePlot MakeStabilityMap(const std::string& case_name,
@@ -164,9 +177,9 @@ report::LinePlot MakeStabilityMap(const std::string& case_name,
   p.y_label = "delay [ticks]";
   p.log_x = true;
   const std::pair<StabilityVerdict, const char*> kColors[] = {
-      {StabilityVerdict::kConverging, "#2ca02c"},
-      {StabilityVerdict::kLimitCycle, "#ff7f0e"},
-      {StabilityVerdict::kDiverging, "#d62728"}};
+      {StabilityVerdict::kConverging, kGoodColor},
+      {StabilityVerdict::kLimitCycle, kMiddleColor},
+      {StabilityVerdict::kDiverging, kBadColor}};
   for (const auto& [verdict, color] : kColors) {
     report::Series s;
     s.label = std::string(ToString(verdict));
@@ -175,10 +188,7 @@ report::LinePlot MakeStabilityMap(const std::string& case_name,
       s.x.push_back(c.ratio);
       s.y.push_back(c.delay_ticks);
     }
-    if (s.x.empty()) continue;
-    p.series.push_back(std::move(s));
-    p.points.push_back(true);
-    p.point_colors.push_back(color);
+    AddDots(std::move(s), color, &p);
   }
   report::Series boundary;
   boundary.label = "loop model's boundary";
@@ -481,9 +491,9 @@ json WriteSweepFigures(const std::string& case_name,
       p.log_x = positive && hi > 20 * lo;  // a range over decades
       p.log_y = m.log;
       const std::pair<RunStatus, const char*> kStatusColors[] = {
-          {RunStatus::kOk, "#2ca02c"},
-          {RunStatus::kDegraded, "#ff7f0e"},
-          {RunStatus::kFailed, "#d62728"}};
+          {RunStatus::kOk, kGoodColor},
+          {RunStatus::kDegraded, kMiddleColor},
+          {RunStatus::kFailed, kBadColor}};
       for (const auto& [status, color] : kStatusColors) {
         report::Series s;
         s.label = ToString(status);
@@ -494,11 +504,7 @@ json WriteSweepFigures(const std::string& case_name,
           s.x.push_back(c->sweep_values[key].get<double>());
           s.y.push_back(*v);
         }
-        if (!s.x.empty()) {
-          p.series.push_back(std::move(s));
-          p.points.push_back(true);
-          p.point_colors.push_back(color);
-        }
+        AddDots(std::move(s), color, &p);
       }
       write(p, case_name + "_sweep_" + m.key + "_vs_" + Stem(key),
             std::string("The ") + m.caption + " of each run against " + key +
