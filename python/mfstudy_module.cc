@@ -47,13 +47,13 @@ py::list ListRuns(const StudyConfig& study) {
   return runs;
 }
 
-// Appends a column as the CSV names it: one array per field.
+// A column's arrays under the CSV's field names (CsvFieldNames): one per
+// field.
 struct ColumnArrays {
   py::dict* out;
   const std::vector<TickRecord>* ticks;
-  std::string name;
+  std::vector<std::string> names;
   CsvForm form;
-  int n;
 
   template <typename Get>
   void AddDoubles(const std::string& key, Get get) const {
@@ -63,41 +63,38 @@ struct ColumnArrays {
     (*out)[py::str(key)] = a;
   }
   void operator()(double TickRecord::*m) const {
-    AddDoubles(name, [m](const TickRecord& r) { return r.*m; });
+    AddDoubles(names[0], [m](const TickRecord& r) { return r.*m; });
   }
   void operator()(int TickRecord::*m) const {
     py::array_t<long> a(static_cast<py::ssize_t>(ticks->size()));
     auto v = a.mutable_unchecked<1>();
     for (size_t i = 0; i < ticks->size(); ++i) v(i) = (*ticks)[i].*m;
-    (*out)[py::str(name)] = a;
+    (*out)[py::str(names[0])] = a;
   }
   template <typename Status>
   void AddNames(Status TickRecord::*m) const {
-    py::list names;
+    py::list values;
     for (const TickRecord& r : *ticks)
-      names.append(std::string(control::ToString(r.*m)));
-    (*out)[py::str(name)] = names;
+      values.append(std::string(control::ToString(r.*m)));
+    (*out)[py::str(names[0])] = values;
   }
   void operator()(control::SolveStatus TickRecord::*m) const { AddNames(m); }
   void operator()(control::EstimatorStatus TickRecord::*m) const {
     AddNames(m);
   }
   void operator()(Eigen::Vector3d TickRecord::*m) const {
-    const char* axes[] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k)
-      AddDoubles(name + axes[k],
-                 [m, k](const TickRecord& r) { return (r.*m)[k]; });
+      AddDoubles(names[k], [m, k](const TickRecord& r) { return (r.*m)[k]; });
   }
   void operator()(Eigen::VectorXd TickRecord::*m) const {
     if (form == CsvForm::kDeepest) {
-      AddDoubles(name, [m](const TickRecord& r) {
+      AddDoubles(names[0], [m](const TickRecord& r) {
         return (r.*m).size() ? (r.*m).maxCoeff() : 0.0;
       });
       return;
     }
-    for (int k = 0; k < n; ++k)
-      AddDoubles(name + std::to_string(k + 1),
-                 [m, k](const TickRecord& r) { return (r.*m)[k]; });
+    for (size_t k = 0; k < names.size(); ++k)
+      AddDoubles(names[k], [m, k](const TickRecord& r) { return (r.*m)[k]; });
   }
 };
 
@@ -105,9 +102,9 @@ struct ColumnArrays {
 py::dict LogColumns(const RunLog& log) {
   py::dict out;
   for (const TickColumn& c : TickColumns())
-    std::visit(ColumnArrays{&out, &log.ticks, std::string(c.csv), c.form,
-                            log.num_dofs},
-               c.member);
+    std::visit(
+        ColumnArrays{&out, &log.ticks, CsvFieldNames(c, log.num_dofs), c.form},
+        c.member);
   return out;
 }
 

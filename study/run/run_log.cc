@@ -73,6 +73,24 @@ const std::vector<TickColumn>& TickColumns() {
   return kColumns;
 }
 
+std::vector<std::string> CsvFieldNames(const TickColumn& column, int num_dofs) {
+  const std::string name(column.csv);
+  switch (column.form) {
+    case CsvForm::kValue:
+    case CsvForm::kDeepest:
+      return {name};
+    case CsvForm::kPerJoint: {
+      std::vector<std::string> names;
+      for (int i = 1; i <= num_dofs; ++i)
+        names.push_back(name + std::to_string(i));
+      return names;
+    }
+    case CsvForm::kXyz:
+      return {name + "x", name + "y", name + "z"};
+  }
+  return {name};
+}
+
 bool IsFinite(const TickRecord& r) {
   for (const TickColumn& c : TickColumns()) {
     if (c.may_be_nan) continue;
@@ -141,24 +159,9 @@ namespace {
 
 std::string CsvHeader(int n) {
   std::string header;
-  auto add = [&](const std::string& name) {
-    header += (header.empty() ? "" : ",") + name;
-  };
-  for (const TickColumn& c : TickColumns()) {
-    const std::string name(c.csv);
-    switch (c.form) {
-      case CsvForm::kValue:
-      case CsvForm::kDeepest:
-        add(name);
-        break;
-      case CsvForm::kPerJoint:
-        for (int i = 1; i <= n; ++i) add(name + std::to_string(i));
-        break;
-      case CsvForm::kXyz:
-        for (const char* axis : {"x", "y", "z"}) add(name + axis);
-        break;
-    }
-  }
+  for (const TickColumn& c : TickColumns())
+    for (const std::string& name : CsvFieldNames(c, n))
+      header += (header.empty() ? "" : ",") + name;
   return header + '\n';
 }
 

@@ -114,6 +114,10 @@ struct TickColumn {
 /// two).
 const std::vector<TickColumn>& TickColumns();
 
+/// A column's fields in the CSV's header: its name; name1..nameN per joint;
+/// namex, namey, namez.
+std::vector<std::string> CsvFieldNames(const TickColumn& column, int num_dofs);
+
 /// Whether every value of the record is finite, the columns that may be NaN
 /// apart. A run logs only finite records: it stops at the first that is not.
 bool IsFinite(const TickRecord& r);
