@@ -62,6 +62,20 @@ function(mfstudy_uses_simbody)
   set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS -UNDEBUG)
 endfunction()
 
+# MuJoCo, the second engine (plant.engine "mujoco"), is optional: without it
+# a study that asks for it is refused and its tests skip with the reason.
+option(MFSTUDY_MUJOCO "Build the MuJoCo engine where libmujoco-dev is found" ON)
+set(MFSTUDY_HAVE_MUJOCO OFF)
+if(MFSTUDY_MUJOCO)
+  find_package(mujoco 2.2 CONFIG QUIET)
+  if(mujoco_FOUND)
+    set(MFSTUDY_HAVE_MUJOCO ON)
+  else()
+    message(STATUS "MuJoCo not found (Debian: libmujoco-dev): the mujoco "
+                   "engine is left out and its tests skip")
+  endif()
+endif()
+
 add_subdirectory(control)
 add_subdirectory(surfaces)
 add_subdirectory(model)

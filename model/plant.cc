@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "model/tool_contact.h"
+
 namespace mfstudy::model {
 // Inside our namespace only: SimTK's operator!= breaks Eigen globally. SimTK
 // has a class Eigen too, so Eigen's namespace is written ::Eigen here.
@@ -47,14 +49,6 @@ Transform ToSimTK(const ::Eigen::Isometry3d& X) {
                    ToSimTK(::Eigen::Vector3d(X.translation())));
 }
 
-struct ContactReading {
-  Vec3 force{0};
-  Vec3 normal{0, 0, 1};
-  Real depth{0};
-  Real depth_rate{0};
-  Real stiffness{0};
-};
-
 // Penalty contact on the tool point, evaluated whenever Simbody asks for
 // forces.
 class ContactForce : public Force::Custom::Implementation {
@@ -67,41 +61,27 @@ class ContactForce : public Force::Custom::Implementation {
         surface_(std::move(surface)),
         params_(params) {}
 
-  ContactReading Read(const State& s) const {
-    ContactReading r;
-    const Vec3 p = body_.findStationLocationInGround(s, station_);
-    const surfaces::SurfaceProjection proj = surface_->Project(ToEigen(p));
-    r.normal = ToSimTK(proj.n_W);
-    r.depth = -proj.signed_distance_m;
-    if (r.depth <= 0) return r;
-    const Vec3 v = body_.findStationVelocityInGround(s, station_);
-    r.depth_rate = -dot(r.normal, v);
-    r.stiffness = CalcStiffness(params_, s.getTime(), ToEigen(p));
-    const Real fn =
-        CalcNormalForce(params_, r.stiffness, r.depth, r.depth_rate);
-    r.force = fn * r.normal;
-    if (params_.friction_coefficient > 0) {
-      const Vec3 v_t = v - dot(v, r.normal) * r.normal;
-      const Real eps = params_.friction_regularization_m_per_s;
-      r.force -= params_.friction_coefficient * fn /
-                 std::sqrt(v_t.normSqr() + eps * eps) * v_t;
-    }
-    return r;
+  ToolContact Read(const State& s) const {
+    return CalcToolContact(
+        params_, *surface_, s.getTime(),
+        ToEigen(body_.findStationLocationInGround(s, station_)), [&] {
+          return ToEigen(body_.findStationVelocityInGround(s, station_));
+        });
   }
 
   void calcForce(const State& s, Vector_<SpatialVec>& body_forces,
                  Vector_<Vec3>&, Vector&) const override {
-    const ContactReading r = Read(s);
-    if (r.depth > 0)
-      body_.applyForceToBodyPoint(s, station_, r.force, body_forces);
+    const ToolContact r = Read(s);
+    if (r.depth_m > 0)
+      body_.applyForceToBodyPoint(s, station_, ToSimTK(r.force_W), body_forces);
   }
 
   Real calcPotentialEnergy(const State& s) const override {
-    const ContactReading r = Read(s);
-    if (r.depth <= 0) return 0;
+    const ToolContact r = Read(s);
+    if (r.depth_m <= 0) return 0;
     const double n =
         params_.law == ContactLaw::kHuntCrossley ? params_.exponent : 1.0;
-    return r.stiffness * std::pow(r.depth, n + 1) / (n + 1);
+    return r.stiffness_N_per_m * std::pow(r.depth_m, n + 1) / (n + 1);
   }
 
   bool dependsOnlyOnPositions() const override {
@@ -192,6 +172,21 @@ bool PlantOptions::IsValid(int num_dofs, std::string* error) const {
     return fail("gravity_m_per_s2: must be at most 1e3 m/s² in norm");
   if (!(integrator_accuracy > 0) || !(integrator_accuracy <= 1e-2))
     return fail("integrator_accuracy: must be > 0 and <= 1e-2");
+  if (engine == Engine::kMujoco) {
+    if (!IsAvailable(engine))
+      return fail(
+          "engine: this build has no MuJoCo (install libmujoco-dev and "
+          "rebuild)");
+    if (tracking != Tracking::kServo &&
+        mujoco_contact == MujocoContact::kNative)
+      return fail(
+          "mujoco.contact: native needs a servo plant (tracking \"servo\"): "
+          "MuJoCo's contact force comes from the arm's accelerations");
+    if (integrator != IntegratorKind::kSemiExplicitEuler)
+      return fail(
+          "integrator: MuJoCo steps semi-explicit Euler; runge_kutta_merson "
+          "is Simbody's");
+  }
   return true;
 }
 
@@ -525,12 +520,12 @@ PlantSample PlantRun::Sample() const {
   const Rotation R = body.getBodyRotation(s) * p.R_NT;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) out.R_WT(i, j) = R[i][j];
-  const ContactReading c = p.contact->Read(s);
-  out.f_W = ToEigen(c.force);
-  out.n_W = ToEigen(Vec3(c.normal));
-  out.depth_m = c.depth;
-  out.depth_rate_m_per_s = c.depth_rate;
-  out.stiffness_N_per_m = c.stiffness;
+  const ToolContact c = p.contact->Read(s);
+  out.f_W = c.force_W;
+  out.n_W = c.n_W;
+  out.depth_m = c.depth_m;
+  out.depth_rate_m_per_s = c.depth_rate_m_per_s;
+  out.stiffness_N_per_m = c.stiffness_N_per_m;
   return out;
 }
 

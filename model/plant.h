@@ -26,6 +26,32 @@ enum class Tracking {
 /// "prescribed", "servo": the study key `plant.tracking`.
 std::string_view ToString(Tracking tracking);
 
+/// Which simulator integrates the arm. Simbody is the project's engine;
+/// MuJoCo is there to check it (docs/engines.md).
+enum class Engine { kSimbody, kMujoco };
+inline constexpr std::array<Engine, 2> kEngines = {Engine::kSimbody,
+                                                   Engine::kMujoco};
+/// "simbody", "mujoco": the study key `plant.engine`.
+std::string_view ToString(Engine engine);
+/// Whether this build has the engine (MuJoCo is optional).
+bool IsAvailable(Engine engine);
+
+/// Whose contact a MuJoCo plant uses.
+enum class MujocoContact {
+  /// The study's contact law on the tool point, applied as an external force
+  /// at every step with MuJoCo's own contacts off: the engines then differ
+  /// only in the arm's dynamics and their integration.
+  kLaw,
+  /// MuJoCo's soft contact between a sphere at the tool point and the
+  /// surface as a MuJoCo geom, its parameters mapped from the study's
+  /// stiffness and damping through the arm's effective mass.
+  kNative,
+};
+inline constexpr std::array<MujocoContact, 2> kMujocoContacts = {
+    MujocoContact::kLaw, MujocoContact::kNative};
+/// "law", "native": the study key `plant.mujoco.contact`.
+std::string_view ToString(MujocoContact contact);
+
 /// How Simbody integrates a servo plant between the servo's updates.
 enum class IntegratorKind {
   /// Fixed steps of one servo period (Simbody's SemiExplicitEuler): one
@@ -50,6 +76,9 @@ struct JointFriction {
 
 struct PlantOptions {
   Tracking tracking{Tracking::kPrescribed};
+  Engine engine{Engine::kSimbody};
+  /// The MuJoCo plant's contact (engine kMujoco only).
+  MujocoContact mujoco_contact{MujocoContact::kLaw};
   /// The servo plant's joint controller.
   ServoOptions servo;
   /// Servo torque limits [N m], size n (empty: none).
@@ -87,6 +116,28 @@ struct PlantSample {
   /// The material's stiffness at the contact point now (0 out of contact).
   double stiffness_N_per_m{};
 };
+
+/// One simulation of a plant, whichever engine runs it: what the run loop
+/// sees of the arm.
+class PlantSimulation {
+ public:
+  virtual ~PlantSimulation() = default;
+  /// Sensor readings at the current time.
+  virtual PlantSample Sample() const = 0;
+  /// Joint velocity command ω [rad/s], held until the next call.
+  virtual void SetCommand(const Eigen::VectorXd& omega) = 0;
+  /// Integrates to time t_s.
+  /// @throws std::runtime_error if the engine fails or the step budget of
+  ///         one call is exhausted (the plant is too stiff).
+  virtual void AdvanceTo(double t_s) = 0;
+};
+
+/// The plant `options` describe, on their engine, started at rest in q0.
+/// @throws std::invalid_argument on inconsistent options or an engine this
+///         build lacks; std::runtime_error if the engine refuses the model.
+std::unique_ptr<PlantSimulation> StartPlant(
+    const RobotModel& robot, std::shared_ptr<const surfaces::Surface> surface,
+    const PlantOptions& options, const Eigen::VectorXd& q0);
 
 /// The Simbody multibody plant of a robot pressing on a surface. Immutable
 /// once built; each PlantRun holds its own Simbody State and integrator.
@@ -128,21 +179,18 @@ class Plant {
 };
 
 /// One simulation of a Plant from an initial configuration at rest.
-class PlantRun {
+class PlantRun : public PlantSimulation {
  public:
   PlantRun(const Plant& plant, const Eigen::VectorXd& q0);
-  ~PlantRun();
+  ~PlantRun() override;
   PlantRun(const PlantRun&) = delete;
   PlantRun& operator=(const PlantRun&) = delete;
 
-  /// Sensor readings at the current time.
-  PlantSample Sample() const;
-  /// Joint velocity command ω [rad/s], held until the next call.
-  void SetCommand(const Eigen::VectorXd& omega);
-  /// Integrates to time t_s.
+  PlantSample Sample() const override;
+  void SetCommand(const Eigen::VectorXd& omega) override;
   /// @throws std::runtime_error if the integrator fails or needs more than
   ///         10⁴ steps for it (the plant is too stiff).
-  void AdvanceTo(double t_s);
+  void AdvanceTo(double t_s) override;
 
  private:
   struct Impl;

@@ -13,6 +13,7 @@ packages=(
   slurm-wlm slurm-client munge parallel
   clang libclang-rt-14-dev
   liborocos-kdl-dev libkdl-parser-dev
+  libmujoco-dev libqhull-dev  # Debian's MuJoCo CMake config names qhull's headers
   pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest python3-matplotlib
 )
 

@@ -98,6 +98,17 @@ else()
   add_skipped_test(kdl_dynamics_test model "Orocos KDL or kdl_parser not found")
 endif()
 
+# The MuJoCo engine against Simbody and MuJoCo's own URDF import, where the
+# build has MuJoCo.
+if(MFSTUDY_HAVE_MUJOCO)
+  add_mfstudy_executable(mujoco_plant_test model/mujoco_plant_test.cc)
+  target_link_libraries(mujoco_plant_test PRIVATE mfstudy_model GTest::gtest_main)
+  gtest_discover_tests(mujoco_plant_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS model)
+else()
+  add_skipped_test(mujoco_plant_test model "MuJoCo not found (libmujoco-dev)")
+endif()
+
 add_mfstudy_tests(surfaces_tests
   SOURCES
     surfaces/cylinder_surface_test.cc

@@ -30,6 +30,7 @@ struct RunArgs {
   std::string study_path, out_dir;
   std::vector<std::string> only;
   std::string shard;
+  std::string engine;
   int jobs{2};
   bool quiet{false}, force{false};
 };
@@ -85,6 +86,11 @@ CLI::App* AddRun(CLI::App& app, RunArgs* a) {
                   "the study, counted from 0, is K-1 modulo N (default: a "
                   "Slurm array task's share, else every run)")
       ->check(kNonEmpty);
+  run->add_option("--engine", a->engine,
+                  "Simulate every run on this engine (simbody, mujoco), as "
+                  "if the study's plant.engine said so; the output defaults "
+                  "to out/<study name>-<engine>")
+      ->check(CLI::IsMember({"simbody", "mujoco"}));
   run->add_flag("--force", a->force,
                 "Simulate every run again, also those the output's run cache "
                 "already holds");
@@ -210,10 +216,16 @@ std::array<int, 2> FindShard(const std::string& option) {
 }
 
 int DoRun(const RunArgs& a) {
-  const StudyConfig full = LoadStudy(a.study_path);
+  StudyOverrides overrides;
+  for (model::Engine e : model::kEngines)
+    if (a.engine == model::ToString(e)) overrides.engine = e;
+  const StudyConfig full = LoadStudy(a.study_path, overrides);
   StudyOptions options;
+  options.overrides = overrides;
   options.force = a.force;
-  options.out_dir = a.out_dir.empty() ? "out/" + full.name : a.out_dir;
+  std::string default_out = "out/" + full.name;
+  if (overrides.engine) default_out += "-" + a.engine;
+  options.out_dir = a.out_dir.empty() ? default_out : a.out_dir;
   options.jobs = a.jobs;
   // A status line only where someone watches it: a terminal, not --quiet.
   options.status_line = !a.quiet && isatty(STDERR_FILENO);

@@ -77,6 +77,16 @@ ShardHeader ReadShardHeader(const fs::path& dir) {
       !std::all_of(h.selection.begin(), h.selection.end(),
                    [](const json& p) { return p.is_string(); }))
     Refuse(dir, "results.json's selection is not a list of --only patterns");
+  if (const auto o = results.find("overrides"); o != results.end()) {
+    const json engine = o->is_object() ? o->value("engine", json()) : json();
+    for (model::Engine e : model::kEngines)
+      if (engine.is_string() && engine.get<std::string>() == model::ToString(e))
+        h.overrides.engine = e;
+    if (!o->is_object() || o->size() != 1 || !h.overrides.engine)
+      Refuse(dir,
+             "results.json's overrides is not {\"engine\": \"simbody\" or "
+             "\"mujoco\"}");
+  }
   if (h.study_hash.empty() || h.source.empty())
     Refuse(dir,
            "results.json has no study_hash or source (made by an older "
@@ -113,7 +123,7 @@ json RunMerge(const MergeCommandOptions& options) {
   }
   CheckShards(shards);
   const ShardHeader& first = shards.front();
-  const StudyConfig full = LoadStudy(first.source);
+  const StudyConfig full = LoadStudy(first.source, first.overrides);
   const std::vector<std::string> selection =
       first.selection.get<std::vector<std::string>>();
   StudyOptions study_options;
@@ -125,6 +135,7 @@ json RunMerge(const MergeCommandOptions& options) {
         "the shards ran (study hash " +
         study_options.study_hash.substr(0, 12) + ", the shards' " +
         first.study_hash.substr(0, 12) + "): run the shards again");
+  study_options.overrides = first.overrides;
   study_options.out_dir = options.out_dir;
   study_options.jobs = options.jobs;
   study_options.status_line = options.status_line;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "study/config/config.h"
+
 namespace mfstudy::study {
 
 struct MergeCommandOptions {
@@ -23,6 +25,8 @@ struct ShardHeader {
   std::filesystem::path dir;
   std::string study, source, version, study_hash;
   nlohmann::json selection;
+  /// What `mfstudy run` set over the study file (results.json `overrides`).
+  StudyOverrides overrides;
   /// Shard k of n; {0, 0} for a whole study (merged or unsharded).
   int k{0}, n{0};
 };

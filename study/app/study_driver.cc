@@ -311,18 +311,22 @@ struct CaseRuns {
 };
 
 // The plant a run ran on, for results.json: nothing for the ideal joints
-// with exact timing (the paper's plant, and every output before servo plants
-// existed), else the servo, its rate, the delays and the force filter.
+// with exact timing on Simbody (the paper's plant, and every output before
+// servo plants existed), else the servo, its rate, the delays, the force
+// filter and MuJoCo's contact.
 json DescribePlant(const RunConfig& cfg) {
   const model::PlantOptions& p = cfg.plant;
   const bool servo = p.tracking == model::Tracking::kServo;
-  if (!servo && !cfg.delay.any() && cfg.sensors.force_cutoff_hz == 0)
+  if (!servo && !cfg.delay.any() && cfg.sensors.force_cutoff_hz == 0 &&
+      p.engine == model::Engine::kSimbody)
     return nullptr;
   json j = {{"tracking", std::string(model::ToString(p.tracking))},
             {"command_delay_ticks", cfg.delay.command_ticks},
             {"measurement_delay_ticks", cfg.delay.measurement_ticks},
             {"jitter_s", cfg.delay.jitter_s},
             {"force_cutoff_hz", cfg.sensors.force_cutoff_hz}};
+  if (p.engine == model::Engine::kMujoco)
+    j["mujoco_contact"] = std::string(model::ToString(p.mujoco_contact));
   if (!servo) return j;
   const model::ServoOptions& s = p.servo;
   j["servo"] = std::string(model::ToString(s.kind));
@@ -378,6 +382,7 @@ Cases WriteRuns(const StudyConfig& study,
     r["hash"] = hashes[i];
     r["csv"] = csv;
     r["config"] = "config/" + cfg.case_name + "/" + cfg.run_name + ".json";
+    r["engine"] = model::ToString(cfg.plant.engine);
     if (json plant = DescribePlant(cfg); !plant.is_null()) r["plant"] = plant;
     if (!cases.runs.count(cfg.case_name)) {
       cases.order.push_back(cfg.case_name);
@@ -568,6 +573,9 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     results["version"] = VersionString();
     results["study_hash"] = options.study_hash;
     results["selection"] = options.selection;
+    if (options.overrides.engine)
+      results["overrides"] = {
+          {"engine", model::ToString(*options.overrides.engine)}};
     if (!study.description.empty()) results["description"] = study.description;
     if (options.shard[1] > 0)
       results["shard"] = {{"k", options.shard[0]}, {"n", options.shard[1]}};

@@ -335,7 +335,8 @@ RunConfig ReadCaseRun(const json& run, size_t ri, const json& run_base,
                       const SweepPoint& point, bool case_first,
                       const Reader& rr, const std::string& path,
                       const std::string& rwhere, const CaseHeader& h,
-                      const std::string& study_name, StudyInputs* inputs) {
+                      const std::string& study_name,
+                      const StudyOverrides& overrides, StudyInputs* inputs) {
   const std::string run_name = point.suffix.empty()
                                    ? h.run_names[ri]
                                    : h.run_names[ri] + "-" + point.suffix;
@@ -348,6 +349,9 @@ RunConfig ReadCaseRun(const json& run, size_t ri, const json& run_base,
   try {
     for (const auto& item : point.values.items())
       SetKeyPath(&merged, item.key(), item.value(), path, run_where);
+    if (overrides.engine)
+      SetKeyPath(&merged, "plant.engine", ToString(*overrides.engine), path,
+                 run_where);
     read = ReadRun(merged, path, run_where, inputs);
   } catch (const ConfigError& e) {
     if (point.values.empty()) throw;
@@ -370,8 +374,9 @@ RunConfig ReadCaseRun(const json& run, size_t ri, const json& run_base,
 
 // A case: its header, its sweep's points, then each run at each point.
 void ReadCase(const json& c, size_t ci, const std::string& path,
-              const json& defaults, std::set<std::string>* case_names,
-              StudyInputs* inputs, StudyConfig* study) {
+              const json& defaults, const StudyOverrides& overrides,
+              std::set<std::string>* case_names, StudyInputs* inputs,
+              StudyConfig* study) {
   const std::string cwhere = "cases[" + std::to_string(ci) + "]";
   Reader cr(c, path, cwhere);
   const CaseHeader h = ReadCaseHeader(c, &cr, path, cwhere, case_names);
@@ -395,7 +400,7 @@ void ReadCase(const json& c, size_t ci, const std::string& path,
     for (const SweepPoint& point : points)
       study->runs.push_back(ReadCaseRun(
           runs[ri], ri, run_base, point, ri == 0 && &point == &points.front(),
-          rr, path, rwhere, h, study->name, inputs));
+          rr, path, rwhere, h, study->name, overrides, inputs));
   }
 }
 
@@ -518,7 +523,8 @@ std::string_view ToString(RnnMode mode) {
   return "unknown";
 }
 
-StudyConfig ParseStudy(const std::string& text, const std::string& path) {
+StudyConfig ParseStudy(const std::string& text, const std::string& path,
+                       const StudyOverrides& overrides) {
   json root;
   // Nesting is bounded while parsing: deeper documents are no study, and
   // every later step (merging, checking, freeing) recurses into it.
@@ -565,7 +571,8 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path) {
   std::set<std::string> case_names;
   StudyInputs inputs;
   for (size_t ci = 0; ci < cases.size(); ++ci)
-    ReadCase(cases[ci], ci, path, defaults, &case_names, &inputs, &study);
+    ReadCase(cases[ci], ci, path, defaults, overrides, &case_names, &inputs,
+             &study);
   CheckFileStems(study);
   std::map<std::string, int> case_runs;
   for (const RunConfig& r : study.runs) ++case_runs[r.case_name];
@@ -633,7 +640,8 @@ StudyConfig SelectShard(const StudyConfig& study, int k, int n) {
   });
 }
 
-StudyConfig LoadStudy(const std::string& path) {
+StudyConfig LoadStudy(const std::string& path,
+                      const StudyOverrides& overrides) {
   std::error_code ec;
   if (fs::is_directory(path, ec))
     throw ConfigError(path + ": is a folder, not a study file");
@@ -641,7 +649,7 @@ StudyConfig LoadStudy(const std::string& path) {
   if (!in) throw ConfigError(path + ": cannot open study file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return ParseStudy(ss.str(), path);
+  return ParseStudy(ss.str(), path, overrides);
 }
 
 }  // namespace mfstudy::study

@@ -267,13 +267,23 @@ struct StudyConfig {
   std::vector<RunConfig> runs;
 };
 
+/// What the command line sets in every run of a study, over the file: each
+/// is written into the run's merged keys before they are read, so it is
+/// checked, resolved and cached as if the file said it.
+struct StudyOverrides {
+  /// `plant.engine` (`mfstudy run --engine`).
+  std::optional<model::Engine> engine;
+};
+
 /// Reads and validates a whole study before anything runs.
 /// @throws ConfigError (file, key, value, rule) on any bad input.
-StudyConfig LoadStudy(const std::string& path);
+StudyConfig LoadStudy(const std::string& path,
+                      const StudyOverrides& overrides = {});
 
 /// Same, from text; `path` names the source in messages, and relative paths
 /// resolve against its folder.
-StudyConfig ParseStudy(const std::string& text, const std::string& path);
+StudyConfig ParseStudy(const std::string& text, const std::string& path,
+                       const StudyOverrides& overrides = {});
 
 /// The runs named by `patterns` (`CASE` or `CASE/RUN`, fnmatch globs), in
 /// study order. A case not selected whole loses its `paper` comparison.

@@ -328,6 +328,15 @@ DelayConfig ReadDelay(Reader r, double tick_s) {
 void ReadPlant(Reader r, int n, double tick_s, model::PlantOptions* p,
                double* speed_bound_rad_per_s, DelayConfig* delay) {
   p->tracking = r.Enum("tracking", p->tracking, kTrackings);
+  p->engine = r.Enum("engine", p->engine, model::kEngines);
+  if (r.Has("mujoco") && p->engine != model::Engine::kMujoco)
+    r.Fail("mujoco", "belongs to the MuJoCo engine (engine \"mujoco\")");
+  {
+    Reader mujoco = r.Object("mujoco");
+    p->mujoco_contact =
+        mujoco.Enum("contact", p->mujoco_contact, model::kMujocoContacts);
+    mujoco.Finish();
+  }
   p->contact.law = r.Enum("contact_law", p->contact.law, model::kContactLaws);
   p->contact.stiffness_N_per_m = r.Number("stiffness_N_per_m");
   p->contact.damping_Ns_per_m =

@@ -70,6 +70,9 @@ std::string DescribePlant(const json& plant) {
   } else {
     text = "prescribed joints";
   }
+  if (plant.contains("mujoco_contact"))
+    text +=
+        "; MuJoCo, " + Escape(plant.value("mujoco_contact", "?")) + " contact";
   if (positive("command_delay_ticks") || positive("measurement_delay_ticks"))
     text += "; delay " + number("command_delay_ticks") + " + " +
             number("measurement_delay_ticks") + " ticks";

@@ -159,6 +159,34 @@ void WriteFront(const json& results, std::ostream& out) {
   out << "</div>\n";
 }
 
+// "Engine: simbody for every run." or "Engines: simbody for 3 runs, mujoco
+// (law contact) for 3 runs.", from each run's `engine`.
+std::string DescribeEngines(const json& results) {
+  std::map<std::string, int> runs;
+  auto object = [](const json& j, const char* key) {
+    const auto it = j.find(key);
+    return it != j.end() && it->is_object() ? *it : json::object();
+  };
+  for (const auto& c : object(results, "cases").items())
+    for (const auto& r : object(c.value(), "runs").items()) {
+      const json& run = r.value();
+      if (!run.is_object()) continue;
+      std::string engine = run.value("engine", "simbody");
+      const json plant = object(run, "plant");
+      if (plant.contains("mujoco_contact"))
+        engine += " (" + plant.value("mujoco_contact", "?") + " contact)";
+      ++runs[engine];
+    }
+  if (runs.empty()) return "";
+  if (runs.size() == 1)
+    return "Engine: " + Escape(runs.begin()->first) + " for every run.";
+  std::string text = "Engines:";
+  for (const auto& [engine, n] : runs)
+    text += (text.back() == ':' ? " " : ", ") + Escape(engine) + " for " +
+            std::to_string(n) + (n == 1 ? " run" : " runs");
+  return text + ".";
+}
+
 }  // namespace
 
 void WriteHead(const json& results, std::ostream& out) {
@@ -175,7 +203,8 @@ void WriteHead(const json& results, std::ostream& out) {
       << Format(results.value("study_wall_s", json()))
       << " s (figures and frames "
       << Format(results.value("report_wall_s", json()))
-      << " s). Data: <a href=\"results.json\">results.json</a>.</p>\n";
+      << " s). Data: <a href=\"results.json\">results.json</a>. "
+      << DescribeEngines(results) << "</p>\n";
   WriteFront(results, out);
   out << "<ul>";
   for (const std::string& name : CaseOrder(results))

@@ -250,8 +250,7 @@ class RunLoop {
         observe_qp_(observe_qp),
         robot_(cfg.robot_model()),
         surface_(MakeSurface(cfg.surface)),
-        plant_(robot_, surface_, cfg.plant),
-        sim_(plant_, cfg.q0),
+        sim_(model::StartPlant(robot_, surface_, cfg.plant, cfg.q0)),
         controller_(MakeTickController(cfg.controller, robot_.num_dofs())),
         certify_(cfg.controller.certify && controller_->certifiable()),
         estimator_(MakeKfEstimator(cfg)),
@@ -262,7 +261,7 @@ class RunLoop {
   // One control tick at time t, logged: sense, reference, task state, k̂_f,
   // QP, solve, record, certify.
   TickControl Tick(double t, const std::function<void(TickRecord&&)>& log) {
-    const model::PlantSample s = sim_.Sample();
+    const model::PlantSample s = sim_->Sample();
     servo_.Add(s, cfg_.settle_s, cfg_.servo_speed_bound_rad_per_s);
     const model::PlantSample& seen = sensor_front_.Read(s);
     SensedState sensed = Sense(seen, cfg_.sensors, &rng_);
@@ -433,8 +432,8 @@ class RunLoop {
     const DelayConfig& delay = cfg_.delay;
     try {
       if (!delay.any()) {
-        sim_.SetCommand(ctl.omega);
-        sim_.AdvanceTo(t_next);
+        sim_->SetCommand(ctl.omega);
+        sim_->AdvanceTo(t_next);
         return std::nullopt;
       }
       pending_.push_back(ctl.omega);
@@ -446,10 +445,10 @@ class RunLoop {
       if (delay.jitter_s > 0) {
         const double late = std::uniform_real_distribution<double>(
             0.0, delay.jitter_s)(jitter_rng_);
-        sim_.AdvanceTo(t_next - cfg_.tick_s() + late);
+        sim_->AdvanceTo(t_next - cfg_.tick_s() + late);
       }
-      sim_.SetCommand(arriving);
-      sim_.AdvanceTo(t_next);
+      sim_->SetCommand(arriving);
+      sim_->AdvanceTo(t_next);
     } catch (const std::exception& e) {
       return std::string(e.what());
     }
@@ -468,8 +467,7 @@ class RunLoop {
   const QpObserver& observe_qp_;
   const model::RobotModel& robot_;
   const std::shared_ptr<const surfaces::Surface> surface_;
-  const model::Plant plant_;
-  model::PlantRun sim_;
+  const std::unique_ptr<model::PlantSimulation> sim_;
   const std::unique_ptr<TickController> controller_;
   const bool certify_;
   const std::unique_ptr<control::KfEstimator> estimator_;

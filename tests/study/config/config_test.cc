@@ -250,6 +250,47 @@ TEST(ConfigTest, OneSpellingAndOneSourceOfEachRule) {
   ExpectError(j, {"plant.integrator_accuracy", "<= 1e-2"});
 }
 
+// The engine: a known name, its own block only on its own engine, MuJoCo's
+// rules named by their keys; the command line's engine is written into each
+// run's keys, so it is resolved (and cached) as if the file said it.
+TEST(ConfigTest, EngineKeysAreChecked) {
+  nlohmann::json j = PaperStudy();
+  j["cases"][0]["plant"]["engine"] = "bullet";
+  ExpectError(j, {"plant.engine", "simbody", "mujoco"});
+  j = PaperStudy();
+  j["cases"][0]["plant"]["mujoco"]["contact"] = "law";
+  ExpectError(j, {"plant.mujoco", "belongs to the MuJoCo engine"});
+  if (!model::IsAvailable(model::Engine::kMujoco)) {
+    j = PaperStudy();
+    j["cases"][0]["plant"]["engine"] = "mujoco";
+    ExpectError(j, {"plant.engine", "no MuJoCo"});
+    return;
+  }
+  j = PaperStudy();
+  j["cases"][0]["plant"]["engine"] = "mujoco";
+  j["cases"][0]["plant"]["mujoco"]["contact"] = "soft";
+  ExpectError(j, {"plant.mujoco.contact", "law", "native"});
+  j["cases"][0]["plant"]["mujoco"]["contact"] = "native";  // prescribed
+  ExpectError(j, {"plant.mujoco.contact", "needs a servo plant"});
+  j = PaperStudy();
+  j["cases"][0]["plant"]["engine"] = "mujoco";
+  j["cases"][0]["plant"]["tracking"] = "servo";
+  j["cases"][0]["plant"]["integrator"] = "runge_kutta_merson";
+  ExpectError(j, {"plant.integrator", "Simbody's"});
+
+  const StudyConfig file = ParseStudy(PaperStudy().dump(), kStudyPath);
+  StudyOverrides overrides;
+  overrides.engine = model::Engine::kMujoco;
+  const StudyConfig set =
+      ParseStudy(PaperStudy().dump(), kStudyPath, overrides);
+  ASSERT_EQ(set.runs.size(), file.runs.size());
+  for (size_t i = 0; i < set.runs.size(); ++i) {
+    EXPECT_EQ(file.runs[i].plant.engine, model::Engine::kSimbody);
+    EXPECT_EQ(set.runs[i].plant.engine, model::Engine::kMujoco);
+    EXPECT_EQ(set.runs[i].resolved["cases"][0]["plant"]["engine"], "mujoco");
+  }
+}
+
 // The servo plant's blocks: each key checked where the user wrote it, and a
 // servo's keys refused on a plant that has none.
 TEST(ConfigTest, ServoPlantKeysAreChecked) {

@@ -1,0 +1,422 @@
+// MuJoCo plant: the arm as MJCF generated from the RobotModel, stepped by
+// MuJoCo's Euler integrator at the servo's rate. The servo, the joint
+// friction and (in law mode) the contact are this project's, applied as
+// generalized forces before each step, so that the engines integrate the
+// same forces and differ in their dynamics only.
+#include "model/mujoco_plant.h"
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "model/tool_contact.h"
+
+namespace mfstudy::model {
+namespace {
+
+// MuJoCo's default error handler ends the process; a study run fails instead.
+void ThrowMujocoError(const char* message) {
+  throw std::runtime_error(std::string("MuJoCo: ") + message);
+}
+
+// The compiler keeps global state between loads (for mj_saveLastXML): one
+// load at a time.
+std::mutex& LoadMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+
+// Numbers as MuJoCo reads them back exactly.
+std::string Num(double x) {
+  std::ostringstream out;
+  out.precision(17);
+  out << x;
+  return out.str();
+}
+std::string Vec(const Eigen::Vector3d& v) {
+  return Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z());
+}
+std::string Quat(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  return Num(q.w()) + " " + Num(q.x()) + " " + Num(q.y()) + " " + Num(q.z());
+}
+std::string Pose(const Eigen::Isometry3d& X) {
+  return "pos=\"" + Vec(X.translation()) + "\" quat=\"" +
+         Quat(Eigen::Matrix3d(X.linear())) + "\"";
+}
+
+ModelPtr LoadModel(const std::string& xml_or_path, bool is_file) {
+  static std::once_flag handler;
+  std::call_once(handler, [] { mju_user_error = ThrowMujocoError; });
+  std::lock_guard<std::mutex> lock(LoadMutex());
+  char error[1000] = "";
+  mjModel* m = nullptr;
+  if (is_file) {
+    m = mj_loadXML(xml_or_path.c_str(), nullptr, error, sizeof(error));
+  } else {
+    // The text goes in through a virtual file: nothing touches the disk.
+    auto vfs = std::make_unique<mjVFS>();
+    mj_defaultVFS(vfs.get());
+    const char* name = "plant.xml";
+    if (mj_makeEmptyFileVFS(vfs.get(), name,
+                            static_cast<int>(xml_or_path.size())) != 0)
+      throw std::runtime_error("MuJoCo: cannot hold the model in memory");
+    const int i = mj_findFileVFS(vfs.get(), name);
+    std::memcpy(vfs->filedata[i], xml_or_path.data(), xml_or_path.size());
+    m = mj_loadXML(name, vfs.get(), error, sizeof(error));
+    mj_deleteVFS(vfs.get());
+  }
+  if (!m) throw std::runtime_error(std::string("MuJoCo: ") + error);
+  return ModelPtr(m);
+}
+
+void SetQpos(const mjModel* m, mjData* d, const Eigen::VectorXd& q) {
+  if (q.size() != m->nq)
+    throw std::invalid_argument("MuJoCo plant: q has the wrong size");
+  for (int i = 0; i < m->nq; ++i) d->qpos[i] = q[i];
+}
+
+// The arm's dynamics at the state mj_step1 (or mj_fwdPosition and
+// mj_fwdVelocity) computed, for a servo's update.
+class MujocoArmDynamics : public ArmDynamics {
+ public:
+  MujocoArmDynamics(const mjModel* m, mjData* d) : m_(m), d_(d) {}
+
+  Eigen::VectorXd CalcGravityTorques() const override {
+    // Minus the generalized gravity force Σ_b J_bᵀ m_b g, J_b at b's centre
+    // of mass.
+    const int nv = m_->nv;
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(nv);
+    std::vector<mjtNum> jacp(3 * nv);
+    const Eigen::Vector3d g(m_->opt.gravity[0], m_->opt.gravity[1],
+                            m_->opt.gravity[2]);
+    for (int b = 1; b < m_->nbody; ++b) {
+      mj_jacBodyCom(m_, d_, jacp.data(), nullptr, b);
+      const Eigen::Map<
+          const Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>>
+          J(jacp.data(), 3, nv);
+      tau -= J.transpose() * (m_->body_mass[b] * g);
+    }
+    return tau;
+  }
+
+  Eigen::VectorXd CalcInertiaTimes(const Eigen::VectorXd& a) const override {
+    Eigen::VectorXd Ma(m_->nv);
+    mj_mulM(m_, d_, Ma.data(), a.data());
+    return Ma;
+  }
+
+  Eigen::VectorXd CalcInertiaInverseTimes(
+      const Eigen::VectorXd& tau) const override {
+    Eigen::VectorXd a(m_->nv);
+    mj_solveM(m_, d_, a.data(), tau.data(), 1);
+    return a;
+  }
+
+  Eigen::VectorXd CalcInverseDynamics(
+      const Eigen::VectorXd& ddq) const override {
+    // qfrc_bias is c(q, θ̇) + g(q).
+    return CalcInertiaTimes(ddq) +
+           Eigen::Map<const Eigen::VectorXd>(d_->qfrc_bias, m_->nv);
+  }
+
+ private:
+  const mjModel* m_;
+  mjData* d_;
+};
+
+// The friction of each joint: the study's values, else the URDF's.
+Eigen::VectorXd FrictionValues(const Eigen::VectorXd& given,
+                               const RobotModel& robot, bool viscous) {
+  if (given.size() != 0) return given;
+  Eigen::VectorXd out(robot.num_dofs());
+  for (int i = 0; i < robot.num_dofs(); ++i)
+    out[i] = viscous ? robot.joints()[i].dynamics.damping_Nms_per_rad
+                     : robot.joints()[i].dynamics.friction_Nm;
+  return out;
+}
+
+// The budget per control tick, as the Simbody plant's: a plant that needs
+// more steps fails the run with the reason instead of hanging.
+constexpr long kMaxStepsPerAdvance = 10000;
+
+class MujocoPlantRun : public PlantSimulation {
+ public:
+  MujocoPlantRun(const RobotModel& robot,
+                 std::shared_ptr<const surfaces::Surface> surface,
+                 const PlantOptions& options, const Eigen::VectorXd& q0)
+      : options_(options),
+        surface_(std::move(surface)),
+        model_(LoadModel(MakeMujocoModelXml(robot, *surface_, options), false)),
+        data_(mj_makeData(model_.get())),
+        viscous_(
+            FrictionValues(options.friction.viscous_Nms_per_rad, robot, true)),
+        coulomb_(FrictionValues(options.friction.coulomb_Nm, robot, false)),
+        prescribed_(options.tracking == Tracking::kPrescribed) {
+    const mjModel* m = model_.get();
+    mjData* d = data_.get();
+    if (!q0.allFinite())
+      throw std::invalid_argument("MuJoCo plant: q0 must be finite");
+    SetQpos(m, d, q0);
+    tool_site_ = mj_name2id(m, mjOBJ_SITE, "tool");
+    tool_body_ = m->site_bodyid[tool_site_];
+    omega_ = Eigen::VectorXd::Zero(m->nv);
+    if (prescribed_) return;
+    q_command_ = q0;
+    servo_ = MakeJointServo(options.servo, options.motor_limit_Nm);
+    // The drive holds the arm from t = 0; the first AdvanceTo updates again
+    // with the first command.
+    mj_fwdPosition(m, d);
+    mj_fwdVelocity(m, d);
+    UpdateServo();
+    updates_ = 0;
+  }
+
+  PlantSample Sample() const override {
+    const mjModel* m = model_.get();
+    mjData* d = data_.get();
+    // The derived quantities of the state now (after a step, or as the
+    // prescribed motion set it).
+    mj_fwdPosition(m, d);
+    mj_fwdVelocity(m, d);
+    PlantSample out;
+    out.t_s = d->time;
+    out.q = Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq);
+    out.dq = Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
+    out.p_WT = ToolPosition();
+    out.v_WT = ToolVelocity();
+    out.R_WT = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+        d->site_xmat + 9 * tool_site_);
+    const ToolContact c = ReadContact();
+    out.f_W = c.force_W;
+    out.n_W = c.n_W;
+    out.depth_m = c.depth_m;
+    out.depth_rate_m_per_s = c.depth_rate_m_per_s;
+    out.stiffness_N_per_m = c.stiffness_N_per_m;
+    if (prescribed_) {
+      // The torques that keep θ̈ = 0 against gravity, the velocity terms,
+      // friction and the contact.
+      out.motor_Nm = Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias, m->nv) -
+                     CalcFrictionTorques() - ToolForceTorques(c);
+    } else {
+      out.motor_Nm = motor_Nm_;
+      out.q_command = q_command_;
+      out.servo_saturated = saturated_;
+    }
+    return out;
+  }
+
+  void SetCommand(const Eigen::VectorXd& omega) override {
+    if (omega.size() != model_->nv)
+      throw std::invalid_argument(
+          "PlantSimulation::SetCommand: omega has the wrong size");
+    omega_ = omega;
+    if (prescribed_)
+      for (int i = 0; i < model_->nv; ++i) data_->qvel[i] = omega[i];
+  }
+
+  // Steps to t_s, updating the servo at each of its instants on the way;
+  // the command ω is held, and q_command follows it.
+  void AdvanceTo(double t_s) override {
+    mjModel* m = model_.get();
+    mjData* d = data_.get();
+    if (prescribed_) {
+      const double dt = t_s - d->time;
+      if (!(dt >= 0))
+        throw std::runtime_error("PlantSimulation::AdvanceTo: time runs back");
+      for (int i = 0; i < m->nq; ++i) d->qpos[i] += omega_[i] * dt;
+      d->time = t_s;
+      return;
+    }
+    const double h = 1.0 / options_.servo.rate_hz;
+    saturated_ = false;
+    long steps = 0;
+    while (d->time < t_s - 1e-12) {
+      if (++steps > kMaxStepsPerAdvance)
+        throw std::runtime_error("MuJoCo: more than " +
+                                 std::to_string(kMaxStepsPerAdvance) +
+                                 " steps for one control tick");
+      mj_step1(m, d);
+      if (d->time >= next_update_s() - 1e-9 * h) UpdateServo();
+      const double t0 = d->time;
+      const double t1 = std::min(t_s, next_update_s());
+      m->opt.timestep = t1 - t0;
+      ApplyForces();
+      mj_step2(m, d);
+      CheckWarnings();
+      q_command_ += omega_ * (d->time - t0);
+    }
+  }
+
+ private:
+  double next_update_s() const {
+    return static_cast<double>(updates_) / options_.servo.rate_hz;
+  }
+
+  Eigen::Vector3d ToolPosition() const {
+    return Eigen::Map<const Eigen::Vector3d>(data_->site_xpos + 3 * tool_site_);
+  }
+  Eigen::Vector3d ToolVelocity() const {
+    mjtNum v[6];  // angular, then linear; world axes, at the site
+    mj_objectVelocity(model_.get(), data_.get(), mjOBJ_SITE, tool_site_, v, 0);
+    return {v[3], v[4], v[5]};
+  }
+  ToolContact ReadContact() const {
+    return CalcToolContact(options_.contact, *surface_, data_->time,
+                           ToolPosition(), [&] { return ToolVelocity(); });
+  }
+
+  // The servo reads the state mj_step1 computed; its torques are held from
+  // now on.
+  void UpdateServo() {
+    const mjModel* m = model_.get();
+    mjData* d = data_.get();
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq);
+    const Eigen::VectorXd dq =
+        Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
+    const ServoOutput out =
+        servo_->Update({q, dq, omega_, q_command_}, MujocoArmDynamics(m, d));
+    motor_Nm_ = out.torque_Nm;
+    saturated_ |= out.saturated;
+    ++updates_;
+  }
+
+  // −b θ̇ − F_c θ̇ / √(θ̇² + v_s²) per joint at the current speeds.
+  Eigen::VectorXd CalcFrictionTorques() const {
+    const double v_s = options_.friction.regularization_rad_per_s;
+    Eigen::VectorXd tau(model_->nv);
+    for (int i = 0; i < model_->nv; ++i) {
+      const double u = data_->qvel[i];
+      tau[i] =
+          -viscous_[i] * u - coulomb_[i] * u / std::sqrt(u * u + v_s * v_s);
+    }
+    return tau;
+  }
+
+  // Jᵀ f: the contact force on the tool point as joint torques.
+  Eigen::VectorXd ToolForceTorques(const ToolContact& c) const {
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(model_->nv);
+    if (c.depth_m <= 0) return tau;
+    const Eigen::Vector3d p = ToolPosition();
+    const mjtNum torque[3] = {0, 0, 0};
+    mj_applyFT(model_.get(), data_.get(), c.force_W.data(), torque, p.data(),
+               tool_body_, tau.data());
+    return tau;
+  }
+
+  // The generalized forces of this step, at its start: the motors, the
+  // joints' friction and the contact law on the tool point.
+  void ApplyForces() {
+    const Eigen::VectorXd tau =
+        motor_Nm_ + CalcFrictionTorques() + ToolForceTorques(ReadContact());
+    for (int i = 0; i < model_->nv; ++i) data_->qfrc_applied[i] = tau[i];
+  }
+
+  void CheckWarnings() const {
+    for (int w : {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC})
+      if (data_->warning[w].number > 0)
+        throw std::runtime_error(
+            "MuJoCo: non-finite or huge joint " +
+            std::string(w == mjWARN_BADQPOS   ? "positions"
+                        : w == mjWARN_BADQVEL ? "speeds"
+                                              : "accelerations") +
+            " at t = " + std::to_string(data_->time) +
+            " s (MuJoCo resets such a simulation; the run stops instead)");
+  }
+
+  const PlantOptions options_;
+  const std::shared_ptr<const surfaces::Surface> surface_;
+  // The run's own model: its time step shortens for a tick that ends
+  // between servo updates.
+  ModelPtr model_;
+  DataPtr data_;
+  const Eigen::VectorXd viscous_, coulomb_;
+  int tool_site_{-1}, tool_body_{-1};
+  const bool prescribed_;
+  std::unique_ptr<JointServo> servo_;
+  Eigen::VectorXd omega_, q_command_, motor_Nm_;
+  long updates_{0};        // the next update is at updates_ / rate_hz
+  bool saturated_{false};  // since the last AdvanceTo began
+};
+
+}  // namespace
+
+std::string MakeMujocoModelXml(const RobotModel& robot,
+                               const surfaces::Surface& /*surface*/,
+                               const PlantOptions& options) {
+  if (options.mujoco_contact != MujocoContact::kLaw)
+    throw std::invalid_argument(
+        "MuJoCo plant: only the law contact is built so far");
+  std::ostringstream x;
+  x << "<mujoco model=\"" << robot.name() << "\">\n"
+    << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
+    << "  <option timestep=\"" << Num(1.0 / options.servo.rate_hz)
+    << "\" integrator=\"Euler\" gravity=\"" << Vec(options.gravity_W) << "\">\n"
+    << "    <flag contact=\"disable\"/>\n"
+    << "  </option>\n"
+    << "  <worldbody>\n";
+  const int n = robot.num_dofs();
+  std::string indent = "    ";
+  for (int i = 0; i < n; ++i) {
+    const Joint& j = robot.joints()[i];
+    const BodyInertia& b = robot.bodies()[i];
+    const Eigen::Matrix3d& I = b.I_com;
+    x << indent << "<body name=\"" << j.child_link << "\" " << Pose(j.X_PJ)
+      << ">\n"
+      << indent << "  <joint name=\"" << j.name
+      << "\" type=\"hinge\" limited=\"false\" axis=\"" << Vec(j.axis_J)
+      << "\"/>\n"
+      << indent << "  <inertial pos=\"" << Vec(b.p_com) << "\" mass=\""
+      << Num(b.mass_kg) << "\" fullinertia=\"" << Num(I(0, 0)) << " "
+      << Num(I(1, 1)) << " " << Num(I(2, 2)) << " " << Num(I(0, 1)) << " "
+      << Num(I(0, 2)) << " " << Num(I(1, 2)) << "\"/>\n";
+    indent += "  ";
+  }
+  x << indent << "<site name=\"tool\" " << Pose(robot.X_NT()) << "/>\n";
+  for (int i = n; i > 0; --i) {
+    indent.resize(indent.size() - 2);
+    x << indent << "</body>\n";
+  }
+  x << "  </worldbody>\n</mujoco>\n";
+  return x.str();
+}
+
+Eigen::MatrixXd CalcMujocoMassMatrix(const std::string& xml_or_path,
+                                     bool is_file, const Eigen::VectorXd& q) {
+  const ModelPtr m = LoadModel(xml_or_path, is_file);
+  const DataPtr d(mj_makeData(m.get()));
+  SetQpos(m.get(), d.get(), q);
+  mj_fwdPosition(m.get(), d.get());
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M(
+      m->nv, m->nv);
+  mj_fullM(m.get(), M.data(), d->qM);
+  return M;
+}
+
+std::unique_ptr<PlantSimulation> StartMujocoPlant(
+    const RobotModel& robot, std::shared_ptr<const surfaces::Surface> surface,
+    const PlantOptions& options, const Eigen::VectorXd& q0) {
+  if (!surface) throw std::invalid_argument("MuJoCo plant: no surface");
+  if (std::string error; !options.IsValid(robot.num_dofs(), &error))
+    throw std::invalid_argument("MuJoCo plant: " + error);
+  return std::make_unique<MujocoPlantRun>(robot, std::move(surface), options,
+                                          q0);
+}
+
+}  // namespace mfstudy::model
