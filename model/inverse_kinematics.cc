@@ -29,8 +29,8 @@ class ToolPoseResidual final : public ceres::CostFunction {
     const Eigen::Map<const Eigen::VectorXd> q(parameters[0], n);
     const ChainPose pose = CalcChainPose(model_, q);
     Eigen::Map<Eigen::VectorXd> r(residuals, num_residuals());
-    r.head(m) =
-        WorldToTask(model_, Eigen::Vector3d(pose.X_WT.translation() - request_.p_W));
+    r.head(m) = WorldToTask(
+        model_, Eigen::Vector3d(pose.X_WT.translation() - request_.p_W));
     const Eigen::Vector3d z = pose.X_WT.linear().col(2);
     if (request_.axis_W) r.tail(3) = z - *request_.axis_W;
     if (jacobians && jacobians[0]) {
@@ -39,7 +39,8 @@ class ToolPoseResidual final : public ceres::CostFunction {
           J(jacobians[0], num_residuals(), n);
       J.topRows(m) = CalcToolJacobian3(pose).topRows(m);
       if (request_.axis_W)
-        for (int i = 0; i < n; ++i) J.block<3, 1>(m, i) = pose.axis_W[i].cross(z);
+        for (int i = 0; i < n; ++i)
+          J.block<3, 1>(m, i) = pose.axis_W[i].cross(z);
     }
     return true;
   }
@@ -87,8 +88,8 @@ InverseKinematicsSummary SolveFromSeed(const RobotModel& model,
           .norm();
   if (request.axis_W) {
     const Eigen::Vector3d z = pose.X_WT.linear().col(2);
-    out.axis_error_rad = std::atan2(z.cross(*request.axis_W).norm(),
-                                    z.dot(*request.axis_W));
+    out.axis_error_rad =
+        std::atan2(z.cross(*request.axis_W).norm(), z.dot(*request.axis_W));
   }
   const bool solved = out.position_error_m <= options.position_tolerance_m &&
                       out.axis_error_rad <= options.axis_tolerance_rad;
@@ -145,13 +146,16 @@ InverseKinematicsSummary SolveToolPose(
   const int n = model.num_dofs();
   if (options.seed.size() != n || options.q_min.size() != n ||
       options.q_max.size() != n)
-    throw std::invalid_argument("SolveToolPose: seed and limits must have n entries");
+    throw std::invalid_argument(
+        "SolveToolPose: seed and limits must have n entries");
   for (int i = 0; i < n; ++i)
-    if (!(options.seed[i] >= options.q_min[i] && options.seed[i] <= options.q_max[i]))
+    if (!(options.seed[i] >= options.q_min[i] &&
+          options.seed[i] <= options.q_max[i]))
       throw std::invalid_argument("SolveToolPose: the seed of joint " +
-                                  std::to_string(i + 1) + " is outside its limits");
-  InverseKinematicsSummary best = SolveFromSeed(model, request, options,
-                                                options.seed);
+                                  std::to_string(i + 1) +
+                                  " is outside its limits");
+  InverseKinematicsSummary best =
+      SolveFromSeed(model, request, options, options.seed);
   if (best.status == InverseKinematicsSummary::Status::kSolved) return best;
   const std::vector<Eigen::VectorXd> restarts =
       CalcRestartSeeds(options.q_min, options.q_max, options.max_restarts);
@@ -168,8 +172,8 @@ InverseKinematicsSummary SolveToolPose(
         best.position_error_m + best.axis_error_rad)
       best = s;
   }
-  best.message += " (best of the seed and " +
-                  std::to_string(restarts.size()) + " restart seeds)";
+  best.message += " (best of the seed and " + std::to_string(restarts.size()) +
+                  " restart seeds)";
   return best;
 }
 

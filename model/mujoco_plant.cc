@@ -8,9 +8,11 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -168,7 +170,8 @@ class MujocoPlantRun : public PlantSimulation {
         viscous_(
             FrictionValues(options.friction.viscous_Nms_per_rad, robot, true)),
         coulomb_(FrictionValues(options.friction.coulomb_Nm, robot, false)),
-        prescribed_(options.tracking == Tracking::kPrescribed) {
+        prescribed_(options.tracking == Tracking::kPrescribed),
+        native_(options.mujoco_contact == MujocoContact::kNative) {
     const mjModel* m = model_.get();
     mjData* d = data_.get();
     if (!q0.allFinite())
@@ -176,6 +179,7 @@ class MujocoPlantRun : public PlantSimulation {
     SetQpos(m, d, q0);
     tool_site_ = mj_name2id(m, mjOBJ_SITE, "tool");
     tool_body_ = m->site_bodyid[tool_site_];
+    if (native_) SetNativeContact();
     omega_ = Eigen::VectorXd::Zero(m->nv);
     if (prescribed_) return;
     q_command_ = q0;
@@ -192,9 +196,17 @@ class MujocoPlantRun : public PlantSimulation {
     const mjModel* m = model_.get();
     mjData* d = data_.get();
     // The derived quantities of the state now (after a step, or as the
-    // prescribed motion set it).
-    mj_fwdPosition(m, d);
-    mj_fwdVelocity(m, d);
+    // prescribed motion set it); with MuJoCo's contact, its force now, under
+    // the forces of the next step.
+    if (native_) {
+      mj_fwdPosition(m, d);
+      mj_fwdVelocity(m, d);
+      ApplyForces();
+      mj_forward(m, d);
+    } else {
+      mj_fwdPosition(m, d);
+      mj_fwdVelocity(m, d);
+    }
     PlantSample out;
     out.t_s = d->time;
     out.q = Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq);
@@ -204,7 +216,7 @@ class MujocoPlantRun : public PlantSimulation {
     out.R_WT = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
         d->site_xmat + 9 * tool_site_);
     const ToolContact c = ReadContact();
-    out.f_W = c.force_W;
+    out.f_W = native_ ? CalcNativeForce() : c.force_W;
     out.n_W = c.n_W;
     out.depth_m = c.depth_m;
     out.depth_rate_m_per_s = c.depth_rate_m_per_s;
@@ -322,10 +334,46 @@ class MujocoPlantRun : public PlantSimulation {
 
   // The generalized forces of this step, at its start: the motors, the
   // joints' friction and the contact law on the tool point.
-  void ApplyForces() {
-    const Eigen::VectorXd tau =
-        motor_Nm_ + CalcFrictionTorques() + ToolForceTorques(ReadContact());
+  void ApplyForces() const {
+    Eigen::VectorXd tau = motor_Nm_ + CalcFrictionTorques();
+    if (!native_) tau += ToolForceTorques(ReadContact());
     for (int i = 0; i < model_->nv; ++i) data_->qfrc_applied[i] = tau[i];
+  }
+
+  // MuJoCo's contact parameters for the study's stiffness and damping, on
+  // both geoms (a pair mixes its geoms' values).
+  void SetNativeContact() {
+    mjModel* m = model_.get();
+    tool_geom_ = mj_name2id(m, mjOBJ_GEOM, "tool");
+    const MujocoContactMapping map = CalcMujocoContactMapping(
+        options_.contact.stiffness_N_per_m, options_.contact.damping_Ns_per_m,
+        m->body_invweight0[2 * tool_body_]);
+    for (int g : {tool_geom_, mj_name2id(m, mjOBJ_GEOM, "surface")}) {
+      m->geom_solref[mjNREF * g] = -map.solref_stiffness;
+      m->geom_solref[mjNREF * g + 1] = -map.solref_damping;
+      const mjtNum solimp[mjNIMP] = {map.impedance, map.impedance, 0.001, 0.5,
+                                     2};
+      std::copy(solimp, solimp + mjNIMP, m->geom_solimp + mjNIMP * g);
+    }
+  }
+
+  // The force MuJoCo's contacts put on the tool now, in W.
+  Eigen::Vector3d CalcNativeForce() const {
+    Eigen::Vector3d f = Eigen::Vector3d::Zero();
+    for (int i = 0; i < data_->ncon; ++i) {
+      const mjContact& con = data_->contact[i];
+      if (con.geom1 != tool_geom_ && con.geom2 != tool_geom_) continue;
+      mjtNum local[6];
+      mj_contactForce(model_.get(), data_.get(), i, local);
+      // The frame's rows are the normal (from geom1 to geom2) and the two
+      // tangents; the force acts on geom2 along them, on geom1 against.
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>
+          frame(con.frame);
+      const Eigen::Vector3d on_geom2 =
+          frame.transpose() * Eigen::Vector3d(local[0], local[1], local[2]);
+      f += con.geom2 == tool_geom_ ? on_geom2 : -on_geom2;
+    }
+    return f;
   }
 
   void CheckWarnings() const {
@@ -348,7 +396,8 @@ class MujocoPlantRun : public PlantSimulation {
   DataPtr data_;
   const Eigen::VectorXd viscous_, coulomb_;
   int tool_site_{-1}, tool_body_{-1};
-  const bool prescribed_;
+  const bool prescribed_, native_;
+  int tool_geom_{-1};
   std::unique_ptr<JointServo> servo_;
   Eigen::VectorXd omega_, q_command_, motor_Nm_;
   long updates_{0};        // the next update is at updates_ / rate_hz
@@ -357,20 +406,65 @@ class MujocoPlantRun : public PlantSimulation {
 
 }  // namespace
 
-std::string MakeMujocoModelXml(const RobotModel& robot,
-                               const surfaces::Surface& /*surface*/,
-                               const PlantOptions& options) {
-  if (options.mujoco_contact != MujocoContact::kLaw)
+namespace {
+
+// The surface as a MuJoCo geom moved into the material by the tool sphere's
+// radius r: a plane shifted along its normal, a sphere or cylinder shrunk.
+std::string SurfaceGeom(const surfaces::Surface& surface) {
+  const std::optional<surfaces::SurfacePrimitive> shape =
+      surface.GetPrimitive();
+  if (!shape)
     throw std::invalid_argument(
-        "MuJoCo plant: only the law contact is built so far");
+        "MuJoCo's native contact needs a plane, sphere or cylinder surface");
+  const double r = kMujocoToolRadius_m;
+  const std::string common = " contype=\"0\" conaffinity=\"1\" group=\"1\"/>\n";
+  using Kind = surfaces::SurfacePrimitive::Kind;
+  if (shape->kind == Kind::kPlane)
+    return "    <geom name=\"surface\" type=\"plane\" size=\"0 0 1\" pos=\"" +
+           Vec(shape->point_W - r * shape->axis_W) + "\" zaxis=\"" +
+           Vec(shape->axis_W) + "\"" + common;
+  if (!(shape->radius_m > 2 * r))
+    throw std::invalid_argument(
+        "MuJoCo's native contact needs a surface radius above " + Num(2 * r) +
+        " m (the tool sphere's diameter)");
+  if (shape->kind == Kind::kSphere)
+    return "    <geom name=\"surface\" type=\"sphere\" size=\"" +
+           Num(shape->radius_m - r) + "\" pos=\"" + Vec(shape->point_W) + "\"" +
+           common;
+  // A capsule, whose collision with a sphere MuJoCo computes exactly (its
+  // cylinders go through a general convex solver), long enough for its caps
+  // to lie beyond any arm's reach.
+  return "    <geom name=\"surface\" type=\"capsule\" size=\"" +
+         Num(shape->radius_m - r) + " 100\" pos=\"" + Vec(shape->point_W) +
+         "\" zaxis=\"" + Vec(shape->axis_W) + "\"" + common;
+}
+
+// The tool's sphere, centred on the tool point; frictionless (one contact
+// dimension) unless the study's contact has friction.
+std::string ToolGeom(const RobotModel& robot, const ContactParams& contact) {
+  const bool friction = contact.friction_coefficient > 0;
+  return "<geom name=\"tool\" type=\"sphere\" size=\"" +
+         Num(kMujocoToolRadius_m) + "\" pos=\"" +
+         Vec(robot.X_NT().translation()) +
+         "\" contype=\"1\" conaffinity=\"0\" condim=\"" +
+         (friction ? "3" : "1") + "\" friction=\"" +
+         Num(contact.friction_coefficient) + " 0 0\"/>\n";
+}
+
+}  // namespace
+
+std::string MakeMujocoModelXml(const RobotModel& robot,
+                               const surfaces::Surface& surface,
+                               const PlantOptions& options) {
+  const bool native = options.mujoco_contact == MujocoContact::kNative;
   std::ostringstream x;
   x << "<mujoco model=\"" << robot.name() << "\">\n"
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     << "  <option timestep=\"" << Num(1.0 / options.servo.rate_hz)
     << "\" integrator=\"Euler\" gravity=\"" << Vec(options.gravity_W) << "\">\n"
-    << "    <flag contact=\"disable\"/>\n"
-    << "  </option>\n"
-    << "  <worldbody>\n";
+    << (native ? "" : "    <flag contact=\"disable\"/>\n") << "  </option>\n"
+    << "  <worldbody>\n"
+    << (native ? SurfaceGeom(surface) : "");
   const int n = robot.num_dofs();
   std::string indent = "    ";
   for (int i = 0; i < n; ++i) {
@@ -389,12 +483,23 @@ std::string MakeMujocoModelXml(const RobotModel& robot,
     indent += "  ";
   }
   x << indent << "<site name=\"tool\" " << Pose(robot.X_NT()) << "/>\n";
+  if (native) x << indent << ToolGeom(robot, options.contact);
   for (int i = n; i > 0; --i) {
     indent.resize(indent.size() - 2);
     x << indent << "</body>\n";
   }
   x << "  </worldbody>\n</mujoco>\n";
   return x.str();
+}
+
+MujocoContactMapping CalcMujocoContactMapping(double stiffness_N_per_m,
+                                              double damping_Ns_per_m,
+                                              double inverse_weight) {
+  MujocoContactMapping out;
+  const double scale = (1 - out.impedance) * inverse_weight;
+  out.solref_stiffness = stiffness_N_per_m * scale;
+  out.solref_damping = damping_Ns_per_m * scale;
+  return out;
 }
 
 Eigen::MatrixXd CalcMujocoMassMatrix(const std::string& xml_or_path,

@@ -23,10 +23,24 @@ std::string MakeMujocoModelXml(const RobotModel& robot,
                                const surfaces::Surface& surface,
                                const PlantOptions& options);
 
-/// The radius of the native contact's tool sphere [m]; the surface geom is
-/// moved into the material by it, so the sphere touches it when the tool
-/// point touches the surface.
-inline constexpr double kMujocoToolRadius_m = 0.005;
+/// MuJoCo's soft-contact parameters for a penalty contact of stiffness k and
+/// damping c (docs/engines.md). MuJoCo's contact force solves
+/// f = (a_ref − a₀)/(A + R), a_ref = −(b/d) v − (k'/d) r in solref's direct
+/// form, R = (1 − d)/d · Â with Â the tool body's inverse weight at the
+/// model's reference pose (body_invweight0). With the impedance d at its
+/// smallest, R ≫ A and the penetration obeys r̈ = a₀ − A (k' r + b' ṙ)/Â: a
+/// spring-damper k'/Â, b'/Â on the arm's true inverse mass A(q) along the
+/// normal. So k' = k (1 − d) Â and b' = c (1 − d) Â give a static force of
+/// exactly k δ, whatever the pose.
+struct MujocoContactMapping {
+  /// d, both solimp ends (flat): MuJoCo's smallest, mjMINIMP.
+  double impedance{1e-4};
+  double solref_stiffness{};  ///< k' (solref[0] = −k')
+  double solref_damping{};    ///< b' (solref[1] = −b')
+};
+MujocoContactMapping CalcMujocoContactMapping(double stiffness_N_per_m,
+                                              double damping_Ns_per_m,
+                                              double inverse_weight);
 
 /// MuJoCo's mass matrix of a model at q (n × n): of MakeMujocoModelXml's
 /// text, or of a file MuJoCo loads itself (a URDF through its own importer).

@@ -182,6 +182,13 @@ bool PlantOptions::IsValid(int num_dofs, std::string* error) const {
       return fail(
           "mujoco.contact: native needs a servo plant (tracking \"servo\"): "
           "MuJoCo's contact force comes from the arm's accelerations");
+    if (mujoco_contact == MujocoContact::kNative &&
+        (contact.law == ContactLaw::kHuntCrossley ||
+         !contact.stiffness_schedule.empty() ||
+         !contact.stiffness_regions.empty()))
+      return fail(
+          "mujoco.contact: native maps one linear or kelvin_voigt material "
+          "onto MuJoCo's contact (no hunt_crossley, schedule or regions)");
     if (integrator != IntegratorKind::kSemiExplicitEuler)
       return fail(
           "integrator: MuJoCo steps semi-explicit Euler; runge_kutta_merson "

@@ -51,6 +51,10 @@ inline constexpr std::array<MujocoContact, 2> kMujocoContacts = {
     MujocoContact::kLaw, MujocoContact::kNative};
 /// "law", "native": the study key `plant.mujoco.contact`.
 std::string_view ToString(MujocoContact contact);
+/// The radius of the native contact's tool sphere [m]; the surface's geom is
+/// moved into the material by it, so the sphere touches it when the tool
+/// point touches the surface.
+inline constexpr double kMujocoToolRadius_m = 0.005;
 
 /// How Simbody integrates a servo plant between the servo's updates.
 enum class IntegratorKind {

@@ -48,6 +48,10 @@ class CylinderSurface final : public Surface {
     return m;
   }
 
+  std::optional<SurfacePrimitive> GetPrimitive() const override {
+    return SurfacePrimitive{SurfacePrimitive::Kind::kCylinder, c_, a_, r_};
+  }
+
   std::vector<Eigen::Vector3d> MakePlanarTrace() const override {
     std::vector<Eigen::Vector3d> trace;
     for (int i = 0; i <= kSegments; ++i) {

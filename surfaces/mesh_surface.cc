@@ -134,6 +134,10 @@ class MeshSurface final : public Surface {
 
   std::vector<Eigen::Vector3d> MakePlanarTrace() const override { return {}; }
 
+  std::optional<SurfacePrimitive> GetPrimitive() const override {
+    return std::nullopt;
+  }
+
  private:
   Mesh mesh_;
   VertexNormals normals_;

@@ -69,6 +69,11 @@ class PlaneSurface final : public Surface {
                 (hi.y() - lo.y()) * v);
   }
 
+  std::optional<SurfacePrimitive> GetPrimitive() const override {
+    return SurfacePrimitive{SurfacePrimitive::Kind::kPlane, point_W_, n_W_,
+                            0.0};
+  }
+
   std::vector<Eigen::Vector3d> MakePlanarTrace() const override {
     const Eigen::Vector3d t(-n_W_.y(), n_W_.x(), 0);
     return {point_W_ - 0.5 * t, point_W_ + 0.5 * t};

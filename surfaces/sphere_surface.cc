@@ -69,6 +69,11 @@ class SphereSurface final : public Surface {
     return m;
   }
 
+  std::optional<SurfacePrimitive> GetPrimitive() const override {
+    return SurfacePrimitive{SurfacePrimitive::Kind::kSphere, c_,
+                            Eigen::Vector3d::UnitZ(), r_};
+  }
+
   std::vector<Eigen::Vector3d> MakePlanarTrace() const override {
     const double h = c_.z(), r2 = r_ * r_ - h * h;
     if (r2 <= 0) return {};  // the plane z = 0 misses the sphere

@@ -13,8 +13,7 @@ double CalcCapsuleDepth(const Surface& surface, const Eigen::Vector3d& a_W,
                         double resolution_m, int max_queries) {
   const double length = (b_W - a_W).norm();
   auto depth_at = [&](double u) {
-    return radius_m -
-           surface.Project(a_W + u * (b_W - a_W)).signed_distance_m;
+    return radius_m - surface.Project(a_W + u * (b_W - a_W)).signed_distance_m;
   };
   double best = std::max(depth_at(0), depth_at(1));
   int queries = 2;

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,19 @@ struct SurfaceProjection {
 };
 
 struct TriangleMesh;
+
+/// A surface a physics engine holds as one of its own shapes (MuJoCo's
+/// native contact): the material is below the plane, inside the sphere or
+/// the cylinder.
+struct SurfacePrimitive {
+  enum class Kind { kPlane, kSphere, kCylinder };
+  Kind kind{Kind::kPlane};
+  /// Plane: a point on it; sphere: the centre; cylinder: a point on the axis.
+  Eigen::Vector3d point_W{Eigen::Vector3d::Zero()};
+  /// Plane: the outward unit normal; cylinder: the unit axis.
+  Eigen::Vector3d axis_W{Eigen::Vector3d::UnitZ()};
+  double radius_m{};  ///< sphere and cylinder
+};
 
 /// What figures and 3-D frames draw of a surface: triangles with a unit normal
 /// per vertex.
@@ -42,6 +56,9 @@ class Surface {
   /// The surface's trace in the x-y plane across a planar arm's reach, as a
   /// polyline (empty where the surface has no simple trace).
   virtual std::vector<Eigen::Vector3d> MakePlanarTrace() const = 0;
+
+  /// The surface as a primitive shape; nullopt where it is none (a mesh).
+  virtual std::optional<SurfacePrimitive> GetPrimitive() const = 0;
 
   /// Tool frame S_t at the closest point to p_WQ: rows are x_t, y_t, z_t in W,
   /// with z_t the outward normal and x_t the projection of `x_hint_W` (world x

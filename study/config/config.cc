@@ -130,6 +130,24 @@ Eigen::VectorXd SolveStartPose(Reader q0, Reader orientation,
 
 // One run's merged block. The case's `paper` and `experiment` were read with
 // the case; here they are only marked as known keys.
+// MuJoCo's own contact holds the surface as one of its shapes, with the
+// tool's sphere: a plane, or a sphere or cylinder wider than that sphere.
+void CheckNativeSurface(const Reader& mujoco, const SurfaceConfig& surface) {
+  if (surface.type == SurfaceType::kMesh)
+    mujoco.Fail(
+        "contact",
+        "native needs a plane, sphere or cylinder surface (surface.type "
+        "is \"mesh\": MuJoCo collides a mesh as its convex hull)");
+  const double radius = surface.type == SurfaceType::kSphere
+                            ? surface.sphere.radius_m
+                            : surface.cylinder.radius_m;
+  if (surface.type != SurfaceType::kPlane &&
+      !(radius > 2 * model::kMujocoToolRadius_m))
+    mujoco.Fail("contact", "native needs a surface radius_m above " +
+                               std::to_string(2 * model::kMujocoToolRadius_m) +
+                               " m, the tool sphere's diameter");
+}
+
 RunConfig ReadRun(const json& merged, const std::string& file,
                   const std::string& where, StudyInputs* inputs) {
   RunConfig cfg;
@@ -165,6 +183,9 @@ RunConfig ReadRun(const json& merged, const std::string& file,
             &cfg.servo_speed_bound_rad_per_s, &cfg.delay);
   if (cfg.plant.tracking == model::Tracking::kServo)
     CheckLastLinkMoves(r.Object("plant"), cfg.robot);
+  if (cfg.plant.engine == model::Engine::kMujoco &&
+      cfg.plant.mujoco_contact == model::MujocoContact::kNative)
+    CheckNativeSurface(r.Object("plant").Object("mujoco"), cfg.surface);
   ReadSensors(r.Object("sensors"), &cfg.sensors);
   ReadController(r.Object("controller"), cfg.plant.contact.stiffness_N_per_m,
                  &cfg.controller);

@@ -158,6 +158,40 @@ INSTANTIATE_TEST_SUITE_P(
                       EngineCase{"iiwa7", Tracking::kServo, true},
                       EngineCase{"iiwa7", Tracking::kPrescribed, true}));
 
+// MuJoCo's own contact, mapped from the study's stiffness, holds the tool
+// pressed 5 mm into a floor by the force k δ of that stiffness, at poses
+// whose effective masses along the normal differ: the mapping needs no
+// pose. The force pushes the tool out.
+TEST(MujocoPlantTest, NativeContactHasTheStudysStaticStiffness) {
+  for (const char* name : {"planar4", "iiwa7"}) {
+    const RobotModel robot = Load(name);
+    const int n = robot.num_dofs();
+    const Eigen::Vector3d up =
+        n == 4 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+    for (double angle : {0.3, 0.9}) {
+      const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(n, angle);
+      const Eigen::Vector3d p = CalcChainPose(robot, q0).X_WT.translation();
+      PlantOptions o;
+      o.engine = Engine::kMujoco;
+      o.mujoco_contact = MujocoContact::kNative;
+      o.tracking = Tracking::kServo;
+      o.contact.law = ContactLaw::kKelvinVoigt;
+      o.contact.stiffness_N_per_m = 3000;
+      o.contact.damping_Ns_per_m = 30;
+      const auto sim = StartPlant(
+          robot, surfaces::MakePlaneSurface({p + 0.005 * up, up}), o, q0);
+      sim->SetCommand(Eigen::VectorXd::Zero(n));
+      sim->AdvanceTo(2.0);
+      const PlantSample s = sim->Sample();
+      SCOPED_TRACE(std::string(name) + " at " + std::to_string(angle));
+      ASSERT_GT(s.depth_m, 0.001);
+      EXPECT_NEAR(s.f_W.dot(up) / s.depth_m, 3000, 3)
+          << "depth " << s.depth_m << " m, force " << s.f_W.transpose();
+      EXPECT_LT((s.f_W - s.f_W.dot(up) * up).norm(), 1e-9);
+    }
+  }
+}
+
 TEST(MujocoPlantTest, RefusesWhatItCannotRun) {
   PlantOptions o;
   o.engine = Engine::kMujoco;

@@ -272,6 +272,12 @@ TEST(ConfigTest, EngineKeysAreChecked) {
   ExpectError(j, {"plant.mujoco.contact", "law", "native"});
   j["cases"][0]["plant"]["mujoco"]["contact"] = "native";  // prescribed
   ExpectError(j, {"plant.mujoco.contact", "needs a servo plant"});
+  j["cases"][0]["plant"]["tracking"] = "servo";
+  j["cases"][0]["surface"] = {
+      {"type", "sphere"}, {"center", {0, 0, 0}}, {"radius_m", 0.008}};
+  ExpectError(j, {"plant.mujoco.contact", "radius_m above"});
+  j["cases"][0]["plant"]["contact_law"] = "hunt_crossley";
+  ExpectError(j, {"plant.mujoco.contact", "no hunt_crossley"});
   j = PaperStudy();
   j["cases"][0]["plant"]["engine"] = "mujoco";
   j["cases"][0]["plant"]["tracking"] = "servo";
