@@ -163,6 +163,7 @@ add_mfstudy_tests(study_tests
 
 add_mfstudy_suite(paper_study_test study/run/paper_study_test.cc mfstudy_run mfstudy_case_report)
 add_mfstudy_suite(dynamic_study_test study/run/dynamic_study_test.cc mfstudy_run)
+add_mfstudy_suite(engines_study_test study/run/engines_study_test.cc mfstudy_run mfstudy_identify)
 add_mfstudy_suite(stability_study_test study/run/stability_study_test.cc mfstudy_run mfstudy_case_report)
 add_mfstudy_suite(planar_fixed_point_test study/run/planar_fixed_point_test.cc mfstudy_run)
 

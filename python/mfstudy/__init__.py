@@ -148,7 +148,7 @@ class Run:
 
 class Results:
     """A study's output folder: `json` (results.json), `runs` (a DataFrame,
-    one row per run: case, run, status, reasons, each swept value as
+    one row per run: case, run, engine, status, reasons, each swept value as
     `sweep.<key path>`, each scalar metric, and `force_loop`, the stability
     verdict where the run has one),
     `exit_code` (what `mfstudy run` would exit with; None when opened)."""
@@ -249,7 +249,9 @@ def _runs_frame(results):
         entry = results["cases"][case]
         for run in entry.get("run_order", list(entry["runs"])):
             r = entry["runs"][run]
-            row = {"case": case, "run": run, "status": r["status"],
+            row = {"case": case, "run": run,
+                   "engine": r.get("engine", "simbody"),
+                   "status": r["status"],
                    "reasons": list(r.get("reasons", []))}
             for key, value in r.get("sweep", {}).items():
                 row["sweep." + key] = value

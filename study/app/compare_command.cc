@@ -130,6 +130,9 @@ json CompareResults(const json& a, const json& b) {
            {"run", r},
            {"status_a", sa},
            {"status_b", sb},
+           // Outputs from before a second engine existed ran on Simbody.
+           {"engine_a", ra.value("engine", "simbody")},
+           {"engine_b", rb.value("engine", "simbody")},
            {"status_changed", sa != sb},
            {"reasons_a", ra.value("reasons", json::array())},
            {"reasons_b", rb.value("reasons", json::array())},

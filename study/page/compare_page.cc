@@ -40,15 +40,22 @@ void WriteStatusTable(const json& c, std::ostream& out) {
     for (const json& r : list) text += (text.empty() ? "" : "<br>") + Format(r);
     return text;
   };
+  // The engine under the status where the two sides ran on different ones.
+  auto engine = [](const json& r, const char* key) {
+    return r.value("engine_a", "") == r.value("engine_b", "")
+               ? std::string()
+               : "<br><small>" + Format(r.value(key, json())) + "</small>";
+  };
   for (const json& r : c["runs"]) {
     const std::string name = Format(r["case"]) + "/" + Format(r["run"]);
     out << "<tr><td>" << name << "</td><td class=\""
         << (r["status_changed"].get<bool>() ? "deviates" : "") << "\">"
-        << Format(r["status_a"]) << "</td><td class=\""
+        << Format(r["status_a"]) << engine(r, "engine_a") << "</td><td class=\""
         << (r["status_changed"].get<bool>() ? "deviates" : "") << "\">"
-        << Format(r["status_b"]) << "</td><td style=\"text-align:left\">"
-        << reasons(r["reasons_a"]) << "</td><td style=\"text-align:left\">"
-        << reasons(r["reasons_b"]) << "</td></tr>\n";
+        << Format(r["status_b"]) << engine(r, "engine_b")
+        << "</td><td style=\"text-align:left\">" << reasons(r["reasons_a"])
+        << "</td><td style=\"text-align:left\">" << reasons(r["reasons_b"])
+        << "</td></tr>\n";
   }
   out << "</table>\n";
 }

@@ -29,7 +29,7 @@ using ProgressFn = std::function<void(double, double)>;
 /// benchmarks replay a run's QPs).
 using QpObserver = std::function<void(const control::VelocityQp&)>;
 
-/// Simulates one run: the Simbody plant and the run's controller at the
+/// Simulates one run: the plant on its engine and the run's controller at the
 /// control rate, every tick logged. Never throws: a run that cannot start
 /// (the plant refuses the model, the log would not fit in memory) or stops
 /// is `failed` with the reason, so it fails that run only.

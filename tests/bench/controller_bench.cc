@@ -307,20 +307,26 @@ study::RunConfig PaperRun(const std::string& case_name) {
   throw std::runtime_error("no such case: " + case_name);
 }
 
-// The paper's case on the default servo plant (the PI velocity loop).
-study::RunConfig ServoRun(const std::string& case_name) {
+// The paper's case on the default servo plant (the PI velocity loop), on
+// `engine`.
+study::RunConfig ServoRun(const std::string& case_name,
+                          model::Engine engine = model::Engine::kSimbody) {
   study::RunConfig cfg = PaperRun(case_name);
   cfg.plant.tracking = model::Tracking::kServo;
+  cfg.plant.engine = engine;
   return cfg;
 }
 
 void BM_PlantTick(benchmark::State& state, const std::string& case_name,
-                  bool servo) {
+                  bool servo, model::Engine engine) {
   const study::RunConfig cfg =
-      servo ? ServoRun(case_name) : PaperRun(case_name);
-  const model::Plant plant(cfg.robot_model(), study::MakeSurface(cfg.surface),
-                           cfg.plant);
-  auto run = std::make_unique<model::PlantRun>(plant, cfg.q0);
+      servo ? ServoRun(case_name, engine) : PaperRun(case_name);
+  const std::shared_ptr<const surfaces::Surface> surface =
+      study::MakeSurface(cfg.surface);
+  auto start = [&] {
+    return model::StartPlant(cfg.robot_model(), surface, cfg.plant, cfg.q0);
+  };
+  auto run = start();
   const double dt = 1.0 / cfg.control_rate_hz;
   const Eigen::VectorXd omega = Eigen::VectorXd::Constant(cfg.q0.size(), 0.01);
   double t = 0;
@@ -332,7 +338,7 @@ void BM_PlantTick(benchmark::State& state, const std::string& case_name,
     if (t >= 2.0) {  // a fresh run every 2 s of plant time
       state.PauseTiming();
       t = 0;
-      run = std::make_unique<model::PlantRun>(plant, cfg.q0);
+      run = start();
       state.ResumeTiming();
     }
   }
@@ -342,8 +348,10 @@ void BM_PlantTick(benchmark::State& state, const std::string& case_name,
 // planar_fixed_point (the approach, then contact from 0.54 s) or 3 s of
 // iiwa_set_point (in contact throughout).
 void BM_ClosedLoop(benchmark::State& state, const std::string& case_name,
-                   double duration_s, bool certify, bool servo) {
-  study::RunConfig cfg = servo ? ServoRun(case_name) : PaperRun(case_name);
+                   double duration_s, bool certify, bool servo,
+                   model::Engine engine) {
+  study::RunConfig cfg =
+      servo ? ServoRun(case_name, engine) : PaperRun(case_name);
   cfg.duration_s = duration_s;
   cfg.settle_s = 0;
   cfg.controller.certify = certify;
@@ -458,21 +466,33 @@ const int kRegistered = [] {
     const std::string tag = certify ? "/certified" : "/uncertified";
     benchmark::RegisterBenchmark(("loop/planar_fixed_point_1kHz" + tag).c_str(),
                                  BM_ClosedLoop, "planar_fixed_point", 1.0,
-                                 certify, false)
+                                 certify, false, model::Engine::kSimbody)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("loop/iiwa_set_point_100Hz" + tag).c_str(),
                                  BM_ClosedLoop, "iiwa_set_point", 3.0, certify,
-                                 false)
+                                 false, model::Engine::kSimbody)
         ->Unit(benchmark::kMillisecond);
   }
   // The same runs on the default dynamic plant.
   benchmark::RegisterBenchmark("loop/planar_fixed_point_1kHz/pi_servo",
                                BM_ClosedLoop, "planar_fixed_point", 1.0, true,
-                               true)
+                               true, model::Engine::kSimbody)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("loop/iiwa_set_point_100Hz/pi_servo",
-                               BM_ClosedLoop, "iiwa_set_point", 3.0, true, true)
+                               BM_ClosedLoop, "iiwa_set_point", 3.0, true, true,
+                               model::Engine::kSimbody)
       ->Unit(benchmark::kMillisecond);
+  // And on MuJoCo, the study's contact law (where the build has MuJoCo).
+  if (model::IsAvailable(model::Engine::kMujoco)) {
+    benchmark::RegisterBenchmark("loop/planar_fixed_point_1kHz/pi_servo_mujoco",
+                                 BM_ClosedLoop, "planar_fixed_point", 1.0, true,
+                                 true, model::Engine::kMujoco)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("loop/iiwa_set_point_100Hz/pi_servo_mujoco",
+                                 BM_ClosedLoop, "iiwa_set_point", 3.0, true,
+                                 true, model::Engine::kMujoco)
+        ->Unit(benchmark::kMillisecond);
+  }
   // The yardstick: 2000 consecutive ticks of planar_line in contact,
   // all 1501 of iiwa_circle.
   benchmark::RegisterBenchmark("rnn/study_qps/planar_line_2000", BM_StudyQps,
@@ -485,14 +505,18 @@ const int kRegistered = [] {
                                BM_LogRecords, true);
   benchmark::RegisterBenchmark("log/encoded_records/planar_fixed_point",
                                BM_LogRecords, false);
-  benchmark::RegisterBenchmark("plant/prescribed_tick/planar_fixed_point",
-                               BM_PlantTick, "planar_fixed_point", false);
-  benchmark::RegisterBenchmark("plant/prescribed_tick/iiwa_set_point",
-                               BM_PlantTick, "iiwa_set_point", false);
-  benchmark::RegisterBenchmark("plant/pi_servo_tick/planar_fixed_point",
-                               BM_PlantTick, "planar_fixed_point", true);
-  benchmark::RegisterBenchmark("plant/pi_servo_tick/iiwa_set_point",
-                               BM_PlantTick, "iiwa_set_point", true);
+  for (const char* c : {"planar_fixed_point", "iiwa_set_point"}) {
+    benchmark::RegisterBenchmark(
+        ("plant/prescribed_tick/" + std::string(c)).c_str(), BM_PlantTick, c,
+        false, model::Engine::kSimbody);
+    benchmark::RegisterBenchmark(
+        ("plant/pi_servo_tick/" + std::string(c)).c_str(), BM_PlantTick, c,
+        true, model::Engine::kSimbody);
+    if (model::IsAvailable(model::Engine::kMujoco))
+      benchmark::RegisterBenchmark(
+          ("plant/pi_servo_tick_mujoco/" + std::string(c)).c_str(),
+          BM_PlantTick, c, true, model::Engine::kMujoco);
+  }
   for (int n : {4, 7}) {
     const std::string tag = "/n" + std::to_string(n);
     benchmark::RegisterBenchmark(("tick/exact_certificate" + tag).c_str(),

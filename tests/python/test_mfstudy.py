@@ -106,6 +106,7 @@ def test_a_study_run_from_python_publishes_what_the_program_does(tmp_path):
     for _, row in frame.iterrows():
         entry = theirs["cases"][row["case"]]["runs"][row["run"]]
         assert row["status"] == entry["status"]
+        assert row["engine"] == entry["engine"] == "simbody"
         assert row["steady_tau_norm_Nm"] == \
             entry["metrics"]["steady_tau_norm_Nm"]
         assert row["force_loop"] == \

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "model/plant.h"
 #include "tests/study/app/cli_helpers.h"
 #include "tests/test_utilities.h"
 
@@ -142,12 +143,11 @@ TEST_F(CliTest, RunWritesResultsCsvAndFigure) {
   std::ifstream csv(out / "runs/planar_fixed_point/rnn.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_EQ(
-      header.rfind(
-          "t,q1,q2,q3,q4,omega1,omega2,omega3,omega4,dq1,dq2,dq3,dq4,px,py,pz,fx,fy,fz,depth,"
-          "tau1,tau2,tau3,tau4,motor1,motor2,motor3,motor4",
-          0),
-      0u)
+  EXPECT_EQ(header.rfind("t,q1,q2,q3,q4,omega1,omega2,omega3,omega4,dq1,dq2,"
+                         "dq3,dq4,px,py,pz,fx,fy,fz,depth,"
+                         "tau1,tau2,tau3,tau4,motor1,motor2,motor3,motor4",
+                         0),
+            0u)
       << header;
   // No temporary folder is left beside the output.
   for (const auto& e : fs::directory_iterator(dir_))
@@ -402,6 +402,60 @@ TEST_F(CliTest, TheRunCacheRerunsWhatChanged) {
   std::ofstream(out / ".cache" / hash / "entry.json") << entry.dump();
   EXPECT_EQ(simulated(""), 1);
   EXPECT_FALSE(fs::exists(dir_ / "escaped.csv"));
+}
+
+// One study on both engines: --engine sets every run's engine (and the
+// default output folder), results.json names it, merge of shards run with
+// it equals the whole, and compare of the two outputs matches every run,
+// names both engines and finds the servo plant's torques equal to
+// round-off (both engines step semi-explicit Euler under the same forces).
+TEST_F(CliTest, OneStudyOnBothEnginesCompared) {
+  if (!mfstudy::model::IsAvailable(mfstudy::model::Engine::kMujoco))
+    GTEST_SKIP() << "this build has no MuJoCo (libmujoco-dev)";
+  study_["cases"][0]["plant"]["tracking"] = "servo";
+  const std::string s = Write(study_, "s.json");
+  const fs::path a = dir_ / "a", b = dir_ / "b", merged = dir_ / "merged",
+                 page = dir_ / "compare";
+  ASSERT_EQ(RunCli("run " + s + " --out " + a.string() + " -q"), 0);
+  ASSERT_EQ(RunCli("run " + s + " --engine mujoco --out " + b.string() + " -q"),
+            0);
+  std::string shards;
+  for (int k = 1; k <= 2; ++k) {
+    const fs::path d = dir_ / ("shard" + std::to_string(k));
+    ASSERT_EQ(RunCli("run " + s + " --engine mujoco --shard " +
+                     std::to_string(k) + "/2 --out " + d.string() + " -q"),
+              0);
+    shards += " " + d.string();
+  }
+  ASSERT_EQ(RunCli("merge" + shards + " --out " + merged.string() + " -q"), 0);
+  EXPECT_EQ(WithoutWallTimes(ReadResults(merged)),
+            WithoutWallTimes(ReadResults(b)));
+  const nlohmann::json ra = ReadResults(a), rb = ReadResults(b);
+  EXPECT_FALSE(ra.contains("overrides"));
+  EXPECT_EQ(rb["overrides"]["engine"], "mujoco");
+  for (const auto& [results, engine] :
+       {std::pair{&ra, "simbody"}, std::pair{&rb, "mujoco"}})
+    for (const auto& run : (*results)["cases"]["planar_fixed_point"]["runs"])
+      EXPECT_EQ(run["engine"], engine);
+  ASSERT_EQ(RunCli("compare " + a.string() + " " + b.string() + " --out " +
+                   page.string()),
+            0);
+  std::ifstream in(page / "compare.json");
+  const nlohmann::json c = nlohmann::json::parse(in);
+  EXPECT_EQ(c["summary"]["matched_runs"], 2);
+  EXPECT_EQ(c["summary"]["status_changes"], 0);
+  for (const auto& run : c["runs"]) {
+    EXPECT_EQ(run["engine_a"], "simbody");
+    EXPECT_EQ(run["engine_b"], "mujoco");
+    bool seen = false;
+    for (const auto& m : run["metrics"])
+      if (m["metric"] == "steady_tau_norm_Nm") {
+        seen = true;
+        EXPECT_LT(std::abs(m["relative"].get<double>()), 1e-9) << m;
+      }
+    EXPECT_TRUE(seen);
+  }
+  EXPECT_NE(Slurp(page / "index.html").find("mujoco"), std::string::npos);
 }
 
 // Shards merged equal the whole study; merge refuses an incomplete or mixed
