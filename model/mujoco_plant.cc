@@ -475,6 +475,8 @@ std::string MakeMujocoModelXml(const RobotModel& robot,
       << ">\n"
       << indent << "  <joint name=\"" << j.name
       << "\" type=\"hinge\" limited=\"false\" axis=\"" << Vec(j.axis_J)
+      << "\" armature=\""
+      << Num(options.armature_kg_m2.size() ? options.armature_kg_m2[i] : 0.0)
       << "\"/>\n"
       << indent << "  <inertial pos=\"" << Vec(b.p_com) << "\" mass=\""
       << Num(b.mass_kg) << "\" fullinertia=\"" << Num(I(0, 0)) << " "

@@ -164,6 +164,17 @@ bool PlantOptions::IsValid(int num_dofs, std::string* error) const {
     return fail("friction.regularization_rad_per_s: must be in [1e-6, 10]");
   if (motor_limit_Nm.size() != 0 && motor_limit_Nm.size() != num_dofs)
     return fail("motor_limit_Nm: must have one entry per joint");
+  if (armature_kg_m2.size() != 0 && armature_kg_m2.size() != num_dofs)
+    return fail("armature_kg_m2: must have one entry per joint");
+  for (::Eigen::Index i = 0; i < armature_kg_m2.size(); ++i)
+    if (!(armature_kg_m2[i] >= 0 && armature_kg_m2[i] <= 1e3))
+      return fail("armature_kg_m2: entries must be in [0, 1e3]");
+  if (HasArmature() && tracking == Tracking::kServo &&
+      engine == Engine::kSimbody &&
+      integrator != IntegratorKind::kSemiExplicitEuler)
+    return fail(
+        "armature_kg_m2: needs integrator semi_explicit_euler on Simbody (its "
+        "rotor torque is exact for a step evaluated at the step's start)");
   // A loop, not an Eigen comparison: SimTK's catch-all operators would take it.
   for (::Eigen::Index i = 0; i < motor_limit_Nm.size(); ++i)
     if (!(motor_limit_Nm[i] > 0))
@@ -322,13 +333,6 @@ const PlantOptions& Plant::options() const { return impl_->options; }
       impl_->tool_body().findStationLocationInGround(s, impl_->tool_station));
 }
 
-::Eigen::MatrixXd Plant::CalcMassMatrix(const ::Eigen::VectorXd& q) const {
-  const State s = impl_->MakeState(q);
-  Matrix M;
-  impl_->matter.calcM(s, M);
-  return ToEigen(M);
-}
-
 namespace {
 
 // The arm's dynamics at one sampled State, for a servo's update: Simbody's
@@ -336,7 +340,7 @@ namespace {
 class SimbodyArmDynamics : public ArmDynamics {
  public:
   SimbodyArmDynamics(const Plant::Impl& plant, const State& s)
-      : plant_(plant), s_(s) {}
+      : plant_(plant), s_(s), armature_(plant.options.armature_kg_m2) {}
 
   ::Eigen::VectorXd CalcGravityTorques() const override {
     Vector f;  // the generalized gravity force; the motors hold its negative
@@ -345,18 +349,22 @@ class SimbodyArmDynamics : public ArmDynamics {
     return -ToEigen(f);
   }
 
+  // The rotors' inertia A (if any) is on M's diagonal: M + A.
   ::Eigen::VectorXd CalcInertiaTimes(
       const ::Eigen::VectorXd& a) const override {
     Vector Ma;
     plant_.matter.multiplyByM(s_, ToSimTK(a), Ma);
-    return ToEigen(Ma);
+    return WithRotors(ToEigen(Ma), a);
   }
 
   ::Eigen::VectorXd CalcInertiaInverseTimes(
       const ::Eigen::VectorXd& tau) const override {
-    Vector a;
-    plant_.matter.multiplyByMInv(s_, ToSimTK(tau), a);
-    return ToEigen(a);
+    if (armature_.size() == 0) {
+      Vector a;
+      plant_.matter.multiplyByMInv(s_, ToSimTK(tau), a);
+      return ToEigen(a);
+    }
+    return CalcMassMatrix().ldlt().solve(tau);
   }
 
   ::Eigen::VectorXd CalcInverseDynamics(
@@ -365,12 +373,29 @@ class SimbodyArmDynamics : public ArmDynamics {
     Vector tau;
     plant_.matter.calcResidualForceIgnoringConstraints(
         s_, Vector(), plant_.gravity.getBodyForces(s_), ToSimTK(ddq), tau);
-    return ToEigen(tau);
+    return WithRotors(ToEigen(tau), ddq);
+  }
+
+  // M(q) + A.
+  ::Eigen::MatrixXd CalcMassMatrix() const {
+    Matrix M;
+    plant_.matter.calcM(s_, M);
+    ::Eigen::MatrixXd out = ToEigen(M);
+    if (armature_.size() != 0) out.diagonal() += armature_;
+    return out;
   }
 
  private:
+  // τ + A a.
+  ::Eigen::VectorXd WithRotors(::Eigen::VectorXd tau,
+                               const ::Eigen::VectorXd& a) const {
+    if (armature_.size() != 0) tau += armature_.cwiseProduct(a);
+    return tau;
+  }
+
   const Plant::Impl& plant_;
   const State& s_;
+  const ::Eigen::VectorXd& armature_;
 };
 
 std::unique_ptr<Integrator> MakeIntegrator(const PlantOptions& o,
@@ -389,6 +414,11 @@ std::unique_ptr<Integrator> MakeIntegrator(const PlantOptions& o,
 }
 
 }  // namespace
+
+::Eigen::MatrixXd Plant::CalcMassMatrix(const ::Eigen::VectorXd& q) const {
+  const State s = impl_->MakeState(q);
+  return SimbodyArmDynamics(*impl_, s).CalcMassMatrix();
+}
 
 ::Eigen::VectorXd Plant::CalcInverseDynamics(
     const ::Eigen::VectorXd& q, const ::Eigen::VectorXd& dq,
@@ -462,10 +492,31 @@ struct PlantRun::Impl {
         servo->Update({q, dq, omega, q_command}, SimbodyArmDynamics(plant, s));
     motor_Nm = out.torque_Nm;
     saturated |= out.saturated;
-    plant.motors->setAllMobilityForces(integ->updAdvancedState(),
-                                       ToSimTK(motor_Nm));
-    integ->reinitialize(Stage::Dynamics, false);
+    HoldTorques();
     ++updates;
+  }
+
+  // The joints' torques from now to the next step's end: the servo's, and
+  // with rotors their −A θ̈. Simbody's θ̈₀ under the servo's torque alone
+  // gives the generalized force f = M θ̈₀ of everything acting now; the
+  // arm with rotors accelerates at θ̈ = (M + A)⁻¹ f. The semi-explicit
+  // Euler step evaluates every force at its start, so for its one step the
+  // rotor torque is exact.
+  void HoldTorques() {
+    State& s = integ->updAdvancedState();
+    plant.motors->setAllMobilityForces(s, ToSimTK(motor_Nm));
+    if (plant.options.HasArmature()) {
+      plant.system.realize(s, Stage::Acceleration);
+      Vector f;
+      plant.matter.multiplyByM(s, s.getUDot(), f);
+      const ::Eigen::VectorXd ddq =
+          SimbodyArmDynamics(plant, s).CalcMassMatrix().ldlt().solve(
+              ToEigen(f));
+      plant.motors->setAllMobilityForces(
+          s, ToSimTK(::Eigen::VectorXd(
+                 motor_Nm - plant.options.armature_kg_m2.cwiseProduct(ddq))));
+    }
+    integ->reinitialize(Stage::Dynamics, false);
   }
 
   // Integrates to t_s, updating the servo at each of its instants on the
@@ -474,7 +525,11 @@ struct PlantRun::Impl {
     const double h = 1.0 / plant.options.servo.rate_hz;
     const int steps_before = integ->getNumStepsTaken();
     while (integ->getTime() < t_s - 1e-12) {
-      if (integ->getTime() >= next_update_s() - 1e-9 * h) UpdateServo();
+      if (integ->getTime() >= next_update_s() - 1e-9 * h) {
+        UpdateServo();
+      } else if (plant.options.HasArmature()) {
+        HoldTorques();  // a step that starts between updates (jitter)
+      }
       const double t0 = integ->getTime();
       const double t1 = std::min(t_s, next_update_s());
       // Each call returns at t1, after kStepsPerCall steps, or (the first

@@ -88,12 +88,23 @@ struct PlantOptions {
   /// Servo torque limits [N m], size n (empty: none).
   Eigen::VectorXd motor_limit_Nm;
   JointFriction friction;
+  /// Each joint's rotor inertia reflected through its gear [kg m²] (MuJoCo's
+  /// "armature"), added to the diagonal of M(q); size n, or empty: none.
+  /// Simbody has no rotor inertia: its plant applies −A θ̈, θ̈ from M + A,
+  /// as a joint torque at each step's start, which is exact for the
+  /// semi-explicit Euler step (docs/dynamics.md).
+  Eigen::VectorXd armature_kg_m2;
   /// Gravity [m/s²].
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};
   ContactParams contact;
   IntegratorKind integrator{IntegratorKind::kSemiExplicitEuler};
   /// RungeKuttaMerson relative accuracy, in (0, 1e-2].
   double integrator_accuracy{1e-6};
+
+  /// Whether a joint has a rotor inertia.
+  bool HasArmature() const {
+    return armature_kg_m2.size() > 0 && armature_kg_m2.maxCoeff() > 0;
+  }
 
   /// Ceres-style check, used by the study reader and by the Plant: false with
   /// "key: rule" in *error (the study file's key under `plant`). `num_dofs`

@@ -328,6 +328,10 @@ json DescribePlant(const RunConfig& cfg) {
   if (p.engine == model::Engine::kMujoco)
     j["mujoco_contact"] = std::string(model::ToString(p.mujoco_contact));
   if (!servo) return j;
+  if (p.HasArmature())
+    j["armature_kg_m2"] = std::vector<double>(
+        p.armature_kg_m2.data(),
+        p.armature_kg_m2.data() + p.armature_kg_m2.size());
   const model::ServoOptions& s = p.servo;
   j["servo"] = std::string(model::ToString(s.kind));
   j["rate_hz"] = s.rate_hz;

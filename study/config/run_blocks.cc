@@ -359,6 +359,7 @@ void ReadPlant(Reader r, int n, double tick_s, model::PlantOptions* p,
   // A study's servo is limited unless it says otherwise, far above any arm.
   p->motor_limit_Nm =
       r.Vector("motor_limit_Nm", n, Eigen::VectorXd::Constant(n, 1e6));
+  p->armature_kg_m2 = r.Vector("armature_kg_m2", n, p->armature_kg_m2);
   p->integrator = r.Enum("integrator", p->integrator, model::kIntegratorKinds);
   p->integrator_accuracy =
       r.Number("integrator_accuracy", p->integrator_accuracy);

@@ -67,6 +67,7 @@ std::string DescribePlant(const json& plant) {
     if (plant.contains("gain_per_s"))
       text += ", K_v " + number("gain_per_s") + " /s";
     text += ", " + Escape(plant.value("integrator", "?"));
+    if (plant.contains("armature_kg_m2")) text += ", rotor inertia";
   } else {
     text = "prescribed joints";
   }

@@ -32,9 +32,8 @@ InverseKinematicsOptions Limits(const RobotModel& robot, double range) {
 TEST(InverseKinematicsTest, ReachesTargetsMadeFromKnownPoses) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> angle(-1.5, 1.5);
-  for (const auto& [urdf, task] :
-       {std::pair{"planar4.urdf", TaskSpace::kXY},
-        std::pair{"iiwa7.urdf", TaskSpace::kXYZ}}) {
+  for (const auto& [urdf, task] : {std::pair{"planar4.urdf", TaskSpace::kXY},
+                                   std::pair{"iiwa7.urdf", TaskSpace::kXYZ}}) {
     const RobotModel robot = Load(urdf, task);
     const int n = robot.num_dofs();
     for (int trial = 0; trial < 20; ++trial) {
@@ -75,7 +74,8 @@ TEST(InverseKinematicsTest, UnreachableTargetsAreReported) {
   EXPECT_EQ(s.status, InverseKinematicsSummary::Status::kUnreachable);
   EXPECT_NEAR(s.position_error_m, 0.1, 1e-6);  // the arm stretched towards it
   const Eigen::VectorXd reach_all =
-      CalcChainPose(robot, Eigen::VectorXd::Constant(4, 0.5)).X_WT.translation();
+      CalcChainPose(robot, Eigen::VectorXd::Constant(4, 0.5))
+          .X_WT.translation();
   ToolPoseRequest side;
   side.p_W = reach_all;
   s = SolveToolPose(robot, side, Limits(robot, 0.1));
@@ -91,7 +91,8 @@ TEST(InverseKinematicsTest, UnreachableTargetsAreReported) {
 // forward kinematics of a random pose inside the URDF's limits, position and
 // tool axis, on every shipped robot; the planar arm's middle is its straight,
 // singular pose, from which a local solve alone gets nowhere.
-TEST(InverseKinematicsTest, TheDefaultStartReachesReachableTargetsOnEveryRobot) {
+TEST(InverseKinematicsTest,
+     TheDefaultStartReachesReachableTargetsOnEveryRobot) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (const auto& [urdf, task] :

@@ -62,6 +62,41 @@ PlantOptions ServoPlant(ServoKind kind, double rate_hz) {
 
 Eigen::VectorXd One(double x) { return Eigen::VectorXd::Constant(1, x); }
 
+// Rotor inertia A on the same inertia J: the servo scales its gains by
+// J + A, so only the friction feels it, u_k+1 = u_k + h (K_p e_k + I_k) −
+// h b u_k / (J + A) per semi-explicit Euler step, on either engine (Simbody
+// applies the rotors' torque, MuJoCo has them in its mass matrix); without
+// the rotors the same recursion is off by far more than the tolerance.
+TEST(JointServoTest, ArmatureIsInertiaTheJointFrictionActsOn) {
+  const double rate = 1000, h = 1 / rate, b = 0.2, w = 1.5, A = 0.03;
+  for (Engine engine : kEngines) {
+    if (!IsAvailable(engine)) continue;
+    SCOPED_TRACE(std::string(ToString(engine)));
+    PlantOptions o = ServoPlant(ServoKind::kPiVelocity, rate);
+    o.engine = engine;
+    o.integrator = IntegratorKind::kSemiExplicitEuler;
+    o.servo.bandwidth_hz = 20;
+    o.friction.viscous_Nms_per_rad = One(b);
+    o.armature_kg_m2 = One(A);
+    const auto run = StartPlant(OneJoint(), FarFloor(), o, One(0.0));
+    run->SetCommand(One(w));
+    const double k_p = kTwoPi * 20, k_i = k_p / o.servo.CalcIntegralTime();
+    double u = 0, u_without = 0, integral = 0, worst = 0, apart = 0;
+    for (int k = 0; k < 300; ++k) {
+      const double e = w - u;
+      integral += k_i * h * e;
+      u_without = u + h * (k_p * e + integral) - h * b * u / kInertia;
+      u += h * (k_p * e + integral) - h * b * u / (kInertia + A);
+      run->AdvanceTo((k + 1) * h);
+      const double dq = run->Sample().dq[0];
+      worst = std::max(worst, std::abs(dq - u));
+      apart = std::max(apart, std::abs(dq - u_without));
+    }
+    EXPECT_LT(worst, 1e-9 * w);
+    EXPECT_GT(apart, 1e-5 * w);
+  }
+}
+
 // The PI loop sampled at 1 kHz on an inertia with viscous friction b: between
 // updates J u̇ = τ − b u with τ held, so u(t_k+1) = a u_k + (1 − a) τ_k / b,
 // a = e^(−b h / J); the servo's own recursion gives τ_k. Simbody's speeds

@@ -244,9 +244,9 @@ TEST(RobotModelTest, ContinuousJointsAndRefusedKinds) {
   const RobotModel reference = RobotModel::LoadUrdf(
       std::string(MFSTUDY_SOURCE_DIR) + "/data/robots/planar4.urdf", "tool",
       TaskSpace::kXY);
-  const RobotModel model = RobotModel::LoadUrdf(
-      with("<joint name=\"joint2\" type=\"continuous\">"), "tool",
-      TaskSpace::kXY);
+  const RobotModel model =
+      RobotModel::LoadUrdf(with("<joint name=\"joint2\" type=\"continuous\">"),
+                           "tool", TaskSpace::kXY);
   const JointLimits& l = model.joints()[1].limits;
   EXPECT_EQ(l.q_min_rad, -std::numeric_limits<double>::infinity());
   EXPECT_EQ(l.q_max_rad, std::numeric_limits<double>::infinity());

@@ -2,7 +2,8 @@
 // URDF importer: the generated model's mass matrix is Simbody's and MuJoCo's
 // reading of the same URDF, and with the study's contact law the two engines
 // integrate the same servo plant to the same trajectory (both step
-// semi-explicit Euler), friction included; the prescribed plant's motor
+// semi-explicit Euler), friction and rotor inertia included (MuJoCo's
+// armature against Simbody's rotor torque); the prescribed plant's motor
 // torques are Simbody's inverse dynamics.
 #include "model/mujoco_plant.h"
 
@@ -106,6 +107,7 @@ struct EngineCase {
   const char* robot;
   Tracking tracking;
   bool friction;
+  bool armature;
 };
 
 class EnginesAgreeTest : public ::testing::TestWithParam<EngineCase> {};
@@ -131,6 +133,7 @@ TEST_P(EnginesAgreeTest, SameTrajectoryForcesAndTorques) {
     o.friction.viscous_Nms_per_rad = Eigen::VectorXd::Constant(n, 0.2);
     o.friction.coulomb_Nm = Eigen::VectorXd::Constant(n, 0.1);
   }
+  if (c.armature) o.armature_kg_m2 = Eigen::VectorXd::LinSpaced(n, 0.5, 0.05);
   PlantOptions on_mujoco = o;
   on_mujoco.engine = Engine::kMujoco;
   const auto simbody = StartPlant(robot, floor, o, q0);
@@ -153,10 +156,11 @@ TEST_P(EnginesAgreeTest, SameTrajectoryForcesAndTorques) {
 
 INSTANTIATE_TEST_SUITE_P(
     Plants, EnginesAgreeTest,
-    ::testing::Values(EngineCase{"planar4", Tracking::kServo, false},
-                      EngineCase{"iiwa7", Tracking::kServo, false},
-                      EngineCase{"iiwa7", Tracking::kServo, true},
-                      EngineCase{"iiwa7", Tracking::kPrescribed, true}));
+    ::testing::Values(EngineCase{"planar4", Tracking::kServo, false, false},
+                      EngineCase{"iiwa7", Tracking::kServo, false, false},
+                      EngineCase{"iiwa7", Tracking::kServo, true, false},
+                      EngineCase{"iiwa7", Tracking::kServo, true, true},
+                      EngineCase{"iiwa7", Tracking::kPrescribed, true, true}));
 
 // MuJoCo's own contact, mapped from the study's stiffness, holds the tool
 // pressed 5 mm into a floor by the force k δ of that stiffness, at poses

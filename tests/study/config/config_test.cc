@@ -323,6 +323,14 @@ TEST(ConfigTest, ServoPlantKeysAreChecked) {
       {"kind", "computed_torque"}, {"rate_hz", 100}, {"gain_per_s", 50}};
   EXPECT_NO_THROW(ParseStudy(j.dump(), kStudyPath));
   j = servo_study();
+  j["cases"][0]["plant"]["armature_kg_m2"] = {0.1, 0.1, 0.1};
+  ExpectError(j, {"plant.armature_kg_m2", "4"});
+  j["cases"][0]["plant"]["armature_kg_m2"] = {0.1, 0.1, -0.1, 0.1};
+  ExpectError(j, {"plant.armature_kg_m2", "[0, 1e3]"});
+  j["cases"][0]["plant"]["armature_kg_m2"] = {0.1, 0.1, 0.1, 0.1};
+  j["cases"][0]["plant"]["integrator"] = "runge_kutta_merson";
+  ExpectError(j, {"plant.armature_kg_m2", "semi_explicit_euler"});
+  j = servo_study();
   j["cases"][0]["plant"]["servo"]["rate_hz"] = 5;
   ExpectError(j, {"plant.servo.rate_hz", "[10, 1e5]"});
   j = servo_study();
