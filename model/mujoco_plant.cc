@@ -28,6 +28,20 @@ void ThrowMujocoError(const char* message) {
   throw std::runtime_error(std::string("MuJoCo: ") + message);
 }
 
+// MuJoCo collides a sphere with a height field prism by prism, a contact
+// for each prism the sphere reaches: each would be a spring of its own. The
+// plant keeps the deepest, so the tool has one contact, as on a plane.
+mjfCollision hfield_sphere = nullptr;
+int DeepestHfieldSphereContact(const mjModel* m, const mjData* d,
+                               mjContact* con, int g1, int g2, mjtNum margin) {
+  const int n = hfield_sphere(m, d, con, g1, g2, margin);
+  int deepest = 0;
+  for (int i = 1; i < n; ++i)
+    if (con[i].dist < con[deepest].dist) deepest = i;
+  if (deepest > 0) con[0] = con[deepest];
+  return std::min(n, 1);
+}
+
 // The compiler keeps global state between loads (for mj_saveLastXML): one
 // load at a time.
 std::mutex& LoadMutex() {
@@ -65,7 +79,11 @@ std::string Pose(const Eigen::Isometry3d& X) {
 
 ModelPtr LoadModel(const std::string& xml_or_path, bool is_file) {
   static std::once_flag handler;
-  std::call_once(handler, [] { mju_user_error = ThrowMujocoError; });
+  std::call_once(handler, [] {
+    mju_user_error = ThrowMujocoError;
+    hfield_sphere = mjCOLLISIONFUNC[mjGEOM_HFIELD][mjGEOM_SPHERE];
+    mjCOLLISIONFUNC[mjGEOM_HFIELD][mjGEOM_SPHERE] = DeepestHfieldSphereContact;
+  });
   std::lock_guard<std::mutex> lock(LoadMutex());
   char error[1000] = "";
   mjModel* m = nullptr;
@@ -154,6 +172,65 @@ Eigen::VectorXd FrictionValues(const Eigen::VectorXd& given,
   return out;
 }
 
+// A height map's samples as MuJoCo's height field holds them: nrow × ncol
+// over the map's rectangle (rows along y), a sample per tool radius, their
+// elevations between lo.z() and hi.z().
+struct HeightGrid {
+  int nrow{}, ncol{};
+  Eigen::Vector3d lo, hi;
+};
+
+HeightGrid MakeHeightGrid(const surfaces::SurfacePrimitive& map) {
+  const double r = kMujocoToolRadius_m;
+  auto samples = [&](double extent) {
+    return std::clamp(static_cast<int>(std::ceil(extent / r)) + 1, 2, 257);
+  };
+  HeightGrid g;
+  g.lo = map.point_W;
+  g.hi = map.axis_W;
+  g.nrow = samples(g.hi.y() - g.lo.y());
+  g.ncol = samples(g.hi.x() - g.lo.x());
+  g.lo.z() -= 4 * r;  // room for the surface moved in by r on slopes to 75°
+  return g;
+}
+
+// The height at (x, y) of the surface moved into the material by r along
+// its normal: where the signed distance is −r, found on the vertical line
+// by Newton's steps kept inside a bracket (the distance grows with z).
+double FindMovedHeight(const surfaces::Surface& surface, double x, double y,
+                       double z_lo, double z_hi) {
+  const double r = kMujocoToolRadius_m;
+  double below = z_lo, above = z_hi + r, z = z_hi;
+  for (int i = 0; i < 100; ++i) {
+    const surfaces::SurfaceProjection p = surface.Project({x, y, z});
+    const double g = p.signed_distance_m + r;
+    if (std::abs(g) < 1e-12) break;
+    (g < 0 ? below : above) = z;
+    // ∂d/∂z of d = ±|p − c| is (p − c)_z / d.
+    const double slope = (z - p.p_WC.z()) / p.signed_distance_m;
+    const double newton = slope > 0.1 ? z - g / slope : below - 1;
+    z = newton > below && newton < above ? newton : 0.5 * (below + above);
+  }
+  return z;
+}
+
+// MuJoCo's height field data for the grid, normalised to [0, 1] of its
+// elevation range.
+void FillHeightField(const surfaces::Surface& surface, const HeightGrid& g,
+                     mjModel* m) {
+  const int field = mj_name2id(m, mjOBJ_HFIELD, "surface");
+  float* data = m->hfield_data + m->hfield_adr[field];
+  const Eigen::Vector3d size = g.hi - g.lo;
+  for (int row = 0; row < g.nrow; ++row)
+    for (int col = 0; col < g.ncol; ++col) {
+      const double x = g.lo.x() + size.x() * col / (g.ncol - 1);
+      const double y = g.lo.y() + size.y() * row / (g.nrow - 1);
+      const double z = FindMovedHeight(surface, x, y, g.lo.z(), g.hi.z());
+      data[row * g.ncol + col] =
+          static_cast<float>(std::clamp((z - g.lo.z()) / size.z(), 0.0, 1.0));
+    }
+}
+
 // The budget per control tick, as the Simbody plant's: a plant that needs
 // more steps fails the run with the reason instead of hanging.
 constexpr long kMaxStepsPerAdvance = 10000;
@@ -180,6 +257,10 @@ class MujocoPlantRun : public PlantSimulation {
     tool_site_ = mj_name2id(m, mjOBJ_SITE, "tool");
     tool_body_ = m->site_bodyid[tool_site_];
     if (native_) SetNativeContact();
+    if (const auto shape = surface_->GetPrimitive();
+        native_ && shape &&
+        shape->kind == surfaces::SurfacePrimitive::Kind::kHeightMap)
+      FillHeightField(*surface_, MakeHeightGrid(*shape), model_.get());
     omega_ = Eigen::VectorXd::Zero(m->nv);
     if (prescribed_) return;
     q_command_ = q0;
@@ -408,17 +489,41 @@ class MujocoPlantRun : public PlantSimulation {
 
 namespace {
 
+// The height field's asset, for a height map.
+std::string SurfaceAsset(const surfaces::Surface& surface) {
+  const std::optional<surfaces::SurfacePrimitive> shape =
+      surface.GetPrimitive();
+  if (!shape || shape->kind != surfaces::SurfacePrimitive::Kind::kHeightMap)
+    return "";
+  const HeightGrid g = MakeHeightGrid(*shape);
+  const Eigen::Vector3d size = g.hi - g.lo;
+  return "  <asset>\n    <hfield name=\"surface\" nrow=\"" +
+         std::to_string(g.nrow) + "\" ncol=\"" + std::to_string(g.ncol) +
+         "\" size=\"" + Num(size.x() / 2) + " " + Num(size.y() / 2) + " " +
+         Num(size.z()) + " 0.05\"/>\n  </asset>\n";
+}
+
 // The surface as a MuJoCo geom moved into the material by the tool sphere's
-// radius r: a plane shifted along its normal, a sphere or cylinder shrunk.
+// radius r: a plane shifted along its normal, a sphere or cylinder shrunk, a
+// height map's samples moved in along its normals (FillHeightField).
 std::string SurfaceGeom(const surfaces::Surface& surface) {
   const std::optional<surfaces::SurfacePrimitive> shape =
       surface.GetPrimitive();
   if (!shape)
     throw std::invalid_argument(
-        "MuJoCo's native contact needs a plane, sphere or cylinder surface");
+        "MuJoCo's native contact needs a plane, sphere, cylinder or height "
+        "map surface");
   const double r = kMujocoToolRadius_m;
   const std::string common = " contype=\"0\" conaffinity=\"1\" group=\"1\"/>\n";
   using Kind = surfaces::SurfacePrimitive::Kind;
+  if (shape->kind == Kind::kHeightMap) {
+    const HeightGrid g = MakeHeightGrid(*shape);
+    const Eigen::Vector3d centre(0.5 * (g.lo.x() + g.hi.x()),
+                                 0.5 * (g.lo.y() + g.hi.y()), g.lo.z());
+    return "    <geom name=\"surface\" type=\"hfield\" hfield=\"surface\" "
+           "pos=\"" +
+           Vec(centre) + "\"" + common;
+  }
   if (shape->kind == Kind::kPlane)
     return "    <geom name=\"surface\" type=\"plane\" size=\"0 0 1\" pos=\"" +
            Vec(shape->point_W - r * shape->axis_W) + "\" zaxis=\"" +
@@ -463,7 +568,7 @@ std::string MakeMujocoModelXml(const RobotModel& robot,
     << "  <option timestep=\"" << Num(1.0 / options.servo.rate_hz)
     << "\" integrator=\"Euler\" gravity=\"" << Vec(options.gravity_W) << "\">\n"
     << (native ? "" : "    <flag contact=\"disable\"/>\n") << "  </option>\n"
-    << "  <worldbody>\n"
+    << (native ? SurfaceAsset(surface) : "") << "  <worldbody>\n"
     << (native ? SurfaceGeom(surface) : "");
   const int n = robot.num_dofs();
   std::string indent = "    ";

@@ -45,6 +45,35 @@ constexpr double kMaxCoordinate_m = 1e3;
   throw std::invalid_argument(source + ": " + rule);
 }
 
+}  // namespace
+
+std::optional<SurfacePrimitive> FindHeightMap(const TriangleMesh& mesh) {
+  if (mesh.vertices.empty() || mesh.faces.empty()) return std::nullopt;
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& v : mesh.vertices) box.extend(v);
+  double shadows = 0;
+  for (const auto& f : mesh.faces) {
+    for (int i : f)
+      if (i < 0 || i >= static_cast<int>(mesh.vertices.size()))
+        return std::nullopt;
+    const Eigen::Vector3d& a = mesh.vertices[f[0]];
+    const Eigen::Vector3d n =
+        (mesh.vertices[f[1]] - a).cross(mesh.vertices[f[2]] - a);
+    if (!(n.z() > 1e-12 * n.norm())) return std::nullopt;  // not facing up
+    shadows += 0.5 * n.z();
+  }
+  const double area = box.sizes().x() * box.sizes().y();
+  if (!(area > 0) || std::abs(shadows - area) > 1e-9 * area)
+    return std::nullopt;  // a hole, or faces over one another
+  SurfacePrimitive out;
+  out.kind = SurfacePrimitive::Kind::kHeightMap;
+  out.point_W = box.min();
+  out.axis_W = box.max();
+  return out;
+}
+
+namespace {
+
 class MeshSurface final : public Surface {
  public:
   MeshSurface(const TriangleMesh& in, const std::string& source,
@@ -75,6 +104,7 @@ class MeshSurface final : public Surface {
     }
     PMP::polygon_soup_to_polygon_mesh(points, polygons, mesh_);
     closed_ = CGAL::is_closed(mesh_);
+    height_map_ = FindHeightMap(in);
     if (require_closed && !closed_)
       Fail(source, "the mesh is open; a closed mesh is required");
     normals_ = mesh_
@@ -135,11 +165,12 @@ class MeshSurface final : public Surface {
   std::vector<Eigen::Vector3d> MakePlanarTrace() const override { return {}; }
 
   std::optional<SurfacePrimitive> GetPrimitive() const override {
-    return std::nullopt;
+    return height_map_;
   }
 
  private:
   Mesh mesh_;
+  std::optional<SurfacePrimitive> height_map_;
   VertexNormals normals_;
   bool closed_{false};
   std::unique_ptr<Tree> tree_;

@@ -22,16 +22,24 @@ struct TriangleMesh;
 
 /// A surface a physics engine holds as one of its own shapes (MuJoCo's
 /// native contact): the material is below the plane, inside the sphere or
-/// the cylinder.
+/// the cylinder, or below a height map z = h(x, y).
 struct SurfacePrimitive {
-  enum class Kind { kPlane, kSphere, kCylinder };
+  enum class Kind { kPlane, kSphere, kCylinder, kHeightMap };
   Kind kind{Kind::kPlane};
-  /// Plane: a point on it; sphere: the centre; cylinder: a point on the axis.
+  /// Plane: a point on it; sphere: the centre; cylinder: a point on the axis;
+  /// height map: its box's lowest corner (x, y, z minima).
   Eigen::Vector3d point_W{Eigen::Vector3d::Zero()};
-  /// Plane: the outward unit normal; cylinder: the unit axis.
+  /// Plane: the outward unit normal; cylinder: the unit axis; height map:
+  /// its box's highest corner.
   Eigen::Vector3d axis_W{Eigen::Vector3d::UnitZ()};
   double radius_m{};  ///< sphere and cylinder
 };
+
+/// A mesh that is a height map z = h(x, y) over its x-y bounding rectangle,
+/// its material below: an open surface whose every face faces up (+z) and
+/// whose faces' x-y shadows tile the rectangle once (their areas sum to its
+/// area). Its box as a kHeightMap primitive; nullopt for any other mesh.
+std::optional<SurfacePrimitive> FindHeightMap(const TriangleMesh& mesh);
 
 /// What figures and 3-D frames draw of a surface: triangles with a unit normal
 /// per vertex.

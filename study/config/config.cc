@@ -131,17 +131,20 @@ Eigen::VectorXd SolveStartPose(Reader q0, Reader orientation,
 // One run's merged block. The case's `paper` and `experiment` were read with
 // the case; here they are only marked as known keys.
 // MuJoCo's own contact holds the surface as one of its shapes, with the
-// tool's sphere: a plane, or a sphere or cylinder wider than that sphere.
+// tool's sphere: a plane, a height map, or a sphere or cylinder wider than
+// that sphere.
 void CheckNativeSurface(const Reader& mujoco, const SurfaceConfig& surface) {
-  if (surface.type == SurfaceType::kMesh)
-    mujoco.Fail(
-        "contact",
-        "native needs a plane, sphere or cylinder surface (surface.type "
-        "is \"mesh\": MuJoCo collides a mesh as its convex hull)");
+  if (surface.type == SurfaceType::kMesh && surface.mesh &&
+      !surfaces::FindHeightMap(*surface.mesh))
+    mujoco.Fail("contact",
+                "native needs a plane, sphere, cylinder or a mesh that is a "
+                "height map z = h(x, y), every face facing +z (this mesh is "
+                "not: MuJoCo would collide it as its convex hull)");
   const double radius = surface.type == SurfaceType::kSphere
                             ? surface.sphere.radius_m
                             : surface.cylinder.radius_m;
-  if (surface.type != SurfaceType::kPlane &&
+  if ((surface.type == SurfaceType::kSphere ||
+       surface.type == SurfaceType::kCylinder) &&
       !(radius > 2 * model::kMujocoToolRadius_m))
     mujoco.Fail("contact", "native needs a surface radius_m above " +
                                std::to_string(2 * model::kMujocoToolRadius_m) +

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "model/kinematics.h"
+#include "surfaces/mesh_generators.h"
 
 namespace mfstudy::model {
 namespace {
@@ -194,6 +195,42 @@ TEST(MujocoPlantTest, NativeContactHasTheStudysStaticStiffness) {
       EXPECT_LT((s.f_W - s.f_W.dot(up) * up).norm(), 1e-9);
     }
   }
+}
+
+// The same on a mesh that is a height map, a ramp rising along x and
+// falling along y (a mirrored or transposed height field would put the
+// floor elsewhere): MuJoCo's height field of the surface moved in by the
+// tool's radius gives F/δ = k and the surface's normal, within the field's
+// sampling (0.5 %).
+TEST(MujocoPlantTest, NativeContactOnAHeightMap) {
+  const RobotModel robot = Load("iiwa7");
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(7, 0.3);
+  const Eigen::Vector3d p = CalcChainPose(robot, q0).X_WT.translation();
+  const auto ramp = [&](double x, double y) {
+    return p.z() + 0.004 + 0.2 * (x - p.x()) - 0.1 * (y - p.y());
+  };
+  const std::shared_ptr<const surfaces::Surface> surface =
+      surfaces::MakeMeshSurface(
+          surfaces::MakeHeightFieldPlate({p.x() - 0.2, p.y() - 0.3}, {0.5, 0.4},
+                                         10, 8, ramp),
+          "ramp");
+  PlantOptions o;
+  o.engine = Engine::kMujoco;
+  o.mujoco_contact = MujocoContact::kNative;
+  o.tracking = Tracking::kServo;
+  o.contact.law = ContactLaw::kKelvinVoigt;
+  o.contact.stiffness_N_per_m = 3000;
+  o.contact.damping_Ns_per_m = 30;
+  const auto sim = StartPlant(robot, surface, o, q0);
+  sim->SetCommand(Eigen::VectorXd::Zero(7));
+  sim->AdvanceTo(2.0);
+  const PlantSample s = sim->Sample();
+  ASSERT_GT(s.depth_m, 0.001);
+  const Eigen::Vector3d n = Eigen::Vector3d(-0.2, 0.1, 1).normalized();
+  EXPECT_LT((s.n_W - n).norm(), 1e-9);
+  EXPECT_NEAR(s.f_W.dot(n) / s.depth_m, 3000, 15)
+      << "depth " << s.depth_m << " m, force " << s.f_W.transpose();
+  EXPECT_LT((s.f_W - s.f_W.dot(n) * n).norm(), 5e-3 * s.f_W.norm());
 }
 
 TEST(MujocoPlantTest, RefusesWhatItCannotRun) {

@@ -86,6 +86,35 @@ void ExpectError(const std::function<void()>& f, const std::string& part) {
   EXPECT_TRUE(testing::ThrowsContaining<std::invalid_argument>(f, {part}));
 }
 
+// A plate z = h(x, y) with its faces up is a height map over its rectangle;
+// a closed mesh, a plate turned over, one with a face flipped, and two
+// plates stacked are not.
+TEST(MeshSurfaceTest, HeightMapsAreFound) {
+  const auto ramp = [](double x, double y) { return 0.1 * x - 0.05 * y; };
+  const TriangleMesh plate = MakeHeightFieldPlate({-1, 0}, {2, 1}, 8, 4, ramp);
+  const std::optional<SurfacePrimitive> map = FindHeightMap(plate);
+  ASSERT_TRUE(map);
+  EXPECT_EQ(map->kind, SurfacePrimitive::Kind::kHeightMap);
+  EXPECT_LT((map->point_W - Eigen::Vector3d(-1, 0, -0.15)).norm(), 1e-12);
+  EXPECT_LT((map->axis_W - Eigen::Vector3d(1, 1, 0.1)).norm(), 1e-12);
+  EXPECT_EQ(MakeMeshSurface(plate, "plate")->GetPrimitive()->kind,
+            SurfacePrimitive::Kind::kHeightMap);
+  EXPECT_FALSE(FindHeightMap(MakeClosedCylinder({0.3, 0.3}, 0.2, -1, 1, 16)));
+  TriangleMesh flipped = plate;
+  std::swap(flipped.faces[3][0], flipped.faces[3][1]);
+  EXPECT_FALSE(FindHeightMap(flipped));
+  TriangleMesh turned = plate;
+  for (auto& f : turned.faces) std::swap(f[0], f[1]);
+  EXPECT_FALSE(FindHeightMap(turned));
+  TriangleMesh stacked = plate;
+  const int n = static_cast<int>(plate.vertices.size());
+  for (const Eigen::Vector3d& v : plate.vertices)
+    stacked.vertices.push_back(v + Eigen::Vector3d(0, 0, 0.5));
+  for (const auto& f : plate.faces)
+    stacked.faces.push_back({f[0] + n, f[1] + n, f[2] + n});
+  EXPECT_FALSE(FindHeightMap(stacked));
+}
+
 TEST(MeshSurfaceTest, Errors) {
   ExpectError([] { MakeMeshSurface(TriangleMesh{}, "empty.off"); }, "empty");
   TriangleMesh fin;  // three triangles on one edge
@@ -120,15 +149,17 @@ TEST(MeshSurfaceTest, Errors) {
   ExpectError([&] { LoadMeshSurface(long_face); }, "triangles");
   // Counts in the header are bounded by the file's size before anything is
   // allocated (CGAL would reserve 24 GB for this 25-byte file).
-  const std::string huge = WriteTemp("huge.off", "OFF\n1000000000 1 0\n0 0 0\n");
-  ExpectError([&] { LoadMeshSurface(huge); }, "no larger than the file (25 bytes)");
+  const std::string huge =
+      WriteTemp("huge.off", "OFF\n1000000000 1 0\n0 0 0\n");
+  ExpectError([&] { LoadMeshSurface(huge); },
+              "no larger than the file (25 bytes)");
   // CGAL doubles the edge count in an int before checking it, and reads a
   // binary header unchecked (found by tests/fuzz/mesh_fuzz.cc under UBSan).
   const std::string edges = WriteTemp(
       "edges.off", "OFF\n3 1 -1340208592\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
   ExpectError([&] { LoadMeshSurface(edges); }, "non-negative integers");
-  const std::string binary =
-      WriteTemp("binary.off", std::string("OFF\nBINARY#\n\x01\x02\xb0\x1e", 16));
+  const std::string binary = WriteTemp(
+      "binary.off", std::string("OFF\nBINARY#\n\x01\x02\xb0\x1e", 16));
   ExpectError([&] { LoadMeshSurface(binary); }, "binary OFF is not supported");
   // CGAL reads "OFF" glued to a byte as its keyword, and then the binary
   // header behind it (mesh_fuzz again).
@@ -136,8 +167,9 @@ TEST(MeshSurfaceTest, Errors) {
       "glued.off", std::string("OFF\x8d\nBINARY#\n\x01\x02\xb0\x1e", 17));
   ExpectError([&] { LoadMeshSurface(glued); }, "the first word must be OFF");
   // Its texture variant's scanner reads outside its arrays: refused too.
-  const std::string textured = WriteTemp(
-      "textured.off", "STOFF\n3 1 0\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n");
+  const std::string textured =
+      WriteTemp("textured.off",
+                "STOFF\n3 1 0\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n");
   ExpectError([&] { LoadMeshSurface(textured); }, "only plain ASCII OFF");
   const std::string commented = WriteTemp(
       "commented.off",
