@@ -621,6 +621,12 @@ Eigen::MatrixXd CalcMujocoMassMatrix(const std::string& xml_or_path,
   return M;
 }
 
+double CalcMujocoToolInverseWeight(const std::string& xml) {
+  const ModelPtr m = LoadModel(xml, false);
+  return m->body_invweight0[2 * m->site_bodyid[mj_name2id(m.get(), mjOBJ_SITE,
+                                                          "tool")]];
+}
+
 std::unique_ptr<PlantSimulation> StartMujocoPlant(
     const RobotModel& robot, std::shared_ptr<const surfaces::Surface> surface,
     const PlantOptions& options, const Eigen::VectorXd& q0) {

@@ -42,6 +42,11 @@ MujocoContactMapping CalcMujocoContactMapping(double stiffness_N_per_m,
                                               double damping_Ns_per_m,
                                               double inverse_weight);
 
+/// Â of CalcMujocoContactMapping: MuJoCo's inverse weight of the tool's
+/// body at the model's reference pose (body_invweight0), of
+/// MakeMujocoModelXml's text. @throws std::runtime_error as below.
+double CalcMujocoToolInverseWeight(const std::string& xml);
+
 /// MuJoCo's mass matrix of a model at q (n × n): of MakeMujocoModelXml's
 /// text, or of a file MuJoCo loads itself (a URDF through its own importer).
 /// @throws std::runtime_error with MuJoCo's message if it refuses the model.

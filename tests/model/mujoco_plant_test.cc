@@ -166,13 +166,16 @@ INSTANTIATE_TEST_SUITE_P(
 // MuJoCo's own contact, mapped from the study's stiffness, holds the tool
 // pressed 5 mm into a floor by the force k δ of that stiffness, at poses
 // whose effective masses along the normal differ: the mapping needs no
-// pose. The force pushes the tool out.
+// pose. The force pushes the tool out. A mapping through the pose's
+// effective mass Λ(q) instead would be off by Â Λ(q), more than 5 % at
+// one of the poses at least.
 TEST(MujocoPlantTest, NativeContactHasTheStudysStaticStiffness) {
   for (const char* name : {"planar4", "iiwa7"}) {
     const RobotModel robot = Load(name);
     const int n = robot.num_dofs();
     const Eigen::Vector3d up =
         n == 4 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+    double worst_pose_mapping = 0;
     for (double angle : {0.3, 0.9}) {
       const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(n, angle);
       const Eigen::Vector3d p = CalcChainPose(robot, q0).X_WT.translation();
@@ -183,8 +186,9 @@ TEST(MujocoPlantTest, NativeContactHasTheStudysStaticStiffness) {
       o.contact.law = ContactLaw::kKelvinVoigt;
       o.contact.stiffness_N_per_m = 3000;
       o.contact.damping_Ns_per_m = 30;
-      const auto sim = StartPlant(
-          robot, surfaces::MakePlaneSurface({p + 0.005 * up, up}), o, q0);
+      const std::shared_ptr<const surfaces::Surface> floor =
+          surfaces::MakePlaneSurface({p + 0.005 * up, up});
+      const auto sim = StartPlant(robot, floor, o, q0);
       sim->SetCommand(Eigen::VectorXd::Zero(n));
       sim->AdvanceTo(2.0);
       const PlantSample s = sim->Sample();
@@ -193,7 +197,18 @@ TEST(MujocoPlantTest, NativeContactHasTheStudysStaticStiffness) {
       EXPECT_NEAR(s.f_W.dot(up) / s.depth_m, 3000, 3)
           << "depth " << s.depth_m << " m, force " << s.f_W.transpose();
       EXPECT_LT((s.f_W - s.f_W.dot(up) * up).norm(), 1e-9);
+      // 1/Λ(q) = nᵀ J M⁻¹ Jᵀ n at the pose held, against MuJoCo's Â.
+      const Plant simbody(robot, floor, o);
+      const Eigen::VectorXd Jn =
+          simbody.CalcSimbodyStationJacobian(s.q).transpose() * up;
+      const double inverse_mass =
+          Jn.dot(simbody.CalcMassMatrix(s.q).ldlt().solve(Jn));
+      const double a_hat =
+          CalcMujocoToolInverseWeight(MakeMujocoModelXml(robot, *floor, o));
+      worst_pose_mapping =
+          std::max(worst_pose_mapping, std::abs(a_hat / inverse_mass - 1));
     }
+    EXPECT_GT(worst_pose_mapping, 0.05) << name;
   }
 }
 
