@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,6 +21,30 @@ namespace mfstudy::testing {
 inline std::filesystem::path UniqueTempDir(const std::string& name) {
   return std::filesystem::temp_directory_path() /
          (name + "_" + std::to_string(::getpid()));
+}
+
+/// Checks the block of the repository's `doc` (a path from its root, e.g.
+/// "docs/engines.md") between `<!-- results: NAME -->` and
+/// `<!-- end results -->` against `expected`, the table the runs give; the
+/// failure prints the block to paste.
+inline void ExpectDocumentedTable(const std::string& doc,
+                                  const std::string& name,
+                                  const std::string& expected) {
+  std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) + "/" + doc);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string docs = text.str();
+  const std::string begin = "<!-- results: " + name + " -->\n";
+  const std::string block = begin + expected + "<!-- end results -->";
+  const size_t a = docs.find(begin);
+  const size_t b = docs.find("<!-- end results -->", a);
+  if (a == std::string::npos || b == std::string::npos) {
+    ADD_FAILURE() << doc << " lacks\n" << block;
+    return;
+  }
+  EXPECT_EQ(docs.substr(a + begin.size(), b - a - begin.size()), expected)
+      << "the runs give\n"
+      << block;
 }
 
 /// Whether `f` throws an E whose what() contains every one of `parts`; the

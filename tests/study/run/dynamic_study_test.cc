@@ -11,6 +11,7 @@
 
 #include "study/config/config.h"
 #include "study/run/runner.h"
+#include "tests/test_utilities.h"
 
 namespace mfstudy::study {
 namespace {
@@ -102,24 +103,6 @@ std::string PlantName(const RunConfig& cfg) {
   return name;
 }
 
-// Checks the block of docs/dynamics.md between `<!-- results: NAME -->` and
-// `<!-- end results -->` (the failure prints the table to paste).
-void ExpectDocumented(const std::string& name, const std::string& expected) {
-  std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) + "/docs/dynamics.md");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string docs = text.str();
-  const std::string begin = "<!-- results: " + name + " -->\n";
-  const size_t a = docs.find(begin);
-  const size_t b = docs.find("<!-- end results -->", a);
-  ASSERT_TRUE(a != std::string::npos && b != std::string::npos)
-      << "docs/dynamics.md lacks\n"
-      << begin << expected << "<!-- end results -->";
-  EXPECT_EQ(docs.substr(a + begin.size(), b - a - begin.size()), expected)
-      << "the runs give\n"
-      << begin << expected << "<!-- end results -->";
-}
-
 constexpr const char* kHeader =
     " | status | lost contact [s] | normal force error [N] | position "
     "error [m] | orientation error [rad] | steady ‖τ‖ [N m] | mean ‖τ‖ [N m] |";
@@ -158,9 +141,9 @@ TEST_F(DynamicStudyTest, DocumentedTablesAreTheResults) {
                       Reduction(runs_, cfg.case_name, "pos") + " |\n";
     }
   }
-  ExpectDocumented("runs", runs_table);
-  ExpectDocumented("reductions", reductions);
-  ExpectDocumented("bandwidth", sweeps);
+  testing::ExpectDocumentedTable("docs/dynamics.md", "runs", runs_table);
+  testing::ExpectDocumentedTable("docs/dynamics.md", "reductions", reductions);
+  testing::ExpectDocumentedTable("docs/dynamics.md", "bandwidth", sweeps);
 }
 
 // What the default dynamic plant must keep of the paper: every case that is

@@ -17,6 +17,7 @@
 #include "study/config/config.h"
 #include "study/identify/identify.h"
 #include "study/run/runner.h"
+#include "tests/test_utilities.h"
 
 namespace mfstudy::study {
 namespace {
@@ -118,24 +119,6 @@ std::string Status(const RunOutcome& o) {
   return kinds.empty() ? status : status + " (" + kinds + ")";
 }
 
-// Checks the block of docs/engines.md between `<!-- results: NAME -->` and
-// `<!-- end results -->` (the failure prints the table to paste).
-void ExpectDocumented(const std::string& name, const std::string& expected) {
-  std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) + "/docs/engines.md");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string docs = text.str();
-  const std::string begin = "<!-- results: " + name + " -->\n";
-  const size_t a = docs.find(begin);
-  const size_t b = docs.find("<!-- end results -->", a);
-  ASSERT_TRUE(a != std::string::npos && b != std::string::npos)
-      << "docs/engines.md lacks\n"
-      << begin << expected << "<!-- end results -->";
-  EXPECT_EQ(docs.substr(a + begin.size(), b - a - begin.size()), expected)
-      << "the runs give\n"
-      << begin << expected << "<!-- end results -->";
-}
-
 TEST_F(EnginesStudyTest, DocumentedTablesAreTheResults) {
   std::string runs =
       "| case | run | status | lost contact [s] | steady normal force [N] "
@@ -173,8 +156,8 @@ TEST_F(EnginesStudyTest, DocumentedTablesAreTheResults) {
                    Num(native / k_f - 1, "%.2g") + " |\n";
     }
   }
-  ExpectDocumented("runs", runs);
-  ExpectDocumented("stiffness", stiffness);
+  testing::ExpectDocumentedTable("docs/engines.md", "runs", runs);
+  testing::ExpectDocumentedTable("docs/engines.md", "stiffness", stiffness);
 }
 
 // What the engines must agree on, with the study's contact law: the steady

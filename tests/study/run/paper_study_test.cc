@@ -16,6 +16,7 @@
 #include "study/run/metrics.h"
 #include "study/run/runner.h"
 #include "tests/study/run/log_replay.h"
+#include "tests/test_utilities.h"
 
 namespace mfstudy::study {
 namespace {
@@ -109,10 +110,6 @@ std::string RenderComparison(const nlohmann::json& rows) {
 // between `<!-- results: CASE -->` and `<!-- end results -->` must be what the
 // paper block gives on these runs (the failure prints the table to paste).
 TEST_F(PaperStudyTest, DocumentedTablesAreTheResults) {
-  std::ifstream in(std::string(MFSTUDY_SOURCE_DIR) + "/docs/paper_cases.md");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string docs = text.str();
   const StudyConfig study =
       LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
   std::map<std::string, CaseResults> case_runs;
@@ -129,17 +126,7 @@ TEST_F(PaperStudyTest, DocumentedTablesAreTheResults) {
     if (spec->empty()) continue;
     const std::string expected =
         RenderComparison(ToJson(ComparePaper(*spec, case_runs[name])));
-    const std::string begin = "<!-- results: " + name + " -->\n";
-    const size_t a = docs.find(begin);
-    const size_t b = docs.find("<!-- end results -->", a);
-    if (a == std::string::npos || b == std::string::npos) {
-      ADD_FAILURE() << "docs/paper_cases.md lacks\n"
-                    << begin << expected << "<!-- end results -->";
-      continue;
-    }
-    EXPECT_EQ(docs.substr(a + begin.size(), b - a - begin.size()), expected)
-        << name << ": docs/paper_cases.md should read\n"
-        << expected;
+    testing::ExpectDocumentedTable("docs/paper_cases.md", name, expected);
   }
 }
 
