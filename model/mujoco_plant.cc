@@ -563,7 +563,9 @@ std::string MakeMujocoModelXml(const RobotModel& robot,
                                const PlantOptions& options) {
   const bool native = options.mujoco_contact == MujocoContact::kNative;
   std::ostringstream x;
-  x << "<mujoco model=\"" << robot.name() << "\">\n"
+  // The URDF's names stay out of the text (they are the study's input, not
+  // XML); bodies and joints are named by their index.
+  x << "<mujoco model=\"arm\">\n"
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     << "  <option timestep=\"" << Num(1.0 / options.servo.rate_hz)
     << "\" integrator=\"Euler\" gravity=\"" << Vec(options.gravity_W) << "\">\n"
@@ -576,9 +578,9 @@ std::string MakeMujocoModelXml(const RobotModel& robot,
     const Joint& j = robot.joints()[i];
     const BodyInertia& b = robot.bodies()[i];
     const Eigen::Matrix3d& I = b.I_com;
-    x << indent << "<body name=\"" << j.child_link << "\" " << Pose(j.X_PJ)
+    x << indent << "<body name=\"link" << i + 1 << "\" " << Pose(j.X_PJ)
       << ">\n"
-      << indent << "  <joint name=\"" << j.name
+      << indent << "  <joint name=\"joint" << i + 1
       << "\" type=\"hinge\" limited=\"false\" axis=\"" << Vec(j.axis_J)
       << "\" armature=\""
       << Num(options.armature_kg_m2.size() ? options.armature_kg_m2[i] : 0.0)
