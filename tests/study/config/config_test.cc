@@ -278,6 +278,17 @@ TEST(ConfigTest, EngineKeysAreChecked) {
   ExpectError(j, {"plant.mujoco.contact", "radius_m above"});
   j["cases"][0]["plant"]["contact_law"] = "hunt_crossley";
   ExpectError(j, {"plant.mujoco.contact", "no hunt_crossley"});
+  // A mesh that is a height map (the bumpy plate) is MuJoCo's height field;
+  // one that is not (a closed tetrahedron) is refused.
+  j["cases"][0]["plant"]["contact_law"] = "linear";
+  j["cases"][0]["surface"] = {{"type", "mesh"},
+                              {"path", "../meshes/bumpy_plate.off"}};
+  EXPECT_NO_THROW(ParseStudy(j.dump(), kStudyPath));
+  const std::string tetrahedron = ::testing::TempDir() + "/tetrahedron.off";
+  std::ofstream(tetrahedron) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                                "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  j["cases"][0]["surface"]["path"] = tetrahedron;
+  ExpectError(j, {"plant.mujoco.contact", "height map"});
   j = PaperStudy();
   j["cases"][0]["plant"]["engine"] = "mujoco";
   j["cases"][0]["plant"]["tracking"] = "servo";
