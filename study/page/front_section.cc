@@ -163,16 +163,19 @@ void WriteFront(const json& results, std::ostream& out) {
 // (law contact) for 3 runs.", from each run's `engine`.
 std::string DescribeEngines(const json& results) {
   std::map<std::string, int> runs;
-  auto object = [](const json& j, const char* key) {
+  // A reference into `results` (or to an empty object), never a copy: the
+  // range-fors below iterate it.
+  static const json kNone = json::object();
+  auto object = [](const json& j, const char* key) -> const json& {
     const auto it = j.find(key);
-    return it != j.end() && it->is_object() ? *it : json::object();
+    return it != j.end() && it->is_object() ? *it : kNone;
   };
   for (const auto& c : object(results, "cases").items())
     for (const auto& r : object(c.value(), "runs").items()) {
       const json& run = r.value();
       if (!run.is_object()) continue;
       std::string engine = run.value("engine", "simbody");
-      const json plant = object(run, "plant");
+      const json& plant = object(run, "plant");
       if (plant.contains("mujoco_contact"))
         engine += " (" + plant.value("mujoco_contact", "?") + " contact)";
       ++runs[engine];
