@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <variant>
 
@@ -163,6 +164,18 @@ std::string Identify(const std::string& path, const std::string& text,
   return IdentifyContactLog(log, law, true).json.dump();
 }
 
+// `--engine`'s overrides from its name (None: none).
+StudyOverrides MakeOverrides(const std::optional<std::string>& engine) {
+  StudyOverrides overrides;
+  if (!engine) return overrides;
+  for (mfstudy::model::Engine e : mfstudy::model::kEngines)
+    if (*engine == mfstudy::model::ToString(e)) overrides.engine = e;
+  if (!overrides.engine)
+    throw std::invalid_argument("engine: \"" + *engine +
+                                "\" is not one of \"simbody\", \"mujoco\"");
+  return overrides;
+}
+
 // `mfstudy run` with the study already read: the same selection, cache,
 // publishing and exit code. After each run simulated, Python's pending
 // signals are checked (Ctrl-C raises KeyboardInterrupt there, which stops
@@ -212,15 +225,27 @@ PYBIND11_MODULE(_mfstudy, m) {
   m.def("identify", &Identify, py::arg("path"), py::arg("text"),
         py::arg("source"), py::arg("model"));
   m.def(
-      "load_study",
-      [](const std::string& path) {
-        return std::make_shared<StudyConfig>(LoadStudy(path));
+      "engine_available",
+      [](const std::string& name) {
+        for (mfstudy::model::Engine e : mfstudy::model::kEngines)
+          if (name == mfstudy::model::ToString(e))
+            return mfstudy::model::IsAvailable(e);
+        return false;
       },
-      py::arg("path"));
+      py::arg("name"));
+  m.def(
+      "load_study",
+      [](const std::string& path, const std::optional<std::string>& engine) {
+        return std::make_shared<StudyConfig>(
+            LoadStudy(path, MakeOverrides(engine)));
+      },
+      py::arg("path"), py::arg("engine"));
   m.def(
       "parse_study",
-      [](const std::string& text, const std::string& path) {
-        return std::make_shared<StudyConfig>(ParseStudy(text, path));
+      [](const std::string& text, const std::string& path,
+         const std::optional<std::string>& engine) {
+        return std::make_shared<StudyConfig>(
+            ParseStudy(text, path, MakeOverrides(engine)));
       },
-      py::arg("text"), py::arg("path"));
+      py::arg("text"), py::arg("path"), py::arg("engine"));
 }

@@ -57,17 +57,24 @@ def _reading(call, *args):
         raise ConfigError(str(e)) from None
 
 
-def load_study(study, base_dir=None):
+def load_study(study, base_dir=None, engine=None):
     """A validated study from a path, or from a dict as the JSON file would
     hold it; a dict's relative paths resolve against `base_dir` (default:
-    the working directory)."""
+    the working directory). `engine` ("simbody", "mujoco") sets every run's
+    plant.engine, as `mfstudy run --engine` does."""
     if isinstance(study, dict):
         # The dict's own name stays out of the path: relative paths resolve
         # against base_dir whatever the study calls itself.
         base = os.path.abspath(base_dir or os.getcwd())
         return Study(_reading(_mfstudy.parse_study, json.dumps(study),
-                              os.path.join(base, "<dict>")))
-    return Study(_reading(_mfstudy.load_study, os.fspath(study)))
+                              os.path.join(base, "<dict>"), engine))
+    return Study(_reading(_mfstudy.load_study, os.fspath(study), engine))
+
+
+def engine_available(name):
+    """Whether this build has the engine ("simbody" always; "mujoco" where
+    it was built with MuJoCo)."""
+    return _mfstudy.engine_available(name)
 
 
 def simulate(run_config, base_dir=None):

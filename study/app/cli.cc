@@ -221,7 +221,6 @@ int DoRun(const RunArgs& a) {
     if (a.engine == model::ToString(e)) overrides.engine = e;
   const StudyConfig full = LoadStudy(a.study_path, overrides);
   StudyOptions options;
-  options.overrides = overrides;
   options.force = a.force;
   std::string default_out = "out/" + full.name;
   if (overrides.engine) default_out += "-" + a.engine;

@@ -135,7 +135,6 @@ json RunMerge(const MergeCommandOptions& options) {
         "the shards ran (study hash " +
         study_options.study_hash.substr(0, 12) + ", the shards' " +
         first.study_hash.substr(0, 12) + "): run the shards again");
-  study_options.overrides = first.overrides;
   study_options.out_dir = options.out_dir;
   study_options.jobs = options.jobs;
   study_options.status_line = options.status_line;

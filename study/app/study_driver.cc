@@ -577,9 +577,9 @@ json RunStudy(const StudyConfig& study, const StudyOptions& options) {
     results["version"] = VersionString();
     results["study_hash"] = options.study_hash;
     results["selection"] = options.selection;
-    if (options.overrides.engine)
+    if (study.overrides.engine)
       results["overrides"] = {
-          {"engine", model::ToString(*options.overrides.engine)}};
+          {"engine", model::ToString(*study.overrides.engine)}};
     if (!study.description.empty()) results["description"] = study.description;
     if (options.shard[1] > 0)
       results["shard"] = {{"k", options.shard[0]}, {"n", options.shard[1]}};

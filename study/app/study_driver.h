@@ -23,9 +23,6 @@ struct StudyOptions {
   /// The shard this output holds, {k, n} (results.json `shard`); {0, 0}:
   /// the whole study.
   std::array<int, 2> shard{0, 0};
-  /// What the command line set over the study file (results.json
-  /// `overrides`, which merge applies again).
-  StudyOverrides overrides;
   /// Rerun every run, also those the run cache holds.
   bool force{false};
   /// false: every run must come from a cache (merge); none is simulated.

@@ -584,6 +584,7 @@ StudyConfig ParseStudy(const std::string& text, const std::string& path,
   }
   StudyConfig study;
   study.source_path = path;
+  study.overrides = overrides;
   Reader top(root, path, "");
   study.name = top.Name("study");
   study.description = top.String("description", "");

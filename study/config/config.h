@@ -260,19 +260,22 @@ struct RunConfig {
   double tick_s() const { return 1.0 / control_rate_hz; }
 };
 
-struct StudyConfig {
-  std::string name, description;
-  std::string source_path;
-  /// In file order: case by case, run by run.
-  std::vector<RunConfig> runs;
-};
-
 /// What the command line sets in every run of a study, over the file: each
 /// is written into the run's merged keys before they are read, so it is
 /// checked, resolved and cached as if the file said it.
 struct StudyOverrides {
   /// `plant.engine` (`mfstudy run --engine`).
   std::optional<model::Engine> engine;
+};
+
+struct StudyConfig {
+  std::string name, description;
+  std::string source_path;
+  /// What was set over the file when it was read (results.json `overrides`,
+  /// which merge applies again).
+  StudyOverrides overrides;
+  /// In file order: case by case, run by run.
+  std::vector<RunConfig> runs;
 };
 
 /// Reads and validates a whole study before anything runs.

@@ -123,6 +123,27 @@ def test_a_study_run_from_python_publishes_what_the_program_does(tmp_path):
                                      equal_nan=True), column
 
 
+def test_an_engine_set_from_python_is_the_programs_engine(tmp_path):
+    """load_study(..., engine=) is `mfstudy run --engine`: the same
+    results.json, its overrides and every run's engine; an unknown engine
+    is a ValueError."""
+    if not mfstudy.engine_available("mujoco"):
+        pytest.skip("this build has no MuJoCo (libmujoco-dev)")
+    only = ["planar_fixed_point/rnn"]
+    cli = tmp_path / "cli"
+    subprocess.run([BINARY, "run", PAPER, "--out", str(cli), "-q", "--only",
+                    only[0], "--engine", "mujoco"], check=True)
+    results = mfstudy.load_study(PAPER, engine="mujoco").run(
+        out=str(tmp_path / "py"), only=only)
+    with open(cli / "results.json") as f:
+        theirs = json.load(f)
+    assert without_wall_times(results.json) == without_wall_times(theirs)
+    assert theirs["overrides"] == {"engine": "mujoco"}
+    assert list(results.runs["engine"]) == ["mujoco"]
+    with pytest.raises(ValueError):
+        mfstudy.load_study(PAPER, engine="bullet")
+
+
 def test_a_shard_and_an_unknown_run_are_the_programs_rules(tmp_path):
     study = mfstudy.load_study(PAPER)
     with pytest.raises(mfstudy.ConfigError):
