@@ -2,8 +2,9 @@
 
 // The arm on MuJoCo: the same robot, servo, friction and sensors as the
 // Simbody plant, integrated by MuJoCo's Euler step. MuJoCo types stay in
-// mujoco_plant.cc; this header is there only where the build has MuJoCo
-// (MFSTUDY_HAVE_MUJOCO).
+// mujoco_plant.cc, which is compiled only where the build has MuJoCo
+// (MFSTUDY_HAVE_MUJOCO): include this header only there. Elsewhere the
+// plant is reached through StartPlant (model/plant.h).
 
 #include <Eigen/Core>
 #include <memory>
@@ -16,9 +17,12 @@ namespace mfstudy::model {
 /// The MJCF MuJoCo compiles for the plant: the chain's bodies, hinges and
 /// inertias as `robot` read them from the URDF, a site at the tool point,
 /// the servo period as the time step, Euler integration, no joint limits
-/// (the Simbody plant has none: the run reports bounds), and, for the native
-/// contact, a sphere of `kMujocoToolRadius_m` at the tool and the surface as
-/// a geom. @throws std::invalid_argument for a surface MuJoCo cannot hold.
+/// (the Simbody plant has none: the run reports bounds), the rotors'
+/// armature, and, for the native contact, a sphere of
+/// `kMujocoToolRadius_m` at the tool and the surface as a geom (a height
+/// map's field is filled after loading). Bodies and joints are named by
+/// index, not by the URDF. @throws std::invalid_argument for a surface
+/// MuJoCo cannot hold.
 std::string MakeMujocoModelXml(const RobotModel& robot,
                                const surfaces::Surface& surface,
                                const PlantOptions& options);
