@@ -177,7 +177,9 @@ class Plant {
 
   /// The arm's rigid-body dynamics as Simbody computes them, with the
   /// plant's gravity and no contact, servo or other force: to check them
-  /// against an independent implementation. The mass matrix M(q) (n × n).
+  /// against an independent implementation. The mass matrix M(q) (n × n),
+  /// with the rotors' inertia on its diagonal where the options give them
+  /// (M + A; the inverse dynamics below add A θ̈ too).
   Eigen::MatrixXd CalcMassMatrix(const Eigen::VectorXd& q) const;
   /// The joint torques τ = M(q) θ̈ + c(q, θ̇) + g(q) [N m] that give the
   /// accelerations θ̈ at (q, θ̇): inverse dynamics (θ̈ = 0: the Coriolis,
