@@ -161,17 +161,6 @@ class MujocoArmDynamics : public ArmDynamics {
   mjData* d_;
 };
 
-// The friction of each joint: the study's values, else the URDF's.
-Eigen::VectorXd FrictionValues(const Eigen::VectorXd& given,
-                               const RobotModel& robot, bool viscous) {
-  if (given.size() != 0) return given;
-  Eigen::VectorXd out(robot.num_dofs());
-  for (int i = 0; i < robot.num_dofs(); ++i)
-    out[i] = viscous ? robot.joints()[i].dynamics.damping_Nms_per_rad
-                     : robot.joints()[i].dynamics.friction_Nm;
-  return out;
-}
-
 // A height map's samples as MuJoCo's height field holds them: nrow × ncol
 // over the map's rectangle (rows along y), a sample per tool radius, their
 // elevations between lo.z() and hi.z().
@@ -244,9 +233,7 @@ class MujocoPlantRun : public PlantSimulation {
         surface_(std::move(surface)),
         model_(LoadModel(MakeMujocoModelXml(robot, *surface_, options), false)),
         data_(mj_makeData(model_.get())),
-        viscous_(
-            FrictionValues(options.friction.viscous_Nms_per_rad, robot, true)),
-        coulomb_(FrictionValues(options.friction.coulomb_Nm, robot, false)),
+        friction_(ResolveJointFriction(options.friction, robot)),
         prescribed_(options.tracking == Tracking::kPrescribed),
         native_(options.mujoco_contact == MujocoContact::kNative) {
     const mjModel* m = model_.get();
@@ -280,9 +267,7 @@ class MujocoPlantRun : public PlantSimulation {
     // prescribed motion set it); with MuJoCo's contact, its force now, under
     // the forces of the next step.
     if (native_) {
-      mj_fwdPosition(m, d);
-      mj_fwdVelocity(m, d);
-      ApplyForces();
+      ApplyForces();  // the motors and friction: speeds only
       mj_forward(m, d);
     } else {
       mj_fwdPosition(m, d);
@@ -392,12 +377,12 @@ class MujocoPlantRun : public PlantSimulation {
 
   // −b θ̇ − F_c θ̇ / √(θ̇² + v_s²) per joint at the current speeds.
   Eigen::VectorXd CalcFrictionTorques() const {
-    const double v_s = options_.friction.regularization_rad_per_s;
+    const double v_s = friction_.regularization_rad_per_s;
     Eigen::VectorXd tau(model_->nv);
     for (int i = 0; i < model_->nv; ++i) {
       const double u = data_->qvel[i];
-      tau[i] =
-          -viscous_[i] * u - coulomb_[i] * u / std::sqrt(u * u + v_s * v_s);
+      tau[i] = -friction_.viscous_Nms_per_rad[i] * u -
+               friction_.coulomb_Nm[i] * u / std::sqrt(u * u + v_s * v_s);
     }
     return tau;
   }
@@ -475,7 +460,7 @@ class MujocoPlantRun : public PlantSimulation {
   // between servo updates.
   ModelPtr model_;
   DataPtr data_;
-  const Eigen::VectorXd viscous_, coulomb_;
+  const JointFriction friction_;  // the URDF's where the study gives none
   int tool_site_{-1}, tool_body_{-1};
   const bool prescribed_, native_;
   int tool_geom_{-1};

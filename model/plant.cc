@@ -122,6 +122,24 @@ class CoulombFriction : public Force::Custom::Implementation {
 
 }  // namespace
 
+JointFriction ResolveJointFriction(const JointFriction& friction,
+                                   const RobotModel& robot) {
+  JointFriction out = friction;
+  const int n = robot.num_dofs();
+  if (out.viscous_Nms_per_rad.size() == 0) {
+    out.viscous_Nms_per_rad.resize(n);
+    for (int i = 0; i < n; ++i)
+      out.viscous_Nms_per_rad[i] =
+          robot.joints()[i].dynamics.damping_Nms_per_rad;
+  }
+  if (out.coulomb_Nm.size() == 0) {
+    out.coulomb_Nm.resize(n);
+    for (int i = 0; i < n; ++i)
+      out.coulomb_Nm[i] = robot.joints()[i].dynamics.friction_Nm;
+  }
+  return out;
+}
+
 std::string_view ToString(IntegratorKind kind) {
   switch (kind) {
     case IntegratorKind::kSemiExplicitEuler:
@@ -243,22 +261,13 @@ namespace {
 
 // The friction of each joint: the study's values, else the URDF's. No force
 // element where all are 0, so a frictionless plant's System is unchanged.
-void AddJointFriction(const RobotModel& robot, const JointFriction& friction,
+void AddJointFriction(const RobotModel& robot, const JointFriction& given,
                       const std::vector<MobilizedBody::Pin>& pins,
                       GeneralForceSubsystem* forces) {
   const int n = robot.num_dofs();
-  ::Eigen::VectorXd viscous = friction.viscous_Nms_per_rad;
-  ::Eigen::VectorXd coulomb = friction.coulomb_Nm;
-  if (viscous.size() == 0) {
-    viscous.resize(n);
-    for (int i = 0; i < n; ++i)
-      viscous[i] = robot.joints()[i].dynamics.damping_Nms_per_rad;
-  }
-  if (coulomb.size() == 0) {
-    coulomb.resize(n);
-    for (int i = 0; i < n; ++i)
-      coulomb[i] = robot.joints()[i].dynamics.friction_Nm;
-  }
+  const JointFriction friction = ResolveJointFriction(given, robot);
+  const ::Eigen::VectorXd& viscous = friction.viscous_Nms_per_rad;
+  const ::Eigen::VectorXd& coulomb = friction.coulomb_Nm;
   for (int i = 0; i < n; ++i)
     if (viscous[i] > 0)
       Force::MobilityLinearDamper(*forces, pins[i], MobilizerUIndex(0),

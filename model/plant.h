@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -33,6 +34,8 @@ inline constexpr std::array<Engine, 2> kEngines = {Engine::kSimbody,
                                                    Engine::kMujoco};
 /// "simbody", "mujoco": the study key `plant.engine`.
 std::string_view ToString(Engine engine);
+/// The engine `name` (as ToString spells it); nullopt for any other name.
+std::optional<Engine> ParseEngine(std::string_view name);
 /// Whether this build has the engine (MuJoCo is optional).
 bool IsAvailable(Engine engine);
 
@@ -77,6 +80,12 @@ struct JointFriction {
   /// v_s [rad/s]: below it the Coulomb torque fades linearly to 0.
   double regularization_rad_per_s{0.01};
 };
+
+/// `friction` with each empty vector filled from the URDF's
+/// `<dynamics damping friction>` of `robot`'s joints (0 where it gives none):
+/// the friction every engine applies.
+JointFriction ResolveJointFriction(const JointFriction& friction,
+                                   const RobotModel& robot);
 
 struct PlantOptions {
   Tracking tracking{Tracking::kPrescribed};

@@ -42,6 +42,12 @@ std::string_view ToString(Engine engine) {
   return "unknown";
 }
 
+std::optional<Engine> ParseEngine(std::string_view name) {
+  for (Engine e : kEngines)
+    if (name == ToString(e)) return e;
+  return std::nullopt;
+}
+
 bool IsAvailable(Engine engine) {
   switch (engine) {
     case Engine::kSimbody:

@@ -168,8 +168,7 @@ std::string Identify(const std::string& path, const std::string& text,
 StudyOverrides MakeOverrides(const std::optional<std::string>& engine) {
   StudyOverrides overrides;
   if (!engine) return overrides;
-  for (mfstudy::model::Engine e : mfstudy::model::kEngines)
-    if (*engine == mfstudy::model::ToString(e)) overrides.engine = e;
+  overrides.engine = mfstudy::model::ParseEngine(*engine);
   if (!overrides.engine)
     throw std::invalid_argument("engine: \"" + *engine +
                                 "\" is not one of \"simbody\", \"mujoco\"");
@@ -227,10 +226,8 @@ PYBIND11_MODULE(_mfstudy, m) {
   m.def(
       "engine_available",
       [](const std::string& name) {
-        for (mfstudy::model::Engine e : mfstudy::model::kEngines)
-          if (name == mfstudy::model::ToString(e))
-            return mfstudy::model::IsAvailable(e);
-        return false;
+        const auto engine = mfstudy::model::ParseEngine(name);
+        return engine && mfstudy::model::IsAvailable(*engine);
       },
       py::arg("name"));
   m.def(

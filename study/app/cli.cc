@@ -217,8 +217,7 @@ std::array<int, 2> FindShard(const std::string& option) {
 
 int DoRun(const RunArgs& a) {
   StudyOverrides overrides;
-  for (model::Engine e : model::kEngines)
-    if (a.engine == model::ToString(e)) overrides.engine = e;
+  overrides.engine = model::ParseEngine(a.engine);  // CLI11 checked the name
   const StudyConfig full = LoadStudy(a.study_path, overrides);
   StudyOptions options;
   options.force = a.force;

@@ -79,9 +79,8 @@ ShardHeader ReadShardHeader(const fs::path& dir) {
     Refuse(dir, "results.json's selection is not a list of --only patterns");
   if (const auto o = results.find("overrides"); o != results.end()) {
     const json engine = o->is_object() ? o->value("engine", json()) : json();
-    for (model::Engine e : model::kEngines)
-      if (engine.is_string() && engine.get<std::string>() == model::ToString(e))
-        h.overrides.engine = e;
+    if (engine.is_string())
+      h.overrides.engine = model::ParseEngine(engine.get<std::string>());
     if (!o->is_object() || o->size() != 1 || !h.overrides.engine)
       Refuse(dir,
              "results.json's overrides is not {\"engine\": \"simbody\" or "
