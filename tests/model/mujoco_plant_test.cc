@@ -163,6 +163,19 @@ INSTANTIATE_TEST_SUITE_P(
                       EngineCase{"iiwa7", Tracking::kServo, true, true},
                       EngineCase{"iiwa7", Tracking::kPrescribed, true, true}));
 
+// The default servo plant on MuJoCo's own contact, a Kelvin–Voigt material
+// of 3000 N/m and 30 N s/m.
+PlantOptions NativeServoPlant() {
+  PlantOptions o;
+  o.engine = Engine::kMujoco;
+  o.mujoco_contact = MujocoContact::kNative;
+  o.tracking = Tracking::kServo;
+  o.contact.law = ContactLaw::kKelvinVoigt;
+  o.contact.stiffness_N_per_m = 3000;
+  o.contact.damping_Ns_per_m = 30;
+  return o;
+}
+
 // MuJoCo's own contact, mapped from the study's stiffness, holds the tool
 // pressed 5 mm into a floor by the force k δ of that stiffness, at poses
 // whose effective masses along the normal differ: the mapping needs no
@@ -179,13 +192,7 @@ TEST(MujocoPlantTest, NativeContactHasTheStudysStaticStiffness) {
     for (double angle : {0.3, 0.9}) {
       const Eigen::VectorXd q0 = Eigen::VectorXd::Constant(n, angle);
       const Eigen::Vector3d p = CalcChainPose(robot, q0).X_WT.translation();
-      PlantOptions o;
-      o.engine = Engine::kMujoco;
-      o.mujoco_contact = MujocoContact::kNative;
-      o.tracking = Tracking::kServo;
-      o.contact.law = ContactLaw::kKelvinVoigt;
-      o.contact.stiffness_N_per_m = 3000;
-      o.contact.damping_Ns_per_m = 30;
+      const PlantOptions o = NativeServoPlant();
       const std::shared_ptr<const surfaces::Surface> floor =
           surfaces::MakePlaneSurface({p + 0.005 * up, up});
       const auto sim = StartPlant(robot, floor, o, q0);
@@ -229,13 +236,7 @@ TEST(MujocoPlantTest, NativeContactOnAHeightMap) {
           surfaces::MakeHeightFieldPlate({p.x() - 0.2, p.y() - 0.3}, {0.5, 0.4},
                                          10, 8, ramp),
           "ramp");
-  PlantOptions o;
-  o.engine = Engine::kMujoco;
-  o.mujoco_contact = MujocoContact::kNative;
-  o.tracking = Tracking::kServo;
-  o.contact.law = ContactLaw::kKelvinVoigt;
-  o.contact.stiffness_N_per_m = 3000;
-  o.contact.damping_Ns_per_m = 30;
+  const PlantOptions o = NativeServoPlant();
   const auto sim = StartPlant(robot, surface, o, q0);
   sim->SetCommand(Eigen::VectorXd::Zero(7));
   sim->AdvanceTo(2.0);

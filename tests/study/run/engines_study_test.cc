@@ -7,67 +7,38 @@
 // its log within 5 % of k_f.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <map>
-#include <sstream>
-#include <thread>
+#include <string>
 
 #include "study/config/config.h"
 #include "study/identify/identify.h"
 #include "study/run/runner.h"
+#include "tests/study/run/shipped_study.h"
 #include "tests/test_utilities.h"
 
 namespace mfstudy::study {
 namespace {
 
-struct EngineRun {
-  RunConfig config;
-  RunOutcome outcome;
-};
-
 class EnginesStudyTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!model::IsAvailable(model::Engine::kMujoco)) return;
-    const StudyConfig study = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) +
-                                        "/data/studies/engines.json");
-    std::vector<EngineRun> results(study.runs.size());
-    for (size_t i = 0; i < study.runs.size(); ++i) {
-      results[i].config = study.runs[i];
-      results[i].config.controller.certify = false;  // no table reads it
-      results[i].config.log.csv = false;
-    }
-    auto work = [&](size_t first) {
-      for (size_t i = first; i < results.size(); i += 2)
-        results[i].outcome = SimulateRun(results[i].config);
-    };
-    std::thread other(work, 1);
-    work(0);
-    other.join();
-    for (EngineRun& r : results) {
-      order_.push_back(r.config.case_name + "/" + r.config.run_name);
-      runs_[order_.back()] = std::move(r);
-    }
+    if (model::IsAvailable(model::Engine::kMujoco))
+      study_ = SimulateShippedStudy("engines.json");
   }
   void SetUp() override {
     if (!model::IsAvailable(model::Engine::kMujoco))
       GTEST_SKIP() << "this build has no MuJoCo (libmujoco-dev)";
   }
-  static const EngineRun& Get(const std::string& key) { return runs_.at(key); }
-  static inline std::vector<std::string> order_;  // study order
-  static inline std::map<std::string, EngineRun> runs_;
+  static const SimulatedRun& Get(const std::string& key) {
+    return study_.Get(key);
+  }
+  static inline SimulatedStudy study_;
 };
 
-std::string Num(double x, const char* format = "%.3g") {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
-}
-
 // The mean normal force the sensor read after settle_s [N].
-double SteadyForce(const EngineRun& r) {
+double SteadyForce(const SimulatedRun& r) {
   double sum = 0;
   int n = 0;
   for (const TickRecord& t : r.outcome.log.ticks)
@@ -80,7 +51,7 @@ double SteadyForce(const EngineRun& r) {
 
 // The largest joint angle difference between two runs over every tick
 // both logged [rad].
-double MaxJointDifference(const EngineRun& a, const EngineRun& b) {
+double MaxJointDifference(const SimulatedRun& a, const SimulatedRun& b) {
   const auto& ta = a.outcome.log.ticks;
   const auto& tb = b.outcome.log.ticks;
   double d = 0;
@@ -94,11 +65,11 @@ double Relative(double b, double a) { return a == 0 ? 0 : (b - a) / a; }
 // A difference as the table shows it: round-off as "< 1e-12", so that the
 // table does not change with the last bits of a sum's order.
 std::string Difference(double x) {
-  return std::abs(x) < 1e-12 ? "< 1e-12" : Num(x, "%.2g");
+  return std::abs(x) < 1e-12 ? "< 1e-12" : FormatNumber(x, "%.2g");
 }
 
 // The linear law's k fitted to a run's contact samples [N/m].
-double IdentifiedStiffness(const EngineRun& r) {
+double IdentifiedStiffness(const SimulatedRun& r) {
   ContactLog log;
   for (const TickRecord& t : r.outcome.log.ticks) {
     log.depth_m.push_back(t.depth_m);
@@ -111,14 +82,6 @@ double IdentifiedStiffness(const EngineRun& r) {
   return fit.parameters.at("k").first;
 }
 
-std::string Status(const RunOutcome& o) {
-  std::string status(ToString(o.status)), kinds;
-  for (const ReasonTag& t : o.reason_kinds)
-    if (kinds.find(ToString(t.kind)) == std::string::npos)
-      kinds += (kinds.empty() ? "" : ", ") + std::string(ToString(t.kind));
-  return kinds.empty() ? status : status + " (" + kinds + ")";
-}
-
 TEST_F(EnginesStudyTest, DocumentedTablesAreTheResults) {
   std::string runs =
       "| case | run | status | lost contact [s] | steady normal force [N] "
@@ -127,16 +90,17 @@ TEST_F(EnginesStudyTest, DocumentedTablesAreTheResults) {
   std::string stiffness =
       "| case | k_f [N/m] | identified, law [N/m] | identified, native "
       "[N/m] | native / k_f − 1 |\n| --- | --- | --- | --- | --- |\n";
-  for (const std::string& key : order_) {
-    const EngineRun& r = Get(key);
+  for (const std::string& key : study_.order) {
+    const SimulatedRun& r = Get(key);
     const std::string& c = r.config.case_name;
-    const EngineRun& simbody = Get(c + "/simbody");
+    const SimulatedRun& simbody = Get(c + "/simbody");
     const RunMetrics& m = r.outcome.metrics;
     const bool touched = m.contact.first_contact_s >= 0;
-    runs += "| " + c + " | " + r.config.run_name + " | " + Status(r.outcome) +
-            " | " + (touched ? Num(m.contact.lost_s) : "never") + " | " +
-            Num(SteadyForce(r), "%.4g") + " | " +
-            Num(m.steady_tau_norm_Nm, "%.4g") + " | ";
+    runs += "| " + c + " | " + r.config.run_name + " | " +
+            StatusWithKinds(r.outcome) + " | " +
+            (touched ? FormatNumber(m.contact.lost_s) : "never") + " | " +
+            FormatNumber(SteadyForce(r), "%.4g") + " | " +
+            FormatNumber(m.steady_tau_norm_Nm, "%.4g") + " | ";
     if (&r == &simbody) {
       runs += "| | |\n";
     } else {
@@ -150,10 +114,11 @@ TEST_F(EnginesStudyTest, DocumentedTablesAreTheResults) {
     if (r.config.run_name == "mujoco_native" && touched) {
       const double k_f = r.config.plant.contact.stiffness_N_per_m;
       const double native = IdentifiedStiffness(r);
-      stiffness += "| " + c + " | " + Num(k_f, "%.5g") + " | " +
-                   Num(IdentifiedStiffness(Get(c + "/mujoco_law")), "%.6g") +
-                   " | " + Num(native, "%.6g") + " | " +
-                   Num(native / k_f - 1, "%.2g") + " |\n";
+      stiffness +=
+          "| " + c + " | " + FormatNumber(k_f, "%.5g") + " | " +
+          FormatNumber(IdentifiedStiffness(Get(c + "/mujoco_law")), "%.6g") +
+          " | " + FormatNumber(native, "%.6g") + " | " +
+          FormatNumber(native / k_f - 1, "%.2g") + " |\n";
     }
   }
   testing::ExpectDocumentedTable("docs/engines.md", "runs", runs);
@@ -166,8 +131,8 @@ TEST_F(EnginesStudyTest, DocumentedTablesAreTheResults) {
 TEST_F(EnginesStudyTest, LawContactAgreesWithSimbody) {
   for (const char* c : {"planar_fixed_point", "iiwa_set_point"}) {
     SCOPED_TRACE(c);
-    const EngineRun& a = Get(std::string(c) + "/simbody");
-    const EngineRun& b = Get(std::string(c) + "/mujoco_law");
+    const SimulatedRun& a = Get(std::string(c) + "/simbody");
+    const SimulatedRun& b = Get(std::string(c) + "/mujoco_law");
     ASSERT_EQ(a.outcome.log.ticks.size(), b.outcome.log.ticks.size());
     ASSERT_GT(SteadyForce(a), 1.0);
     EXPECT_LE(std::abs(Relative(SteadyForce(b), SteadyForce(a))), 0.005);
@@ -183,7 +148,7 @@ TEST_F(EnginesStudyTest, LawContactAgreesWithSimbody) {
 TEST_F(EnginesStudyTest, NativeContactHasTheStudysStiffness) {
   for (const char* c : {"planar_fixed_point", "iiwa_set_point"}) {
     SCOPED_TRACE(c);
-    const EngineRun& r = Get(std::string(c) + "/mujoco_native");
+    const SimulatedRun& r = Get(std::string(c) + "/mujoco_native");
     const double k_f = r.config.plant.contact.stiffness_N_per_m;
     EXPECT_NEAR(IdentifiedStiffness(r) / k_f, 1.0, 0.05);
   }

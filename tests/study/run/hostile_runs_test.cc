@@ -55,16 +55,15 @@ TEST(HostileRunsTest, AnOverflowingMeshFailsTheRunNotTheProgram) {
   RunConfig cfg = FixedPoint();
   auto mesh = std::make_shared<surfaces::TriangleMesh>();
   const double big = 1e200;
-  mesh->vertices = {{-big, 0, -big}, {big, 0, -big}, {big, 0, big},
-                    {-big, 0, big}};
+  mesh->vertices = {
+      {-big, 0, -big}, {big, 0, -big}, {big, 0, big}, {-big, 0, big}};
   mesh->faces = {{0, 2, 1}, {0, 3, 2}};
   cfg.surface.type = SurfaceType::kMesh;
   cfg.surface.mesh_path = "huge.off";
   cfg.surface.mesh = mesh;
   const RunOutcome out = SimulateRun(cfg);
   EXPECT_EQ(out.status, RunStatus::kFailed);
-  EXPECT_NE(out.message.find("beyond 1e3 m"), std::string::npos)
-      << out.message;
+  EXPECT_NE(out.message.find("beyond 1e3 m"), std::string::npos) << out.message;
 }
 
 // The metrics a paper block may name are the scalar metrics a run has, each

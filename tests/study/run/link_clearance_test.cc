@@ -23,17 +23,17 @@ TEST(LinkClearanceTest, CapsulesFromUrdfShapesOrJointSegments) {
   for (const model::LinkCapsule& c : ur5.link_capsules())
     links.push_back(c.link + (c.from_urdf ? "(urdf)" : ""));
   // wrist_3 carries the tool: not checked.
-  EXPECT_EQ(links, (std::vector<std::string>{"shoulder", "upper_arm(urdf)",
-                                             "forearm(urdf)", "wrist_1",
-                                             "wrist_2"}));
+  EXPECT_EQ(links,
+            (std::vector<std::string>{"shoulder", "upper_arm(urdf)",
+                                      "forearm(urdf)", "wrist_1", "wrist_2"}));
   const model::LinkCapsule& forearm = ur5.link_capsules()[2];
   EXPECT_EQ(forearm.body, 2);
   EXPECT_TRUE(forearm.a_B.isApprox(Eigen::Vector3d(0, 0, 0), 1e-12));
   EXPECT_TRUE(forearm.b_B.isApprox(Eigen::Vector3d(0, 0, 0.392), 1e-12));
   EXPECT_DOUBLE_EQ(forearm.radius_m, 0.05);
   // The shoulder's segment ends at the next joint.
-  EXPECT_TRUE(ur5.link_capsules()[0].b_B.isApprox(
-      Eigen::Vector3d(0, 0.136, 0), 1e-12));
+  EXPECT_TRUE(
+      ur5.link_capsules()[0].b_B.isApprox(Eigen::Vector3d(0, 0.136, 0), 1e-12));
 }
 
 // Elbow down through a table at z = 0: with the shoulder lifted by 2 rad and
@@ -45,10 +45,11 @@ TEST(LinkClearanceTest, AForearmThroughThePlaneIsReported) {
       {"study", "ur5"},
       {"cases",
        {{{"name", "table"},
-         {"robot", {{"urdf", "../robots/ur5_like.urdf"}, {"tool_link", "tool"}}},
+         {"robot",
+          {{"urdf", "../robots/ur5_like.urdf"}, {"tool_link", "tool"}}},
          {"surface", {{"type", "plane"}, {"normal", {0, 0, 1}}}},
-         {"reference", {{"type", "fixed_point"}, {"x_d", {0.3, 0.1, 0.3}},
-                        {"force_N", 5}}},
+         {"reference",
+          {{"type", "fixed_point"}, {"x_d", {0.3, 0.1, 0.3}}, {"force_N", 5}}},
          {"q0", {0, 2.0, -2.2, 0, 0, 0}},
          {"plant", {{"stiffness_N_per_m", 5000}}},
          {"duration_s", 0.05},
@@ -58,13 +59,11 @@ TEST(LinkClearanceTest, AForearmThroughThePlaneIsReported) {
   const RunConfig& cfg = s.runs.at(0);
   const model::ChainPose pose = model::CalcChainPose(cfg.robot_model(), cfg.q0);
   ASSERT_GT(pose.X_WT.translation().z(), 0.05);  // the tool is above the table
-  const Eigen::VectorXd depths =
-      CalcLinkDepths(cfg.robot_model(), cfg.q0, pose,
-                     *MakeSurface(cfg.surface), 0.0);
+  const Eigen::VectorXd depths = CalcLinkDepths(cfg.robot_model(), cfg.q0, pose,
+                                                *MakeSurface(cfg.surface), 0.0);
   // The elbow point is the deepest of both cylinders' axes.
-  const double elbow_z = model::CalcBodyPoses(cfg.robot_model(), cfg.q0)[2]
-                             .translation()
-                             .z();
+  const double elbow_z =
+      model::CalcBodyPoses(cfg.robot_model(), cfg.q0)[2].translation().z();
   ASSERT_LT(elbow_z, -0.05);
   EXPECT_NEAR(depths[2], 0.05 - elbow_z, 1e-4);  // forearm
   EXPECT_GT(depths[1], 0.06 - elbow_z - 0.03);   // upper arm, beyond its end
@@ -86,8 +85,8 @@ TEST(LinkClearanceTest, AForearmThroughThePlaneIsReported) {
 
 // The paper's iiwa pressing on its table keeps every link clear.
 TEST(LinkClearanceTest, ThePaperIiwaKeepsItsLinksClear) {
-  const StudyConfig s = LoadStudy(std::string(MFSTUDY_SOURCE_DIR) +
-                                  "/data/studies/paper.json");
+  const StudyConfig s =
+      LoadStudy(std::string(MFSTUDY_SOURCE_DIR) + "/data/studies/paper.json");
   for (const RunConfig& cfg : s.runs) {
     if (cfg.case_name != "iiwa_set_point" || cfg.run_name != "rnn") continue;
     RunConfig shorter = cfg;

@@ -30,9 +30,8 @@ std::vector<TickRecord> LogWithDepths(const std::vector<double>& depths) {
 TEST(ContactSummaryTest, IntervalsCountedFromTheFirstContact) {
   // Out, in at t = 0.02, out 0.04–0.06 (2 ticks), in, out from 0.08 to the
   // end (2 ticks, the last lasting one tick past the log).
-  const ContactSummary c =
-      CalcContactSummary(LogWithDepths({0, 0, 1e-4, 1e-4, 0, -1e-5, 1e-4,
-                                        1e-4, 0, 0}));
+  const ContactSummary c = CalcContactSummary(
+      LogWithDepths({0, 0, 1e-4, 1e-4, 0, -1e-5, 1e-4, 1e-4, 0, 0}));
   EXPECT_DOUBLE_EQ(c.first_contact_s, 0.02);
   EXPECT_EQ(c.losses, 2);
   EXPECT_NEAR(c.lost_s, 0.04, 1e-12);
@@ -116,7 +115,8 @@ TEST_F(PhysicalChecksTest, AMeshWithFlippedNormalsStartsInside) {
   RunConfig cfg = FixedPoint(0.2);
   surfaces::TriangleMesh plate = surfaces::MakeHeightFieldPlate(
       {-1, -1}, {2, 2}, 4, 4, [](double, double) { return 0.0; });
-  for (Eigen::Vector3d& v : plate.vertices) v = Eigen::Vector3d(v.x(), v.z(), v.y());
+  for (Eigen::Vector3d& v : plate.vertices)
+    v = Eigen::Vector3d(v.x(), v.z(), v.y());
   // The swap of y and z mirrors the plate (normals now along −y); flipping
   // every face would restore +y: leave them, the mistake under test.
   cfg.surface.type = SurfaceType::kMesh;

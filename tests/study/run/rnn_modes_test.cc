@@ -35,8 +35,8 @@ TEST(RnnModesTest, ContinuousModeIsIndependentOfTheSubstep) {
   for (size_t k = 0; k < ra.log.ticks.size(); ++k) {
     dq = std::max(
         dq, (ra.log.ticks[k].q - rb.log.ticks[k].q).lpNorm<Eigen::Infinity>());
-    dw = std::max(
-        dw, (ra.log.ticks[k].omega - rb.log.ticks[k].omega).lpNorm<Eigen::Infinity>());
+    dw = std::max(dw, (ra.log.ticks[k].omega - rb.log.ticks[k].omega)
+                          .lpNorm<Eigen::Infinity>());
   }
   RecordProperty("max_q_difference_rad", std::to_string(dq));
   RecordProperty("wall_s", std::to_string(ra.wall_s));
